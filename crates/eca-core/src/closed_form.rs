@@ -1,0 +1,419 @@
+//! The closed-form fast path for micro-lens cameras with a main lens (the
+//! paper's Appendix, corrected; see `docs/appendix-errata.md`).
+//!
+//! Everything is written in dimensional form with
+//! `g = H_z - f_H` and `e = b - f_p`, both computed exactly
+//! ([`Dd::diff`]), so that the singular denominators keep all their digits:
+//!
+//! | quantity | closed form |
+//! |---|---|
+//! | P_W weight | `w_P = -g` (P_W at infinity iff `H_z = f_H`) |
+//! | P_W z | `(H_z (H_z + L_H) - f_H L_H) / g` |
+//! | P_W x of lens-plane x | `-f_H x / g`; slope `-x / f_H` at infinity |
+//! | Q_W weight | `w_Q = g e - b f_p` |
+//! | Q_W z | `(e N_P - b f_p (H_z + L_H + f_H)) / w_Q`, `N_P` the P_W numerator |
+//! | Q_W x of pixel x behind lens x_t | `f_H (f_p x - b x_t) / w_Q`; slope `(f_p x - b x_t)/(H_z e - b f_p)` at infinity |
+//! | `D_p`, `D_s` | `-f_H d_p / g`, `f_H f_p d_s / w_Q` (paper: `-d_p/(γ-1)`, `-d_s/(βδ-(β-1)(γ-1))`) |
+//! | chief-ray slope through lens x_t and pixel x | `-(g (x_t - x) + b x_t) / (b f_H)` |
+//! | afocal chief-ray slope, offset `o = x_t - x_v`, lens-plane x | `-(g o + f_p x) / (f_p f_H)` |
+//!
+//! The view direction is the chief-ray slope at the centre of the virtual
+//! sensor, the angle of view the angle between the chief rays of its two
+//! edges. Each is derived from the imaging matrices (`crate::eca` docs) and
+//! checked against the matrix path and an exact-rational reference in the
+//! test suite.
+
+use core::cmp::Ordering;
+
+use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport};
+use crate::float::Float;
+use crate::homogeneous::{Nature, PlaneZ, Position};
+use crate::numeric::{Dd, TermList, push_prod, push_prod_dd};
+use crate::properties::{
+    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, depth_of_field,
+};
+use crate::spec::{Camera, MainLens};
+
+/// Configuration-level terms of the closed forms (everything that depends on
+/// the main lens but not on the camera index).
+#[derive(Clone, Debug)]
+pub(crate) struct Terms {
+    f: f64,
+    h: f64,
+    l: f64,
+    b: f64,
+    fp: f64,
+    ds: f64,
+    dp: f64,
+    tp: f64,
+    /// `(n_s - 1) / 2` and `(n_p - 1) / 2`.
+    c_s: f64,
+    c_p: f64,
+    /// `g = H_z - f_H`, exact.
+    g: Dd,
+    /// `w_Q = g e - b f_p`.
+    w_q: Dd,
+    w_q_sign: Ordering,
+    /// `H_z e - b f_p` (ẑ/f_H of a Q_W point; the slope denominator at
+    /// infinity).
+    q_inf_den: Dd,
+    z_p: Option<Dd>,
+    z_q: Option<Dd>,
+    p_nature: Nature,
+    q_nature: Nature,
+    front_focal: Dd,
+}
+
+/// The exact terms of `w_Q = g e - b f_p`.
+fn w_q_terms(out: &mut TermList, g: Dd, e: Dd, b: f64, fp: f64) {
+    push_prod_dd(out, g, e);
+    push_prod(out, -b, fp);
+}
+
+impl Terms {
+    /// The terms of camera `c` with main lens `m`.
+    pub(crate) fn new(c: &Camera, m: &MainLens) -> Terms {
+        let (f, h, l) = (m.focal_length, m.position, m.principal_plane_separation);
+        let (b, fp) = (c.sensor_distance(), c.mla_focal_length());
+        let g = Dd::diff(h, f);
+        let e = Dd::diff(b, fp);
+        let w_q = g.mul(e).sub(Dd::prod(b, fp));
+        let mut t = TermList::new();
+        w_q_terms(&mut t, g, e, b, fp);
+        let w_q_sign = t.sign();
+        let q_inf_den = e.mul_f64(h).sub(Dd::prod(b, fp));
+        // N_P = H (H + L) - f L.
+        let n_p = Dd::prod(h, h).add(Dd::prod(h, l)).sub(Dd::prod(f, l));
+        let z_p = (g.hi != 0.0).then(|| n_p.div(g));
+        let n_q = e.mul(n_p).sub(Dd::prod(b, fp).mul(Dd::sum(h, l).add_f64(f)));
+        let z_q = (w_q_sign != Ordering::Equal).then(|| n_q.div(w_q));
+        // z_P - (H + L) = f H / g: real iff g > 0.
+        let p_nature = match g.signum_ordering() {
+            Ordering::Equal => Nature::AtInfinity,
+            Ordering::Greater => Nature::Real,
+            Ordering::Less => Nature::Virtual,
+        };
+        // z_Q - (H + L) = f (H e - b f_p) / w_Q.
+        let q_nature = if w_q_sign == Ordering::Equal {
+            Nature::AtInfinity
+        } else {
+            let mut t = TermList::new();
+            push_prod(&mut t, h, e.hi);
+            push_prod(&mut t, h, e.lo);
+            push_prod(&mut t, -b, fp);
+            let s = t.sign();
+            if s == Ordering::Equal || s == w_q_sign {
+                Nature::Real
+            } else {
+                Nature::Virtual
+            }
+        };
+        Terms {
+            f,
+            h,
+            l,
+            b,
+            fp,
+            ds: c.pixel_pitch(),
+            dp: c.mla_pitch(),
+            tp: c.shift(),
+            c_s: (c.pixels() as f64 - 1.0) * 0.5,
+            c_p: (c.lenses() as f64 - 1.0) * 0.5,
+            g,
+            w_q,
+            w_q_sign,
+            q_inf_den,
+            z_p,
+            z_q,
+            p_nature,
+            q_nature,
+            front_focal: Dd::sum(h, l).add_f64(f),
+        }
+    }
+
+    fn p_at_infinity(&self) -> bool {
+        self.z_p.is_none()
+    }
+
+    fn q_at_infinity(&self) -> bool {
+        self.z_q.is_none()
+    }
+
+    /// `D_p`: signed pitch of the micro-lens images per +1 lens index.
+    pub(crate) fn d_p(&self) -> f64 {
+        if self.p_at_infinity() {
+            -self.dp / self.f
+        } else {
+            Dd::prod(self.f, self.dp).div(self.g).neg().to_f64()
+        }
+    }
+
+    /// `D_s`: signed pitch of the pixel images per +1 pixel index.
+    pub(crate) fn d_s(&self) -> f64 {
+        let num = Dd::prod(self.fp, self.ds);
+        if self.q_at_infinity() {
+            num.div(self.q_inf_den).to_f64()
+        } else {
+            num.mul_f64(self.f).div(self.w_q).to_f64()
+        }
+    }
+
+    /// Lens centre `x_t` in double-double.
+    #[inline]
+    fn lens_x(&self, t: f64) -> Dd {
+        Dd::prod(self.dp, t - self.c_p).add_f64(self.tp)
+    }
+
+    /// Pixel-plane coordinate `d_s a` in double-double.
+    #[inline]
+    fn pixel_x(&self, a: f64) -> Dd {
+        Dd::prod(self.ds, a)
+    }
+
+    /// Position on P_W of the lens-plane point `x`.
+    #[inline]
+    fn p_pos(&self, x: Dd) -> f64 {
+        if self.p_at_infinity() {
+            -(x.to_f64() / self.f)
+        } else {
+            x.mul_f64(self.f).div(self.g).neg().to_f64()
+        }
+    }
+
+    /// Position on Q_W of pixel-plane point `x` imaged through lens `x_t`.
+    #[inline]
+    fn q_pos(&self, x: Dd, x_t: Dd) -> f64 {
+        let num = x.mul_f64(self.fp).sub(x_t.mul_f64(self.b));
+        if self.q_at_infinity() {
+            num.div(self.q_inf_den).to_f64()
+        } else {
+            num.mul_f64(self.f).div(self.w_q).to_f64()
+        }
+    }
+
+    /// Chief-ray slope through lens `x_t` from pixel-plane point `x`.
+    #[inline]
+    fn chief_slope(&self, x_t: Dd, x: Dd) -> f64 {
+        let num = self.g.mul(x_t.sub(x)).add(x_t.mul_f64(self.b));
+        num.div(Dd::prod(self.b, self.f)).neg().to_f64()
+    }
+
+    /// Afocal chief-ray slope for pixel offset `o = x_t - x_v` through the
+    /// lens-plane point `x`.
+    #[inline]
+    fn afocal_slope(&self, o: Dd, x: Dd) -> f64 {
+        let num = self.g.mul(o).add(x.mul_f64(self.fp));
+        num.div(Dd::prod(self.fp, self.f)).neg().to_f64()
+    }
+
+    fn p_plane(&self) -> PlaneZ {
+        match self.z_p {
+            Some(z) => PlaneZ::Finite(z.to_f64()),
+            None => PlaneZ::Infinity,
+        }
+    }
+
+    fn q_plane(&self) -> PlaneZ {
+        match self.z_q {
+            Some(z) => PlaneZ::Finite(z.to_f64()),
+            None => PlaneZ::Infinity,
+        }
+    }
+
+    /// The depth of field shared by all cameras of the ECA.
+    pub(crate) fn depth_of_field(&self, kind: EcaKind) -> DepthOfField {
+        let g_abs = self.g.abs();
+        let g_sign = if self.g.signum_ordering() == Ordering::Less {
+            -1.0
+        } else {
+            1.0
+        };
+        // |D_p| (length, or slope width at infinity).
+        let dp_width = if self.p_at_infinity() {
+            Dd::from_f64(self.dp).div(Dd::from_f64(self.f))
+        } else {
+            Dd::prod(self.f, self.dp).div(g_abs)
+        };
+        let ds_width = if self.q_at_infinity() {
+            Dd::prod(self.fp, self.ds).div(self.q_inf_den.abs())
+        } else {
+            Dd::prod(self.fp, self.ds)
+                .mul_f64(self.f)
+                .div(self.w_q.abs())
+        };
+        match kind {
+            EcaKind::Focused | EcaKind::AfocalPw => {
+                // sign(A - p) = sign(d_p |w_Q| - f_p d_s |g|).
+                let mut t = TermList::new();
+                let ws = if self.w_q_sign == Ordering::Less {
+                    -1.0
+                } else {
+                    1.0
+                };
+                let e = Dd::diff(self.b, self.fp);
+                let mut wt = TermList::new();
+                w_q_terms(&mut wt, self.g, e, self.b, self.fp);
+                for &w in wt.as_slice() {
+                    push_prod(&mut t, ws * self.dp, w);
+                }
+                let (p1, p2) = crate::numeric::two_prod(self.fp, self.ds);
+                for pk in [p1, p2] {
+                    push_prod(&mut t, -g_sign * pk, self.g.hi);
+                    push_prod(&mut t, -g_sign * pk, self.g.lo);
+                }
+                depth_of_field(DofInput {
+                    centre_z: self.z_p,
+                    aperture: dp_width,
+                    sensor_z: self.z_q,
+                    pixel: ds_width,
+                    a_minus_p: t.sign(),
+                })
+            }
+            EcaKind::AfocalQw => {
+                // A = f d_s / f_p on Q_W; p = |D_p| on P_W.
+                // sign(A - p) = sign(d_s |g| - f_p d_p).
+                let mut t = TermList::new();
+                push_prod(&mut t, g_sign * self.ds, self.g.hi);
+                push_prod(&mut t, g_sign * self.ds, self.g.lo);
+                push_prod(&mut t, -self.fp, self.dp);
+                depth_of_field(DofInput {
+                    centre_z: Some(self.front_focal),
+                    aperture: Dd::prod(self.f, self.ds).div(Dd::from_f64(self.fp)),
+                    sensor_z: self.z_p,
+                    pixel: dp_width,
+                    a_minus_p: t.sign(),
+                })
+            }
+        }
+    }
+
+    /// The plane report (Table II).
+    pub(crate) fn plane_report(&self, c: &Camera) -> PlaneReport {
+        let lens_position = if self.p_at_infinity() {
+            LensPosition::ImagesMla
+        } else if self.q_at_infinity() {
+            LensPosition::ImagesPixelImage
+        } else {
+            LensPosition::Neither
+        };
+        PlaneReport {
+            configuration: c.configuration(),
+            lens_position,
+            p_w: PlaneInfo {
+                z: self.p_plane(),
+                nature: self.p_nature,
+                front_focal: false,
+            },
+            q_w: PlaneInfo {
+                z: self.q_plane(),
+                nature: self.q_nature,
+                front_focal: c.is_afocal(),
+            },
+            front_focal_plane: Some(self.front_focal.to_f64()),
+        }
+    }
+
+    /// One virtual camera from its layout.
+    pub(crate) fn camera(&self, eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
+        let dof = eca.main.dof;
+        match layout {
+            Layout::MicroLens { t, v_lo, v_hi } => {
+                let x_t = self.lens_x(t as f64);
+                let centre = if self.p_at_infinity() {
+                    Position::AtInfinity {
+                        slope: -(x_t.to_f64() / self.f),
+                    }
+                } else {
+                    Position::Finite {
+                        x: self.p_pos(x_t),
+                        z: self.z_p.map_or(0.0, Dd::to_f64),
+                    }
+                };
+                let x_lo = self.pixel_x(v_lo as f64 - self.c_s - 0.5);
+                let x_hi = self.pixel_x(v_hi as f64 - self.c_s + 0.5);
+                let x_mid = self.pixel_x((v_lo as f64 + v_hi as f64) * 0.5 - self.c_s);
+                let (q_lo, q_hi) = (self.q_pos(x_lo, x_t), self.q_pos(x_hi, x_t));
+                let n = v_hi - v_lo + 1;
+                let s_lo = self.chief_slope(x_t, x_lo);
+                let s_hi = self.chief_slope(x_t, x_hi);
+                let ds_span = self
+                    .g
+                    .mul(Dd::prod(self.ds, n as f64))
+                    .div(Dd::prod(self.b, self.f))
+                    .to_f64();
+                VirtualCamera {
+                    index,
+                    aperture: CameraAperture::MicroLens(t),
+                    centre,
+                    centre_nature: self.p_nature,
+                    aperture_pitch: self.d_p(),
+                    sensor: VirtualSensor {
+                        plane: self.q_plane(),
+                        nature: self.q_nature,
+                        centre: self.q_pos(x_mid, x_t),
+                        min: q_lo.min(q_hi),
+                        max: q_lo.max(q_hi),
+                        pixel_pitch: self.d_s(),
+                        pixels: n,
+                        first_element: v_lo,
+                    },
+                    view_direction: self.chief_slope(x_t, x_mid).atan_(),
+                    angle_of_view: angle_between(ds_span, s_lo, s_hi),
+                    depth_of_field: dof,
+                }
+            }
+            Layout::PixelOffset { j, m, t_lo, t_hi } => {
+                let v_r = m * t_lo as i64 + j;
+                let o = self
+                    .lens_x(t_lo as f64)
+                    .sub(self.pixel_x(v_r as f64 - self.c_s));
+                let x_lo = self.lens_x(t_lo as f64 - 0.5);
+                let x_hi = self.lens_x(t_hi as f64 + 0.5);
+                let x_mid = self.lens_x((t_lo as f64 + t_hi as f64) * 0.5);
+                let (p_lo, p_hi) = (self.p_pos(x_lo), self.p_pos(x_hi));
+                let n = t_hi - t_lo + 1;
+                let s_lo = self.afocal_slope(o, x_lo);
+                let s_hi = self.afocal_slope(o, x_hi);
+                let span = -(Dd::prod(self.dp, n as f64).div(Dd::from_f64(self.f)).to_f64());
+                let centre_nature = if self.front_focal.to_f64() >= self.h + self.l {
+                    Nature::Real
+                } else {
+                    Nature::Virtual
+                };
+                VirtualCamera {
+                    index,
+                    aperture: CameraAperture::PixelOffset(j),
+                    centre: Position::Finite {
+                        x: o.mul_f64(self.f).div(Dd::from_f64(self.fp)).to_f64(),
+                        z: self.front_focal.to_f64(),
+                    },
+                    centre_nature,
+                    aperture_pitch: -(Dd::prod(self.f, self.ds)
+                        .div(Dd::from_f64(self.fp))
+                        .to_f64()),
+                    sensor: VirtualSensor {
+                        plane: self.p_plane(),
+                        nature: self.p_nature,
+                        centre: self.p_pos(x_mid),
+                        min: p_lo.min(p_hi),
+                        max: p_lo.max(p_hi),
+                        pixel_pitch: self.d_p(),
+                        pixels: n,
+                        first_element: t_lo,
+                    },
+                    view_direction: self.afocal_slope(o, x_mid).atan_(),
+                    angle_of_view: angle_between(span, s_lo, s_hi),
+                    depth_of_field: dof,
+                }
+            }
+        }
+    }
+}
+
+/// The angle between two lines of slopes `s0`, `s1` through one point, given
+/// their slope difference `ds = s1 - s0` computed without cancellation:
+/// `atan2(|ds|, 1 + s0 s1)`, in `[0, π)`.
+#[inline]
+pub(crate) fn angle_between(ds: f64, s0: f64, s1: f64) -> f64 {
+    ds.abs_().atan2_(s0.mul_add_(s1, 1.0))
+}

@@ -1,0 +1,234 @@
+//! The general optical-train path: every quantity from the homogeneous
+//! imaging matrices in plain `f64` (paper Sec. IV-A, Fig. 4).
+//!
+//! Pixel image `L_main · L_DMU(t) · pixel`, micro-lens image
+//! `L_main · (x_t, 0)`. This path makes no assumption on the main optics
+//! beyond their being a projective map with `ŵ'` independent of `x`, and is
+//! the reference the closed forms are tested against.
+
+use core::cmp::Ordering;
+
+use crate::closed_form::angle_between;
+use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport, TwoApertureElement};
+use crate::float::Float;
+use crate::homogeneous::{HPoint, Nature, PlaneZ, Position};
+use crate::numeric::Dd;
+use crate::optics::nature_after;
+use crate::properties::{
+    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, depth_of_field,
+};
+use crate::spec::Camera;
+
+/// The transversal value of a point on its plane: `x` when finite, the slope
+/// when at infinity.
+#[inline]
+pub(crate) fn on_plane(p: HPoint) -> f64 {
+    if p.w == 0.0 {
+        if p.z == 0.0 { 0.0 } else { p.x / p.z }
+    } else {
+        p.x / p.w
+    }
+}
+
+#[inline]
+fn plane_of(p: HPoint) -> PlaneZ {
+    PlaneZ::from_homogeneous(p.z, p.w)
+}
+
+#[inline]
+fn position(p: HPoint) -> Position {
+    match p.to_cartesian() {
+        Some((x, z)) => Position::Finite { x, z },
+        None => Position::AtInfinity { slope: on_plane(p) },
+    }
+}
+
+/// Slope `dx/dz` of the line through two homogeneous points (either may be
+/// at infinity): the direction is `c.w · s.xz - s.w · c.xz`.
+#[inline]
+fn line_slope(c: HPoint, s: HPoint) -> f64 {
+    let dx = c.w * s.x - s.w * c.x;
+    let dz = c.w * s.z - s.w * c.z;
+    if dz == 0.0 {
+        // A line perpendicular to the axis; report the largest slope that
+        // keeps atan at ±π/2 without producing an infinity.
+        if dx >= 0.0 { f64::MAX } else { -f64::MAX }
+    } else {
+        dx / dz
+    }
+}
+
+struct Geometry {
+    centre: HPoint,
+    aperture_edges: [HPoint; 2],
+    sensor_edges: [HPoint; 2],
+    sensor_mid: HPoint,
+}
+
+fn pixel_point(c: &Camera, a: f64) -> HPoint {
+    HPoint::from_cartesian(c.pixel_pitch() * a, -c.sensor_distance())
+}
+
+fn lens_point(c: &Camera, k: f64) -> HPoint {
+    HPoint::from_cartesian(c.mla_pitch().mul_add_(k, c.shift()), 0.0)
+}
+
+/// One virtual camera through the matrices.
+pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
+    let c = &eca.sensor.camera;
+    let m = eca.main.matrix;
+    let c_s = (c.pixels() as f64 - 1.0) * 0.5;
+    let c_p = (c.lenses() as f64 - 1.0) * 0.5;
+    let (geo, aperture, n, first) = match layout {
+        Layout::MicroLens { t, v_lo, v_hi } => {
+            let k = t as f64 - c_p;
+            let full = m.then_after(eca.dmu_matrix(t));
+            let geo = Geometry {
+                centre: m.apply(lens_point(c, k)),
+                aperture_edges: [
+                    m.apply(lens_point(c, k - 0.5)),
+                    m.apply(lens_point(c, k + 0.5)),
+                ],
+                sensor_edges: [
+                    full.apply(pixel_point(c, v_lo as f64 - c_s - 0.5)),
+                    full.apply(pixel_point(c, v_hi as f64 - c_s + 0.5)),
+                ],
+                sensor_mid: full.apply(pixel_point(c, (v_lo as f64 + v_hi as f64) * 0.5 - c_s)),
+            };
+            (geo, CameraAperture::MicroLens(t), v_hi - v_lo + 1, v_lo)
+        }
+        Layout::PixelOffset { j, m: per, t_lo, t_hi } => {
+            let v_r = per * t_lo as i64 + j;
+            let a = v_r as f64 - c_s;
+            let full = m.then_after(eca.dmu_matrix(t_lo));
+            let geo = Geometry {
+                centre: full.apply(pixel_point(c, a)),
+                aperture_edges: [
+                    full.apply(pixel_point(c, a - 0.5)),
+                    full.apply(pixel_point(c, a + 0.5)),
+                ],
+                sensor_edges: [
+                    m.apply(lens_point(c, t_lo as f64 - c_p - 0.5)),
+                    m.apply(lens_point(c, t_hi as f64 - c_p + 0.5)),
+                ],
+                sensor_mid: m.apply(lens_point(c, (t_lo as f64 + t_hi as f64) * 0.5 - c_p)),
+            };
+            (geo, CameraAperture::PixelOffset(j), t_hi - t_lo + 1, t_lo)
+        }
+    };
+    let e_lo = on_plane(geo.sensor_edges[0]);
+    let e_hi = on_plane(geo.sensor_edges[1]);
+    let pixel_pitch = (e_hi - e_lo) / n as f64;
+    let aperture_pitch = on_plane(geo.aperture_edges[1]) - on_plane(geo.aperture_edges[0]);
+    let s_lo = line_slope(geo.centre, geo.sensor_edges[0]);
+    let s_hi = line_slope(geo.centre, geo.sensor_edges[1]);
+    let centre_plane = plane_of(geo.centre);
+    let sensor_plane = plane_of(geo.sensor_mid);
+    let dof = dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch);
+    VirtualCamera {
+        index,
+        aperture,
+        centre: position(geo.centre),
+        centre_nature: nature_after(centre_plane, eca.main.exit_z),
+        aperture_pitch,
+        sensor: VirtualSensor {
+            plane: sensor_plane,
+            nature: nature_after(sensor_plane, eca.main.exit_z),
+            centre: on_plane(geo.sensor_mid),
+            min: e_lo.min(e_hi),
+            max: e_lo.max(e_hi),
+            pixel_pitch,
+            pixels: n,
+            first_element: first,
+        },
+        view_direction: line_slope(geo.centre, geo.sensor_mid).atan_(),
+        angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
+        depth_of_field: dof,
+    }
+}
+
+fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthOfField {
+    let a = aperture.abs_();
+    let p = pixel.abs_();
+    depth_of_field(DofInput {
+        centre_z: centre.finite().map(Dd::from_f64),
+        aperture: Dd::from_f64(a),
+        sensor_z: sensor.finite().map(Dd::from_f64),
+        pixel: Dd::from_f64(p),
+        a_minus_p: a.partial_cmp(&p).unwrap_or(Ordering::Equal),
+    })
+}
+
+/// The two-aperture element of lens `t` and pixel `v`.
+pub(crate) fn element(eca: &Eca, t: u32, v: u32) -> TwoApertureElement {
+    let c = &eca.sensor.camera;
+    let m = eca.main.matrix;
+    let full = m.then_after(eca.dmu_matrix(t));
+    let k = t as f64 - (c.lenses() as f64 - 1.0) * 0.5;
+    let a = v as f64 - (c.pixels() as f64 - 1.0) * 0.5;
+    TwoApertureElement {
+        lens: t,
+        pixel: v,
+        dmu_centre: m.apply(lens_point(c, k)),
+        dmu_edges: [
+            m.apply(lens_point(c, k - 0.5)),
+            m.apply(lens_point(c, k + 0.5)),
+        ],
+        pixel_centre: full.apply(pixel_point(c, a)),
+        pixel_edges: [
+            full.apply(pixel_point(c, a - 0.5)),
+            full.apply(pixel_point(c, a + 0.5)),
+        ],
+    }
+}
+
+/// `(D_p, D_s)` through the matrices (centre lens, centre pixel).
+pub(crate) fn pitches(eca: &Eca) -> (f64, f64) {
+    let c = &eca.sensor.camera;
+    let m = eca.main.matrix;
+    let p0 = on_plane(m.apply(lens_point(c, 0.0)));
+    let p1 = on_plane(m.apply(lens_point(c, 1.0)));
+    let t = c.lenses() / 2;
+    let full = m.then_after(eca.dmu_matrix(t));
+    let q0 = on_plane(full.apply(pixel_point(c, 0.0)));
+    let q1 = on_plane(full.apply(pixel_point(c, 1.0)));
+    (p1 - p0, q1 - q0)
+}
+
+/// Depth of field and plane report of a camera without a main lens: the
+/// micro-lens array is the camera array (P_W = P, Q_W = Q').
+pub(crate) fn no_main_lens_config(c: &Camera, kind: EcaKind) -> (DepthOfField, PlaneReport) {
+    let q_w = c.mla_focal_length() - c.sensor_distance();
+    let q_plane = if c.is_afocal() {
+        PlaneZ::Infinity
+    } else {
+        PlaneZ::Finite(-c.sensor_distance() * c.mla_focal_length() / q_w)
+    };
+    let p_plane = PlaneZ::Finite(0.0);
+    let ds = if c.is_afocal() {
+        c.pixel_pitch() / c.mla_focal_length()
+    } else {
+        c.pixel_pitch() * c.mla_focal_length() / q_w.abs_()
+    };
+    let dp = c.mla_pitch();
+    let dof = match kind {
+        EcaKind::AfocalQw => dof_from(q_plane, ds, p_plane, dp),
+        _ => dof_from(p_plane, dp, q_plane, ds),
+    };
+    let planes = PlaneReport {
+        configuration: c.configuration(),
+        lens_position: LensPosition::NoMainLens,
+        p_w: PlaneInfo {
+            z: p_plane,
+            nature: Nature::Real,
+            front_focal: false,
+        },
+        q_w: PlaneInfo {
+            z: q_plane,
+            nature: nature_after(q_plane, 0.0),
+            front_focal: false,
+        },
+        front_focal_plane: None,
+    };
+    (dof, planes)
+}

@@ -1,0 +1,538 @@
+//! Construction of the Equivalent Camera Array (paper Sec. IV–V).
+//!
+//! Every paired pixel/micro-lens gives a **two-aperture element** (Fig. 2):
+//! its pixel image on Q_W, `L_main · L_DMU · L_relay · pixel`, and its
+//! micro-lens image on P_W, `L_main · DMU` (Fig. 4; relay optics are the
+//! identity for micro-lens cameras, and a missing main lens is the identity
+//! too). A **virtual camera** is the set of elements sharing one aperture:
+//!
+//! * focused (`b ≠ f_p`, Keplerian or Galilean): one camera per micro-lens,
+//!   centred on P_W, whose virtual pixels are its pixels' images on Q_W;
+//! * afocal (`b = f_p`), Q_W-centred (default, Fig. 7 right): one camera per
+//!   relative pixel offset, centred on Q_W (the main lens' front focal plane),
+//!   whose virtual pixels are micro-lens images on P_W;
+//! * afocal, P_W-centred (Fig. 7 middle, `eca.afocal_centre = "pw"`): one
+//!   camera per micro-lens, as in the focused case.
+//!
+//! Work is lazy: [`Eca::camera`] computes one camera from its index in O(1)
+//! without building the others. The sensor-side part ([`SensorSide`]:
+//! pairing, grouping) does not depend on the main lens; moving the main lens
+//! ([`Eca::with_main_lens_position`]) redoes only the main-lens part.
+//!
+//! ```
+//! use eca_core::eca::Eca;
+//! use eca_core::spec::CameraSpec;
+//! let camera = CameraSpec::table_i_focused().validate()?;
+//! let eca = Eca::new(&camera);
+//! assert_eq!(eca.len(), 273);
+//! let afocal = Eca::new(&CameraSpec::table_i_afocal().validate()?);
+//! assert_eq!(afocal.len(), 15);
+//! # Ok::<(), eca_core::spec::SpecError>(())
+//! ```
+
+pub(crate) mod matrix;
+pub(crate) mod pairing;
+
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+
+use crate::closed_form::Terms;
+use crate::homogeneous::{HPoint, Nature, PlaneZ};
+use crate::optics::{Lens, Transform};
+use crate::properties::{DepthOfField, VirtualCamera};
+use crate::spec::{AfocalCentre, Camera, Configuration, SpecError};
+
+/// Which ECA the camera has (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum EcaKind {
+    /// One camera per micro-lens, centred on P_W (`b ≠ f_p`).
+    Focused,
+    /// Afocal, one camera per pixel offset, centred on Q_W.
+    AfocalQw,
+    /// Afocal, one camera per micro-lens, centred on P_W.
+    AfocalPw,
+}
+
+impl EcaKind {
+    /// Lower-case name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EcaKind::Focused => "focused",
+            EcaKind::AfocalQw => "afocal-qw",
+            EcaKind::AfocalPw => "afocal-pw",
+        }
+    }
+}
+
+/// How a property is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// The corrected closed forms of the Appendix, evaluated with compensated
+    /// arithmetic (the default where it applies: a main lens is present).
+    ClosedForm,
+    /// The general optical-train path: homogeneous matrices in plain `f64`.
+    Matrix,
+}
+
+/// The afocal grouping grid: `m` pixels per lens, and the offsets `j` (pixel
+/// index minus `m·t`) that have at least one element, ascending.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct AfocalGrid {
+    /// Pixels per lens.
+    pub m: i64,
+    /// First offset of a full lens cell: lens `t` owns pixels
+    /// `m t + base ..= m t + base + m - 1`.
+    pub base: i64,
+    /// Offsets present on the sensor, ascending.
+    pub offsets: Vec<i64>,
+}
+
+/// The sensor-side part of the ECA: pairing and grouping, independent of the
+/// main lens. Cheap to clone (shared).
+#[derive(Clone, Debug)]
+pub struct SensorSide {
+    pub(crate) camera: Camera,
+    pub(crate) kind: EcaKind,
+    pub(crate) lens_range: (u32, u32),
+    pub(crate) afocal: Option<Arc<AfocalGrid>>,
+}
+
+impl SensorSide {
+    /// Pairs pixels with lenses and groups the elements into cameras.
+    pub fn new(camera: &Camera) -> SensorSide {
+        let kind = if camera.is_afocal() {
+            match camera.afocal_centre() {
+                AfocalCentre::Qw => EcaKind::AfocalQw,
+                AfocalCentre::Pw => EcaKind::AfocalPw,
+            }
+        } else {
+            EcaKind::Focused
+        };
+        // Validation guarantees a paired lens.
+        let lens_range = camera.paired_lens_range().unwrap_or((0, 0));
+        let afocal = (kind == EcaKind::AfocalQw).then(|| Arc::new(afocal_grid(camera, lens_range)));
+        SensorSide {
+            camera: camera.clone(),
+            kind,
+            lens_range,
+            afocal,
+        }
+    }
+
+    /// The camera description.
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    /// Which ECA this is.
+    pub fn kind(&self) -> EcaKind {
+        self.kind
+    }
+
+    /// Number of virtual cameras.
+    pub fn len(&self) -> usize {
+        match &self.afocal {
+            Some(g) => g.offsets.len(),
+            None => (self.lens_range.1 - self.lens_range.0 + 1) as usize,
+        }
+    }
+
+    /// Whether there are no cameras (never, for a validated camera).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The pixels `(first, last)` paired with lens `t`, or `None`.
+    pub fn pixels_of_lens(&self, t: u32) -> Option<(u32, u32)> {
+        if t >= self.camera.lenses() {
+            return None;
+        }
+        match &self.afocal {
+            // The afocal grid is the straight-behind pairing snapped to m
+            // pixels per lens, so that offsets are common to all lenses.
+            Some(g) => {
+                let lo = (g.m * t as i64 + g.base).max(0);
+                let hi = (g.m * t as i64 + g.base + g.m - 1)
+                    .min(self.camera.pixels() as i64 - 1);
+                (lo <= hi).then_some((lo as u32, hi as u32))
+            }
+            None => pairing::pixel_range_of_lens(&self.camera, t),
+        }
+    }
+
+    /// For a pixel-offset camera `j`: its lenses `(first, last)`.
+    pub(crate) fn lenses_of_offset(&self, j: i64) -> Option<(u32, u32)> {
+        let g = self.afocal.as_ref()?;
+        let n_s = self.camera.pixels() as i64;
+        let n_p = self.camera.lenses() as i64;
+        // 0 <= m t + j <= n_s - 1 and 0 <= t <= n_p - 1.
+        let lo = div_ceil(-j, g.m).max(0);
+        let hi = (n_s - 1 - j).div_euclid(g.m).min(n_p - 1);
+        (lo <= hi).then_some((lo as u32, hi as u32))
+    }
+}
+
+fn div_ceil(a: i64, b: i64) -> i64 {
+    -((-a).div_euclid(b))
+}
+
+fn afocal_grid(camera: &Camera, lens_range: (u32, u32)) -> AfocalGrid {
+    let m = (camera.mla_pitch() / camera.pixel_pitch() + 0.5) as i64;
+    let m = m.max(1);
+    // Reference lens: the paired lens nearest the middle of the array; its
+    // exact straight-behind pixels fix the offsets of the whole grid.
+    let mid = (camera.lenses() / 2).clamp(lens_range.0, lens_range.1);
+    let base = {
+        let t = mid as i64;
+        // First pixel of the reference lens' cell, unclamped to the sensor.
+        let v0 = first_pixel_of_cell(camera, t);
+        v0 - m * t
+    };
+    let n_s = camera.pixels() as i64;
+    let n_p = camera.lenses() as i64;
+    let mut offsets = Vec::new();
+    for j in base..base + m {
+        let lo = div_ceil(-j, m).max(0);
+        let hi = (n_s - 1 - j).div_euclid(m).min(n_p - 1);
+        if lo <= hi {
+            offsets.push(j);
+        }
+    }
+    AfocalGrid { m, base, offsets }
+}
+
+/// First pixel (any integer index) whose centre is at or after the lower edge
+/// of lens `t`'s cell.
+fn first_pixel_of_cell(camera: &Camera, t: i64) -> i64 {
+    let lower = camera.lens_centre_i(t) - 0.5 * camera.mla_pitch();
+    let c_s = (camera.pixels() as f64 - 1.0) * 0.5;
+    let mut v = {
+        use crate::float::Float;
+        (lower / camera.pixel_pitch() + c_s).floor_() as i64
+    };
+    for _ in 0..4 {
+        if pairing::cell_of_pixel(camera, v) < t {
+            v += 1;
+        } else if pairing::cell_of_pixel(camera, v - 1) >= t {
+            v -= 1;
+        } else {
+            break;
+        }
+    }
+    v
+}
+
+/// The main-lens part of the ECA: everything that changes when the main lens
+/// moves.
+#[derive(Clone, Debug)]
+pub(crate) struct MainSide {
+    /// Closed-form terms (only with a main lens).
+    pub terms: Option<Terms>,
+    /// The main-optics matrix (identity without a main lens).
+    pub matrix: Transform,
+    /// z of the exit principal plane of the main optics (0 without one: the
+    /// DMU plane), the reference for real/virtual.
+    pub exit_z: f64,
+    /// The depth of field shared by all cameras.
+    pub dof: DepthOfField,
+    /// Plane report (Table II).
+    pub planes: PlaneReport,
+}
+
+/// Where the main lens is relative to the planes it could image to infinity
+/// (the columns of the paper's Table II).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum LensPosition {
+    /// One focal length from the MLA plane P (`H_z = f_H`): P_W at infinity.
+    ImagesMla,
+    /// One focal length from the pixel-image plane Q': Q_W at infinity.
+    ImagesPixelImage,
+    /// Neither.
+    Neither,
+    /// There is no main lens.
+    NoMainLens,
+}
+
+impl LensPosition {
+    /// Lower-case name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LensPosition::ImagesMla => "images-mla",
+            LensPosition::ImagesPixelImage => "images-pixel-image",
+            LensPosition::Neither => "neither",
+            LensPosition::NoMainLens => "no-main-lens",
+        }
+    }
+}
+
+/// One image plane in the plane report.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PlaneInfo {
+    /// Where it lies.
+    pub z: PlaneZ,
+    /// Real, virtual or at infinity.
+    pub nature: Nature,
+    /// Whether it is the main lens' front focal plane (Q_W of an afocal
+    /// camera, whatever `H_z`).
+    pub front_focal: bool,
+}
+
+impl PlaneInfo {
+    /// The letter of the paper's Table II: `R`, `V`, `F` or `∞`.
+    pub fn table_ii_letter(&self) -> &'static str {
+        if self.front_focal {
+            "F"
+        } else {
+            match self.nature {
+                Nature::Real => "R",
+                Nature::Virtual => "V",
+                Nature::AtInfinity => "∞",
+            }
+        }
+    }
+
+    /// `front-focal`, `real`, `virtual` or `infinity`.
+    pub fn class_str(&self) -> &'static str {
+        if self.front_focal {
+            "front-focal"
+        } else {
+            self.nature.as_str()
+        }
+    }
+}
+
+/// The plane classification of the paper's Table II for one configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PlaneReport {
+    /// Galilean, afocal or Keplerian.
+    pub configuration: Configuration,
+    /// Which plane the main lens images to infinity, if any.
+    pub lens_position: LensPosition,
+    /// The micro-lens image plane.
+    pub p_w: PlaneInfo,
+    /// The pixel image plane.
+    pub q_w: PlaneInfo,
+    /// z of the main lens' front (object-side) focal plane.
+    pub front_focal_plane: Option<f64>,
+}
+
+/// The Equivalent Camera Array of a micro-lens camera.
+#[derive(Clone, Debug)]
+pub struct Eca {
+    pub(crate) sensor: SensorSide,
+    pub(crate) main: MainSide,
+}
+
+impl Eca {
+    /// Builds the ECA of a validated camera.
+    pub fn new(camera: &Camera) -> Eca {
+        Eca::from_sensor_side(SensorSide::new(camera))
+    }
+
+    /// Builds the ECA from a sensor side already paired and grouped.
+    pub fn from_sensor_side(sensor: SensorSide) -> Eca {
+        let main = main_side(&sensor);
+        Eca { sensor, main }
+    }
+
+    /// The same ECA with the main lens at `position`; reuses the sensor side.
+    pub fn with_main_lens_position(&self, position: f64) -> Result<Eca, SpecError> {
+        let camera = self.sensor.camera.with_main_lens_position(position)?;
+        let sensor = SensorSide {
+            camera,
+            kind: self.sensor.kind,
+            lens_range: self.sensor.lens_range,
+            afocal: self.sensor.afocal.clone(),
+        };
+        Ok(Eca::from_sensor_side(sensor))
+    }
+
+    /// The camera description.
+    pub fn camera_spec(&self) -> &Camera {
+        &self.sensor.camera
+    }
+
+    /// The sensor side (pairing and grouping).
+    pub fn sensor_side(&self) -> &SensorSide {
+        &self.sensor
+    }
+
+    /// Which ECA this is.
+    pub fn kind(&self) -> EcaKind {
+        self.sensor.kind
+    }
+
+    /// Number of virtual cameras.
+    pub fn len(&self) -> usize {
+        self.sensor.len()
+    }
+
+    /// Whether there are no virtual cameras (never for a validated camera).
+    pub fn is_empty(&self) -> bool {
+        self.sensor.is_empty()
+    }
+
+    /// Virtual camera `index` with all its properties, or `None` past the
+    /// end. Uses the closed form when a main lens is present (proven equal to
+    /// the matrix path by the test suite), the matrix path otherwise.
+    pub fn camera(&self, index: usize) -> Option<VirtualCamera> {
+        let method = if self.main.terms.is_some() {
+            Method::ClosedForm
+        } else {
+            Method::Matrix
+        };
+        self.camera_with(index, method)
+    }
+
+    /// Virtual camera `index` computed by the given method. The closed form
+    /// falls back to the matrix path when it does not apply (no main lens).
+    pub fn camera_with(&self, index: usize, method: Method) -> Option<VirtualCamera> {
+        if index >= self.len() {
+            return None;
+        }
+        let layout = self.layout(index)?;
+        match (method, &self.main.terms) {
+            (Method::ClosedForm, Some(terms)) => Some(terms.camera(self, index as u32, layout)),
+            _ => Some(matrix::camera(self, index as u32, layout)),
+        }
+    }
+
+    /// All virtual cameras, in index order (computed lazily, one at a time).
+    pub fn cameras(&self) -> impl Iterator<Item = VirtualCamera> + '_ {
+        (0..self.len()).filter_map(move |i| self.camera(i))
+    }
+
+    /// The depth of field, common to all cameras of the ECA (paper Sec. V-D).
+    pub fn depth_of_field(&self) -> DepthOfField {
+        self.main.dof
+    }
+
+    /// The plane classification (paper Table II).
+    pub fn planes(&self) -> PlaneReport {
+        self.main.planes
+    }
+
+    /// The main-optics matrix `L_main` (identity without a main lens).
+    pub fn main_matrix(&self) -> Transform {
+        self.main.matrix
+    }
+
+    /// The matrix `L_DMU` of micro-lens `t` (a thin lens centred on `x_t`).
+    pub fn dmu_matrix(&self, t: u32) -> Transform {
+        let c = &self.sensor.camera;
+        Lens {
+            focal_length: c.mla_focal_length(),
+            axis_x: c.lens_centre(t),
+            principal_plane_z: 0.0,
+            principal_plane_separation: 0.0,
+        }
+        .matrix()
+    }
+
+    /// The two-aperture element of pixel `v` and its lens, through the
+    /// general optical-train path; `None` for an unpaired pixel.
+    pub fn element(&self, v: u32) -> Option<TwoApertureElement> {
+        let c = &self.sensor.camera;
+        if v >= c.pixels() {
+            return None;
+        }
+        let t = match &self.sensor.afocal {
+            Some(_) => (0..c.lenses()).find(|&t| {
+                self.sensor
+                    .pixels_of_lens(t)
+                    .is_some_and(|(lo, hi)| lo <= v && v <= hi)
+            })?,
+            None => c.lens_of_pixel(v)?,
+        };
+        Some(matrix::element(self, t, v))
+    }
+
+    /// The signed object-space pitches `(D_p, D_s)`: micro-lens images per +1
+    /// lens index on P_W and pixel images per +1 pixel index on Q_W (slope
+    /// pitches on a plane at infinity).
+    pub fn pitches(&self) -> (f64, f64) {
+        match &self.main.terms {
+            Some(t) => (t.d_p(), t.d_s()),
+            None => matrix::pitches(self),
+        }
+    }
+
+    fn layout(&self, index: usize) -> Option<Layout> {
+        match &self.sensor.afocal {
+            Some(g) => {
+                let j = *g.offsets.get(index)?;
+                let (t_lo, t_hi) = self.sensor.lenses_of_offset(j)?;
+                Some(Layout::PixelOffset { j, m: g.m, t_lo, t_hi })
+            }
+            None => {
+                let t = self.sensor.lens_range.0 + index as u32;
+                let (v_lo, v_hi) = self.sensor.pixels_of_lens(t)?;
+                Some(Layout::MicroLens { t, v_lo, v_hi })
+            }
+        }
+    }
+}
+
+/// What a camera is made of, independent of the main lens.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Layout {
+    /// Camera of micro-lens `t` with pixels `v_lo..=v_hi`.
+    MicroLens { t: u32, v_lo: u32, v_hi: u32 },
+    /// Camera of pixel offset `j` (pixels `m t + j`) over lenses
+    /// `t_lo..=t_hi`.
+    PixelOffset { j: i64, m: i64, t_lo: u32, t_hi: u32 },
+}
+
+/// A two-aperture element (paper Fig. 2, right): the images of a pixel and of
+/// its micro-lens aperture in object space. Edges are ordered by ascending
+/// element coordinate (lower edge first, before imaging).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoApertureElement {
+    /// Micro-lens index `t`.
+    pub lens: u32,
+    /// Pixel index `v`.
+    pub pixel: u32,
+    /// Centre of the micro-lens image (on P_W).
+    pub dmu_centre: HPoint,
+    /// Edges of the micro-lens image.
+    pub dmu_edges: [HPoint; 2],
+    /// Centre of the pixel image (on Q_W).
+    pub pixel_centre: HPoint,
+    /// Edges of the pixel image.
+    pub pixel_edges: [HPoint; 2],
+}
+
+fn main_side(sensor: &SensorSide) -> MainSide {
+    let c = &sensor.camera;
+    match c.main_lens() {
+        Some(m) => {
+            let lens = m.lens();
+            let terms = Terms::new(c, m);
+            let dof = terms.depth_of_field(sensor.kind);
+            let planes = terms.plane_report(c);
+            MainSide {
+                terms: Some(terms),
+                matrix: lens.matrix(),
+                exit_z: lens.exit_plane_z(),
+                dof,
+                planes,
+            }
+        }
+        None => {
+            let (dof, planes) = matrix::no_main_lens_config(c, sensor.kind);
+            MainSide {
+                terms: None,
+                matrix: Transform::IDENTITY,
+                exit_z: 0.0,
+                dof,
+                planes,
+            }
+        }
+    }
+}

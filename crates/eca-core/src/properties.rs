@@ -1,0 +1,300 @@
+//! Per-camera properties of the ECA (paper Sec. III-B and V-D; definitions
+//! of DESIGN.md §3): the virtual camera's centre, virtual sensor, pitches,
+//! view direction, angle of view and depth of field.
+//!
+//! All positions follow one rule: on a finite plane a transversal value is an
+//! `x` in mm; on a plane at infinity it is a slope `dx/dz` (and a pitch is a
+//! slope pitch). Angles are radians from +z, positive toward +x.
+
+use core::cmp::Ordering;
+
+use crate::homogeneous::{ExtReal, Nature, PlaneZ, Position};
+use crate::numeric::Dd;
+
+/// Which shared aperture defines a virtual camera.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum CameraAperture {
+    /// The image of micro-lens `t` (0-based) on P_W: focused cameras and the
+    /// P_W-centred afocal ECA. The virtual pixels are pixel images on Q_W.
+    MicroLens(u32),
+    /// The common image on Q_W of every pixel at relative offset `j` behind
+    /// its micro-lens (afocal, Q_W-centred). `j` is the pixel index minus
+    /// `m·t` with `m` pixels per lens; the virtual pixels are micro-lens
+    /// images on P_W.
+    PixelOffset(i64),
+}
+
+/// The virtual sensor of a camera: the images of its virtual pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct VirtualSensor {
+    /// Plane of the virtual sensor (Q_W for micro-lens-centred cameras, P_W
+    /// for pixel-offset cameras).
+    pub plane: PlaneZ,
+    /// Real, virtual or at infinity.
+    pub nature: Nature,
+    /// Centre of the extent (x in mm, or a slope when at infinity).
+    pub centre: f64,
+    /// Smaller edge of the extent (outer edge of the first or last pixel).
+    pub min: f64,
+    /// Larger edge of the extent.
+    pub max: f64,
+    /// Signed pitch of the virtual pixels per +1 step of the index of the
+    /// element they image (pixel index for Q_W pixels: `D_s`; lens index for
+    /// P_W pixels: `D_p`). Negative: the image is inverted.
+    pub pixel_pitch: f64,
+    /// Number of virtual pixels.
+    pub pixels: u32,
+    /// Index of the first element imaged (pixel `v` or lens `t`).
+    pub first_element: u32,
+}
+
+/// The status of a depth of field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum DofStatus {
+    /// Both limits finite.
+    Finite,
+    /// The far limit is at infinity (aperture image exactly one virtual
+    /// pixel wide).
+    Hyperfocal,
+    /// Sharp everywhere except a gap around the camera centre; `near` and
+    /// `far` are then the edges of that gap.
+    Infinite,
+}
+
+impl DofStatus {
+    /// Lower-case name (`finite`, `hyperfocal`, `infinite`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DofStatus::Finite => "finite",
+            DofStatus::Hyperfocal => "hyperfocal",
+            DofStatus::Infinite => "infinite",
+        }
+    }
+}
+
+/// Depth of field of a virtual camera (DESIGN.md §3): a point is sharp when
+/// the shadow of the camera aperture cast from it onto the virtual-sensor
+/// plane is at most one virtual pixel wide (limits included).
+///
+/// * `Finite`: sharp between `near` (on the camera side of the sensor plane)
+///   and `far` (beyond it); `total = |far - near|`.
+/// * `Hyperfocal`: `far` is `±∞` (away from the camera); `total = ∞`.
+/// * `Infinite`: sharp everywhere except the open gap between `near` and
+///   `far`, which contains the camera centre; `total = ∞`.
+///
+/// When the camera centre or the sensor is at infinity, the limit toward
+/// smaller z is reported as `near`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DepthOfField {
+    /// Near limit (z, mm).
+    pub near: ExtReal,
+    /// Far limit (z, mm), `±∞` when hyperfocal.
+    pub far: ExtReal,
+    /// Total extent (mm), `+∞` unless finite.
+    pub total: ExtReal,
+    /// Finite, hyperfocal or infinite.
+    pub status: DofStatus,
+}
+
+impl DepthOfField {
+    /// The out-of-focus gap `(near, far)` when the status is infinite.
+    pub fn gap(&self) -> Option<(f64, f64)> {
+        match (self.status, self.near, self.far) {
+            (DofStatus::Infinite, ExtReal::Finite(a), ExtReal::Finite(b)) => Some((a, b)),
+            _ => None,
+        }
+    }
+
+    /// Whether the axial depth `z` is inside the depth of field (limits
+    /// included). `None` for `z` undefined.
+    pub fn contains(&self, z: f64) -> bool {
+        let (a, b) = (self.near.to_f64(), self.far.to_f64());
+        let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+        match self.status {
+            DofStatus::Finite | DofStatus::Hyperfocal => lo <= z && z <= hi,
+            DofStatus::Infinite => !(lo < z && z < hi),
+        }
+    }
+}
+
+/// Where a camera's aperture and pixels lie, as the depth-of-field
+/// computation needs them. Widths are lengths on finite planes and slope
+/// widths on planes at infinity.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DofInput {
+    /// z of the camera centre plane, `None` at infinity.
+    pub centre_z: Option<Dd>,
+    /// Aperture width `A` (> 0).
+    pub aperture: Dd,
+    /// z of the virtual-sensor plane, `None` at infinity.
+    pub sensor_z: Option<Dd>,
+    /// Virtual pixel width `p` (> 0).
+    pub pixel: Dd,
+    /// Exact sign of `A - p` when both planes are finite.
+    pub a_minus_p: Ordering,
+}
+
+/// The depth of field from its geometric input (DESIGN.md §3).
+///
+/// With `L = z_c - z_s` and `d = z - z_s`, the shadow condition
+/// `A |d| ≤ p |d - L|` has boundaries `d = pL/(A+p)` (near) and
+/// `d = -pL/(A-p)` (far); `A = p` is the hyperfocal case and `A < p` the
+/// infinite one. A camera at infinity with angular aperture `a` gives
+/// `|d| ≤ p/a`; a sensor at infinity with angular pixel `p_s` gives the gap
+/// `|z - z_c| < A/p_s`.
+pub(crate) fn depth_of_field(inp: DofInput) -> DepthOfField {
+    let two = Dd::from_f64(2.0);
+    match (inp.centre_z, inp.sensor_z) {
+        (Some(zc), Some(zs)) => {
+            let l = zc.sub(zs);
+            let p = inp.pixel;
+            let a = inp.aperture;
+            let near = zs.add(p.mul(l).div(a.add(p)));
+            match inp.a_minus_p {
+                Ordering::Greater => {
+                    let amp = a.sub(p);
+                    let far = zs.sub(p.mul(l).div(amp));
+                    // |far - near| = 2 A p |L| / ((A - p)(A + p)), no cancellation.
+                    let total = two
+                        .mul(a)
+                        .mul(p)
+                        .mul(l.abs())
+                        .div(amp.mul(a.add(p)))
+                        .to_f64();
+                    DepthOfField {
+                        near: ExtReal::Finite(near.to_f64()),
+                        far: ExtReal::Finite(far.to_f64()),
+                        total: ExtReal::Finite(total),
+                        status: DofStatus::Finite,
+                    }
+                }
+                Ordering::Equal => DepthOfField {
+                    near: ExtReal::Finite(zs.add(l.mul_f64(0.5)).to_f64()),
+                    far: ExtReal::infinity_toward(-l.hi),
+                    total: ExtReal::PosInfinity,
+                    status: DofStatus::Hyperfocal,
+                },
+                Ordering::Less => {
+                    let far = zs.add(p.mul(l).div(p.sub(a)));
+                    DepthOfField {
+                        near: ExtReal::Finite(near.to_f64()),
+                        far: ExtReal::Finite(far.to_f64()),
+                        total: ExtReal::PosInfinity,
+                        status: DofStatus::Infinite,
+                    }
+                }
+            }
+        }
+        (None, Some(zs)) => {
+            let half = inp.pixel.div(inp.aperture);
+            DepthOfField {
+                near: ExtReal::Finite(zs.sub(half).to_f64()),
+                far: ExtReal::Finite(zs.add(half).to_f64()),
+                total: ExtReal::Finite(half.mul(two).to_f64()),
+                status: DofStatus::Finite,
+            }
+        }
+        (Some(zc), None) => {
+            let half = inp.aperture.div(inp.pixel);
+            DepthOfField {
+                near: ExtReal::Finite(zc.sub(half).to_f64()),
+                far: ExtReal::Finite(zc.add(half).to_f64()),
+                total: ExtReal::PosInfinity,
+                status: DofStatus::Infinite,
+            }
+        }
+        // Both planes at infinity cannot happen for an imaging main lens
+        // (the two planes are images of distinct planes); report the only
+        // consistent answer, sharp everywhere.
+        (None, None) => DepthOfField {
+            near: ExtReal::NegInfinity,
+            far: ExtReal::PosInfinity,
+            total: ExtReal::PosInfinity,
+            status: DofStatus::Infinite,
+        },
+    }
+}
+
+/// One virtual camera of the ECA with its per-camera properties.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct VirtualCamera {
+    /// Index in the ECA (focused: by micro-lens; afocal Q_W: by ascending
+    /// pixel offset).
+    pub index: u32,
+    /// The shared aperture that defines the camera.
+    pub aperture: CameraAperture,
+    /// Camera centre, or its direction when at infinity.
+    pub centre: Position,
+    /// Nature of the centre plane.
+    pub centre_nature: Nature,
+    /// Signed pitch of the aperture images that serve as camera apertures,
+    /// per +1 step of the element index (`D_p` for micro-lens cameras, `D_s`
+    /// for pixel-offset cameras); its magnitude is the aperture width.
+    pub aperture_pitch: f64,
+    /// The virtual sensor.
+    pub sensor: VirtualSensor,
+    /// View direction (rad): angle of the line from the centre to the centre
+    /// of the virtual-sensor extent.
+    pub view_direction: f64,
+    /// Angle of view (rad, ≥ 0): angle at the centre subtended by the outer
+    /// edges of the first and last virtual pixel; 0 for a camera at infinity.
+    pub angle_of_view: f64,
+    /// Depth of field.
+    pub depth_of_field: DepthOfField,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inp(zc: Option<f64>, a: f64, zs: Option<f64>, p: f64) -> DofInput {
+        DofInput {
+            centre_z: zc.map(Dd::from_f64),
+            aperture: Dd::from_f64(a),
+            sensor_z: zs.map(Dd::from_f64),
+            pixel: Dd::from_f64(p),
+            a_minus_p: a.partial_cmp(&p).unwrap_or(Ordering::Equal),
+        }
+    }
+
+    #[test]
+    fn finite_dof_brackets_the_sensor() {
+        // Camera at z = 0, aperture 2, sensor at z = 10, pixel 1.
+        let d = depth_of_field(inp(Some(0.0), 2.0, Some(10.0), 1.0));
+        assert_eq!(d.status, DofStatus::Finite);
+        // near: d = pL/(A+p) = -10/3; far: d = -pL/(A-p) = 10.
+        // Values are correctly rounded: 20/3 and 40/3.
+        assert_eq!(d.near, ExtReal::Finite(6.666666666666667));
+        assert_eq!(d.far, ExtReal::Finite(20.0));
+        assert_eq!(d.total, ExtReal::Finite(13.333333333333334));
+        assert!(d.contains(10.0) && !d.contains(21.0));
+    }
+
+    #[test]
+    fn hyperfocal_and_infinite() {
+        let d = depth_of_field(inp(Some(0.0), 1.0, Some(10.0), 1.0));
+        assert_eq!(d.status, DofStatus::Hyperfocal);
+        assert_eq!(d.near, ExtReal::Finite(5.0));
+        assert_eq!(d.far, ExtReal::PosInfinity);
+        let d = depth_of_field(inp(Some(0.0), 1.0, Some(10.0), 2.0));
+        assert_eq!(d.status, DofStatus::Infinite);
+        // gap between d = pL/(A+p) = -20/3 and d = pL/(p-A) = -20.
+        assert_eq!(d.gap(), Some((3.3333333333333335, -10.0)));
+        assert!(d.contains(1e9) && !d.contains(0.0));
+    }
+
+    #[test]
+    fn planes_at_infinity() {
+        let d = depth_of_field(inp(None, 0.5, Some(10.0), 1.0));
+        assert_eq!(d.status, DofStatus::Finite);
+        assert_eq!(d.total, ExtReal::Finite(4.0));
+        let d = depth_of_field(inp(Some(3.0), 1.0, None, 0.5));
+        assert_eq!(d.gap(), Some((1.0, 5.0)));
+    }
+}

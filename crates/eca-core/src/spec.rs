@@ -1,0 +1,761 @@
+//! Camera descriptions: the user-facing [`CameraSpec`] (serde, TOML/JSON,
+//! DESIGN.md §5) and the validated [`Camera`] it becomes.
+//!
+//! "Parse, don't validate": a [`Camera`] can only be made by
+//! [`CameraSpec::validate`], which rejects every non-finite, zero or negative
+//! length or count and every inconsistent combination with a [`SpecError`]
+//! that names the parameter, the value and what is allowed. Everything
+//! downstream may assume a valid camera.
+//!
+//! ```
+//! use eca_core::spec::{CameraSpec, MainLensSpec, MlaSpec, SensorSpec};
+//! let mut spec = CameraSpec::table_i_focused();
+//! assert!(spec.validate().is_ok());
+//! spec.mla.pitch = -0.135;
+//! let err = spec.validate().unwrap_err();
+//! assert!(err.to_string().starts_with("mla.pitch = -0.135"));
+//! ```
+
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+
+use crate::numeric::tol;
+
+/// Smallest length a description may hold (mm): 1 fm. Below it products of
+/// lengths underflow toward subnormals.
+pub const MIN_LENGTH: f64 = 1e-12;
+/// Largest length a description may hold (mm): 1000 km. Above it products of
+/// four lengths could overflow.
+pub const MAX_LENGTH: f64 = 1e9;
+/// Largest pixel or lens count.
+pub const MAX_COUNT: i64 = 1 << 30;
+
+/// Which ECA to build for an afocal camera (`b = f_p`), paper Fig. 7.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum AfocalCentre {
+    /// Cameras centred on Q_W (the main lens' front focal plane), one per
+    /// relative pixel offset (Fig. 7 right). The default.
+    #[default]
+    Qw,
+    /// Cameras centred on P_W, one per micro-lens (Fig. 7 middle).
+    Pw,
+}
+
+/// Sensor description (`[sensor]`).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct SensorSpec {
+    /// Pixel pitch `d_s` (mm).
+    pub pixel_pitch: f64,
+    /// Number of pixels `n_s` along x.
+    pub pixels: i64,
+}
+
+/// Micro-lens array description (`[mla]`), the directional multiplexing
+/// unit at `z = 0`.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct MlaSpec {
+    /// Micro-lens pitch `d_p` (mm); also each lens' aperture.
+    pub pitch: f64,
+    /// Micro-lens focal length `f_p` (mm).
+    pub focal_length: f64,
+    /// Number of micro-lenses `n_p`.
+    pub lenses: i64,
+    /// Distance `b` from the sensor to the MLA (mm); the sensor is at `z = -b`.
+    pub sensor_distance: f64,
+    /// Transversal shift `t_p` of the array relative to the sensor (mm).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub shift: f64,
+}
+
+/// Main lens description (`[main_lens]`), a thick lens.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct MainLensSpec {
+    /// Focal length `f_H` (mm).
+    pub focal_length: f64,
+    /// Clear aperture diameter (mm).
+    pub diameter: f64,
+    /// Signed distance `L_H` from the back (sensor-side) to the front
+    /// (object-side) principal plane (mm).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub principal_plane_separation: f64,
+    /// `H_z`: z of the back principal plane, i.e. its distance from the MLA
+    /// (mm).
+    pub position: f64,
+}
+
+/// ECA construction options (`[eca]`, optional).
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct EcaSpec {
+    /// Which ECA an afocal camera gets (default `qw`).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub afocal_centre: AfocalCentre,
+}
+
+/// A micro-lens light-field camera as written in a config file
+/// (DESIGN.md §5). Unknown keys are rejected when deserialising.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct CameraSpec {
+    /// Short identifier (preset name).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub name: String,
+    /// One-line description.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub description: String,
+    /// Where the values come from.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub source: String,
+    /// Keys (`section.key`) whose values are assumed, not published.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub assumed: Vec<String>,
+    /// The sensor.
+    pub sensor: SensorSpec,
+    /// The micro-lens array.
+    pub mla: MlaSpec,
+    /// The main lens; absent for a bare lens-array camera (Fig. 4: the
+    /// main-lens matrix is then the identity).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub main_lens: Option<MainLensSpec>,
+    /// ECA construction options.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub eca: EcaSpec,
+}
+
+/// Why a description was rejected. Every variant names the parameter.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SpecError {
+    /// A value outside its allowed range.
+    OutOfRange {
+        /// Key of the parameter (`section.key`).
+        parameter: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What is allowed, in words.
+        allowed: &'static str,
+    },
+    /// Values that are each fine but not together.
+    Inconsistent {
+        /// Key of the parameter reported first.
+        parameter: &'static str,
+        /// The rejected value of that parameter.
+        value: f64,
+        /// What is wrong and what is allowed, in words.
+        reason: String,
+    },
+    /// A key that does not exist.
+    UnknownKey {
+        /// The key as given.
+        key: String,
+        /// The closest valid key, if one is close.
+        suggestion: Option<&'static str>,
+    },
+}
+
+impl SpecError {
+    /// The key of the parameter the error is about.
+    pub fn parameter(&self) -> &str {
+        match self {
+            SpecError::OutOfRange { parameter, .. } | SpecError::Inconsistent { parameter, .. } => {
+                parameter
+            }
+            SpecError::UnknownKey { key, .. } => key,
+        }
+    }
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SpecError::OutOfRange {
+                parameter,
+                value,
+                allowed,
+            } => write!(f, "{parameter} = {value} is out of range: allowed {allowed}"),
+            SpecError::Inconsistent {
+                parameter,
+                value,
+                reason,
+            } => write!(f, "{parameter} = {value} is inconsistent: {reason}"),
+            SpecError::UnknownKey { key, suggestion } => {
+                write!(f, "unknown parameter `{key}`")?;
+                match suggestion {
+                    Some(s) => write!(f, " (did you mean `{s}`?)"),
+                    None => write!(f, "; valid parameters: {}", NUMERIC_KEYS.join(", ")),
+                }
+            }
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for SpecError {}
+
+/// Every numeric parameter, as `section.key`, in config order. These are the
+/// keys [`CameraSpec::set`] and [`CameraSpec::get`] accept (and that a sweep
+/// can vary).
+pub const NUMERIC_KEYS: &[&str] = &[
+    "sensor.pixel_pitch",
+    "sensor.pixels",
+    "mla.pitch",
+    "mla.focal_length",
+    "mla.lenses",
+    "mla.sensor_distance",
+    "mla.shift",
+    "main_lens.focal_length",
+    "main_lens.diameter",
+    "main_lens.principal_plane_separation",
+    "main_lens.position",
+];
+
+const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
+const SIGNED_LENGTH: &str = "a finite signed length in [-1e9, 1e9] mm";
+const COUNT: &str = "an integer in [1, 1073741824]";
+
+fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+    if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed: LENGTH,
+        })
+    }
+}
+
+fn signed_length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+    if value.is_finite() && (-MAX_LENGTH..=MAX_LENGTH).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed: SIGNED_LENGTH,
+        })
+    }
+}
+
+fn count(parameter: &'static str, value: i64) -> Result<u32, SpecError> {
+    if (1..=MAX_COUNT).contains(&value) {
+        Ok(value as u32)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value: value as f64,
+            allowed: COUNT,
+        })
+    }
+}
+
+/// Levenshtein distance, for "did you mean" suggestions.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = alloc::vec![0usize; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cost = usize::from(ca != cb);
+            cur[j + 1] = (prev[j + 1] + 1).min(cur[j] + 1).min(prev[j] + cost);
+        }
+        core::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// The candidate closest to `key` (by edit distance), if it is close enough
+/// to be a plausible misspelling (at most a third of its length away).
+pub fn closest_key<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let (best, d) = candidates
+        .iter()
+        .map(|c| (*c, edit_distance(key, c)))
+        .min_by_key(|&(_, d)| d)?;
+    if d <= key.len().max(3) / 3 + 1 {
+        Some(best)
+    } else {
+        None
+    }
+}
+
+impl CameraSpec {
+    /// The focused Table I camera of the paper (Bishop & Favaro, main lens
+    /// at 100 mm, `b = 1.2 f_p`): the `bishop-focused` preset.
+    pub fn table_i_focused() -> CameraSpec {
+        CameraSpec {
+            name: "bishop-focused".into(),
+            description: "Bishop & Favaro camera of the ECA paper, Table I; sensor at 1.2 f_p".into(),
+            source: "ECA paper, Table I".into(),
+            assumed: Vec::new(),
+            sensor: SensorSpec {
+                pixel_pitch: 0.009,
+                pixels: 4095,
+            },
+            mla: MlaSpec {
+                pitch: 0.135,
+                focal_length: 0.35,
+                lenses: 273,
+                sensor_distance: 0.42,
+                shift: 0.0,
+            },
+            main_lens: Some(MainLensSpec {
+                focal_length: 80.0,
+                diameter: 40.0,
+                principal_plane_separation: 0.0,
+                position: 100.0,
+            }),
+            eca: EcaSpec::default(),
+        }
+    }
+
+    /// The afocal version of the Table I camera (`b = f_p`): the
+    /// `bishop-afocal` preset.
+    pub fn table_i_afocal() -> CameraSpec {
+        let mut s = CameraSpec::table_i_focused();
+        s.name = "bishop-afocal".into();
+        s.description = "Afocal version of the Table I camera of the ECA paper; sensor at f_p".into();
+        s.mla.sensor_distance = 0.35;
+        s
+    }
+
+    /// Reads a numeric parameter by key (see [`NUMERIC_KEYS`]). `None` for a
+    /// main-lens key when there is no main lens.
+    pub fn get(&self, key: &str) -> Result<Option<f64>, SpecError> {
+        let ml = self.main_lens.as_ref();
+        Ok(match key {
+            "sensor.pixel_pitch" => Some(self.sensor.pixel_pitch),
+            "sensor.pixels" => Some(self.sensor.pixels as f64),
+            "mla.pitch" => Some(self.mla.pitch),
+            "mla.focal_length" => Some(self.mla.focal_length),
+            "mla.lenses" => Some(self.mla.lenses as f64),
+            "mla.sensor_distance" => Some(self.mla.sensor_distance),
+            "mla.shift" => Some(self.mla.shift),
+            "main_lens.focal_length" => ml.map(|m| m.focal_length),
+            "main_lens.diameter" => ml.map(|m| m.diameter),
+            "main_lens.principal_plane_separation" => ml.map(|m| m.principal_plane_separation),
+            "main_lens.position" => ml.map(|m| m.position),
+            _ => return Err(unknown(key)),
+        })
+    }
+
+    /// Sets a numeric parameter by key (see [`NUMERIC_KEYS`]). Counts must be
+    /// integral. Setting a main-lens key when there is no main lens is an
+    /// error naming the key. The spec is not validated here; call
+    /// [`CameraSpec::validate`].
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), SpecError> {
+        let as_count = |parameter: &'static str| -> Result<i64, SpecError> {
+            if value.is_finite() && value == (value as i64) as f64 {
+                Ok(value as i64)
+            } else {
+                Err(SpecError::OutOfRange {
+                    parameter,
+                    value,
+                    allowed: COUNT,
+                })
+            }
+        };
+        let key_static = NUMERIC_KEYS
+            .iter()
+            .copied()
+            .find(|k| *k == key)
+            .ok_or_else(|| unknown(key))?;
+        if key_static.starts_with("main_lens.") && self.main_lens.is_none() {
+            return Err(SpecError::Inconsistent {
+                parameter: key_static,
+                value,
+                reason: "this camera has no [main_lens] section".into(),
+            });
+        }
+        match key_static {
+            "sensor.pixel_pitch" => self.sensor.pixel_pitch = value,
+            "sensor.pixels" => self.sensor.pixels = as_count("sensor.pixels")?,
+            "mla.pitch" => self.mla.pitch = value,
+            "mla.focal_length" => self.mla.focal_length = value,
+            "mla.lenses" => self.mla.lenses = as_count("mla.lenses")?,
+            "mla.sensor_distance" => self.mla.sensor_distance = value,
+            "mla.shift" => self.mla.shift = value,
+            _ => {
+                if let Some(m) = self.main_lens.as_mut() {
+                    match key_static {
+                        "main_lens.focal_length" => m.focal_length = value,
+                        "main_lens.diameter" => m.diameter = value,
+                        "main_lens.principal_plane_separation" => {
+                            m.principal_plane_separation = value
+                        }
+                        _ => m.position = value,
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks every value and combination and returns the always-valid
+    /// [`Camera`].
+    ///
+    /// Rules: lengths finite in `[1e-12, 1e9]` mm; shift and principal-plane
+    /// separation finite in `[-1e9, 1e9]` mm; counts in `[1, 2^30]`;
+    /// `mla.pitch ≥ sensor.pixel_pitch` (every lens covers a pixel centre);
+    /// the main lens in front of the MLA (`main_lens.position > 0`, so neither
+    /// the MLA nor the sensor is at the main lens); at least one pixel behind
+    /// a micro-lens; and, for the Q_W-centred afocal ECA, an integer number of
+    /// pixels per micro-lens pitch (within [`tol::PITCH_RATIO`]).
+    pub fn validate(&self) -> Result<Camera, SpecError> {
+        let pixel_pitch = length("sensor.pixel_pitch", self.sensor.pixel_pitch)?;
+        let pixels = count("sensor.pixels", self.sensor.pixels)?;
+        let pitch = length("mla.pitch", self.mla.pitch)?;
+        let mla_focal = length("mla.focal_length", self.mla.focal_length)?;
+        let lenses = count("mla.lenses", self.mla.lenses)?;
+        let b = length("mla.sensor_distance", self.mla.sensor_distance)?;
+        let shift = signed_length("mla.shift", self.mla.shift)?;
+        let main = match &self.main_lens {
+            None => None,
+            Some(m) => {
+                let focal_length = length("main_lens.focal_length", m.focal_length)?;
+                let diameter = length("main_lens.diameter", m.diameter)?;
+                let separation = signed_length(
+                    "main_lens.principal_plane_separation",
+                    m.principal_plane_separation,
+                )?;
+                let position = length("main_lens.position", m.position).map_err(|_| {
+                    SpecError::OutOfRange {
+                        parameter: "main_lens.position",
+                        value: m.position,
+                        allowed: "a finite distance in [1e-12, 1e9] mm in front of the MLA \
+                                  (the MLA is at z = 0 and the sensor behind it)",
+                    }
+                })?;
+                Some(MainLens {
+                    focal_length,
+                    diameter,
+                    principal_plane_separation: separation,
+                    position,
+                })
+            }
+        };
+        if pitch < pixel_pitch {
+            return Err(SpecError::Inconsistent {
+                parameter: "mla.pitch",
+                value: pitch,
+                reason: alloc::format!(
+                    "a micro-lens must be at least one pixel wide \
+                     (mla.pitch >= sensor.pixel_pitch = {pixel_pitch})"
+                ),
+            });
+        }
+        let camera = Camera {
+            pixel_pitch,
+            pixels,
+            pitch,
+            mla_focal,
+            lenses,
+            b,
+            shift,
+            main,
+            afocal_centre: self.eca.afocal_centre,
+        };
+        if camera.paired_lens_range().is_none() {
+            return Err(SpecError::Inconsistent {
+                parameter: "mla.shift",
+                value: shift,
+                reason: "no pixel centre lies behind any micro-lens: the array does not \
+                         overlap the sensor"
+                    .into(),
+            });
+        }
+        if camera.is_afocal() && camera.afocal_centre == AfocalCentre::Qw {
+            let ratio = pitch / pixel_pitch;
+            let m = (ratio + 0.5) as u64 as f64;
+            if (ratio - m).abs() > tol::PITCH_RATIO * m {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.pitch",
+                    value: pitch,
+                    reason: alloc::format!(
+                        "the Q_W-centred afocal ECA needs an integer number of pixels per \
+                         micro-lens, but mla.pitch / sensor.pixel_pitch = {ratio}; \
+                         use eca.afocal_centre = \"pw\" or an integer ratio"
+                    ),
+                });
+            }
+        }
+        for key in &self.assumed {
+            if !NUMERIC_KEYS.contains(&key.as_str()) {
+                return Err(unknown(key));
+            }
+        }
+        Ok(camera)
+    }
+}
+
+fn unknown(key: &str) -> SpecError {
+    SpecError::UnknownKey {
+        key: key.into(),
+        suggestion: closest_key(key, NUMERIC_KEYS),
+    }
+}
+
+/// A validated main lens.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MainLens {
+    /// `f_H` (mm).
+    pub focal_length: f64,
+    /// Clear aperture (mm).
+    pub diameter: f64,
+    /// `L_H` (mm).
+    pub principal_plane_separation: f64,
+    /// `H_z` (mm).
+    pub position: f64,
+}
+
+impl MainLens {
+    /// The lens for the imaging matrices.
+    pub fn lens(&self) -> crate::optics::Lens {
+        crate::optics::Lens::thick(
+            self.focal_length,
+            self.position,
+            self.principal_plane_separation,
+        )
+    }
+}
+
+/// A validated micro-lens light-field camera. Always valid: only
+/// [`CameraSpec::validate`] makes one.
+///
+/// Index conventions (DESIGN.md §2): micro-lens `t ∈ 0..n_p` has centre
+/// `x_t = t_p + d_p (t - (n_p - 1)/2)` (paper index `t + 1`); pixel
+/// `v ∈ 0..n_s` has centre `x_v = d_s (v - (n_s - 1)/2)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    pixel_pitch: f64,
+    pixels: u32,
+    pitch: f64,
+    mla_focal: f64,
+    lenses: u32,
+    b: f64,
+    shift: f64,
+    main: Option<MainLens>,
+    afocal_centre: AfocalCentre,
+}
+
+impl Camera {
+    /// Pixel pitch `d_s` (mm).
+    #[inline]
+    pub fn pixel_pitch(&self) -> f64 {
+        self.pixel_pitch
+    }
+    /// Number of pixels `n_s`.
+    #[inline]
+    pub fn pixels(&self) -> u32 {
+        self.pixels
+    }
+    /// Micro-lens pitch `d_p` (mm).
+    #[inline]
+    pub fn mla_pitch(&self) -> f64 {
+        self.pitch
+    }
+    /// Micro-lens focal length `f_p` (mm).
+    #[inline]
+    pub fn mla_focal_length(&self) -> f64 {
+        self.mla_focal
+    }
+    /// Number of micro-lenses `n_p`.
+    #[inline]
+    pub fn lenses(&self) -> u32 {
+        self.lenses
+    }
+    /// Sensor–MLA distance `b` (mm).
+    #[inline]
+    pub fn sensor_distance(&self) -> f64 {
+        self.b
+    }
+    /// MLA shift `t_p` (mm).
+    #[inline]
+    pub fn shift(&self) -> f64 {
+        self.shift
+    }
+    /// The main lens, if any.
+    #[inline]
+    pub fn main_lens(&self) -> Option<&MainLens> {
+        self.main.as_ref()
+    }
+    /// Which ECA an afocal camera gets.
+    #[inline]
+    pub fn afocal_centre(&self) -> AfocalCentre {
+        self.afocal_centre
+    }
+
+    /// Whether the camera is afocal: `b == f_p` exactly (the exact weight
+    /// `f_p - b` of the pixel images through the micro-lenses is zero).
+    #[inline]
+    pub fn is_afocal(&self) -> bool {
+        self.b == self.mla_focal
+    }
+
+    /// The Table II configuration (Galilean `b < f_p`, afocal, Keplerian).
+    #[inline]
+    pub fn configuration(&self) -> Configuration {
+        if self.b < self.mla_focal {
+            Configuration::Galilean
+        } else if self.b > self.mla_focal {
+            Configuration::Keplerian
+        } else {
+            Configuration::Afocal
+        }
+    }
+
+    /// Centre `x_t` of micro-lens `t` (0-based), with one rounding.
+    #[inline]
+    pub fn lens_centre(&self, t: u32) -> f64 {
+        use crate::float::Float;
+        let k = t as f64 - (self.lenses as f64 - 1.0) * 0.5;
+        self.pitch.mul_add_(k, self.shift)
+    }
+
+    /// Centre `x_v` of pixel `v` (0-based).
+    #[inline]
+    pub fn pixel_centre(&self, v: u32) -> f64 {
+        self.pixel_pitch * (v as f64 - (self.pixels as f64 - 1.0) * 0.5)
+    }
+
+    /// The same camera with the main lens at `position` (`H_z`), validated.
+    /// Fails when there is no main lens or the position is out of range.
+    pub fn with_main_lens_position(&self, position: f64) -> Result<Camera, SpecError> {
+        let mut c = self.clone();
+        match c.main.as_mut() {
+            None => Err(SpecError::Inconsistent {
+                parameter: "main_lens.position",
+                value: position,
+                reason: "this camera has no [main_lens] section".into(),
+            }),
+            Some(m) => {
+                m.position = length("main_lens.position", position)?;
+                Ok(c)
+            }
+        }
+    }
+
+    /// The description this camera was validated from (round trip).
+    pub fn to_spec(&self) -> CameraSpec {
+        CameraSpec {
+            name: String::new(),
+            description: String::new(),
+            source: String::new(),
+            assumed: Vec::new(),
+            sensor: SensorSpec {
+                pixel_pitch: self.pixel_pitch,
+                pixels: self.pixels as i64,
+            },
+            mla: MlaSpec {
+                pitch: self.pitch,
+                focal_length: self.mla_focal,
+                lenses: self.lenses as i64,
+                sensor_distance: self.b,
+                shift: self.shift,
+            },
+            main_lens: self.main.map(|m| MainLensSpec {
+                focal_length: m.focal_length,
+                diameter: m.diameter,
+                principal_plane_separation: m.principal_plane_separation,
+                position: m.position,
+            }),
+            eca: EcaSpec {
+                afocal_centre: self.afocal_centre,
+            },
+        }
+    }
+
+    /// The micro-lens behind which pixel `v` lies under the straight-behind
+    /// rule (DESIGN.md §3: `x_v ∈ [x_t - d_p/2, x_t + d_p/2)`), decided on
+    /// the exact values of the inputs; `None` when it lies behind no lens.
+    pub fn lens_of_pixel(&self, v: u32) -> Option<u32> {
+        crate::eca::pairing::lens_of_pixel(self, v)
+    }
+
+    /// The range of micro-lenses that have at least one paired pixel, or
+    /// `None` when no pixel is paired.
+    pub fn paired_lens_range(&self) -> Option<(u32, u32)> {
+        crate::eca::pairing::paired_lens_range(self)
+    }
+}
+
+/// Sensor–MLA configuration (paper Table II rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Configuration {
+    /// `b < f_p`.
+    Galilean,
+    /// `b = f_p`.
+    Afocal,
+    /// `b > f_p`.
+    Keplerian,
+}
+
+impl Configuration {
+    /// Lower-case name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Configuration::Galilean => "galilean",
+            Configuration::Afocal => "afocal",
+            Configuration::Keplerian => "keplerian",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_i_validates() {
+        let c = CameraSpec::table_i_focused().validate().unwrap();
+        assert_eq!(c.configuration(), Configuration::Keplerian);
+        assert!(CameraSpec::table_i_afocal().validate().unwrap().is_afocal());
+    }
+
+    #[test]
+    fn bad_values_name_the_parameter() {
+        let mut s = CameraSpec::table_i_focused();
+        s.sensor.pixel_pitch = f64::NAN;
+        assert_eq!(s.validate().unwrap_err().parameter(), "sensor.pixel_pitch");
+        let mut s = CameraSpec::table_i_focused();
+        s.mla.lenses = 0;
+        assert_eq!(s.validate().unwrap_err().parameter(), "mla.lenses");
+        let mut s = CameraSpec::table_i_focused();
+        s.main_lens.as_mut().unwrap().position = 0.0;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.parameter(), "main_lens.position");
+        assert!(e.to_string().contains("in front of the MLA"));
+        let mut s = CameraSpec::table_i_focused();
+        s.mla.shift = 1e3;
+        assert_eq!(s.validate().unwrap_err().parameter(), "mla.shift");
+    }
+
+    #[test]
+    fn set_and_get_by_key() {
+        let mut s = CameraSpec::table_i_focused();
+        s.set("main_lens.position", 120.0).unwrap();
+        assert_eq!(s.get("main_lens.position").unwrap(), Some(120.0));
+        let e = s.set("main_lens.postion", 1.0).unwrap_err();
+        assert_eq!(
+            e,
+            SpecError::UnknownKey {
+                key: "main_lens.postion".into(),
+                suggestion: Some("main_lens.position")
+            }
+        );
+        assert!(s.set("sensor.pixels", 10.5).is_err());
+    }
+}

@@ -1,0 +1,3 @@
+//! The integration suite: one binary, topical modules.
+
+mod paper_facts;
