@@ -63,6 +63,7 @@ pub mod float;
 pub mod homogeneous;
 pub mod numeric;
 pub mod optics;
+pub mod phase_space;
 pub mod properties;
 pub mod spec;
 

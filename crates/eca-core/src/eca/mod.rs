@@ -453,6 +453,28 @@ impl Eca {
         Some(matrix::element(self, t, v))
     }
 
+    /// The two-aperture elements `(lens, pixel)` of camera `index`, in
+    /// ascending order of its virtual pixels (empty past the end).
+    pub fn camera_elements(&self, index: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let layout = if index < self.len() { self.layout(index) } else { None };
+        let (a, b) = match layout {
+            Some(Layout::MicroLens { v_lo, v_hi, .. }) => (v_lo, v_hi + 1),
+            Some(Layout::PixelOffset { t_lo, t_hi, .. }) => (t_lo, t_hi + 1),
+            None => (0, 0),
+        };
+        (a..b).map(move |k| match layout {
+            Some(Layout::MicroLens { t, .. }) => (t, k),
+            Some(Layout::PixelOffset { j, m, .. }) => (k, (m * k as i64 + j) as u32),
+            None => (0, 0),
+        })
+    }
+
+    /// The two-aperture element of lens `t` and pixel `v` (whether or not
+    /// they are paired), through the general optical-train path.
+    pub fn element_of(&self, t: u32, v: u32) -> TwoApertureElement {
+        matrix::element(self, t, v)
+    }
+
     /// The signed object-space pitches `(D_p, D_s)`: micro-lens images per +1
     /// lens index on P_W and pixel images per +1 pixel index on Q_W (slope
     /// pitches on a plane at infinity).
