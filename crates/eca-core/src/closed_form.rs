@@ -24,6 +24,7 @@
 //! test suite.
 
 use core::cmp::Ordering;
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport};
 use crate::float::Float;
@@ -85,7 +86,9 @@ impl Terms {
         // N_P = H (H + L) - f L.
         let n_p = Dd::prod(h, h).add(Dd::prod(h, l)).sub(Dd::prod(f, l));
         let z_p = (g.hi != 0.0).then(|| n_p.div(g));
-        let n_q = e.mul(n_p).sub(Dd::prod(b, fp).mul(Dd::sum(h, l).add_f64(f)));
+        let n_q = e
+            .mul(n_p)
+            .sub(Dd::prod(b, fp).mul(Dd::sum(h, l).add_f64(f)));
         let z_q = (w_q_sign != Ordering::Equal).then(|| n_q.div(w_q));
         // z_P - (H + L) = f H / g: real iff g > 0.
         let p_nature = match g.signum_ordering() {
@@ -374,7 +377,9 @@ impl Terms {
                 let n = t_hi - t_lo + 1;
                 let s_lo = self.afocal_slope(o, x_lo);
                 let s_hi = self.afocal_slope(o, x_hi);
-                let span = -(Dd::prod(self.dp, n as f64).div(Dd::from_f64(self.f)).to_f64());
+                let span = -(Dd::prod(self.dp, n as f64)
+                    .div(Dd::from_f64(self.f))
+                    .to_f64());
                 let centre_nature = if self.front_focal.to_f64() >= self.h + self.l {
                     Nature::Real
                 } else {

@@ -52,7 +52,11 @@ impl HPoint {
     /// The point at infinity in direction `(dx, dz)`.
     #[inline]
     pub const fn direction(dx: f64, dz: f64) -> Self {
-        HPoint { x: dx, z: dz, w: 0.0 }
+        HPoint {
+            x: dx,
+            z: dz,
+            w: 0.0,
+        }
     }
 
     /// Whether the point is at infinity (`ŵ == 0` exactly).

@@ -20,6 +20,7 @@
 //! floating-point arithmetic and fast robust geometric predicates".
 
 use core::cmp::Ordering;
+use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::float::Float;
 
@@ -107,45 +108,11 @@ impl Dd {
         self.hi + self.lo
     }
 
-    /// `self + b`.
-    #[inline]
-    pub fn add(self, b: Dd) -> Dd {
-        let (s, e) = two_sum(self.hi, b.hi);
-        let (t, f) = two_sum(self.lo, b.lo);
-        let (s, e) = quick_two_sum(s, e + t);
-        let (hi, lo) = quick_two_sum(s, e + f);
-        Dd { hi, lo }
-    }
-
-    /// `self - b`.
-    #[inline]
-    pub fn sub(self, b: Dd) -> Dd {
-        self.add(b.neg())
-    }
-
-    /// `-self`.
-    #[inline]
-    pub fn neg(self) -> Dd {
-        Dd {
-            hi: -self.hi,
-            lo: -self.lo,
-        }
-    }
-
     /// `self + b` for an `f64` `b`.
     #[inline]
     pub fn add_f64(self, b: f64) -> Dd {
         let (s, e) = two_sum(self.hi, b);
         let (hi, lo) = quick_two_sum(s, e + self.lo);
-        Dd { hi, lo }
-    }
-
-    /// `self * b`.
-    #[inline]
-    pub fn mul(self, b: Dd) -> Dd {
-        let (p, e) = two_prod(self.hi, b.hi);
-        let e = e + (self.hi * b.lo + self.lo * b.hi);
-        let (hi, lo) = quick_two_sum(p, e);
         Dd { hi, lo }
     }
 
@@ -155,19 +122,6 @@ impl Dd {
         let (p, e) = two_prod(self.hi, b);
         let (hi, lo) = quick_two_sum(p, e + self.lo * b);
         Dd { hi, lo }
-    }
-
-    /// `self / b`. Precondition: `b` is not zero (the result is then
-    /// non-finite; callers test the exact sign first).
-    #[inline]
-    pub fn div(self, b: Dd) -> Dd {
-        let q1 = self.hi / b.hi;
-        let r = self.sub(b.mul_f64(q1));
-        let q2 = r.hi / b.hi;
-        let r = r.sub(b.mul_f64(q2));
-        let q3 = r.hi / b.hi;
-        let (hi, lo) = quick_two_sum(q1, q2);
-        Dd { hi, lo }.add_f64(q3)
     }
 
     /// `|self|`.
@@ -188,6 +142,68 @@ impl Dd {
         } else {
             self.lo.partial_cmp(&0.0).unwrap_or(Ordering::Equal)
         }
+    }
+}
+
+impl Add for Dd {
+    type Output = Dd;
+    /// `self + b`.
+    #[inline]
+    fn add(self, b: Dd) -> Dd {
+        let (s, e) = two_sum(self.hi, b.hi);
+        let (t, f) = two_sum(self.lo, b.lo);
+        let (s, e) = quick_two_sum(s, e + t);
+        let (hi, lo) = quick_two_sum(s, e + f);
+        Dd { hi, lo }
+    }
+}
+
+impl Sub for Dd {
+    type Output = Dd;
+    /// `self - b`.
+    #[inline]
+    fn sub(self, b: Dd) -> Dd {
+        self.add(b.neg())
+    }
+}
+
+impl Neg for Dd {
+    type Output = Dd;
+    /// `-self`.
+    #[inline]
+    fn neg(self) -> Dd {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+}
+
+impl Mul for Dd {
+    type Output = Dd;
+    /// `self * b`.
+    #[inline]
+    fn mul(self, b: Dd) -> Dd {
+        let (p, e) = two_prod(self.hi, b.hi);
+        let e = e + (self.hi * b.lo + self.lo * b.hi);
+        let (hi, lo) = quick_two_sum(p, e);
+        Dd { hi, lo }
+    }
+}
+
+impl Div for Dd {
+    type Output = Dd;
+    /// `self / b`. Precondition: `b` is not zero (the result is then
+    /// non-finite; callers test the exact sign first).
+    #[inline]
+    fn div(self, b: Dd) -> Dd {
+        let q1 = self.hi / b.hi;
+        let r = self.sub(b.mul_f64(q1));
+        let q2 = r.hi / b.hi;
+        let r = r.sub(b.mul_f64(q2));
+        let q3 = r.hi / b.hi;
+        let (hi, lo) = quick_two_sum(q1, q2);
+        Dd { hi, lo }.add_f64(q3)
     }
 }
 

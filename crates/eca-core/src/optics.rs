@@ -48,7 +48,11 @@ impl Transform {
     #[inline]
     pub fn rows(&self) -> [[f64; 3]; 3] {
         let m = self.0.transpose();
-        [m.x_axis.to_array(), m.y_axis.to_array(), m.z_axis.to_array()]
+        [
+            m.x_axis.to_array(),
+            m.y_axis.to_array(),
+            m.z_axis.to_array(),
+        ]
     }
 
     /// Translation by `(dx, dz)`.

@@ -7,6 +7,7 @@
 //! slope pitch). Angles are radians from +z, positive toward +x.
 
 use core::cmp::Ordering;
+use core::ops::{Add, Div, Mul, Sub};
 
 use crate::homogeneous::{ExtReal, Nature, PlaneZ, Position};
 use crate::numeric::Dd;

@@ -183,7 +183,10 @@ impl fmt::Display for SpecError {
                 parameter,
                 value,
                 allowed,
-            } => write!(f, "{parameter} = {value} is out of range: allowed {allowed}"),
+            } => write!(
+                f,
+                "{parameter} = {value} is out of range: allowed {allowed}"
+            ),
             SpecError::Inconsistent {
                 parameter,
                 value,
@@ -296,7 +299,8 @@ impl CameraSpec {
     pub fn table_i_focused() -> CameraSpec {
         CameraSpec {
             name: "bishop-focused".into(),
-            description: "Bishop & Favaro camera of the ECA paper, Table I; sensor at 1.2 f_p".into(),
+            description: "Bishop & Favaro camera of the ECA paper, Table I; sensor at 1.2 f_p"
+                .into(),
             source: "ECA paper, Table I".into(),
             assumed: Vec::new(),
             sensor: SensorSpec {
@@ -325,7 +329,8 @@ impl CameraSpec {
     pub fn table_i_afocal() -> CameraSpec {
         let mut s = CameraSpec::table_i_focused();
         s.name = "bishop-afocal".into();
-        s.description = "Afocal version of the Table I camera of the ECA paper; sensor at f_p".into();
+        s.description =
+            "Afocal version of the Table I camera of the ECA paper; sensor at f_p".into();
         s.mla.sensor_distance = 0.35;
         s
     }

@@ -97,7 +97,12 @@ pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
             };
             (geo, CameraAperture::MicroLens(t), v_hi - v_lo + 1, v_lo)
         }
-        Layout::PixelOffset { j, m: per, t_lo, t_hi } => {
+        Layout::PixelOffset {
+            j,
+            m: per,
+            t_lo,
+            t_hi,
+        } => {
             let v_r = per * t_lo as i64 + j;
             let a = v_r as f64 - c_s;
             let full = m.then_after(eca.dmu_matrix(t_lo));

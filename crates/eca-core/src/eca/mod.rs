@@ -154,8 +154,7 @@ impl SensorSide {
             // pixels per lens, so that offsets are common to all lenses.
             Some(g) => {
                 let lo = (g.m * t as i64 + g.base).max(0);
-                let hi = (g.m * t as i64 + g.base + g.m - 1)
-                    .min(self.camera.pixels() as i64 - 1);
+                let hi = (g.m * t as i64 + g.base + g.m - 1).min(self.camera.pixels() as i64 - 1);
                 (lo <= hi).then_some((lo as u32, hi as u32))
             }
             None => pairing::pixel_range_of_lens(&self.camera, t),
@@ -456,7 +455,11 @@ impl Eca {
     /// The two-aperture elements `(lens, pixel)` of camera `index`, in
     /// ascending order of its virtual pixels (empty past the end).
     pub fn camera_elements(&self, index: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
-        let layout = if index < self.len() { self.layout(index) } else { None };
+        let layout = if index < self.len() {
+            self.layout(index)
+        } else {
+            None
+        };
         let (a, b) = match layout {
             Some(Layout::MicroLens { v_lo, v_hi, .. }) => (v_lo, v_hi + 1),
             Some(Layout::PixelOffset { t_lo, t_hi, .. }) => (t_lo, t_hi + 1),
@@ -490,7 +493,12 @@ impl Eca {
             Some(g) => {
                 let j = *g.offsets.get(index)?;
                 let (t_lo, t_hi) = self.sensor.lenses_of_offset(j)?;
-                Some(Layout::PixelOffset { j, m: g.m, t_lo, t_hi })
+                Some(Layout::PixelOffset {
+                    j,
+                    m: g.m,
+                    t_lo,
+                    t_hi,
+                })
             }
             None => {
                 let t = self.sensor.lens_range.0 + index as u32;
@@ -508,7 +516,12 @@ pub(crate) enum Layout {
     MicroLens { t: u32, v_lo: u32, v_hi: u32 },
     /// Camera of pixel offset `j` (pixels `m t + j`) over lenses
     /// `t_lo..=t_hi`.
-    PixelOffset { j: i64, m: i64, t_lo: u32, t_hi: u32 },
+    PixelOffset {
+        j: i64,
+        m: i64,
+        t_lo: u32,
+        t_hi: u32,
+    },
 }
 
 /// A two-aperture element (paper Fig. 2, right): the images of a pixel and of
