@@ -27,6 +27,7 @@ use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport};
+use crate::field::Family;
 use crate::float::Float;
 use crate::homogeneous::{Nature, PlaneZ, Position};
 use crate::numeric::{Dd, TermList, push_prod, push_prod_dd};
@@ -286,6 +287,64 @@ impl Terms {
                     pixel: dp_width,
                     a_minus_p: t.sign(),
                 })
+            }
+        }
+    }
+
+    /// The continuous, unclamped camera family of the ECA (the theoretical
+    /// cameras of Fig. 11): camera `τ` has its centre at `c0 + τ·dc` and its
+    /// ideal virtual sensor `[l0 + τ·de, h0 + τ·de]` on the sensor plane.
+    /// Focused: `τ` is the lens index and every lens has a full cell of
+    /// `d_p/d_s` pixels. Afocal (Q_W): `τ` is the pixel offset `j` and every
+    /// camera sees the whole micro-lens array.
+    pub(crate) fn family(&self, kind: EcaKind, m: i64) -> Family {
+        match kind {
+            EcaKind::Focused | EcaKind::AfocalPw => {
+                let x0 = self.lens_x(0.0);
+                let (c0, dc) = (self.p_pos(x0), self.d_p());
+                // Q_W value of x_t + σ d_p/2 through lens x_t:
+                // Kq ((f_p - b) x_t + σ f_p d_p / 2).
+                let kq = if self.q_at_infinity() {
+                    Dd::from_f64(1.0).div(self.q_inf_den)
+                } else {
+                    Dd::from_f64(self.f).div(self.w_q)
+                };
+                let fmb = Dd::diff(self.fp, self.b);
+                let base = kq.mul(fmb).mul(x0).to_f64();
+                let half = kq
+                    .mul(Dd::prod(self.fp, self.dp))
+                    .abs()
+                    .mul_f64(0.5)
+                    .to_f64();
+                Family {
+                    c0,
+                    dc,
+                    l0: base - half,
+                    h0: base + half,
+                    de: kq.mul(fmb).mul_f64(self.dp).to_f64(),
+                    pixel: self.d_s().abs_(),
+                }
+            }
+            EcaKind::AfocalQw => {
+                // o(j) = x_t - x_v = t_p - d_s (j - c_s + m c_p) (ideal m d_s = d_p).
+                let o0 = Dd::prod(self.ds, m as f64 * self.c_p - self.c_s)
+                    .neg()
+                    .add_f64(self.tp);
+                let c0 = o0.mul_f64(self.f).div(Dd::from_f64(self.fp)).to_f64();
+                let dc = -(Dd::prod(self.f, self.ds)
+                    .div(Dd::from_f64(self.fp))
+                    .to_f64());
+                let n_p = 2.0 * self.c_p + 1.0;
+                let a = self.p_pos(self.lens_x(-0.5));
+                let b = self.p_pos(self.lens_x(n_p - 0.5));
+                Family {
+                    c0,
+                    dc,
+                    l0: a.min(b),
+                    h0: a.max(b),
+                    de: 0.0,
+                    pixel: self.d_p().abs_(),
+                }
             }
         }
     }

@@ -59,6 +59,7 @@ extern crate alloc;
 
 pub mod closed_form;
 pub mod eca;
+pub mod field;
 pub mod float;
 pub mod homogeneous;
 pub mod numeric;

@@ -237,3 +237,50 @@ pub(crate) fn no_main_lens_config(c: &Camera, kind: EcaKind) -> (DepthOfField, P
     };
     (dof, planes)
 }
+
+/// The continuous camera family without a main lens (the micro-lens array
+/// is the camera array): see [`crate::field::Family`].
+pub(crate) fn family(eca: &Eca, m: i64) -> crate::field::Family {
+    let c = &eca.sensor.camera;
+    let (ds, dp, fp, b, tp) = (
+        c.pixel_pitch(),
+        c.mla_pitch(),
+        c.mla_focal_length(),
+        c.sensor_distance(),
+        c.shift(),
+    );
+    let c_s = (c.pixels() as f64 - 1.0) * 0.5;
+    let c_p = (c.lenses() as f64 - 1.0) * 0.5;
+    let x0 = tp - dp * c_p;
+    match eca.kind() {
+        EcaKind::AfocalQw => {
+            let o0 = tp - ds * (m as f64 * c_p - c_s);
+            crate::field::Family {
+                c0: o0 / fp,
+                dc: -ds / fp,
+                l0: x0 - 0.5 * dp,
+                h0: x0 + dp * (2.0 * c_p) + 0.5 * dp,
+                de: 0.0,
+                pixel: dp,
+            }
+        }
+        _ => {
+            // Q' value of x through lens x_t: Kq (f_p x - b x_t).
+            let kq = if c.is_afocal() {
+                -1.0 / (b * fp)
+            } else {
+                1.0 / (fp - b)
+            };
+            let base = kq * (fp - b) * x0;
+            let half = 0.5 * (kq * fp * dp).abs_();
+            crate::field::Family {
+                c0: x0,
+                dc: dp,
+                l0: base - half,
+                h0: base + half,
+                de: kq * (fp - b) * dp,
+                pixel: (kq * fp * ds).abs_(),
+            }
+        }
+    }
+}
