@@ -1,0 +1,185 @@
+//! Criterion benchmarks of eca-core (DESIGN.md §8, measures of done).
+//!
+//! Run with `cargo bench -p eca-core --bench eca`; results and the machine
+//! they were measured on are in `docs/benchmarks.md`.
+//!
+//! * `eca/all_cameras`: `Eca::new` and every virtual camera with all its
+//!   properties, for the Table I focused (273 cameras) and afocal (15)
+//!   presets.
+//! * `eca/sweep_10k`: 10 000 main-lens positions from 81 to 200 mm, each
+//!   with all cameras (one iteration = one sweep).
+//! * `eca/camera_136`: a single camera.
+//! * `eca/all_cameras_matrix`: every camera through the matrix path, for
+//!   comparison with the closed form.
+//! * `field/new`, `field/axis_1000`: the field model and 1000 on-axis
+//!   queries from 150 to 1000 mm, with all quantities and with none.
+//! * `field/map`: 200×200 and 1000×1000 maps over x ∈ [-40, 40] mm,
+//!   z ∈ [150, 1000] mm.
+//! * `phase_space/cells_4095`: the element and phase-space cell of every
+//!   pixel.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use eca_core::field::{Field, ObjectPoint, Quantities};
+use eca_core::{Camera, CameraSpec, Eca, Method, phase_space};
+
+/// The two Table I presets, validated.
+fn presets() -> [(&'static str, Camera); 2] {
+    [
+        (
+            "focused",
+            CameraSpec::table_i_focused()
+                .validate()
+                .expect("the Table I focused preset is valid"),
+        ),
+        (
+            "afocal",
+            CameraSpec::table_i_afocal()
+                .validate()
+                .expect("the Table I afocal preset is valid"),
+        ),
+    ]
+}
+
+/// `n` equally spaced values from `a` to `b` inclusive.
+fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| a + (b - a) * (i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+/// Computes every camera of `eca` and feeds each one to `black_box`.
+fn all_cameras(eca: &Eca) {
+    for cam in eca.cameras() {
+        black_box(cam);
+    }
+}
+
+fn bench_eca(c: &mut Criterion) {
+    let mut g = c.benchmark_group("eca");
+    for (name, camera) in presets() {
+        let n = Eca::new(&camera).len();
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_with_input(
+            BenchmarkId::new("all_cameras", name),
+            &camera,
+            |b, camera| {
+                b.iter(|| {
+                    let eca = Eca::new(black_box(camera));
+                    all_cameras(&eca);
+                    eca
+                })
+            },
+        );
+    }
+
+    let (_, focused) = &presets()[0];
+    let eca = Eca::new(focused);
+
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("camera_136", |b| {
+        b.iter(|| black_box(&eca).camera(black_box(136)))
+    });
+
+    g.throughput(Throughput::Elements(eca.len() as u64));
+    g.bench_function("all_cameras_matrix/focused", |b| {
+        b.iter(|| {
+            let eca = black_box(&eca);
+            for i in 0..eca.len() {
+                black_box(eca.camera_with(i, Method::Matrix));
+            }
+        })
+    });
+    g.finish();
+
+    let positions = linspace(81.0, 200.0, 10_000);
+    let mut g = c.benchmark_group("eca");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(positions.len() as u64));
+    g.bench_function("sweep_10k/focused", |b| {
+        b.iter(|| {
+            for &h in &positions {
+                let moved = eca
+                    .with_main_lens_position(black_box(h))
+                    .expect("81..200 mm is a valid main-lens position");
+                all_cameras(&moved);
+            }
+        })
+    });
+    g.finish();
+}
+
+fn bench_field(c: &mut Criterion) {
+    let depths = linspace(150.0, 1000.0, 1000);
+    let mut g = c.benchmark_group("field");
+    for (name, camera) in presets() {
+        let eca = Eca::new(&camera);
+        g.throughput(Throughput::Elements(eca.len() as u64));
+        g.bench_with_input(BenchmarkId::new("new", name), &eca, |b, eca| {
+            b.iter(|| Field::new(black_box(eca)))
+        });
+
+        let field = Field::new(&eca);
+        g.throughput(Throughput::Elements(depths.len() as u64));
+        for (qname, want) in [("all", Quantities::ALL), ("none", Quantities::NONE)] {
+            g.bench_function(BenchmarkId::new(format!("axis_1000_{qname}"), name), |b| {
+                b.iter(|| {
+                    for &z in &depths {
+                        black_box(field.query(black_box(ObjectPoint::Finite { x: 0.0, z }), want));
+                    }
+                })
+            });
+        }
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("field");
+    g.sample_size(10);
+    g.warm_up_time(Duration::from_secs(1));
+    for (name, camera) in presets() {
+        let field = Field::new(&Eca::new(&camera));
+        for n in [200usize, 1000] {
+            g.throughput(Throughput::Elements((n * n) as u64));
+            g.bench_function(BenchmarkId::new(format!("map_{n}x{n}"), name), |b| {
+                b.iter(|| {
+                    field.map(
+                        (-40.0, 40.0),
+                        (150.0, 1000.0),
+                        n,
+                        n,
+                        Quantities::ALL,
+                        |ix, iz, x, z, p| {
+                            black_box((ix, iz, x, z, p));
+                        },
+                    )
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+fn bench_phase_space(c: &mut Criterion) {
+    let mut g = c.benchmark_group("phase_space");
+    for (name, camera) in presets() {
+        let eca = Eca::new(&camera);
+        let pixels = camera.pixels();
+        g.throughput(Throughput::Elements(u64::from(pixels)));
+        g.bench_function(BenchmarkId::new("cells_4095", name), |b| {
+            b.iter(|| {
+                let eca = black_box(&eca);
+                for v in 0..pixels {
+                    if let Some(e) = eca.element(v) {
+                        black_box(phase_space::cell(&e, black_box(0.0)));
+                    }
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_eca, bench_field, bench_phase_space);
+criterion_main!(benches);
