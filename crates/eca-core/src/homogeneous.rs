@@ -109,12 +109,9 @@ impl HPoint {
     /// relative tolerance `rel` on the 2×2 minors (`rel = 0` asks for exact
     /// proportionality).
     pub fn same_point(&self, other: &HPoint, rel: f64) -> bool {
-        use crate::float::Float;
         let a = self.to_dvec3();
         let b = other.to_dvec3();
-        let c = a.cross(b);
-        let scale = a.length() * b.length();
-        c.length() <= rel * scale || (scale == 0.0 && a == b) || c.length().abs_() == 0.0
+        a.cross(b).length() <= rel * a.length() * b.length()
     }
 }
 

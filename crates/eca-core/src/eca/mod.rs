@@ -442,11 +442,11 @@ impl Eca {
             return None;
         }
         let t = match &self.sensor.afocal {
-            Some(_) => (0..c.lenses()).find(|&t| {
-                self.sensor
-                    .pixels_of_lens(t)
-                    .is_some_and(|(lo, hi)| lo <= v && v <= hi)
-            })?,
+            // Lens t owns pixels m t + base ..= m t + base + m - 1.
+            Some(g) => {
+                let t = (v as i64 - g.base).div_euclid(g.m);
+                u32::try_from(t).ok().filter(|&t| t < c.lenses())?
+            }
             None => c.lens_of_pixel(v)?,
         };
         Some(matrix::element(self, t, v))
