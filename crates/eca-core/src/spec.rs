@@ -763,4 +763,37 @@ mod tests {
         );
         assert!(s.set("sensor.pixels", 10.5).is_err());
     }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn toml_round_trip_and_unknown_keys() {
+        let text = r#"
+            name = "bishop-focused"
+            [sensor]
+            pixel_pitch = 0.009
+            pixels = 4095
+            [mla]
+            pitch = 0.135
+            focal_length = 0.35
+            lenses = 273
+            sensor_distance = 0.42
+            [main_lens]
+            focal_length = 80.0
+            diameter = 40.0
+            position = 100.0
+        "#;
+        let spec: CameraSpec = toml::from_str(text).unwrap();
+        let mut expected = CameraSpec::table_i_focused();
+        expected.description.clear();
+        expected.source.clear();
+        assert_eq!(spec, expected);
+        let bad = text.replace("pitch = 0.135", "pich = 0.135");
+        let err = toml::from_str::<CameraSpec>(&bad).unwrap_err().to_string();
+        assert!(err.contains("pich"), "{err}");
+        // Without a main lens the section is simply absent.
+        let bare = &text[..text.find("[main_lens]").unwrap()];
+        let spec: CameraSpec = toml::from_str(bare).unwrap();
+        assert!(spec.main_lens.is_none());
+        assert!(spec.validate().is_ok());
+    }
 }

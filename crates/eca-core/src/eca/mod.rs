@@ -571,3 +571,100 @@ fn main_side(sensor: &SensorSide) -> MainSide {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::homogeneous::Position;
+    use crate::spec::CameraSpec;
+
+    fn no_nan(c: &VirtualCamera) -> bool {
+        let vals = [
+            c.centre.on_plane(),
+            c.aperture_pitch,
+            c.sensor.centre,
+            c.sensor.min,
+            c.sensor.max,
+            c.sensor.pixel_pitch,
+            c.view_direction,
+            c.angle_of_view,
+            c.depth_of_field.near.to_f64(),
+            c.depth_of_field.far.to_f64(),
+            c.depth_of_field.total.to_f64(),
+        ];
+        vals.iter().all(|v| !v.is_nan())
+    }
+
+    #[test]
+    fn without_a_main_lens_the_mla_is_the_camera_array() {
+        let mut spec = CameraSpec::table_i_focused();
+        spec.main_lens = None;
+        let eca = Eca::new(&spec.validate().unwrap());
+        assert_eq!(eca.len(), 273);
+        let c = eca.camera(0).unwrap();
+        assert!(no_nan(&c));
+        let Position::Finite { x, z } = c.centre else {
+            panic!("finite centre expected")
+        };
+        assert_eq!(z, 0.0);
+        assert_eq!(x, eca.camera_spec().lens_centre(0));
+        // Keplerian: the pixel images are real, b f_p / (b - f_p) = 2.1 mm.
+        let zq = c.sensor.plane.finite().unwrap();
+        assert!((zq - 2.1).abs() < 1e-12);
+        assert_eq!(eca.planes().lens_position, LensPosition::NoMainLens);
+
+        let mut afocal = CameraSpec::table_i_afocal();
+        afocal.main_lens = None;
+        let eca = Eca::new(&afocal.validate().unwrap());
+        assert_eq!(eca.len(), 15);
+        for c in eca.cameras() {
+            assert!(no_nan(&c));
+            assert!(matches!(c.centre, Position::AtInfinity { .. }));
+            assert_eq!(c.angle_of_view, 0.0);
+        }
+    }
+
+    #[test]
+    fn closed_form_matches_matrix_path_on_table_i() {
+        for spec in [CameraSpec::table_i_focused(), CameraSpec::table_i_afocal()] {
+            let eca = Eca::new(&spec.validate().unwrap());
+            for i in 0..eca.len() {
+                let a = eca.camera_with(i, Method::ClosedForm).unwrap();
+                let b = eca.camera_with(i, Method::Matrix).unwrap();
+                let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-10;
+                assert!(
+                    close(a.centre.on_plane(), b.centre.on_plane()),
+                    "{i}: {:?} vs {:?}",
+                    a.centre,
+                    b.centre
+                );
+                assert!(close(a.sensor.min, b.sensor.min));
+                assert!(close(a.sensor.max, b.sensor.max));
+                assert!(close(a.sensor.pixel_pitch, b.sensor.pixel_pitch));
+                assert!(close(a.aperture_pitch, b.aperture_pitch));
+                assert!(close(a.view_direction, b.view_direction));
+                assert!(close(a.angle_of_view, b.angle_of_view));
+                assert_eq!(a.depth_of_field.status, b.depth_of_field.status);
+                assert!(close(
+                    a.depth_of_field.near.to_f64(),
+                    b.depth_of_field.near.to_f64()
+                ));
+                assert_eq!(a.sensor.pixels, b.sensor.pixels);
+            }
+        }
+    }
+
+    #[test]
+    fn elements_of_cameras_are_consistent() {
+        let eca = Eca::new(&CameraSpec::table_i_afocal().validate().unwrap());
+        let mut seen = 0;
+        for i in 0..eca.len() {
+            for (t, v) in eca.camera_elements(i) {
+                let e = eca.element(v).unwrap();
+                assert_eq!((e.lens, e.pixel), (t, v));
+                seen += 1;
+            }
+        }
+        assert_eq!(seen, 4095);
+    }
+}
