@@ -1,3 +1,4 @@
 //! The integration suite: one binary, topical modules.
 
+mod cli;
 mod paper_facts;

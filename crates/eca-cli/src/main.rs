@@ -1,13 +1,6 @@
-//! `eca`: the command-line face of the ECA toolkit.
+//! `eca`: the command-line face of the ECA toolkit. All the work is done by
+//! the `eca_cli` library; see `eca --help`.
 
-fn main() {
-    let camera = match eca_core::CameraSpec::table_i_focused().validate() {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("eca: {e}");
-            std::process::exit(2);
-        }
-    };
-    let eca = eca_core::Eca::new(&camera);
-    println!("{} virtual cameras", eca.len());
+fn main() -> std::process::ExitCode {
+    eca_cli::run(std::env::args_os())
 }

@@ -1,0 +1,180 @@
+//! Command-line arguments (clap derive). Raw arguments only: turning them
+//! into a validated job is the work of [`crate::commands`].
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// `eca`: first-order properties of light-field cameras through their
+/// Equivalent Camera Array (Mignard-Debise, Restrepo, Ihrke, IEEE TCI 2017).
+///
+/// Tables are CSV: lengths in mm, angles in degrees (`_deg`), shortest
+/// round-trip numbers, `inf`/`-inf` for infinities, an empty cell for an
+/// undefined value.
+#[derive(Debug, Parser)]
+#[command(name = "eca", version, propagate_version = true, max_term_width = 100)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// One row per virtual camera: centre, virtual sensor, pitches, view
+    /// direction, angle of view, depth of field.
+    Cameras(CamerasArgs),
+    /// The planes P_W (micro-lens images), Q_W (pixel images) and the main
+    /// lens' front focal plane, with their nature (paper Table II).
+    Planes(PlanesArgs),
+    /// Any numeric parameter over a range: the per-camera table for each step
+    /// (the varied value first), or one summary row per step.
+    Sweep(SweepArgs),
+    /// Phase-space cells of the two-aperture elements at an evaluation plane.
+    PhaseSpace(PhaseSpaceArgs),
+    /// The built-in camera presets: name, description, source.
+    Presets(PresetsArgs),
+    /// Check a camera description and print a readable summary.
+    Validate(ValidateArgs),
+}
+
+/// Which camera to use: a preset or a config file, with overrides.
+#[derive(Debug, Args, Clone, Default)]
+pub struct CameraSource {
+    /// A built-in preset (see `eca presets`).
+    #[arg(long, value_name = "NAME", conflicts_with = "config")]
+    pub preset: Option<String>,
+    /// A config file, TOML (.toml) or JSON (.json).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Override a parameter, e.g. `--set main_lens.position=120` (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub sets: Vec<String>,
+}
+
+/// Where the output goes.
+#[derive(Debug, Args, Clone, Default)]
+pub struct OutputArgs {
+    /// Write to FILE instead of stdout (atomically: nothing is left behind
+    /// on failure).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// Which columns to compute.
+#[derive(Debug, Args, Clone, Default)]
+pub struct ColumnArgs {
+    /// Compute and print only these columns, in this order (comma-separated).
+    #[arg(long, value_name = "A,B,...")]
+    pub columns: Option<String>,
+}
+
+/// Arguments of `eca cameras`.
+#[derive(Debug, Args)]
+pub struct CamerasArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca planes`.
+#[derive(Debug, Args)]
+pub struct PlanesArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// The parameter and range: KEY=START:STOP:N gives N values from START
+    /// to STOP inclusive (e.g. main_lens.position=81:200:1000).
+    #[arg(long, value_name = "KEY=START:STOP:N")]
+    pub vary: String,
+    /// Logarithmic spacing (START and STOP > 0) instead of linear.
+    #[arg(long)]
+    pub log: bool,
+    /// One row per step (ranges, depth of field, planes) instead of one row
+    /// per camera and step.
+    #[arg(long)]
+    pub summary: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// A named evaluation plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NamedPlane {
+    /// P_W, the plane of the micro-lens images.
+    Pw,
+    /// Q_W, the plane of the pixel images.
+    Qw,
+}
+
+/// Arguments of `eca phase-space`.
+#[derive(Debug, Args)]
+pub struct PhaseSpaceArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// The evaluation plane z (mm).
+    #[arg(
+        long,
+        value_name = "Z",
+        allow_negative_numbers = true,
+        conflicts_with = "plane"
+    )]
+    pub plane_z: Option<f64>,
+    /// The evaluation plane by name.
+    #[arg(long, value_name = "PLANE")]
+    pub plane: Option<NamedPlane>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca presets`.
+#[derive(Debug, Args)]
+pub struct PresetsArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}

@@ -1,0 +1,113 @@
+//! The commands: each turns its raw arguments into a validated job, runs it
+//! through the core and writes the result.
+//!
+//! New commands (`axis`, `map`, once the core has field properties) follow
+//! the same pattern: a module with a column enum ([`crate::columns::Column`]),
+//! a `run(args) -> Result<()>`, and a line in [`run`].
+
+mod cameras;
+mod phase_space;
+mod planes;
+mod presets;
+mod sweep;
+mod validate;
+
+use std::io::IsTerminal;
+
+use eca_core::{Camera, Eca};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::args::{CameraSource, Cli, Command};
+use crate::config::{self, Loaded};
+use crate::csvout::{CsvOut, Sink};
+use crate::error::Result;
+
+pub use cameras::CameraColumn;
+pub use phase_space::CellColumn;
+pub use planes::PlaneColumn;
+pub use presets::PresetColumn;
+pub use sweep::{SummaryColumn, Vary};
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Cameras(a) => cameras::run(a),
+        Command::Planes(a) => planes::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::PhaseSpace(a) => phase_space::run(a),
+        Command::Presets(a) => presets::run(a),
+        Command::Validate(a) => validate::run(a),
+    }
+}
+
+/// Loads the camera description of a command, with its overrides.
+fn load(source: &CameraSource) -> Result<Loaded> {
+    config::load(
+        source.preset.as_deref(),
+        source.config.as_deref(),
+        &source.sets,
+    )
+}
+
+/// Loads and validates the camera of a command and builds its ECA.
+fn load_eca(source: &CameraSource) -> Result<(Loaded, Camera, Eca)> {
+    let loaded = load(source)?;
+    let camera = config::validate(&loaded)?;
+    let eca = Eca::new(&camera);
+    Ok((loaded, camera, eca))
+}
+
+/// Writes a CSV table to the output of a command: opens the sink, lets
+/// `body` write the table, flushes and commits (renames the file into
+/// place). On error nothing is committed.
+fn write_table(
+    output: &crate::args::OutputArgs,
+    body: impl FnOnce(&mut CsvOut<'_>, bool) -> Result<()>,
+) -> Result<()> {
+    let mut sink = Sink::open(output.output.as_deref())?;
+    let to_terminal = sink.is_terminal();
+    {
+        let mut out = CsvOut::new(sink.writer());
+        body(&mut out, to_terminal)?;
+        out.finish()?;
+    }
+    sink.commit()
+}
+
+/// A progress bar on stderr, shown only for long runs, only when stderr is
+/// a terminal and the table does not go to that terminal too.
+struct Progress(Option<ProgressBar>);
+
+impl Progress {
+    /// A bar over `total` units, shown when `total >= min_total`.
+    fn new(total: u64, min_total: u64, output_is_terminal: bool, what: &'static str) -> Progress {
+        let show = total >= min_total && !output_is_terminal && std::io::stderr().is_terminal();
+        if !show {
+            return Progress(None);
+        }
+        let style = ProgressStyle::with_template(
+            "{msg} [{bar:40}] {human_pos}/{human_len} ({elapsed} elapsed, {eta} left)",
+        )
+        .map(|s| s.progress_chars("=> "))
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr())
+            .with_style(style)
+            .with_message(what);
+        Progress(Some(bar))
+    }
+
+    /// Advances by `n` units.
+    #[inline]
+    fn inc(&self, n: u64) {
+        if let Some(b) = &self.0 {
+            b.inc(n);
+        }
+    }
+
+    /// Removes the bar.
+    fn finish(self) {
+        if let Some(b) = self.0 {
+            b.finish_and_clear();
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! `eca phase-space`: the phase-space cells of every two-aperture element at
+//! an evaluation plane (paper Sec. V-B, Fig. 7).
+
+use eca_core::phase_space::cell;
+
+use super::{Progress, load_eca, write_table};
+use crate::args::{NamedPlane, PhaseSpaceArgs};
+use crate::columns::{self, Column};
+use crate::error::{CliError, Result};
+
+/// The columns of the cell table: the camera, the element's index within
+/// it (ascending virtual pixel), and the four corner rays `(u, s)` in order
+/// around the parallelogram (u = ray height at the plane in mm, s = slope
+/// dx/dz). Corner 0 joins edge 0 of the micro-lens image (on P_W) to edge 0
+/// of the pixel image (on Q_W), corner 1 P-edge 0 to Q-edge 1, corner 2
+/// P-edge 1 to Q-edge 1, corner 3 P-edge 1 to Q-edge 0
+/// ([`eca_core::phase_space::Cell`]). Empty cells for a corner ray
+/// perpendicular to the axis (never for a paraxial system).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum CellColumn {
+    Camera,
+    Element,
+    U0,
+    S0,
+    U1,
+    S1,
+    U2,
+    S2,
+    U3,
+    S3,
+}
+
+impl Column for CellColumn {
+    const ALL: &'static [CellColumn] = &[
+        CellColumn::Camera,
+        CellColumn::Element,
+        CellColumn::U0,
+        CellColumn::S0,
+        CellColumn::U1,
+        CellColumn::S1,
+        CellColumn::U2,
+        CellColumn::S2,
+        CellColumn::U3,
+        CellColumn::S3,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            CellColumn::Camera => "camera",
+            CellColumn::Element => "element",
+            CellColumn::U0 => "u0_mm",
+            CellColumn::S0 => "s0",
+            CellColumn::U1 => "u1_mm",
+            CellColumn::S1 => "s1",
+            CellColumn::U2 => "u2_mm",
+            CellColumn::S2 => "s2",
+            CellColumn::U3 => "u3_mm",
+            CellColumn::S3 => "s3",
+        }
+    }
+}
+
+pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
+    let cols = columns::select::<CellColumn>(args.columns.columns.as_deref(), "phase-space", &[])?;
+    let (_, _, eca) = load_eca(&args.source)?;
+    let z = match (args.plane_z, args.plane) {
+        (Some(z), None) => {
+            if !z.is_finite() {
+                return Err(CliError::input(format!(
+                    "--plane-z {z}: not allowed; allowed: a finite z in mm"
+                )));
+            }
+            z
+        }
+        (None, Some(p)) => {
+            let (name, info) = match p {
+                NamedPlane::Pw => ("pw", eca.planes().p_w),
+                NamedPlane::Qw => ("qw", eca.planes().q_w),
+            };
+            info.z.finite().ok_or_else(|| {
+                CliError::input(format!(
+                    "--plane {name}: the plane is at infinity for this camera (the main lens \
+                     images it to infinity), so it cannot be an evaluation plane; allowed: a \
+                     finite plane, e.g. --plane {} or --plane-z Z",
+                    if name == "pw" { "qw" } else { "pw" }
+                ))
+            })?
+        }
+        _ => {
+            return Err(CliError::input(
+                "no evaluation plane given; allowed: --plane-z Z (mm) or --plane pw|qw",
+            ));
+        }
+    };
+    let need_cells = cols
+        .iter()
+        .any(|c| !matches!(c, CellColumn::Camera | CellColumn::Element));
+    write_table(&args.output, |out, to_terminal| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        let progress = Progress::new(eca.len() as u64, 1 << 16, to_terminal, "cells");
+        for i in 0..eca.len() {
+            for (k, (t, v)) in eca.camera_elements(i).enumerate() {
+                let c = if need_cells {
+                    cell(&eca.element_of(t, v), z)
+                } else {
+                    None
+                };
+                for &col in &cols {
+                    let corner = |n: usize| c.map(|c| c.corners[n]);
+                    match col {
+                        CellColumn::Camera => out.u64(i as u64)?,
+                        CellColumn::Element => out.u64(k as u64)?,
+                        CellColumn::U0 => out.opt_f64(corner(0).map(|r| r.0))?,
+                        CellColumn::S0 => out.opt_f64(corner(0).map(|r| r.1))?,
+                        CellColumn::U1 => out.opt_f64(corner(1).map(|r| r.0))?,
+                        CellColumn::S1 => out.opt_f64(corner(1).map(|r| r.1))?,
+                        CellColumn::U2 => out.opt_f64(corner(2).map(|r| r.0))?,
+                        CellColumn::S2 => out.opt_f64(corner(2).map(|r| r.1))?,
+                        CellColumn::U3 => out.opt_f64(corner(3).map(|r| r.0))?,
+                        CellColumn::S3 => out.opt_f64(corner(3).map(|r| r.1))?,
+                    }
+                }
+                out.end_row()?;
+            }
+            progress.inc(1);
+        }
+        progress.finish();
+        Ok(())
+    })
+}

@@ -1,0 +1,99 @@
+//! `eca planes`: P_W, Q_W and the main lens' front focal plane (paper
+//! Table II).
+
+use eca_core::eca::PlaneInfo;
+
+use super::{load_eca, write_table};
+use crate::args::PlanesArgs;
+use crate::columns::{self, Column};
+use crate::csvout::CsvOut;
+use crate::error::Result;
+
+/// The columns of the plane table: one row each for `pw`, `qw` and
+/// `front_focal`.
+///
+/// * `z_mm`: the plane's z (`inf` at infinity; empty for the front focal
+///   plane without a main lens).
+/// * `nature`: `real`, `virtual` or `infinity` (empty for the front focal
+///   plane, which is not an image).
+/// * `table_ii`: the letter of the paper's Table II: `R`, `V`, `F` (front
+///   focal plane) or `∞`.
+/// * `configuration`: `galilean` (b < f_p), `afocal` or `keplerian`.
+/// * `lens_position`: the Table II column: `images-mla` (P_W at infinity),
+///   `images-pixel-image` (Q_W at infinity), `neither`, `no-main-lens`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum PlaneColumn {
+    Plane,
+    Z,
+    Nature,
+    TableII,
+    Configuration,
+    LensPosition,
+}
+
+impl Column for PlaneColumn {
+    const ALL: &'static [PlaneColumn] = &[
+        PlaneColumn::Plane,
+        PlaneColumn::Z,
+        PlaneColumn::Nature,
+        PlaneColumn::TableII,
+        PlaneColumn::Configuration,
+        PlaneColumn::LensPosition,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            PlaneColumn::Plane => "plane",
+            PlaneColumn::Z => "z_mm",
+            PlaneColumn::Nature => "nature",
+            PlaneColumn::TableII => "table_ii",
+            PlaneColumn::Configuration => "configuration",
+            PlaneColumn::LensPosition => "lens_position",
+        }
+    }
+}
+
+enum Row {
+    Image(&'static str, PlaneInfo),
+    FrontFocal(Option<f64>),
+}
+
+pub(super) fn run(args: PlanesArgs) -> Result<()> {
+    let cols = columns::select::<PlaneColumn>(args.columns.columns.as_deref(), "planes", &[])?;
+    let (_, _, eca) = load_eca(&args.source)?;
+    let report = eca.planes();
+    let rows = [
+        Row::Image("pw", report.p_w),
+        Row::Image("qw", report.q_w),
+        Row::FrontFocal(report.front_focal_plane),
+    ];
+    write_table(&args.output, |out: &mut CsvOut<'_>, _| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        for row in &rows {
+            for &c in &cols {
+                match (c, row) {
+                    (PlaneColumn::Plane, Row::Image(name, _)) => out.str(name)?,
+                    (PlaneColumn::Plane, Row::FrontFocal(_)) => out.str("front_focal")?,
+                    (PlaneColumn::Z, Row::Image(_, p)) => out.f64(p.z.to_f64())?,
+                    (PlaneColumn::Z, Row::FrontFocal(z)) => out.opt_f64(*z)?,
+                    (PlaneColumn::Nature, Row::Image(_, p)) => out.str(p.nature.as_str())?,
+                    (PlaneColumn::Nature, Row::FrontFocal(_)) => out.empty()?,
+                    (PlaneColumn::TableII, Row::Image(_, p)) => out.str(p.table_ii_letter())?,
+                    (PlaneColumn::TableII, Row::FrontFocal(z)) => {
+                        if z.is_some() {
+                            out.str("F")?
+                        } else {
+                            out.empty()?
+                        }
+                    }
+                    (PlaneColumn::Configuration, _) => out.str(report.configuration.as_str())?,
+                    (PlaneColumn::LensPosition, _) => out.str(report.lens_position.as_str())?,
+                }
+            }
+            out.end_row()?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,400 @@
+//! `eca sweep`: a numeric parameter over a range.
+//!
+//! Rows are streamed step by step, so memory stays constant for sweeps of
+//! any length. A main-lens position sweep reuses the sensor side of the ECA
+//! ([`Eca::with_main_lens_position`]); any other parameter re-validates the
+//! description at each step. Every step is checked before the first row is
+//! written, so a bad step fails the run without partial output.
+
+use eca_core::spec::{CameraSpec, NUMERIC_KEYS, closest_key};
+use eca_core::{Camera, Eca};
+
+use super::cameras::{self, CameraColumn, Lead};
+use super::{Progress, load, write_table};
+use crate::args::SweepArgs;
+use crate::columns::{self, Column};
+use crate::config::{self, Loaded};
+use crate::csvout::CsvOut;
+use crate::error::{CliError, Result};
+
+/// Keys whose values are counts (integers).
+const COUNT_KEYS: &[&str] = &["sensor.pixels", "mla.lenses"];
+
+/// The sweep range of `--vary KEY=START:STOP:N` (and `--log`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vary {
+    /// The varied parameter (one of [`NUMERIC_KEYS`]).
+    pub key: &'static str,
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values (≥ 1).
+    pub steps: u64,
+    /// Logarithmic spacing.
+    pub log: bool,
+}
+
+impl Vary {
+    /// Parses `KEY=START:STOP:N`.
+    pub fn parse(text: &str, log: bool) -> Result<Vary> {
+        let bad = |why: &str| CliError::input(format!("--vary {text}: {why}"));
+        let Some((key, range)) = text.split_once('=') else {
+            return Err(bad(
+                "expected KEY=START:STOP:N (e.g. main_lens.position=81:200:1000)",
+            ));
+        };
+        let key = key.trim();
+        let Some(&key) = NUMERIC_KEYS.iter().find(|k| **k == key) else {
+            let hint = match closest_key(key, NUMERIC_KEYS) {
+                Some(s) => format!(" (did you mean `{s}`?)"),
+                None => format!("; allowed: {}", NUMERIC_KEYS.join(", ")),
+            };
+            return Err(bad(&format!("unknown parameter `{key}`{hint}")));
+        };
+        let parts: Vec<&str> = range.split(':').map(str::trim).collect();
+        let [a, b, n] = parts.as_slice() else {
+            return Err(bad("expected START:STOP:N after the key (three fields)"));
+        };
+        let num = |s: &str, what: &str| -> Result<f64> {
+            match s.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(bad(&format!(
+                    "{what} = `{s}` is not allowed; allowed: a finite number"
+                ))),
+            }
+        };
+        let start = num(a, "START")?;
+        let stop = num(b, "STOP")?;
+        let steps: u64 = match n.parse::<u64>() {
+            Ok(v) if v >= 1 => v,
+            _ => {
+                return Err(bad(&format!(
+                    "N = `{n}` is not allowed; allowed: an integer >= 1"
+                )));
+            }
+        };
+        if steps == 1 && start != stop {
+            return Err(bad(
+                "N = 1 gives one value: allowed only with START = STOP (or use N >= 2)",
+            ));
+        }
+        if log && !(start > 0.0 && stop > 0.0) {
+            return Err(bad("--log needs START > 0 and STOP > 0"));
+        }
+        Ok(Vary {
+            key,
+            start,
+            stop,
+            steps,
+            log,
+        })
+    }
+
+    /// Value of step `i` (0-based); the ends are exactly START and STOP.
+    pub fn value(&self, i: u64) -> f64 {
+        if i == 0 {
+            return self.start;
+        }
+        if i + 1 >= self.steps {
+            return self.stop;
+        }
+        let t = i as f64 / (self.steps - 1) as f64;
+        if self.log {
+            let (la, lb) = (self.start.ln(), self.stop.ln());
+            (la + (lb - la) * t).exp()
+        } else {
+            // (stop - start) * i / (n - 1): integer-valued for integer
+            // ranges whose span is a multiple of n - 1.
+            self.start + (self.stop - self.start) * i as f64 / (self.steps - 1) as f64
+        }
+    }
+
+    fn is_count(&self) -> bool {
+        COUNT_KEYS.contains(&self.key)
+    }
+
+    fn lead(&self, v: f64) -> Lead {
+        if self.is_count() {
+            Lead::Int(v as i64)
+        } else {
+            Lead::Float(v)
+        }
+    }
+}
+
+/// The columns of `sweep --summary`: one row per step (after the varied
+/// value).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum SummaryColumn {
+    Cameras,
+    ViewDirectionMin,
+    ViewDirectionMax,
+    AngleOfViewMin,
+    AngleOfViewMax,
+    DofNear,
+    DofFar,
+    Dof,
+    DofStatus,
+    PwZ,
+    PwNature,
+    PwTableII,
+    QwZ,
+    QwNature,
+    QwTableII,
+}
+
+impl Column for SummaryColumn {
+    const ALL: &'static [SummaryColumn] = &[
+        SummaryColumn::Cameras,
+        SummaryColumn::ViewDirectionMin,
+        SummaryColumn::ViewDirectionMax,
+        SummaryColumn::AngleOfViewMin,
+        SummaryColumn::AngleOfViewMax,
+        SummaryColumn::DofNear,
+        SummaryColumn::DofFar,
+        SummaryColumn::Dof,
+        SummaryColumn::DofStatus,
+        SummaryColumn::PwZ,
+        SummaryColumn::PwNature,
+        SummaryColumn::PwTableII,
+        SummaryColumn::QwZ,
+        SummaryColumn::QwNature,
+        SummaryColumn::QwTableII,
+    ];
+
+    fn name(self) -> &'static str {
+        use SummaryColumn as S;
+        match self {
+            S::Cameras => "cameras",
+            S::ViewDirectionMin => "view_direction_min_deg",
+            S::ViewDirectionMax => "view_direction_max_deg",
+            S::AngleOfViewMin => "angle_of_view_min_deg",
+            S::AngleOfViewMax => "angle_of_view_max_deg",
+            S::DofNear => "dof_near_z_mm",
+            S::DofFar => "dof_far_z_mm",
+            S::Dof => "dof_mm",
+            S::DofStatus => "dof_status",
+            S::PwZ => "pw_z_mm",
+            S::PwNature => "pw_nature",
+            S::PwTableII => "pw_table_ii",
+            S::QwZ => "qw_z_mm",
+            S::QwNature => "qw_nature",
+            S::QwTableII => "qw_table_ii",
+        }
+    }
+}
+
+impl SummaryColumn {
+    fn needs_cameras(self) -> bool {
+        matches!(
+            self,
+            SummaryColumn::ViewDirectionMin
+                | SummaryColumn::ViewDirectionMax
+                | SummaryColumn::AngleOfViewMin
+                | SummaryColumn::AngleOfViewMax
+        )
+    }
+}
+
+/// How each step's ECA is made.
+// One value per run: its size does not matter.
+#[allow(clippy::large_enum_variant)]
+enum Stepper {
+    /// Main-lens position: move the lens of one ECA (sensor side reused).
+    Position(Eca),
+    /// Any other key: set it on the description and validate.
+    Spec(Loaded),
+}
+
+impl Stepper {
+    fn new(loaded: Loaded, vary: &Vary) -> Result<Stepper> {
+        if vary.key != "main_lens.position" {
+            return Ok(Stepper::Spec(loaded));
+        }
+        // Validate with the first step's position, so that the base
+        // description's own position does not matter.
+        let mut first = loaded.clone();
+        first
+            .spec
+            .set(vary.key, vary.start)
+            .map_err(|e| step_error(vary, 0, vary.start, &e))?;
+        let camera = match first.spec.validate() {
+            Ok(c) => c,
+            Err(e) if e.parameter() == vary.key => {
+                return Err(step_error(vary, 0, vary.start, &e));
+            }
+            // Reported with its origin (preset, file or --set).
+            Err(_) => config::validate(&first)?,
+        };
+        Ok(Stepper::Position(Eca::new(&camera)))
+    }
+
+    /// Checks step `i` without building its ECA.
+    fn check(&self, vary: &Vary, i: u64) -> Result<()> {
+        let v = vary.value(i);
+        match self {
+            Stepper::Position(eca) => eca
+                .camera_spec()
+                .with_main_lens_position(v)
+                .map(|_| ())
+                .map_err(|e| step_error(vary, i, v, &e)),
+            Stepper::Spec(l) => self::spec_step(&l.spec, vary, i, v).map(|_| ()),
+        }
+    }
+
+    /// The ECA of step `i`.
+    fn eca(&self, vary: &Vary, i: u64) -> Result<Eca> {
+        let v = vary.value(i);
+        match self {
+            Stepper::Position(eca) => eca
+                .with_main_lens_position(v)
+                .map_err(|e| step_error(vary, i, v, &e)),
+            Stepper::Spec(l) => Ok(Eca::new(&spec_step(&l.spec, vary, i, v)?)),
+        }
+    }
+}
+
+fn spec_step(base: &CameraSpec, vary: &Vary, i: u64, v: f64) -> Result<Camera> {
+    let mut spec = base.clone();
+    spec.set(vary.key, v)
+        .and_then(|()| spec.validate())
+        .map_err(|e| step_error(vary, i, v, &e))
+}
+
+fn step_error(vary: &Vary, i: u64, v: f64, e: &eca_core::SpecError) -> CliError {
+    CliError::input(format!(
+        "--vary {key}: step {step} of {n} ({key} = {v}) is invalid: {e}",
+        key = vary.key,
+        step = i + 1,
+        n = vary.steps,
+    ))
+}
+
+pub(super) fn run(args: SweepArgs) -> Result<()> {
+    let vary = Vary::parse(&args.vary, args.log)?;
+    let extra = [vary.key];
+    let loaded = load(&args.source)?;
+    let stepper = Stepper::new(loaded, &vary)?;
+    if args.summary {
+        let cols =
+            columns::select::<SummaryColumn>(args.columns.columns.as_deref(), "sweep", &extra)?;
+        check_all(&stepper, &vary)?;
+        write_table(&args.output, |out, to_terminal| {
+            let mut names = vec![vary.key];
+            names.extend(cols.iter().map(|c| c.name()));
+            out.header(&names)?;
+            let progress = Progress::new(vary.steps, 200, to_terminal, "sweep");
+            for i in 0..vary.steps {
+                let eca = stepper.eca(&vary, i)?;
+                vary.lead(vary.value(i)).write(out)?;
+                summary_row(out, &eca, &cols)?;
+                out.end_row()?;
+                progress.inc(1);
+            }
+            progress.finish();
+            Ok(())
+        })
+    } else {
+        let cols =
+            columns::select::<CameraColumn>(args.columns.columns.as_deref(), "sweep", &extra)?;
+        check_all(&stepper, &vary)?;
+        write_table(&args.output, |out, to_terminal| {
+            let mut names = vec![vary.key];
+            names.extend(cameras::names(&cols));
+            out.header(&names)?;
+            let progress = Progress::new(vary.steps, 200, to_terminal, "sweep");
+            for i in 0..vary.steps {
+                let eca = stepper.eca(&vary, i)?;
+                let lead = vary.lead(vary.value(i));
+                cameras::write_rows(out, &eca, &cols, Some(lead), None)?;
+                progress.inc(1);
+            }
+            progress.finish();
+            Ok(())
+        })
+    }
+}
+
+/// Checks every step before any output.
+fn check_all(stepper: &Stepper, vary: &Vary) -> Result<()> {
+    for i in 0..vary.steps {
+        stepper.check(vary, i)?;
+    }
+    Ok(())
+}
+
+fn summary_row(out: &mut CsvOut<'_>, eca: &Eca, cols: &[SummaryColumn]) -> Result<()> {
+    use SummaryColumn as S;
+    // Ranges over the cameras, only when asked for.
+    let (mut vd, mut aov) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    if cols.iter().any(|c| c.needs_cameras()) {
+        for c in eca.cameras() {
+            vd = (vd.0.min(c.view_direction), vd.1.max(c.view_direction));
+            aov = (aov.0.min(c.angle_of_view), aov.1.max(c.angle_of_view));
+        }
+    }
+    let deg = |v: f64| v.is_finite().then(|| v.to_degrees());
+    let dof = eca.depth_of_field();
+    let planes = eca.planes();
+    for &c in cols {
+        match c {
+            S::Cameras => out.u64(eca.len() as u64)?,
+            S::ViewDirectionMin => out.opt_f64(deg(vd.0))?,
+            S::ViewDirectionMax => out.opt_f64(deg(vd.1))?,
+            S::AngleOfViewMin => out.opt_f64(deg(aov.0))?,
+            S::AngleOfViewMax => out.opt_f64(deg(aov.1))?,
+            S::DofNear => out.ext(dof.near)?,
+            S::DofFar => out.ext(dof.far)?,
+            S::Dof => out.ext(dof.total)?,
+            S::DofStatus => out.str(dof.status.as_str())?,
+            S::PwZ => out.f64(planes.p_w.z.to_f64())?,
+            S::PwNature => out.str(planes.p_w.nature.as_str())?,
+            S::PwTableII => out.str(planes.p_w.table_ii_letter())?,
+            S::QwZ => out.f64(planes.q_w.z.to_f64())?,
+            S::QwNature => out.str(planes.q_w.nature.as_str())?,
+            S::QwTableII => out.str(planes.q_w.table_ii_letter())?,
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges() {
+        let v = Vary::parse("main_lens.position=81:200:1000", false).unwrap();
+        assert_eq!(v.steps, 1000);
+        assert_eq!(v.value(0), 81.0);
+        assert_eq!(v.value(999), 200.0);
+        let v = Vary::parse("sensor.pixels=100:200:101", false).unwrap();
+        for i in 0..101 {
+            assert_eq!(v.value(i), 100.0 + i as f64);
+        }
+        let v = Vary::parse("main_lens.position=10:1000:3", true).unwrap();
+        assert!((v.value(1) - 100.0).abs() < 1e-12);
+        assert_eq!(v.value(2), 1000.0);
+    }
+
+    #[test]
+    fn bad_ranges() {
+        let e = Vary::parse("main_lens.postion=1:2:3", false).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "--vary main_lens.postion=1:2:3: unknown parameter `main_lens.postion` \
+             (did you mean `main_lens.position`?)"
+        );
+        assert!(Vary::parse("mla.pitch=1:2", false).is_err());
+        assert!(Vary::parse("mla.pitch=1:x:3", false).is_err());
+        assert!(Vary::parse("mla.pitch=1:2:0", false).is_err());
+        assert!(Vary::parse("mla.pitch=1:2:1", false).is_err());
+        assert!(Vary::parse("mla.pitch=0:2:5", true).is_err());
+        assert!(Vary::parse("mla.pitch=1:inf:5", false).is_err());
+    }
+}

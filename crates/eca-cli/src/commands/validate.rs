@@ -1,0 +1,296 @@
+//! `eca validate`: checks a camera description and prints a readable
+//! summary (not CSV): the ECA kind, camera count, planes, depth of field,
+//! the ranges of view direction and angle of view, and warnings (assumed
+//! values, unpaired pixels, overlapping micro-images, planes at infinity).
+//!
+//! An invalid description is an error (exit code 2) like in every other
+//! command; warnings do not change the exit code.
+
+use std::io::{BufWriter, Write};
+
+use eca_core::eca::PlaneInfo;
+use eca_core::{ExtReal, Nature};
+
+use super::load_eca;
+use crate::args::ValidateArgs;
+use crate::csvout::Sink;
+use crate::error::{CliError, Result};
+
+/// A number for people: 6 significant digits, trailing zeros removed,
+/// `inf`/`-inf` for infinities.
+pub(crate) fn human(v: f64) -> String {
+    if v.is_nan() {
+        return "undefined".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-4..1e7).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        };
+        if s == "-0" { "0".into() } else { s }
+    } else {
+        let s = format!("{v:.5e}");
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
+    }
+}
+
+fn ext(v: ExtReal) -> String {
+    human(v.to_f64())
+}
+
+fn plane(p: &PlaneInfo) -> String {
+    match p.z.finite() {
+        Some(z) => format!(
+            "z = {} mm, {} (Table II: {})",
+            human(z),
+            p.nature.as_str(),
+            p.table_ii_letter()
+        ),
+        None => format!("at infinity (Table II: {})", p.table_ii_letter()),
+    }
+}
+
+pub(super) fn run(args: ValidateArgs) -> Result<()> {
+    let (loaded, camera, eca) = load_eca(&args.source)?;
+    let spec = &loaded.spec;
+    let report = eca.planes();
+    let dof = eca.depth_of_field();
+    let mut lines: Vec<(String, String)> = Vec::new();
+    let mut warnings: Vec<String> = Vec::new();
+    let mut add = |k: &str, v: String| lines.push((k.to_owned(), v));
+
+    if !spec.name.is_empty() {
+        add("name", spec.name.clone());
+    }
+    if !spec.description.is_empty() {
+        add("description", spec.description.clone());
+    }
+    if !spec.source.is_empty() {
+        add("source", spec.source.clone());
+    }
+    add(
+        "sensor",
+        format!(
+            "{} pixels, pitch {} mm",
+            camera.pixels(),
+            human(camera.pixel_pitch())
+        ),
+    );
+    add(
+        "micro-lenses",
+        format!(
+            "{} lenses, pitch {} mm ({} pixels), f_p = {} mm, b = {} mm, shift {} mm",
+            camera.lenses(),
+            human(camera.mla_pitch()),
+            human(camera.mla_pitch() / camera.pixel_pitch()),
+            human(camera.mla_focal_length()),
+            human(camera.sensor_distance()),
+            human(camera.shift())
+        ),
+    );
+    match camera.main_lens() {
+        Some(m) => {
+            add(
+                "main lens",
+                format!(
+                    "f_H = {} mm, diameter {} mm (f/{}), L_H = {} mm, H_z = {} mm",
+                    human(m.focal_length),
+                    human(m.diameter),
+                    human(m.focal_length / m.diameter),
+                    human(m.principal_plane_separation),
+                    human(m.position)
+                ),
+            );
+            let w = m.diameter * camera.sensor_distance() / m.position;
+            add(
+                "micro-image",
+                format!(
+                    "D·b/H_z = {} mm = {} × mla.pitch",
+                    human(w),
+                    human(w / camera.mla_pitch())
+                ),
+            );
+            if w > camera.mla_pitch() * (1.0 + 1e-9) {
+                warnings.push(format!(
+                    "micro-images overlap: the main-lens aperture images to D·b/H_z = {} mm \
+                     behind each micro-lens, wider than mla.pitch = {} mm (f-number matching; \
+                     aperture stop at the back principal plane assumed)",
+                    human(w),
+                    human(camera.mla_pitch())
+                ));
+            }
+        }
+        None => {
+            add("main lens", "none (bare micro-lens array)".into());
+        }
+    }
+    add(
+        "configuration",
+        format!(
+            "{} (b {} f_p)",
+            camera.configuration().as_str(),
+            match camera.configuration() {
+                eca_core::spec::Configuration::Galilean => "<",
+                eca_core::spec::Configuration::Afocal => "=",
+                eca_core::spec::Configuration::Keplerian => ">",
+            }
+        ),
+    );
+    let paired: u64 = (0..eca.len())
+        .map(|i| eca.camera_elements(i).size_hint().0 as u64)
+        .sum();
+    add(
+        "ECA",
+        format!(
+            "{}, {} virtual cameras, {} of {} pixels paired",
+            eca.kind().as_str(),
+            eca.len(),
+            paired,
+            camera.pixels()
+        ),
+    );
+    if paired < u64::from(camera.pixels()) {
+        warnings.push(format!(
+            "{} of {} pixels are paired with no micro-lens and are not used",
+            u64::from(camera.pixels()) - paired,
+            camera.pixels()
+        ));
+    }
+    if let Some((lo, hi)) = camera.paired_lens_range() {
+        let used = hi - lo + 1;
+        if used < camera.lenses() {
+            warnings.push(format!(
+                "{} of {} micro-lenses have no pixel behind them",
+                camera.lenses() - used,
+                camera.lenses()
+            ));
+        }
+    }
+    add("P_W", plane(&report.p_w));
+    add("Q_W", plane(&report.q_w));
+    add(
+        "front focal plane",
+        report
+            .front_focal_plane
+            .map_or("none (no main lens)".into(), |z| {
+                format!("z = {} mm", human(z))
+            }),
+    );
+    add("lens position", report.lens_position.as_str().to_owned());
+    for (name, p) in [("P_W", &report.p_w), ("Q_W", &report.q_w)] {
+        if p.nature == Nature::AtInfinity {
+            warnings.push(format!(
+                "{name} is at infinity: positions on it are slopes dx/dz (center_slope, sensor \
+                 columns)"
+            ));
+        }
+    }
+    add(
+        "depth of field",
+        format!(
+            "{}: near z = {} mm, far z = {} mm, total {} mm",
+            dof.status.as_str(),
+            ext(dof.near),
+            ext(dof.far),
+            ext(dof.total)
+        ),
+    );
+    let mut vd = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut aov = (f64::INFINITY, f64::NEG_INFINITY);
+    for c in eca.cameras() {
+        vd = (vd.0.min(c.view_direction), vd.1.max(c.view_direction));
+        aov = (aov.0.min(c.angle_of_view), aov.1.max(c.angle_of_view));
+    }
+    if vd.0 <= vd.1 {
+        add(
+            "view direction",
+            format!(
+                "{} to {} deg",
+                human(vd.0.to_degrees()),
+                human(vd.1.to_degrees())
+            ),
+        );
+        add(
+            "angle of view",
+            format!(
+                "{} to {} deg",
+                human(aov.0.to_degrees()),
+                human(aov.1.to_degrees())
+            ),
+        );
+    }
+    if !loaded.overrides.is_empty() {
+        let o: Vec<String> = loaded
+            .overrides
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        add("overrides", o.join(", "));
+    }
+    if spec.assumed.is_empty() {
+        add("assumed values", "none".into());
+    } else {
+        add("assumed values", spec.assumed.join(", "));
+        for key in &spec.assumed {
+            let value = spec.get(key).ok().flatten().map_or("(unset)".into(), human);
+            warnings.push(format!("{key} = {value} is assumed, not published"));
+        }
+    }
+
+    let mut sink = Sink::open(args.output.output.as_deref())?;
+    {
+        let mut w = BufWriter::new(sink.writer());
+        let io = |e: std::io::Error| CliError::io("writing the output", &e);
+        writeln!(w, "valid: {}", loaded.origin).map_err(io)?;
+        let width = lines.iter().map(|(k, _)| k.len()).max().unwrap_or(0) + 1;
+        for (k, v) in &lines {
+            writeln!(w, "  {:<width$} {v}", format!("{k}:")).map_err(io)?;
+        }
+        if warnings.is_empty() {
+            writeln!(w, "warnings: none").map_err(io)?;
+        } else {
+            writeln!(w, "warnings: {}", warnings.len()).map_err(io)?;
+            for x in &warnings {
+                writeln!(w, "  - {x}").map_err(io)?;
+            }
+        }
+        w.flush().map_err(io)?;
+    }
+    sink.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::human;
+
+    #[test]
+    fn human_numbers() {
+        assert_eq!(human(100.0), "100");
+        assert_eq!(human(0.135), "0.135");
+        assert_eq!(human(12.925553192), "12.9256");
+        assert_eq!(human(-0.0), "0");
+        assert_eq!(human(1.5e-7), "1.5e-7");
+        assert_eq!(human(f64::INFINITY), "inf");
+        assert_eq!(human(399.99999999999994), "400");
+    }
+}

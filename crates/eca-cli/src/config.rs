@@ -1,0 +1,659 @@
+//! Camera configurations: embedded presets, TOML/JSON files (DESIGN.md §5)
+//! and `--set section.key=value` overrides.
+//!
+//! A file is first read into a generic tree and checked against the
+//! [`SCHEMA`] of the config format, so that every problem is reported in
+//! one line naming the full key path (`mla.pich`), the bad value and what is
+//! allowed (with the closest valid key for a misspelt one); only then is it
+//! deserialised into an [`eca_core::CameraSpec`].
+
+use std::path::{Path, PathBuf};
+
+use eca_core::CameraSpec;
+use eca_core::spec::{NUMERIC_KEYS, closest_key};
+
+use crate::error::{CliError, Result};
+
+/// A preset embedded in the binary.
+#[derive(Clone, Copy, Debug)]
+pub struct Preset {
+    /// Name used with `--preset`.
+    pub name: &'static str,
+    /// The TOML text (from `assets/presets/NAME.toml`).
+    pub text: &'static str,
+}
+
+macro_rules! preset {
+    ($name:literal) => {
+        Preset {
+            name: $name,
+            text: include_str!(concat!("../../../assets/presets/", $name, ".toml")),
+        }
+    };
+}
+
+/// The presets, embedded at build time from `assets/presets/` so that
+/// `--preset` works from any directory.
+pub const PRESETS: &[Preset] = &[
+    preset!("bishop-focused"),
+    preset!("bishop-afocal"),
+    preset!("lytro-f01"),
+    preset!("ng-handheld-2005"),
+    preset!("lumsdaine-focused-2009"),
+];
+
+/// Names of the presets, in listing order.
+pub fn preset_names() -> Vec<&'static str> {
+    PRESETS.iter().map(|p| p.name).collect()
+}
+
+/// Where a camera description comes from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// An embedded preset.
+    Preset(&'static str),
+    /// A config file.
+    File(PathBuf),
+}
+
+impl std::fmt::Display for Origin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Origin::Preset(name) => write!(f, "preset `{name}`"),
+            Origin::File(path) => write!(f, "config `{}`", path.display()),
+        }
+    }
+}
+
+/// A loaded (not yet validated) camera description and where it came from.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The description, with overrides applied.
+    pub spec: CameraSpec,
+    /// Where it came from.
+    pub origin: Origin,
+    /// The `--set` overrides applied, as `(key, value text)`.
+    pub overrides: Vec<(String, String)>,
+}
+
+/// Looks up an embedded preset by name.
+pub fn find_preset(name: &str) -> Result<&'static Preset> {
+    PRESETS.iter().find(|p| p.name == name).ok_or_else(|| {
+        let names = preset_names();
+        let hint = closest_key(name, &names)
+            .map(|s| format!(" (did you mean `{s}`?)"))
+            .unwrap_or_default();
+        CliError::input(format!(
+            "--preset {name}: unknown preset{hint}; available: {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// Parses an embedded preset.
+pub fn load_preset(name: &str) -> Result<(CameraSpec, Origin)> {
+    let p = find_preset(name)?;
+    let origin = Origin::Preset(p.name);
+    let spec = parse_toml(p.text).map_err(|e| e.context(&origin))?;
+    Ok((spec, origin))
+}
+
+/// Reads and parses a config file, TOML or JSON by its extension.
+pub fn load_file(path: &Path) -> Result<(CameraSpec, Origin)> {
+    let origin = Origin::File(path.to_path_buf());
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let format = match ext.as_deref() {
+        Some("toml") => Format::Toml,
+        Some("json") => Format::Json,
+        _ => {
+            return Err(CliError::input(format!(
+                "--config {}: unknown config format; allowed: a file ending in .toml or .json",
+                path.display()
+            )));
+        }
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::input(format!(
+            "--config {}: cannot read the file ({e}); allowed: a readable TOML or JSON file",
+            path.display()
+        ))
+    })?;
+    let spec = match format {
+        Format::Toml => parse_toml(&text),
+        Format::Json => parse_json(&text),
+    }
+    .map_err(|e| e.context(&origin))?;
+    Ok((spec, origin))
+}
+
+#[derive(Clone, Copy)]
+enum Format {
+    Toml,
+    Json,
+}
+
+/// Loads a camera description from a preset or a file and applies the
+/// overrides `section.key=value` in order.
+pub fn load(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Result<Loaded> {
+    let (mut spec, origin) = match (preset, config) {
+        (Some(name), None) => load_preset(name)?,
+        (None, Some(path)) => load_file(path)?,
+        (Some(_), Some(_)) => {
+            return Err(CliError::input(
+                "--preset and --config given together; allowed: one of them",
+            ));
+        }
+        (None, None) => {
+            return Err(CliError::input(format!(
+                "no camera given; allowed: --preset NAME (one of {}) or --config FILE \
+                 (.toml or .json)",
+                preset_names().join(", ")
+            )));
+        }
+    };
+    let mut overrides = Vec::new();
+    for s in sets {
+        let (key, value) = apply_set(&mut spec, s)?;
+        overrides.push((key, value));
+    }
+    Ok(Loaded {
+        spec,
+        origin,
+        overrides,
+    })
+}
+
+/// Non-numeric keys `--set` accepts besides [`NUMERIC_KEYS`].
+pub const TEXT_SET_KEYS: &[&str] = &["eca.afocal_centre"];
+
+/// Every key `--set` accepts.
+pub fn set_keys() -> Vec<&'static str> {
+    NUMERIC_KEYS.iter().chain(TEXT_SET_KEYS).copied().collect()
+}
+
+/// Applies one `--set section.key=value` to `spec`; returns the key and the
+/// value text.
+pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
+    let Some((key, value)) = arg.split_once('=') else {
+        return Err(CliError::input(format!(
+            "--set {arg}: expected section.key=value (e.g. main_lens.position=120)"
+        )));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    if key == "eca.afocal_centre" {
+        spec.eca.afocal_centre = match value {
+            "qw" => eca_core::spec::AfocalCentre::Qw,
+            "pw" => eca_core::spec::AfocalCentre::Pw,
+            _ => {
+                return Err(CliError::input(format!(
+                    "--set {arg}: eca.afocal_centre = `{value}` is not allowed; allowed: qw, pw"
+                )));
+            }
+        };
+        return Ok((key.to_owned(), value.to_owned()));
+    }
+    if !NUMERIC_KEYS.contains(&key) {
+        let keys = set_keys();
+        let hint = match closest_key(key, &keys) {
+            Some(s) => format!(" (did you mean `{s}`?)"),
+            None => format!("; allowed keys: {}", keys.join(", ")),
+        };
+        return Err(CliError::input(format!(
+            "--set {arg}: unknown parameter `{key}`{hint}"
+        )));
+    }
+    let v: f64 = value.parse().map_err(|_| {
+        CliError::input(format!(
+            "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
+            kind_of(key).describe()
+        ))
+    })?;
+    spec.set(key, v)
+        .map_err(|e| CliError::input(format!("--set {arg}: {e}")))?;
+    Ok((key.to_owned(), value.to_owned()))
+}
+
+/// Validates a loaded description, naming its origin (or the `--set` that
+/// introduced the bad value) in the error.
+pub fn validate(loaded: &Loaded) -> Result<eca_core::Camera> {
+    loaded.spec.validate().map_err(|e| {
+        let param = e.parameter().to_owned();
+        match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
+            Some((k, v)) => CliError::input(format!("--set {k}={v}: {e}")),
+            None => CliError::input(format!("{}: {e}", loaded.origin)),
+        }
+    })
+}
+
+/// The type of a config value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A section (table).
+    Section,
+    /// A length or other real number (mm).
+    Number,
+    /// A count.
+    Integer,
+    /// Free text.
+    Text,
+    /// A list of keys (`assumed`).
+    KeyList,
+    /// One of a few words.
+    Choice(&'static [&'static str]),
+}
+
+impl Kind {
+    fn describe(self) -> String {
+        match self {
+            Kind::Section => "a section (table) of keys".into(),
+            Kind::Number => "a number (lengths in mm)".into(),
+            Kind::Integer => "an integer".into(),
+            Kind::Text => "a string".into(),
+            Kind::KeyList => "a list of parameter keys such as [\"mla.focal_length\"]".into(),
+            Kind::Choice(c) => format!("one of {}", c.join(", ")),
+        }
+    }
+}
+
+/// One key of the config format.
+#[derive(Clone, Copy, Debug)]
+pub struct Field {
+    /// Full key path (`section.key`, or a top-level key).
+    pub path: &'static str,
+    /// Its type.
+    pub kind: Kind,
+    /// Whether it must be present (when its section is).
+    pub required: bool,
+}
+
+const fn field(path: &'static str, kind: Kind, required: bool) -> Field {
+    Field {
+        path,
+        kind,
+        required,
+    }
+}
+
+/// The config format (DESIGN.md §5): every key, its type, and whether it is
+/// required. `main_lens` and `eca` are optional sections.
+pub const SCHEMA: &[Field] = &[
+    field("name", Kind::Text, false),
+    field("description", Kind::Text, false),
+    field("source", Kind::Text, false),
+    field("assumed", Kind::KeyList, false),
+    field("sensor", Kind::Section, true),
+    field("sensor.pixel_pitch", Kind::Number, true),
+    field("sensor.pixels", Kind::Integer, true),
+    field("mla", Kind::Section, true),
+    field("mla.pitch", Kind::Number, true),
+    field("mla.focal_length", Kind::Number, true),
+    field("mla.lenses", Kind::Integer, true),
+    field("mla.sensor_distance", Kind::Number, true),
+    field("mla.shift", Kind::Number, false),
+    field("main_lens", Kind::Section, false),
+    field("main_lens.focal_length", Kind::Number, true),
+    field("main_lens.diameter", Kind::Number, true),
+    field("main_lens.principal_plane_separation", Kind::Number, false),
+    field("main_lens.position", Kind::Number, true),
+    field("eca", Kind::Section, false),
+    field("eca.afocal_centre", Kind::Choice(&["qw", "pw"]), false),
+];
+
+fn kind_of(path: &str) -> Kind {
+    SCHEMA
+        .iter()
+        .find(|f| f.path == path)
+        .map_or(Kind::Number, |f| f.kind)
+}
+
+/// A config file read into a format-neutral tree, for checking.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Node {
+    /// A table, keys in file order (TOML: sorted).
+    Table(Vec<(String, Node)>),
+    /// An integer.
+    Int(i64),
+    /// A float.
+    Float(f64),
+    /// A string.
+    Str(String),
+    /// A boolean.
+    Bool(bool),
+    /// An array.
+    Array(Vec<Node>),
+    /// JSON `null`.
+    Null,
+    /// Anything else (a TOML date-time), by its type name.
+    Other(&'static str),
+}
+
+impl Node {
+    fn from_toml(v: &toml::Value) -> Node {
+        match v {
+            toml::Value::String(s) => Node::Str(s.clone()),
+            toml::Value::Integer(i) => Node::Int(*i),
+            toml::Value::Float(f) => Node::Float(*f),
+            toml::Value::Boolean(b) => Node::Bool(*b),
+            toml::Value::Datetime(_) => Node::Other("a date-time"),
+            toml::Value::Array(a) => Node::Array(a.iter().map(Node::from_toml).collect()),
+            toml::Value::Table(t) => Node::Table(
+                t.iter()
+                    .map(|(k, v)| (k.clone(), Node::from_toml(v)))
+                    .collect(),
+            ),
+        }
+    }
+
+    fn from_json(v: &serde_json::Value) -> Node {
+        use serde_json::Value as J;
+        match v {
+            J::Null => Node::Null,
+            J::Bool(b) => Node::Bool(*b),
+            J::Number(n) => match n.as_i64() {
+                Some(i) => Node::Int(i),
+                None => Node::Float(n.as_f64().unwrap_or(f64::NAN)),
+            },
+            J::String(s) => Node::Str(s.clone()),
+            J::Array(a) => Node::Array(a.iter().map(Node::from_json).collect()),
+            J::Object(o) => Node::Table(
+                o.iter()
+                    .map(|(k, v)| (k.clone(), Node::from_json(v)))
+                    .collect(),
+            ),
+        }
+    }
+
+    fn show(&self) -> String {
+        match self {
+            Node::Table(_) => "a table".into(),
+            Node::Int(i) => i.to_string(),
+            Node::Float(f) => format!("{f:?}"),
+            Node::Str(s) => format!("{s:?}"),
+            Node::Bool(b) => b.to_string(),
+            Node::Array(_) => "an array".into(),
+            Node::Null => "null".into(),
+            Node::Other(t) => (*t).into(),
+        }
+    }
+}
+
+/// Checks a config tree against [`SCHEMA`]: unknown keys (with the closest
+/// valid one), wrong types, missing required keys, unknown `assumed` keys.
+pub fn check(root: &Node) -> Result<()> {
+    let Node::Table(top) = root else {
+        return Err(CliError::input(format!(
+            "the config is {}; allowed: a table of keys (DESIGN.md §5)",
+            root.show()
+        )));
+    };
+    check_table(top, "")?;
+    Ok(())
+}
+
+fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
+    let all: Vec<&'static str> = SCHEMA.iter().map(|f| f.path).collect();
+    for (key, value) in entries {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        let Some(f) = SCHEMA.iter().find(|f| f.path == path) else {
+            let hint = match closest_key(&path, &all) {
+                Some(s) => format!(" (did you mean `{s}`?)"),
+                None => {
+                    let here: Vec<&str> = SCHEMA
+                        .iter()
+                        .filter(|f| parent(f.path) == prefix)
+                        .map(|f| f.path)
+                        .collect();
+                    format!("; allowed here: {}", here.join(", "))
+                }
+            };
+            return Err(CliError::input(format!("unknown parameter `{path}`{hint}")));
+        };
+        check_value(f, value)?;
+    }
+    // Required keys of this table (of present sections only).
+    for f in SCHEMA
+        .iter()
+        .filter(|f| f.required && parent(f.path) == prefix)
+    {
+        let name = leaf(f.path);
+        if !entries.iter().any(|(k, v)| k == name && *v != Node::Null) {
+            let what = match f.kind {
+                Kind::Section => format!("section [{}]", f.path),
+                _ => format!("parameter `{}`", f.path),
+            };
+            return Err(CliError::input(format!(
+                "missing {what}; required: {}",
+                f.kind.describe()
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn check_value(f: &Field, value: &Node) -> Result<()> {
+    let ok = match (f.kind, value) {
+        (_, Node::Null) => !f.required,
+        (Kind::Section, Node::Table(t)) => return check_table(t, f.path),
+        (Kind::Number, Node::Int(_) | Node::Float(_)) => true,
+        (Kind::Integer, Node::Int(_)) => true,
+        (Kind::Text, Node::Str(_)) => true,
+        (Kind::Choice(c), Node::Str(s)) => c.contains(&s.as_str()),
+        (Kind::KeyList, Node::Array(items)) => {
+            for item in items {
+                let Node::Str(k) = item else {
+                    return Err(CliError::input(format!(
+                        "assumed: entry {} is not allowed; allowed: {}",
+                        item.show(),
+                        f.kind.describe()
+                    )));
+                };
+                if !NUMERIC_KEYS.contains(&k.as_str()) {
+                    let hint = match closest_key(k, NUMERIC_KEYS) {
+                        Some(s) => format!(" (did you mean `{s}`?)"),
+                        None => format!("; allowed: {}", NUMERIC_KEYS.join(", ")),
+                    };
+                    return Err(CliError::input(format!(
+                        "assumed: unknown parameter `{k}`{hint}"
+                    )));
+                }
+            }
+            true
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(CliError::input(format!(
+            "{} = {} is not allowed; allowed: {}",
+            f.path,
+            value.show(),
+            f.kind.describe()
+        )))
+    }
+}
+
+fn parent(path: &str) -> &str {
+    path.rsplit_once('.').map_or("", |(p, _)| p)
+}
+
+fn leaf(path: &str) -> &str {
+    path.rsplit_once('.').map_or(path, |(_, l)| l)
+}
+
+/// Line and column (1-based) of a byte offset in `text`.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Parses and checks a TOML config.
+pub fn parse_toml(text: &str) -> Result<CameraSpec> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" at line {l}, column {c}")
+            })
+            .unwrap_or_default();
+        CliError::input(format!("invalid TOML{at}: {}", e.message()))
+    })?;
+    let value = toml::Value::Table(table);
+    check(&Node::from_toml(&value))?;
+    value
+        .try_into::<CameraSpec>()
+        .map_err(|e| CliError::input(format!("invalid config: {}", e.message())))
+}
+
+/// Parses and checks a JSON config.
+pub fn parse_json(text: &str) -> Result<CameraSpec> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))?;
+    check(&Node::from_json(&value))?;
+    serde_json::from_value::<CameraSpec>(value)
+        .map_err(|e| CliError::input(format!("invalid config: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_parse_and_validate() {
+        for p in PRESETS {
+            let (spec, _) = load_preset(p.name).unwrap();
+            assert_eq!(spec.name, p.name, "preset name field");
+            assert!(!spec.source.is_empty(), "{} cites a source", p.name);
+            spec.validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", p.name));
+        }
+    }
+
+    #[test]
+    fn table_i_presets_equal_the_core() {
+        assert_eq!(
+            load_preset("bishop-focused").unwrap().0,
+            CameraSpec::table_i_focused()
+        );
+        assert_eq!(
+            load_preset("bishop-afocal").unwrap().0,
+            CameraSpec::table_i_afocal()
+        );
+    }
+
+    #[test]
+    fn every_preset_file_is_embedded() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/presets");
+        let mut files: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| n.ends_with(".toml"))
+            .collect();
+        files.sort();
+        let mut names: Vec<String> = PRESETS.iter().map(|p| format!("{}.toml", p.name)).collect();
+        names.sort();
+        assert_eq!(files, names);
+    }
+
+    /// The schema must know every key the core's serde format writes; this
+    /// fails when the core grows a field the CLI does not know yet.
+    #[test]
+    fn schema_matches_the_core_format() {
+        let mut spec = CameraSpec::table_i_focused();
+        spec.assumed = vec!["mla.focal_length".into()];
+        let value = toml::Value::try_from(&spec).unwrap();
+        check(&Node::from_toml(&value)).unwrap();
+        let mut seen = Vec::new();
+        fn walk(n: &Node, prefix: &str, seen: &mut Vec<String>) {
+            if let Node::Table(t) = n {
+                for (k, v) in t {
+                    let p = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(v, &p, seen);
+                    seen.push(p);
+                }
+            }
+        }
+        walk(&Node::from_toml(&value), "", &mut seen);
+        for f in SCHEMA {
+            assert!(
+                seen.iter().any(|s| s == f.path),
+                "{} not in the core",
+                f.path
+            );
+        }
+    }
+
+    #[test]
+    fn unknown_keys_name_the_full_path_and_suggest() {
+        let text = load_preset("bishop-focused")
+            .map(|_| find_preset("bishop-focused").unwrap().text)
+            .unwrap()
+            .replace("pitch = 0.135", "pich = 0.135");
+        let e = parse_toml(&text).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "unknown parameter `mla.pich` (did you mean `mla.pitch`?)"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
+
+    #[test]
+    fn type_and_missing_errors() {
+        let base = find_preset("bishop-focused").unwrap().text;
+        let e = parse_toml(&base.replace("pixels = 4095", "pixels = 4095.5")).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "sensor.pixels = 4095.5 is not allowed; allowed: an integer"
+        );
+        let e = parse_toml(&base.replace("lenses = 273", "")).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "missing parameter `mla.lenses`; required: an integer"
+        );
+        let e = parse_toml("[sensr]\npixels = 3\n").unwrap_err();
+        assert_eq!(
+            e.message(),
+            "unknown parameter `sensr` (did you mean `sensor`?)"
+        );
+        let e = parse_toml("x = [").unwrap_err();
+        assert!(e.message().starts_with("invalid TOML at line 1"), "{e}");
+    }
+
+    #[test]
+    fn json_equals_toml() {
+        let toml_spec = load_preset("bishop-afocal").unwrap().0;
+        let json = serde_json::to_string(&toml_spec).unwrap();
+        assert_eq!(parse_json(&json).unwrap(), toml_spec);
+    }
+
+    #[test]
+    fn set_overrides() {
+        let mut spec = CameraSpec::table_i_focused();
+        apply_set(&mut spec, "main_lens.position=120").unwrap();
+        assert_eq!(spec.main_lens.as_ref().unwrap().position, 120.0);
+        apply_set(&mut spec, "eca.afocal_centre=pw").unwrap();
+        let e = apply_set(&mut spec, "mla.pich=1").unwrap_err();
+        assert_eq!(
+            e.message(),
+            "--set mla.pich=1: unknown parameter `mla.pich` (did you mean `mla.pitch`?)"
+        );
+        let e = apply_set(&mut spec, "mla.pitch=abc").unwrap_err();
+        assert!(e.message().contains("is not a number"), "{e}");
+        let e = apply_set(&mut spec, "mla.pitch").unwrap_err();
+        assert!(e.message().contains("expected section.key=value"), "{e}");
+    }
+}

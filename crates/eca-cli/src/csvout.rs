@@ -1,0 +1,384 @@
+//! Output: where it goes ([`Sink`]: stdout, or a file written atomically)
+//! and how tables are written ([`CsvOut`]).
+//!
+//! ## Number format (fixed, documented in the README)
+//!
+//! * Floats: the shortest decimal that round-trips to the same `f64`
+//!   (ryu), e.g. `0.135`, `100.0`, `-12.925553`, `1.5e-7`.
+//! * Zero is `0.0` (a negative zero too).
+//! * Infinities: `inf` and `-inf`.
+//! * Undefined values: an empty cell.
+//! * `NaN` is never written: a NaN reaching the writer is a bug and ends
+//!   the command with an internal error (exit code 1) naming the cell.
+//! * Integers (indices, counts): plain decimal.
+//!
+//! Rows are streamed: each row goes to the writer as soon as it is computed,
+//! through the csv writer's own buffer (64 KiB), without any per-row
+//! allocation.
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use eca_core::ExtReal;
+use tempfile::NamedTempFile;
+
+use crate::error::{CliError, Result};
+
+/// Where the output of a command goes.
+///
+/// A file is written to a temporary file in the same directory and renamed
+/// over the destination by [`Sink::commit`]; a failed run drops the sink and
+/// with it the temporary file, so it leaves no output file behind (and an
+/// existing file of that name untouched).
+pub struct Sink {
+    target: Target,
+}
+
+enum Target {
+    Stdout(io::StdoutLock<'static>),
+    File { tmp: NamedTempFile, dest: PathBuf },
+}
+
+impl Sink {
+    /// Opens the output: stdout for `None` or `-`, else the file `path`.
+    pub fn open(path: Option<&Path>) -> Result<Sink> {
+        let target = match path {
+            None => Target::Stdout(io::stdout().lock()),
+            Some(p) if p.as_os_str() == "-" => Target::Stdout(io::stdout().lock()),
+            Some(p) => {
+                if p.is_dir() {
+                    return Err(CliError::input(format!(
+                        "-o {}: is a directory; allowed: a file path in an existing directory",
+                        p.display()
+                    )));
+                }
+                let dir = match p.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d,
+                    _ => Path::new("."),
+                };
+                if !dir.is_dir() {
+                    return Err(CliError::input(format!(
+                        "-o {}: the directory `{}` does not exist; allowed: a file path in an \
+                         existing, writable directory",
+                        p.display(),
+                        dir.display()
+                    )));
+                }
+                let mut builder = tempfile::Builder::new();
+                builder.prefix(".eca-").suffix(".tmp");
+                #[cfg(unix)]
+                {
+                    // Ordinary file permissions (subject to the umask), not
+                    // the private 0600 of a temporary file.
+                    use std::os::unix::fs::PermissionsExt;
+                    builder.permissions(fs::Permissions::from_mode(0o666));
+                }
+                let tmp = builder.tempfile_in(dir).map_err(|e| {
+                    CliError::input(format!(
+                        "-o {}: cannot create a file in `{}` ({}); allowed: a file path in an \
+                         existing, writable directory",
+                        p.display(),
+                        dir.display(),
+                        // tempfile appends the random temporary path: drop it.
+                        e.to_string().split(" at path ").next().unwrap_or_default()
+                    ))
+                })?;
+                Target::File {
+                    tmp,
+                    dest: p.to_path_buf(),
+                }
+            }
+        };
+        Ok(Sink { target })
+    }
+
+    /// Whether the output is a terminal (stdout to a terminal).
+    pub fn is_terminal(&self) -> bool {
+        use std::io::IsTerminal;
+        match &self.target {
+            Target::Stdout(s) => s.is_terminal(),
+            Target::File { .. } => false,
+        }
+    }
+
+    /// The writer to write the output to (unbuffered: wrap it in a buffer
+    /// or give it to a [`CsvOut`]).
+    pub fn writer(&mut self) -> Box<dyn Write + '_> {
+        match &mut self.target {
+            Target::Stdout(s) => Box::new(s),
+            Target::File { tmp, .. } => Box::new(tmp.as_file_mut()),
+        }
+    }
+
+    /// Finishes the output: flushes stdout, or moves the temporary file to
+    /// its destination.
+    pub fn commit(self) -> Result<()> {
+        match self.target {
+            Target::Stdout(mut s) => s.flush().map_err(|e| CliError::io("writing stdout", &e)),
+            Target::File { tmp, dest } => {
+                tmp.persist(&dest).map_err(|e| {
+                    CliError::failure(format!("-o {}: cannot write ({})", dest.display(), e.error))
+                })?;
+                Ok(())
+            }
+        }
+    }
+}
+
+/// A CSV table writer with the fixed number format of this module.
+///
+/// Write the header with [`CsvOut::header`], then for each row one call per
+/// cell and [`CsvOut::end_row`]; [`CsvOut::finish`] flushes.
+pub struct CsvOut<'w> {
+    wtr: csv::Writer<Box<dyn Write + 'w>>,
+    floats: ryu::Buffer,
+    ints: itoa::Buffer,
+    names: Vec<String>,
+    field: usize,
+    row: u64,
+    /// Per column, the last float written and its text: many columns hold
+    /// one value for many rows (a plane's z, the depth of field), and
+    /// formatting is most of the cost of a table.
+    cache: Vec<Formatted>,
+}
+
+#[derive(Clone, Copy)]
+struct Formatted {
+    bits: u64,
+    len: u8,
+    text: [u8; 24],
+}
+
+impl Formatted {
+    const EMPTY: Formatted = Formatted {
+        bits: 0,
+        len: 0,
+        text: [0; 24],
+    };
+}
+
+/// Capacity of the csv writer's buffer.
+const BUFFER: usize = 1 << 16;
+
+impl<'w> CsvOut<'w> {
+    /// A table writer on `out`.
+    pub fn new(out: Box<dyn Write + 'w>) -> CsvOut<'w> {
+        let wtr = csv::WriterBuilder::new()
+            .buffer_capacity(BUFFER)
+            .flexible(false)
+            .from_writer(out);
+        CsvOut {
+            wtr,
+            floats: ryu::Buffer::new(),
+            ints: itoa::Buffer::new(),
+            names: Vec::new(),
+            field: 0,
+            row: 0,
+            cache: Vec::new(),
+        }
+    }
+
+    /// Writes the header row; the names are kept to name a bad cell.
+    pub fn header<S: AsRef<str>>(&mut self, names: &[S]) -> Result<()> {
+        self.names = names.iter().map(|s| s.as_ref().to_owned()).collect();
+        for n in names {
+            self.wtr
+                .write_field(n.as_ref())
+                .map_err(|e| CliError::csv("writing the output", e))?;
+        }
+        self.end_line()
+    }
+
+    #[inline]
+    fn raw(&mut self, bytes: &[u8]) -> Result<()> {
+        self.field += 1;
+        self.wtr
+            .write_field(bytes)
+            .map_err(|e| CliError::csv("writing the output", e))
+    }
+
+    /// A float cell: shortest round-trip, `inf`/`-inf`; NaN is an internal
+    /// error.
+    #[inline]
+    pub fn f64(&mut self, v: f64) -> Result<()> {
+        if v.is_finite() {
+            // Signed zero prints as 0.0: the sign of a zero is an artefact
+            // of rounding, not information.
+            let v = if v == 0.0 { 0.0 } else { v };
+            let bits = v.to_bits();
+            let slot = self.field;
+            if self.cache.len() <= slot {
+                self.cache.resize(slot + 1, Formatted::EMPTY);
+            }
+            let c = &mut self.cache[slot];
+            if c.len == 0 || c.bits != bits {
+                let s = self.floats.format_finite(v).as_bytes();
+                // ryu writes at most 24 bytes.
+                let n = s.len().min(c.text.len());
+                c.text[..n].copy_from_slice(&s[..n]);
+                c.len = n as u8;
+                c.bits = bits;
+            }
+            self.field += 1;
+            self.wtr
+                .write_field(&c.text[..c.len as usize])
+                .map_err(|e| CliError::csv("writing the output", e))
+        } else if v.is_nan() {
+            Err(self.nan())
+        } else if v > 0.0 {
+            self.raw(b"inf")
+        } else {
+            self.raw(b"-inf")
+        }
+    }
+
+    /// An optional float: empty cell for `None` (undefined).
+    #[inline]
+    pub fn opt_f64(&mut self, v: Option<f64>) -> Result<()> {
+        match v {
+            Some(v) => self.f64(v),
+            None => self.empty(),
+        }
+    }
+
+    /// An extended real: `inf`, `-inf` or the finite value.
+    #[inline]
+    pub fn ext(&mut self, v: ExtReal) -> Result<()> {
+        match v {
+            ExtReal::Finite(x) => self.f64(x),
+            ExtReal::PosInfinity => self.raw(b"inf"),
+            ExtReal::NegInfinity => self.raw(b"-inf"),
+        }
+    }
+
+    /// An unsigned integer cell.
+    #[inline]
+    pub fn u64(&mut self, v: u64) -> Result<()> {
+        let s = self.ints.format(v);
+        let bytes: &[u8] = s.as_bytes();
+        self.field += 1;
+        self.wtr
+            .write_field(bytes)
+            .map_err(|e| CliError::csv("writing the output", e))
+    }
+
+    /// A signed integer cell.
+    #[inline]
+    pub fn i64(&mut self, v: i64) -> Result<()> {
+        let s = self.ints.format(v);
+        let bytes: &[u8] = s.as_bytes();
+        self.field += 1;
+        self.wtr
+            .write_field(bytes)
+            .map_err(|e| CliError::csv("writing the output", e))
+    }
+
+    /// A text cell (quoted by the csv writer when needed).
+    #[inline]
+    pub fn str(&mut self, s: &str) -> Result<()> {
+        self.raw(s.as_bytes())
+    }
+
+    /// An empty cell (undefined value).
+    #[inline]
+    pub fn empty(&mut self) -> Result<()> {
+        self.raw(b"")
+    }
+
+    /// Ends the current row.
+    #[inline]
+    pub fn end_row(&mut self) -> Result<()> {
+        self.row += 1;
+        self.end_line()
+    }
+
+    #[inline]
+    fn end_line(&mut self) -> Result<()> {
+        self.field = 0;
+        self.wtr
+            .write_record(None::<&[u8]>)
+            .map_err(|e| CliError::csv("writing the output", e))
+    }
+
+    /// Number of data rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.row
+    }
+
+    /// Flushes everything written to the underlying writer.
+    pub fn finish(mut self) -> Result<()> {
+        self.wtr
+            .flush()
+            .map_err(|e| CliError::io("writing the output", &e))
+    }
+
+    fn nan(&self) -> CliError {
+        let column = self
+            .names
+            .get(self.field)
+            .map_or("?", String::as_str)
+            .to_owned();
+        CliError::failure(format!(
+            "internal error: the value of column `{column}` in data row {} is NaN; this is a bug, \
+             please report it with the command line",
+            self.row + 1
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(f: impl FnOnce(&mut CsvOut<'_>) -> Result<()>) -> Result<String> {
+        let mut buf = Vec::new();
+        {
+            let mut out = CsvOut::new(Box::new(&mut buf));
+            f(&mut out)?;
+            out.finish()?;
+        }
+        Ok(String::from_utf8(buf).unwrap())
+    }
+
+    #[test]
+    fn number_format() {
+        let s = table(|o| {
+            o.header(&["a", "b", "c", "d", "e", "f", "g"])?;
+            o.f64(0.135)?;
+            o.f64(100.0)?;
+            o.f64(f64::INFINITY)?;
+            o.ext(ExtReal::NegInfinity)?;
+            o.opt_f64(None)?;
+            o.f64(1.5e-7)?;
+            o.u64(273)?;
+            o.end_row()
+        })
+        .unwrap();
+        assert_eq!(s, "a,b,c,d,e,f,g\n0.135,100.0,inf,-inf,,1.5e-7,273\n");
+    }
+
+    #[test]
+    fn nan_is_an_internal_error_naming_the_cell() {
+        let e = table(|o| {
+            o.header(&["x", "y"])?;
+            o.f64(1.0)?;
+            o.f64(f64::NAN)?;
+            o.end_row()
+        })
+        .unwrap_err();
+        assert_eq!(e.exit_code(), 1);
+        assert!(e.message().contains("column `y` in data row 1"), "{e}");
+    }
+
+    #[test]
+    fn text_is_quoted_when_needed() {
+        let s = table(|o| {
+            o.header(&["t"])?;
+            o.str("a, b")?;
+            o.end_row()
+        })
+        .unwrap();
+        assert_eq!(s, "t\n\"a, b\"\n");
+    }
+}

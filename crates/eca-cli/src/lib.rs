@@ -1,0 +1,103 @@
+//! # eca-cli: the `eca` command
+//!
+//! Raw arguments ([`args`], clap) → a validated job ([`config`]: presets,
+//! TOML/JSON files, `--set` overrides; [`columns`]: `--columns`) → the core
+//! ([`eca_core`]) → a CSV table ([`csvout`]). The binary's `main` only calls
+//! [`run`].
+//!
+//! Errors ([`error::CliError`]) are reported once, as one line on stderr,
+//! with exit code 2 for bad input and 1 for other failures. A closed stdout
+//! (`eca … | head`) ends the command quietly with exit code 0. Output files
+//! are written atomically: a failed run leaves none behind.
+//!
+//! ```
+//! // The library entry point takes the arguments the binary would get.
+//! let code = eca_cli::run(["eca", "presets", "--columns", "name"]);
+//! assert_eq!(code, std::process::ExitCode::SUCCESS);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod args;
+pub mod columns;
+pub mod commands;
+pub mod config;
+pub mod csvout;
+pub mod error;
+
+use std::ffi::OsString;
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::error::{CliError, ErrorKind};
+
+/// Runs the `eca` command with the given arguments (the first is the program
+/// name) and returns its exit code. Prints errors to stderr; never panics on
+/// user input.
+pub fn run<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match args::Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => return clap_error(&e),
+    };
+    match commands::run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => report(&e),
+    }
+}
+
+/// Prints an error (one line) and returns its exit code.
+fn report(e: &CliError) -> ExitCode {
+    if e.kind() != ErrorKind::BrokenPipe {
+        // Nothing sensible is left to do if stderr is gone too.
+        let _ = writeln!(std::io::stderr(), "eca: error: {e}");
+    }
+    ExitCode::from(e.exit_code())
+}
+
+/// clap's errors: help and version go to stdout as clap prints them; a usage
+/// error becomes one line (its message and tip, without the usage block).
+fn clap_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind as K;
+    match e.kind() {
+        K::DisplayHelp | K::DisplayVersion => {
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        K::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            ExitCode::from(2)
+        }
+        _ => {
+            let text = e.render().to_string();
+            let parts: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .take_while(|l| !l.starts_with("Usage:"))
+                .filter(|l| !l.is_empty() && !l.starts_with("For more information"))
+                .collect();
+            let mut msg = parts.join("; ");
+            if let Some(rest) = msg.strip_prefix("error: ") {
+                msg = rest.to_owned();
+            }
+            if e.kind() == K::InvalidSubcommand {
+                msg.push_str(&format!("; allowed: {}", subcommands().join(", ")));
+            }
+            report(&CliError::input(msg))
+        }
+    }
+}
+
+/// Names of the commands, for error messages.
+fn subcommands() -> Vec<String> {
+    use clap::CommandFactory;
+    args::Cli::command()
+        .get_subcommands()
+        .map(|c| c.get_name().to_owned())
+        .collect()
+}
