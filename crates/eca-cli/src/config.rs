@@ -9,8 +9,8 @@
 
 use std::path::{Path, PathBuf};
 
-use eca_core::CameraSpec;
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
+use eca_core::{CameraSpec, SpecError};
 
 use crate::error::{CliError, Result};
 
@@ -212,8 +212,43 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
         ))
     })?;
     spec.set(key, v)
-        .map_err(|e| CliError::input(format!("--set {arg}: {e}")))?;
+        .map_err(|e| CliError::input(format!("--set {arg}: {}", spec_error_message(&e))))?;
     Ok((key.to_owned(), value.to_owned()))
+}
+
+/// A number in an error message: integers plainly (`100`), others in
+/// Rust's shortest round-trip form with an exponent when long (`1e300`,
+/// `0.135`).
+pub fn show_f64(v: f64) -> String {
+    if v.is_finite() && v == v.trunc() && v.abs() < 1e15 {
+        format!("{v}")
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// The message of a core validation error, with numbers written by
+/// [`show_f64`] (the core's `Display` writes every digit of `1e300`).
+pub fn spec_error_message(e: &SpecError) -> String {
+    match e {
+        SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed,
+        } => format!(
+            "{parameter} = {} is out of range: allowed {allowed}",
+            show_f64(*value)
+        ),
+        SpecError::Inconsistent {
+            parameter,
+            value,
+            reason,
+        } => format!(
+            "{parameter} = {} is inconsistent: {reason}",
+            show_f64(*value)
+        ),
+        other => other.to_string(),
+    }
 }
 
 /// Validates a loaded description, naming its origin (or the `--set` that
@@ -221,9 +256,10 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
 pub fn validate(loaded: &Loaded) -> Result<eca_core::Camera> {
     loaded.spec.validate().map_err(|e| {
         let param = e.parameter().to_owned();
+        let msg = spec_error_message(&e);
         match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
-            Some((k, v)) => CliError::input(format!("--set {k}={v}: {e}")),
-            None => CliError::input(format!("{}: {e}", loaded.origin)),
+            Some((k, v)) => CliError::input(format!("--set {k}={v}: {msg}")),
+            None => CliError::input(format!("{}: {msg}", loaded.origin)),
         }
     })
 }
@@ -394,7 +430,6 @@ pub fn check(root: &Node) -> Result<()> {
 }
 
 fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
-    let all: Vec<&'static str> = SCHEMA.iter().map(|f| f.path).collect();
     for (key, value) in entries {
         let path = if prefix.is_empty() {
             key.clone()
@@ -402,18 +437,7 @@ fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
             format!("{prefix}.{key}")
         };
         let Some(f) = SCHEMA.iter().find(|f| f.path == path) else {
-            let hint = match closest_key(&path, &all) {
-                Some(s) => format!(" (did you mean `{s}`?)"),
-                None => {
-                    let here: Vec<&str> = SCHEMA
-                        .iter()
-                        .filter(|f| parent(f.path) == prefix)
-                        .map(|f| f.path)
-                        .collect();
-                    format!("; allowed here: {}", here.join(", "))
-                }
-            };
-            return Err(CliError::input(format!("unknown parameter `{path}`{hint}")));
+            return Err(unknown_key(&path, key, prefix));
         };
         check_value(f, value)?;
     }
@@ -435,6 +459,31 @@ fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The error for an unknown key `leaf` in section `prefix`: suggests the
+/// closest key of the same section, else the same key in another section,
+/// else lists the keys allowed there.
+fn unknown_key(path: &str, leaf: &str, prefix: &str) -> CliError {
+    let siblings: Vec<&'static str> = SCHEMA
+        .iter()
+        .filter(|f| parent(f.path) == prefix)
+        .map(|f| f.path)
+        .collect();
+    let leaves: Vec<&'static str> = siblings.iter().map(|p| self::leaf(p)).collect();
+    let hint = if let Some(s) = closest_key(leaf, &leaves) {
+        let full = siblings
+            .iter()
+            .find(|p| self::leaf(p) == s)
+            .copied()
+            .unwrap_or(s);
+        format!(" (did you mean `{full}`?)")
+    } else if let Some(f) = SCHEMA.iter().find(|f| self::leaf(f.path) == leaf) {
+        format!(" (did you mean `{}`?)", f.path)
+    } else {
+        format!("; allowed here: {}", siblings.join(", "))
+    };
+    CliError::input(format!("unknown parameter `{path}`{hint}"))
 }
 
 fn check_value(f: &Field, value: &Node) -> Result<()> {
@@ -623,6 +672,17 @@ mod tests {
         assert_eq!(
             e.message(),
             "missing parameter `mla.lenses`; required: an integer"
+        );
+        let e = parse_toml(&base.replace("[main_lens]", "[main_lens]\nfoo = 1")).unwrap_err();
+        assert!(
+            e.message()
+                .starts_with("unknown parameter `main_lens.foo`; allowed here: "),
+            "{e}"
+        );
+        let e = parse_toml(&base.replace("pixels = 4095", "pitch = 1")).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "unknown parameter `sensor.pitch` (did you mean `mla.pitch`?)"
         );
         let e = parse_toml("[sensr]\npixels = 3\n").unwrap_err();
         assert_eq!(

@@ -29,7 +29,9 @@ use std::ffi::OsString;
 use std::io::Write;
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches};
+
+use crate::columns::Column;
 
 use crate::error::{CliError, ErrorKind};
 
@@ -41,7 +43,10 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = match args::Cli::try_parse_from(args) {
+    let parsed = command()
+        .try_get_matches_from(args)
+        .and_then(|m| args::Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => return clap_error(&e),
     };
@@ -95,9 +100,42 @@ fn clap_error(e: &clap::Error) -> ExitCode {
 
 /// Names of the commands, for error messages.
 fn subcommands() -> Vec<String> {
-    use clap::CommandFactory;
     args::Cli::command()
         .get_subcommands()
         .map(|c| c.get_name().to_owned())
         .collect()
+}
+
+/// The clap command, with the valid column names (and sweep keys) in each
+/// command's help, taken from the column enums so they cannot drift.
+fn command() -> clap::Command {
+    fn names<C: Column>() -> String {
+        C::ALL
+            .iter()
+            .map(|c| c.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+    let cameras = names::<commands::CameraColumn>();
+    let keys = eca_core::spec::NUMERIC_KEYS.join(", ");
+    let presets = config::preset_names().join(", ");
+    args::Cli::command()
+        .after_help(format!("Presets: {presets}"))
+        .mut_subcommand("cameras", |c| c.after_help(format!("Columns: {cameras}")))
+        .mut_subcommand("planes", |c| {
+            c.after_help(format!("Columns: {}", names::<commands::PlaneColumn>()))
+        })
+        .mut_subcommand("sweep", |c| {
+            c.after_help(format!(
+                "Keys: {keys}\n\nColumns (after the varied key): {cameras}\n\n\
+                 Columns with --summary: {}",
+                names::<commands::SummaryColumn>()
+            ))
+        })
+        .mut_subcommand("phase-space", |c| {
+            c.after_help(format!("Columns: {}", names::<commands::CellColumn>()))
+        })
+        .mut_subcommand("presets", |c| {
+            c.after_help(format!("Columns: {}", names::<commands::PresetColumn>()))
+        })
 }

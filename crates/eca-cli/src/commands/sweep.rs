@@ -269,6 +269,8 @@ fn step_error(vary: &Vary, i: u64, v: f64, e: &eca_core::SpecError) -> CliError 
         key = vary.key,
         step = i + 1,
         n = vary.steps,
+        v = config::show_f64(v),
+        e = config::spec_error_message(e),
     ))
 }
 
