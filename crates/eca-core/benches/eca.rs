@@ -6,6 +6,7 @@
 //! * `eca/all_cameras`: `Eca::new` and every virtual camera with all its
 //!   properties, for the Table I focused (273 cameras) and afocal (15)
 //!   presets.
+//! * `eca/new`, `eca/cameras_only`: the two halves of `eca/all_cameras`.
 //! * `eca/sweep_10k`: 10 000 main-lens positions from 81 to 200 mm, each
 //!   with all cameras (one iteration = one sweep).
 //! * `eca/camera_136`: a single camera.
@@ -21,7 +22,9 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{
+    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
+};
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::{Camera, CameraSpec, Eca, Method, phase_space};
 
@@ -75,6 +78,20 @@ fn bench_eca(c: &mut Criterion) {
         );
     }
 
+    // The two halves of `all_cameras`: construction alone, and the cameras
+    // of an ECA built beforehand.
+    for (name, camera) in presets() {
+        let eca = Eca::new(&camera);
+        g.throughput(Throughput::Elements(1));
+        g.bench_with_input(BenchmarkId::new("new", name), &camera, |b, camera| {
+            b.iter(|| Eca::new(black_box(camera)))
+        });
+        g.throughput(Throughput::Elements(eca.len() as u64));
+        g.bench_with_input(BenchmarkId::new("cameras_only", name), &eca, |b, eca| {
+            b.iter(|| all_cameras(black_box(eca)))
+        });
+    }
+
     let (_, focused) = &presets()[0];
     let eca = Eca::new(focused);
 
@@ -84,7 +101,7 @@ fn bench_eca(c: &mut Criterion) {
     });
 
     g.throughput(Throughput::Elements(eca.len() as u64));
-    g.bench_function("all_cameras_matrix/focused", |b| {
+    g.bench_function(BenchmarkId::new("all_cameras_matrix", "focused"), |b| {
         b.iter(|| {
             let eca = black_box(&eca);
             for i in 0..eca.len() {
@@ -95,10 +112,12 @@ fn bench_eca(c: &mut Criterion) {
     g.finish();
 
     let positions = linspace(81.0, 200.0, 10_000);
+    // One sweep takes seconds: ten samples of one sweep each.
     let mut g = c.benchmark_group("eca");
     g.sample_size(10);
+    g.sampling_mode(SamplingMode::Flat);
     g.throughput(Throughput::Elements(positions.len() as u64));
-    g.bench_function("sweep_10k/focused", |b| {
+    g.bench_function(BenchmarkId::new("sweep_10k", "focused"), |b| {
         b.iter(|| {
             for &h in &positions {
                 let moved = eca
@@ -135,8 +154,10 @@ fn bench_field(c: &mut Criterion) {
     }
     g.finish();
 
+    // A 10^6-point map takes about a second: ten samples, flat sampling.
     let mut g = c.benchmark_group("field");
     g.sample_size(10);
+    g.sampling_mode(SamplingMode::Flat);
     g.warm_up_time(Duration::from_secs(1));
     for (name, camera) in presets() {
         let field = Field::new(&Eca::new(&camera));
