@@ -64,6 +64,93 @@ pub(crate) struct Terms {
     p_nature: Nature,
     q_nature: Nature,
     front_focal: Dd,
+    /// Per-camera affine coefficients, precomputed once per main-lens
+    /// position (see [`Coeffs`]).
+    k: Coeffs,
+    /// `D_p` and `D_s`, cached.
+    d_p: f64,
+    d_s: f64,
+}
+
+/// The closed forms are affine in the integer-valued camera coordinates
+/// (`k = t - c_p` for a lens, `a = v - c_s` for a pixel, both exact in
+/// `f64`), so each ECA precomputes their coefficients in double-double and a
+/// camera costs a handful of `Dd × f64` products — no division, no exact
+/// predicate.
+#[derive(Clone, Copy, Debug)]
+struct Coeffs {
+    /// P_W value of lens-plane coordinate `x = t_p + d_p k`: `p0 + p1 k`.
+    p0: Dd,
+    p1: Dd,
+    /// Q_W value of pixel `a` behind lens `k`: `q0 + qa a + qk k`.
+    q0: Dd,
+    qa: Dd,
+    qk: Dd,
+    /// Chief-ray slope through lens `k` and pixel `a`: `s0 + sk k + sa a`.
+    s0: Dd,
+    sk: Dd,
+    sa: Dd,
+    /// Afocal: centre x of offset `o` is `fo · o`; chief-ray slope through
+    /// lens-plane `k'` is `ao · o + t0 + t1 k'`.
+    fo: Dd,
+    ao: Dd,
+    t0: Dd,
+    t1: Dd,
+}
+
+impl Coeffs {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        f: f64,
+        b: f64,
+        fp: f64,
+        ds: f64,
+        dp: f64,
+        tp: f64,
+        g: Dd,
+        w_q: Dd,
+        p_inf: bool,
+        q_inf: bool,
+        q_inf_den: Dd,
+    ) -> Coeffs {
+        let one = Dd::from_f64(1.0);
+        // P_W: -f x / g, or the slope -x / f at infinity.
+        let kp = if p_inf {
+            one.div(Dd::from_f64(f)).neg()
+        } else {
+            Dd::from_f64(f).div(g).neg()
+        };
+        // Q_W: Kq (f_p x - b x_t), Kq = f / w_Q, or 1 / (H e - b f_p).
+        let kq = if q_inf {
+            one.div(q_inf_den)
+        } else {
+            Dd::from_f64(f).div(w_q)
+        };
+        let bf = Dd::prod(b, f);
+        let gb = g.add_f64(b);
+        Coeffs {
+            p0: kp.mul_f64(tp),
+            p1: kp.mul_f64(dp),
+            q0: kq.mul(Dd::prod(b, tp)).neg(),
+            qa: kq.mul(Dd::prod(fp, ds)),
+            qk: kq.mul(Dd::prod(b, dp)).neg(),
+            // -[(g + b) x_t - g x] / (b f).
+            s0: gb.mul_f64(tp).div(bf).neg(),
+            sk: gb.mul_f64(dp).div(bf).neg(),
+            sa: g.mul_f64(ds).div(bf),
+            fo: Dd::from_f64(f).div(Dd::from_f64(fp)),
+            // -[g o + f_p x] / (f_p f) = -(g / (f_p f)) o - x / f.
+            ao: g.div(Dd::prod(fp, f)).neg(),
+            t0: Dd::from_f64(tp).div(Dd::from_f64(f)).neg(),
+            t1: Dd::from_f64(dp).div(Dd::from_f64(f)).neg(),
+        }
+    }
+}
+
+/// `c0 + c1 · k` for an exact `k`.
+#[inline]
+fn affine(c0: Dd, c1: Dd, k: f64) -> Dd {
+    c1.mul_f64(k).add(c0)
 }
 
 /// The exact terms of `w_Q = g e - b f_p`.
@@ -112,7 +199,21 @@ impl Terms {
                 Nature::Virtual
             }
         };
-        Terms {
+        let (ds, dp, tp) = (c.pixel_pitch(), c.mla_pitch(), c.shift());
+        let k = Coeffs::new(
+            f,
+            b,
+            fp,
+            ds,
+            dp,
+            tp,
+            g,
+            w_q,
+            z_p.is_none(),
+            z_q.is_none(),
+            q_inf_den,
+        );
+        let mut terms = Terms {
             f,
             h,
             l,
@@ -132,7 +233,13 @@ impl Terms {
             p_nature,
             q_nature,
             front_focal: Dd::sum(h, l).add_f64(f),
-        }
+            k,
+            d_p: 0.0,
+            d_s: 0.0,
+        };
+        terms.d_p = terms.compute_d_p();
+        terms.d_s = terms.compute_d_s();
+        terms
     }
 
     fn p_at_infinity(&self) -> bool {
@@ -144,7 +251,18 @@ impl Terms {
     }
 
     /// `D_p`: signed pitch of the micro-lens images per +1 lens index.
+    #[inline]
     pub(crate) fn d_p(&self) -> f64 {
+        self.d_p
+    }
+
+    /// `D_s`: signed pitch of the pixel images per +1 pixel index.
+    #[inline]
+    pub(crate) fn d_s(&self) -> f64 {
+        self.d_s
+    }
+
+    fn compute_d_p(&self) -> f64 {
         if self.p_at_infinity() {
             -self.dp / self.f
         } else {
@@ -152,8 +270,7 @@ impl Terms {
         }
     }
 
-    /// `D_s`: signed pitch of the pixel images per +1 pixel index.
-    pub(crate) fn d_s(&self) -> f64 {
+    fn compute_d_s(&self) -> f64 {
         let num = Dd::prod(self.fp, self.ds);
         if self.q_at_infinity() {
             num.div(self.q_inf_den).to_f64()
@@ -168,12 +285,6 @@ impl Terms {
         Dd::prod(self.dp, t - self.c_p).add_f64(self.tp)
     }
 
-    /// Pixel-plane coordinate `d_s a` in double-double.
-    #[inline]
-    fn pixel_x(&self, a: f64) -> Dd {
-        Dd::prod(self.ds, a)
-    }
-
     /// Position on P_W of the lens-plane point `x`.
     #[inline]
     fn p_pos(&self, x: Dd) -> f64 {
@@ -182,32 +293,6 @@ impl Terms {
         } else {
             x.mul_f64(self.f).div(self.g).neg().to_f64()
         }
-    }
-
-    /// Position on Q_W of pixel-plane point `x` imaged through lens `x_t`.
-    #[inline]
-    fn q_pos(&self, x: Dd, x_t: Dd) -> f64 {
-        let num = x.mul_f64(self.fp).sub(x_t.mul_f64(self.b));
-        if self.q_at_infinity() {
-            num.div(self.q_inf_den).to_f64()
-        } else {
-            num.mul_f64(self.f).div(self.w_q).to_f64()
-        }
-    }
-
-    /// Chief-ray slope through lens `x_t` from pixel-plane point `x`.
-    #[inline]
-    fn chief_slope(&self, x_t: Dd, x: Dd) -> f64 {
-        let num = self.g.mul(x_t.sub(x)).add(x_t.mul_f64(self.b));
-        num.div(Dd::prod(self.b, self.f)).neg().to_f64()
-    }
-
-    /// Afocal chief-ray slope for pixel offset `o = x_t - x_v` through the
-    /// lens-plane point `x`.
-    #[inline]
-    fn afocal_slope(&self, o: Dd, x: Dd) -> f64 {
-        let num = self.g.mul(o).add(x.mul_f64(self.fp));
-        num.div(Dd::prod(self.fp, self.f)).neg().to_f64()
     }
 
     fn p_plane(&self) -> PlaneZ {
@@ -378,68 +463,67 @@ impl Terms {
     /// One virtual camera from its layout.
     pub(crate) fn camera(&self, eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
         let dof = eca.main.dof;
+        let k = &self.k;
         match layout {
             Layout::MicroLens { t, v_lo, v_hi } => {
-                let x_t = self.lens_x(t as f64);
-                let centre = if self.p_at_infinity() {
-                    Position::AtInfinity {
-                        slope: -(x_t.to_f64() / self.f),
-                    }
-                } else {
-                    Position::Finite {
-                        x: self.p_pos(x_t),
-                        z: self.z_p.map_or(0.0, Dd::to_f64),
-                    }
+                let kt = t as f64 - self.c_p;
+                let centre_v = affine(k.p0, k.p1, kt).to_f64();
+                let centre = match self.z_p {
+                    None => Position::AtInfinity { slope: centre_v },
+                    Some(z) => Position::Finite {
+                        x: centre_v,
+                        z: z.to_f64(),
+                    },
                 };
-                let x_lo = self.pixel_x(v_lo as f64 - self.c_s - 0.5);
-                let x_hi = self.pixel_x(v_hi as f64 - self.c_s + 0.5);
-                let x_mid = self.pixel_x((v_lo as f64 + v_hi as f64) * 0.5 - self.c_s);
-                let (q_lo, q_hi) = (self.q_pos(x_lo, x_t), self.q_pos(x_hi, x_t));
+                let a_lo = v_lo as f64 - self.c_s - 0.5;
+                let a_hi = v_hi as f64 - self.c_s + 0.5;
+                let a_mid = (v_lo as f64 + v_hi as f64) * 0.5 - self.c_s;
+                let q_base = affine(k.q0, k.qk, kt);
+                let s_base = affine(k.s0, k.sk, kt);
+                let q_lo = affine(q_base, k.qa, a_lo).to_f64();
+                let q_hi = affine(q_base, k.qa, a_hi).to_f64();
+                let s_lo = affine(s_base, k.sa, a_lo).to_f64();
+                let s_hi = affine(s_base, k.sa, a_hi).to_f64();
                 let n = v_hi - v_lo + 1;
-                let s_lo = self.chief_slope(x_t, x_lo);
-                let s_hi = self.chief_slope(x_t, x_hi);
-                let ds_span = self
-                    .g
-                    .mul(Dd::prod(self.ds, n as f64))
-                    .div(Dd::prod(self.b, self.f))
-                    .to_f64();
                 VirtualCamera {
                     index,
                     aperture: CameraAperture::MicroLens(t),
                     centre,
                     centre_nature: self.p_nature,
-                    aperture_pitch: self.d_p(),
+                    aperture_pitch: self.d_p,
                     sensor: VirtualSensor {
                         plane: self.q_plane(),
                         nature: self.q_nature,
-                        centre: self.q_pos(x_mid, x_t),
+                        centre: affine(q_base, k.qa, a_mid).to_f64(),
                         min: q_lo.min(q_hi),
                         max: q_lo.max(q_hi),
-                        pixel_pitch: self.d_s(),
+                        pixel_pitch: self.d_s,
                         pixels: n,
                         first_element: v_lo,
                     },
-                    view_direction: self.chief_slope(x_t, x_mid).atan_(),
-                    angle_of_view: angle_between(ds_span, s_lo, s_hi),
+                    view_direction: affine(s_base, k.sa, a_mid).to_f64().atan_(),
+                    angle_of_view: angle_between(k.sa.mul_f64(n as f64).to_f64(), s_lo, s_hi),
                     depth_of_field: dof,
                 }
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
-                let v_r = m * t_lo as i64 + j;
-                let o = self
-                    .lens_x(t_lo as f64)
-                    .sub(self.pixel_x(v_r as f64 - self.c_s));
-                let x_lo = self.lens_x(t_lo as f64 - 0.5);
-                let x_hi = self.lens_x(t_hi as f64 + 0.5);
-                let x_mid = self.lens_x((t_lo as f64 + t_hi as f64) * 0.5);
-                let (p_lo, p_hi) = (self.p_pos(x_lo), self.p_pos(x_hi));
+                let k_r = t_lo as f64 - self.c_p;
+                let a_r = (m * t_lo as i64 + j) as f64 - self.c_s;
+                // o = x_t - x_v = t_p + d_p k_r - d_s a_r.
+                let o = Dd::prod(self.dp, k_r)
+                    .add(Dd::prod(-self.ds, a_r))
+                    .add_f64(self.tp);
+                let k_lo = t_lo as f64 - self.c_p - 0.5;
+                let k_hi = t_hi as f64 - self.c_p + 0.5;
+                let k_mid = (t_lo as f64 + t_hi as f64) * 0.5 - self.c_p;
+                let p_lo = affine(k.p0, k.p1, k_lo).to_f64();
+                let p_hi = affine(k.p0, k.p1, k_hi).to_f64();
+                let s_base = k.ao.mul(o).add(k.t0);
+                let s_lo = affine(s_base, k.t1, k_lo).to_f64();
+                let s_hi = affine(s_base, k.t1, k_hi).to_f64();
                 let n = t_hi - t_lo + 1;
-                let s_lo = self.afocal_slope(o, x_lo);
-                let s_hi = self.afocal_slope(o, x_hi);
-                let span = -(Dd::prod(self.dp, n as f64)
-                    .div(Dd::from_f64(self.f))
-                    .to_f64());
-                let centre_nature = if self.front_focal.to_f64() >= self.h + self.l {
+                let zf = self.front_focal.to_f64();
+                let centre_nature = if zf >= self.h + self.l {
                     Nature::Real
                 } else {
                     Nature::Virtual
@@ -448,25 +532,23 @@ impl Terms {
                     index,
                     aperture: CameraAperture::PixelOffset(j),
                     centre: Position::Finite {
-                        x: o.mul_f64(self.f).div(Dd::from_f64(self.fp)).to_f64(),
-                        z: self.front_focal.to_f64(),
+                        x: k.fo.mul(o).to_f64(),
+                        z: zf,
                     },
                     centre_nature,
-                    aperture_pitch: -(Dd::prod(self.f, self.ds)
-                        .div(Dd::from_f64(self.fp))
-                        .to_f64()),
+                    aperture_pitch: -(k.fo.mul_f64(self.ds).to_f64()),
                     sensor: VirtualSensor {
                         plane: self.p_plane(),
                         nature: self.p_nature,
-                        centre: self.p_pos(x_mid),
+                        centre: affine(k.p0, k.p1, k_mid).to_f64(),
                         min: p_lo.min(p_hi),
                         max: p_lo.max(p_hi),
-                        pixel_pitch: self.d_p(),
+                        pixel_pitch: self.d_p,
                         pixels: n,
                         first_element: t_lo,
                     },
-                    view_direction: self.afocal_slope(o, x_mid).atan_(),
-                    angle_of_view: angle_between(span, s_lo, s_hi),
+                    view_direction: affine(s_base, k.t1, k_mid).to_f64().atan_(),
+                    angle_of_view: angle_between(k.t1.mul_f64(n as f64).to_f64(), s_lo, s_hi),
                     depth_of_field: dof,
                 }
             }

@@ -46,12 +46,36 @@ pub fn two_sum(a: f64, b: f64) -> (f64, f64) {
 }
 
 /// Error-free product: returns `(p, e)` with `p = fl(a * b)` and
-/// `a * b = p + e` exactly (barring underflow), via one fused multiply-add.
+/// `a * b = p + e` exactly (barring underflow and overflow beyond 2^996).
+///
+/// With hardware FMA (`target_feature = "fma"`) this is one fused
+/// multiply-add; without it, Dekker's splitting product, which is exact too
+/// and much faster than a software `fma` call.
 #[inline]
 pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
     let p = a * b;
-    let e = a.mul_add_(b, -p);
-    (p, e)
+    #[cfg(target_feature = "fma")]
+    {
+        let e = a.mul_add_(b, -p);
+        (p, e)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        let (ah, al) = split(a);
+        let (bh, bl) = split(b);
+        let e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+        (p, e)
+    }
+}
+
+/// Dekker's split: `a = hi + lo` with both halves of at most 26 bits.
+#[cfg(not(target_feature = "fma"))]
+#[inline]
+fn split(a: f64) -> (f64, f64) {
+    const SPLITTER: f64 = 134_217_729.0; // 2^27 + 1
+    let c = SPLITTER * a;
+    let hi = c - (c - a);
+    (hi, a - hi)
 }
 
 #[inline]

@@ -41,6 +41,13 @@ pub(crate) fn cell_of_pixel(c: &Camera, v: i64) -> i64 {
     let xv = c.pixel_pitch() * (v as f64 - (c.pixels() as f64 - 1.0) * 0.5);
     let u = (xv - c.shift()) / c.mla_pitch() + c.lenses() as f64 * 0.5;
     let mut t = u.floor_() as i64;
+    let scale = u.abs_()
+        + c.lenses() as f64
+        + (xv / c.mla_pitch()).abs_()
+        + (c.shift() / c.mla_pitch()).abs_();
+    if !near_integer(u, scale) {
+        return t;
+    }
     // The estimate is off by at most one near an edge; fix it exactly.
     for _ in 0..4 {
         if !after_lower_edge(c, v, t) {
@@ -76,34 +83,61 @@ pub(crate) fn paired_lens_range(c: &Camera) -> Option<(u32, u32)> {
     }
 }
 
+/// `u` is within rounding distance of an integer: the fast answer cannot be
+/// trusted and the exact predicate decides.
+#[inline]
+fn near_integer(u: f64, scale: f64) -> bool {
+    // The estimate carries a few roundings of quantities of size `scale`;
+    // 64 ulps of margin is ample and still leaves the exact path rare.
+    (u - (u + 0.5).floor_()).abs_() <= 64.0 * f64::EPSILON * scale
+}
+
 /// The pixels paired with lens `t` (inclusive range), or `None` if none.
+///
+/// Pixel `v` is at or after the lower edge iff `v ≥ u_lo` with
+/// `u_lo = (x_t - d_p/2)/d_s + (n_s-1)/2`, and before the upper edge iff
+/// `v < u_hi`. The `f64` estimate is used when it is far from an integer;
+/// otherwise exact predicates decide.
 pub(crate) fn pixel_range_of_lens(c: &Camera, t: u32) -> Option<(u32, u32)> {
     let t = t as i64;
     let n = c.pixels() as i64;
-    // First pixel at or after the lower edge.
-    let lower = c.lens_centre_i(t) - 0.5 * c.mla_pitch();
-    let mut lo = ((lower / c.pixel_pitch()) + (n as f64 - 1.0) * 0.5).floor_() as i64;
-    for _ in 0..4 {
-        if !after_lower_edge(c, lo, t) {
-            lo += 1;
-        } else if after_lower_edge(c, lo - 1, t) {
-            lo -= 1;
-        } else {
-            break;
+    let c_s = (n as f64 - 1.0) * 0.5;
+    let x_t = c.lens_centre_i(t);
+    let half = 0.5 * c.mla_pitch() / c.pixel_pitch();
+    let centre = x_t / c.pixel_pitch() + c_s;
+    let scale = centre.abs_() + c_s + half + (x_t / c.pixel_pitch()).abs_();
+    let u_lo = centre - half;
+    let u_hi = centre + half;
+    let lo = if near_integer(u_lo, scale) {
+        let mut lo = u_lo.floor_() as i64;
+        for _ in 0..4 {
+            if !after_lower_edge(c, lo, t) {
+                lo += 1;
+            } else if after_lower_edge(c, lo - 1, t) {
+                lo -= 1;
+            } else {
+                break;
+            }
         }
-    }
-    // Last pixel before the upper edge.
-    let upper = c.lens_centre_i(t) + 0.5 * c.mla_pitch();
-    let mut hi = ((upper / c.pixel_pitch()) + (n as f64 - 1.0) * 0.5).floor_() as i64;
-    for _ in 0..4 {
-        if !before_upper_edge(c, hi, t) {
-            hi -= 1;
-        } else if before_upper_edge(c, hi + 1, t) {
-            hi += 1;
-        } else {
-            break;
+        lo
+    } else {
+        u_lo.floor_() as i64 + 1
+    };
+    let hi = if near_integer(u_hi, scale) {
+        let mut hi = u_hi.floor_() as i64;
+        for _ in 0..4 {
+            if !before_upper_edge(c, hi, t) {
+                hi -= 1;
+            } else if before_upper_edge(c, hi + 1, t) {
+                hi += 1;
+            } else {
+                break;
+            }
         }
-    }
+        hi
+    } else {
+        u_hi.floor_() as i64
+    };
     let lo = lo.max(0);
     let hi = hi.min(n - 1);
     if lo <= hi {
@@ -157,5 +191,50 @@ mod tests {
         assert_eq!(lens_of_pixel(&c, 3), Some(1));
         assert_eq!(pixel_range_of_lens(&c, 0), Some((0, 1)));
         assert_eq!(pixel_range_of_lens(&c, 1), Some((2, 3)));
+    }
+
+    /// The fast path agrees with the exact predicates everywhere, including
+    /// pixel centres exactly on lens edges.
+    #[test]
+    fn fast_pairing_equals_exact_pairing() {
+        let mut specs = alloc::vec::Vec::new();
+        for (ds, dp, shift, ns, np) in [
+            (0.009, 0.135, 0.0, 4095, 273),
+            (0.009, 0.135, 0.0045, 4095, 273),
+            (0.009, 0.135, -0.02, 4095, 273),
+            (1.0 / 64.0, 0.25, 1.0 / 128.0, 256, 16),
+            (1.0 / 64.0, 0.25, 0.0, 255, 17),
+            (0.0014, 0.014, 0.0007, 3280, 328),
+            (0.001, 0.0137, 0.0003, 5000, 400),
+        ] {
+            let mut s = CameraSpec::table_i_focused();
+            s.sensor.pixel_pitch = ds;
+            s.mla.pitch = dp;
+            s.mla.shift = shift;
+            s.sensor.pixels = ns;
+            s.mla.lenses = np;
+            specs.push(s);
+        }
+        for s in specs {
+            let c = s.validate().unwrap();
+            for t in 0..c.lenses() {
+                // Only pixels near the lens can belong to it.
+                let centre = c.lens_centre(t) / c.pixel_pitch() + (c.pixels() as f64 - 1.0) * 0.5;
+                let reach = 2.0 * c.mla_pitch() / c.pixel_pitch() + 2.0;
+                let from = (centre - reach).max(0.0) as u32;
+                let to = ((centre + reach).max(0.0) as u32).min(c.pixels());
+                let exact: alloc::vec::Vec<u32> = (from..to)
+                    .filter(|&v| {
+                        after_lower_edge(&c, v as i64, t as i64)
+                            && before_upper_edge(&c, v as i64, t as i64)
+                    })
+                    .collect();
+                let expect = exact.first().map(|&lo| (lo, *exact.last().unwrap()));
+                assert_eq!(pixel_range_of_lens(&c, t), expect, "lens {t}");
+                for &v in &exact {
+                    assert_eq!(lens_of_pixel(&c, v), Some(t));
+                }
+            }
+        }
     }
 }
