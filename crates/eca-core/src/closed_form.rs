@@ -72,30 +72,28 @@ pub(crate) struct Terms {
     d_s: f64,
 }
 
-/// The closed forms are affine in the integer-valued camera coordinates
-/// (`k = t - c_p` for a lens, `a = v - c_s` for a pixel, both exact in
-/// `f64`), so each ECA precomputes their coefficients in double-double and a
-/// camera costs a handful of `Dd × f64` products — no division, no exact
-/// predicate.
+/// Configuration-level coefficients of the per-camera closed forms. They
+/// carry every singular denominator (`g`, `w_Q`) and are computed once per
+/// main-lens position; a camera then evaluates its numerators from the exact
+/// input products (`d_p k`, `d_s a` with exact integer-valued `k`, `a`) and
+/// multiplies, so a value that is exactly zero comes out exactly zero and
+/// cancellation happens only among nearly exact quantities.
 #[derive(Clone, Copy, Debug)]
 struct Coeffs {
-    /// P_W value of lens-plane coordinate `x = t_p + d_p k`: `p0 + p1 k`.
-    p0: Dd,
-    p1: Dd,
-    /// Q_W value of pixel `a` behind lens `k`: `q0 + qa a + qk k`.
-    q0: Dd,
-    qa: Dd,
-    qk: Dd,
-    /// Chief-ray slope through lens `k` and pixel `a`: `s0 + sk k + sa a`.
-    s0: Dd,
-    sk: Dd,
-    sa: Dd,
-    /// Afocal: centre x of offset `o` is `fo · o`; chief-ray slope through
-    /// lens-plane `k'` is `ao · o + t0 + t1 k'`.
+    /// P_W value of lens-plane `x`: `kp · x` (`-f/g`, or `-1/f` at infinity).
+    kp: Dd,
+    /// Q_W value of pixel-plane `x` behind lens `x_t`:
+    /// `kq · (f_p (x - x_t) - e x_t)` (`f/w_Q`, or `1/(H e - b f_p)`).
+    kq: Dd,
+    /// `e = b - f_p`, exact.
+    e: Dd,
+    /// Chief-ray slope through lens `x_t` and pixel-plane `x`:
+    /// `(g (x - x_t) - b x_t) · inv_bf`.
+    inv_bf: Dd,
+    /// Afocal: centre x of offset `o` is `fo · o` (`f/f_p`); chief-ray slope
+    /// through lens-plane `x` is `(g o + f_p x) · inv_fpf` (`-1/(f_p f)`).
     fo: Dd,
-    ao: Dd,
-    t0: Dd,
-    t1: Dd,
+    inv_fpf: Dd,
 }
 
 impl Coeffs {
@@ -104,53 +102,31 @@ impl Coeffs {
         f: f64,
         b: f64,
         fp: f64,
-        ds: f64,
-        dp: f64,
-        tp: f64,
         g: Dd,
+        e: Dd,
         w_q: Dd,
         p_inf: bool,
         q_inf: bool,
         q_inf_den: Dd,
     ) -> Coeffs {
         let one = Dd::from_f64(1.0);
-        // P_W: -f x / g, or the slope -x / f at infinity.
-        let kp = if p_inf {
-            one.div(Dd::from_f64(f)).neg()
-        } else {
-            Dd::from_f64(f).div(g).neg()
-        };
-        // Q_W: Kq (f_p x - b x_t), Kq = f / w_Q, or 1 / (H e - b f_p).
-        let kq = if q_inf {
-            one.div(q_inf_den)
-        } else {
-            Dd::from_f64(f).div(w_q)
-        };
-        let bf = Dd::prod(b, f);
-        let gb = g.add_f64(b);
         Coeffs {
-            p0: kp.mul_f64(tp),
-            p1: kp.mul_f64(dp),
-            q0: kq.mul(Dd::prod(b, tp)).neg(),
-            qa: kq.mul(Dd::prod(fp, ds)),
-            qk: kq.mul(Dd::prod(b, dp)).neg(),
-            // -[(g + b) x_t - g x] / (b f).
-            s0: gb.mul_f64(tp).div(bf).neg(),
-            sk: gb.mul_f64(dp).div(bf).neg(),
-            sa: g.mul_f64(ds).div(bf),
+            kp: if p_inf {
+                one.div(Dd::from_f64(f)).neg()
+            } else {
+                Dd::from_f64(f).div(g).neg()
+            },
+            kq: if q_inf {
+                one.div(q_inf_den)
+            } else {
+                Dd::from_f64(f).div(w_q)
+            },
+            e,
+            inv_bf: one.div(Dd::prod(b, f)),
             fo: Dd::from_f64(f).div(Dd::from_f64(fp)),
-            // -[g o + f_p x] / (f_p f) = -(g / (f_p f)) o - x / f.
-            ao: g.div(Dd::prod(fp, f)).neg(),
-            t0: Dd::from_f64(tp).div(Dd::from_f64(f)).neg(),
-            t1: Dd::from_f64(dp).div(Dd::from_f64(f)).neg(),
+            inv_fpf: one.div(Dd::prod(fp, f)).neg(),
         }
     }
-}
-
-/// `c0 + c1 · k` for an exact `k`.
-#[inline]
-fn affine(c0: Dd, c1: Dd, k: f64) -> Dd {
-    c1.mul_f64(k).add(c0)
 }
 
 /// The exact terms of `w_Q = g e - b f_p`.
@@ -199,20 +175,7 @@ impl Terms {
                 Nature::Virtual
             }
         };
-        let (ds, dp, tp) = (c.pixel_pitch(), c.mla_pitch(), c.shift());
-        let k = Coeffs::new(
-            f,
-            b,
-            fp,
-            ds,
-            dp,
-            tp,
-            g,
-            w_q,
-            z_p.is_none(),
-            z_q.is_none(),
-            q_inf_den,
-        );
+        let k = Coeffs::new(f, b, fp, g, e, w_q, z_p.is_none(), z_q.is_none(), q_inf_den);
         let mut terms = Terms {
             f,
             h,
@@ -466,8 +429,8 @@ impl Terms {
         let k = &self.k;
         match layout {
             Layout::MicroLens { t, v_lo, v_hi } => {
-                let kt = t as f64 - self.c_p;
-                let centre_v = affine(k.p0, k.p1, kt).to_f64();
+                let x_t = self.lens_x(t as f64);
+                let centre_v = k.kp.mul(x_t).to_f64();
                 let centre = match self.z_p {
                     None => Position::AtInfinity { slope: centre_v },
                     Some(z) => Position::Finite {
@@ -475,16 +438,24 @@ impl Terms {
                         z: z.to_f64(),
                     },
                 };
-                let a_lo = v_lo as f64 - self.c_s - 0.5;
-                let a_hi = v_hi as f64 - self.c_s + 0.5;
-                let a_mid = (v_lo as f64 + v_hi as f64) * 0.5 - self.c_s;
-                let q_base = affine(k.q0, k.qk, kt);
-                let s_base = affine(k.s0, k.sk, kt);
-                let q_lo = affine(q_base, k.qa, a_lo).to_f64();
-                let q_hi = affine(q_base, k.qa, a_hi).to_f64();
-                let s_lo = affine(s_base, k.sa, a_lo).to_f64();
-                let s_hi = affine(s_base, k.sa, a_hi).to_f64();
+                let e_xt = k.e.mul(x_t);
+                let b_xt = x_t.mul_f64(self.b);
+                // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
+                let at = |a: f64| {
+                    let off = Dd::prod(self.ds, a).sub(x_t);
+                    let q = off.mul_f64(self.fp).sub(e_xt).mul(k.kq).to_f64();
+                    let s = self.g.mul(off).sub(b_xt).mul(k.inv_bf).to_f64();
+                    (q, s)
+                };
+                let (q_lo, s_lo) = at(v_lo as f64 - self.c_s - 0.5);
+                let (q_hi, s_hi) = at(v_hi as f64 - self.c_s + 0.5);
+                let (q_mid, s_mid) = at((v_lo as f64 + v_hi as f64) * 0.5 - self.c_s);
                 let n = v_hi - v_lo + 1;
+                let span = self
+                    .g
+                    .mul(Dd::prod(self.ds, n as f64))
+                    .mul(k.inv_bf)
+                    .to_f64();
                 VirtualCamera {
                     index,
                     aperture: CameraAperture::MicroLens(t),
@@ -494,34 +465,38 @@ impl Terms {
                     sensor: VirtualSensor {
                         plane: self.q_plane(),
                         nature: self.q_nature,
-                        centre: affine(q_base, k.qa, a_mid).to_f64(),
+                        centre: q_mid,
                         min: q_lo.min(q_hi),
                         max: q_lo.max(q_hi),
                         pixel_pitch: self.d_s,
                         pixels: n,
                         first_element: v_lo,
                     },
-                    view_direction: affine(s_base, k.sa, a_mid).to_f64().atan_(),
-                    angle_of_view: angle_between(k.sa.mul_f64(n as f64).to_f64(), s_lo, s_hi),
+                    view_direction: s_mid.atan_(),
+                    angle_of_view: angle_between(span, s_lo, s_hi),
                     depth_of_field: dof,
                 }
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
-                let k_r = t_lo as f64 - self.c_p;
                 let a_r = (m * t_lo as i64 + j) as f64 - self.c_s;
-                // o = x_t - x_v = t_p + d_p k_r - d_s a_r.
-                let o = Dd::prod(self.dp, k_r)
-                    .add(Dd::prod(-self.ds, a_r))
-                    .add_f64(self.tp);
-                let k_lo = t_lo as f64 - self.c_p - 0.5;
-                let k_hi = t_hi as f64 - self.c_p + 0.5;
-                let k_mid = (t_lo as f64 + t_hi as f64) * 0.5 - self.c_p;
-                let p_lo = affine(k.p0, k.p1, k_lo).to_f64();
-                let p_hi = affine(k.p0, k.p1, k_hi).to_f64();
-                let s_base = k.ao.mul(o).add(k.t0);
-                let s_lo = affine(s_base, k.t1, k_lo).to_f64();
-                let s_hi = affine(s_base, k.t1, k_hi).to_f64();
+                // o = x_t - x_v of the representative element.
+                let o = self.lens_x(t_lo as f64).sub(Dd::prod(self.ds, a_r));
+                let g_o = self.g.mul(o);
+                // P_W value and chief-ray slope of lens-plane point t (fractional).
+                let at = |t: f64| {
+                    let x = self.lens_x(t);
+                    let p = k.kp.mul(x).to_f64();
+                    let s = g_o.add(x.mul_f64(self.fp)).mul(k.inv_fpf).to_f64();
+                    (p, s)
+                };
+                let (p_lo, s_lo) = at(t_lo as f64 - 0.5);
+                let (p_hi, s_hi) = at(t_hi as f64 + 0.5);
+                let (p_mid, s_mid) = at((t_lo as f64 + t_hi as f64) * 0.5);
                 let n = t_hi - t_lo + 1;
+                // s_hi - s_lo = -n d_p / f.
+                let span = -(Dd::prod(self.dp, n as f64)
+                    .div(Dd::from_f64(self.f))
+                    .to_f64());
                 let zf = self.front_focal.to_f64();
                 let centre_nature = if zf >= self.h + self.l {
                     Nature::Real
@@ -540,15 +515,15 @@ impl Terms {
                     sensor: VirtualSensor {
                         plane: self.p_plane(),
                         nature: self.p_nature,
-                        centre: affine(k.p0, k.p1, k_mid).to_f64(),
+                        centre: p_mid,
                         min: p_lo.min(p_hi),
                         max: p_lo.max(p_hi),
                         pixel_pitch: self.d_p,
                         pixels: n,
                         first_element: t_lo,
                     },
-                    view_direction: affine(s_base, k.t1, k_mid).to_f64().atan_(),
-                    angle_of_view: angle_between(k.t1.mul_f64(n as f64).to_f64(), s_lo, s_hi),
+                    view_direction: s_mid.atan_(),
+                    angle_of_view: angle_between(span, s_lo, s_hi),
                     depth_of_field: dof,
                 }
             }

@@ -22,6 +22,7 @@
 use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+#[cfg(target_feature = "fma")]
 use crate::float::Float;
 
 /// Named tolerances. Every approximate classification of the core uses one of
