@@ -382,6 +382,9 @@ impl Field {
         };
         if want.baseline_theory {
             out.baseline_theory = match theory {
+                // On the centre plane only the family camera through the
+                // point sees it.
+                None if self.on_centre_plane(point) => Some(ExtReal::Finite(0.0)),
                 Some(TheoryEnds::Bounded(ta, tb)) => Some(self.family_distance(ta, tb)),
                 Some(TheoryEnds::All) => Some(ExtReal::PosInfinity),
                 Some(TheoryEnds::None) | None => None,
@@ -413,6 +416,10 @@ impl Field {
             }
         }
         out
+    }
+
+    fn on_centre_plane(&self, point: ObjectPoint) -> bool {
+        matches!((point, self.centre_z), (ObjectPoint::Finite { z, .. }, PlaneZ::Finite(zc)) if z == zc)
     }
 
     /// Distance between the centres of cameras `a` and `b`.

@@ -13,7 +13,7 @@ use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport, Two
 use crate::float::Float;
 use crate::homogeneous::{HPoint, Nature, PlaneZ, Position};
 use crate::numeric::Dd;
-use crate::optics::nature_after;
+use crate::optics::{Transform, nature_after};
 use crate::properties::{
     CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, depth_of_field,
 };
@@ -58,6 +58,17 @@ fn line_slope(c: HPoint, s: HPoint) -> f64 {
     }
 }
 
+/// Two maps applied in turn (first, then second) rather than composed:
+/// composing `L_main · L_t` first cancels digits in the pixel-image weight.
+struct Sequential(Transform, Transform);
+
+impl Sequential {
+    #[inline]
+    fn apply(&self, p: HPoint) -> HPoint {
+        self.1.apply(self.0.apply(p))
+    }
+}
+
 struct Geometry {
     centre: HPoint,
     aperture_edges: [HPoint; 2],
@@ -82,7 +93,7 @@ pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
     let (geo, aperture, n, first) = match layout {
         Layout::MicroLens { t, v_lo, v_hi } => {
             let k = t as f64 - c_p;
-            let full = m.then_after(eca.dmu_matrix(t));
+            let full = Sequential(eca.dmu_matrix(t), m);
             let geo = Geometry {
                 centre: m.apply(lens_point(c, k)),
                 aperture_edges: [
@@ -105,7 +116,7 @@ pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
         } => {
             let v_r = per * t_lo as i64 + j;
             let a = v_r as f64 - c_s;
-            let full = m.then_after(eca.dmu_matrix(t_lo));
+            let full = Sequential(eca.dmu_matrix(t_lo), m);
             let geo = Geometry {
                 centre: full.apply(pixel_point(c, a)),
                 aperture_edges: [
@@ -168,7 +179,7 @@ fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthO
 pub(crate) fn element(eca: &Eca, t: u32, v: u32) -> TwoApertureElement {
     let c = &eca.sensor.camera;
     let m = eca.main.matrix;
-    let full = m.then_after(eca.dmu_matrix(t));
+    let full = Sequential(eca.dmu_matrix(t), m);
     let k = t as f64 - (c.lenses() as f64 - 1.0) * 0.5;
     let a = v as f64 - (c.pixels() as f64 - 1.0) * 0.5;
     TwoApertureElement {
@@ -194,7 +205,7 @@ pub(crate) fn pitches(eca: &Eca) -> (f64, f64) {
     let p0 = on_plane(m.apply(lens_point(c, 0.0)));
     let p1 = on_plane(m.apply(lens_point(c, 1.0)));
     let t = c.lenses() / 2;
-    let full = m.then_after(eca.dmu_matrix(t));
+    let full = Sequential(eca.dmu_matrix(t), m);
     let q0 = on_plane(full.apply(pixel_point(c, 0.0)));
     let q1 = on_plane(full.apply(pixel_point(c, 1.0)));
     (p1 - p0, q1 - q0)
