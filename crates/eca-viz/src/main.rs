@@ -1,6 +1,17 @@
-//! `eca-viz`: the desktop explorer (not built yet; see issue 5).
+//! `eca-viz`: the desktop explorer of Equivalent Camera Arrays. All logic is
+//! in the library; see `eca-viz --help`.
 
-fn main() {
-    eprintln!("eca-viz: the explorer is not built yet; use the `eca` command");
-    std::process::exit(1);
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = eca_viz::cli::Args::parse();
+    match eca_viz::cli::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("eca-viz: error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
 }

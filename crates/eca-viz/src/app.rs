@@ -1,0 +1,852 @@
+//! The explorer application: a side panel of controls and a central view.
+//!
+//! [`ExplorerApp::ui_root`] draws one frame into any `egui::Ui`; the window
+//! (eframe), the headless renderer ([`crate::headless`]) and the tests call
+//! the same function, so they all draw the same thing.
+
+use std::ops::RangeInclusive;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use eca_core::CameraSpec;
+use eca_core::spec::{AfocalCentre, MainLensSpec};
+use egui::{Color32, RichText, SliderClamping};
+
+use crate::model::{
+    AxisCurves, AxisKey, CellSet, Model, SweepCurves, SweepKey, evaluation_plane, sample_indices,
+};
+use crate::state::{LoopMode, PlaneChoice, State, View};
+use crate::views;
+
+/// Everything derived from the [`State`]: the last valid model, the current
+/// error, and the per-view products with the keys they were computed for.
+#[derive(Default)]
+pub struct Derived {
+    /// The model of the last valid design (kept while the design is invalid).
+    pub model: Option<Model>,
+    /// Why the current design is invalid, if it is.
+    pub error: Option<String>,
+    attempted: Option<CameraSpec>,
+    generation: u64,
+    /// Phase-space cells and the key `(generation, z_e bits)` they are for.
+    pub cells: Option<((u64, u64), CellSet)>,
+    /// Serial of `cells` (for the instance cache).
+    pub cells_serial: u64,
+    /// The evaluation plane, or why there is none.
+    pub z_e: Option<Result<f64, String>>,
+    /// Curves against the main-lens position.
+    pub sweep: Option<(SweepKey, SweepCurves)>,
+    /// Curves along the axis.
+    pub axis: Option<(AxisKey, AxisCurves)>,
+    /// GPU instances of the phase-space view.
+    pub instances: views::phase_space::InstanceCache,
+    /// How many times the model was rebuilt (for tests and the benchmark).
+    pub rebuilds: u64,
+}
+
+impl Derived {
+    /// Brings the model up to date with `state.spec` (only when it changed).
+    pub fn update_model(&mut self, state: &State) {
+        if self.attempted.as_ref() == Some(&state.spec) {
+            return;
+        }
+        self.attempted = Some(state.spec.clone());
+        self.generation += 1;
+        match Model::build(&state.spec, self.model.as_ref(), self.generation) {
+            Ok(m) => {
+                self.model = Some(m);
+                self.error = None;
+                self.rebuilds += 1;
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Computes what `state.view` shows, and nothing else.
+    pub fn update_view(&mut self, state: &State) {
+        let Some(model) = &self.model else { return };
+        match state.view {
+            View::Layout => {}
+            View::PhaseSpace => {
+                let z = evaluation_plane(model, state.phase.plane, state.phase.z);
+                if let Ok(z) = z {
+                    let key = (model.generation, z.to_bits());
+                    if self.cells.as_ref().map(|c| c.0) != Some(key) {
+                        self.cells = Some((key, CellSet::compute(model, z)));
+                        self.cells_serial += 1;
+                    }
+                }
+                self.z_e = Some(z);
+            }
+            View::Plots => {
+                let cams = sample_indices(
+                    model.len(),
+                    state.plots.max_curves,
+                    state.selected_camera.map(|i| i as usize),
+                );
+                let key = SweepKey::new(
+                    model,
+                    state.animation.from,
+                    state.animation.to,
+                    state.plots.sweep_samples,
+                    cams,
+                );
+                if self.sweep.as_ref().map(|s| &s.0) != Some(&key) {
+                    let curves = SweepCurves::compute(model, &key);
+                    self.sweep = Some((key, curves));
+                }
+                let zf = model.front_principal_plane();
+                let samples = if state.animation.playing {
+                    state.plots.axis_samples.min(300)
+                } else {
+                    state.plots.axis_samples
+                };
+                let key = AxisKey {
+                    generation: model.generation,
+                    from: zf + state.plots.axis_from,
+                    to: zf + state.plots.axis_to,
+                    samples,
+                };
+                if self.axis.as_ref().map(|a| a.0) != Some(key) {
+                    self.axis = Some((key, AxisCurves::compute(model, &key)));
+                }
+            }
+        }
+    }
+}
+
+/// The explorer.
+pub struct ExplorerApp {
+    /// The saved state (persisted).
+    pub state: State,
+    /// The derived model.
+    pub derived: Derived,
+    /// Whether the phase-space pipeline is registered (a wgpu renderer exists).
+    pub gpu_ready: bool,
+    /// The last message of a load, save or export.
+    pub status: Option<(bool, String)>,
+    /// Messages from asynchronous work (window screenshots).
+    pending: Arc<Mutex<Vec<(bool, String)>>>,
+    /// The design the slider ranges are centred on (last preset or file).
+    reference: CameraSpec,
+    /// Rect of the central view in the last frame (for PNG export).
+    view_rect: Option<egui::Rect>,
+    /// A screenshot to take of the window, then close (smoke tests).
+    auto: Option<AutoShot>,
+}
+
+/// A screenshot of the whole window after some frames, then close.
+struct AutoShot {
+    path: PathBuf,
+    after: u32,
+    frames: u32,
+    requested: bool,
+    done: Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl ExplorerApp {
+    /// An app with `state`; registers the GPU pipeline when `render_state`
+    /// is given.
+    pub fn new(state: State, render_state: Option<&eframe::egui_wgpu::RenderState>) -> Self {
+        let gpu_ready = match render_state {
+            Some(rs) => {
+                crate::gpu::register(rs);
+                true
+            }
+            None => false,
+        };
+        let mut app = ExplorerApp {
+            reference: state.spec.clone(),
+            state,
+            derived: Derived::default(),
+            gpu_ready,
+            status: None,
+            pending: Arc::new(Mutex::new(Vec::new())),
+            view_rect: None,
+            auto: None,
+        };
+        app.derived.update_model(&app.state);
+        app.derived.update_view(&app.state);
+        app
+    }
+
+    /// The app for eframe: the state from `initial` when given (command
+    /// line), else the persisted one, else the default.
+    pub fn from_creation_context(cc: &eframe::CreationContext<'_>, initial: Option<State>) -> Self {
+        let state = initial
+            .or_else(|| {
+                cc.storage
+                    .and_then(|s| eframe::get_value::<State>(s, eframe::APP_KEY))
+            })
+            .unwrap_or_default();
+        ExplorerApp::new(state, cc.wgpu_render_state.as_ref())
+    }
+
+    /// The rect of the central view in the last frame (below the tabs).
+    pub fn view_rect(&self) -> Option<egui::Rect> {
+        self.view_rect
+    }
+
+    /// The current model, if any design was ever valid.
+    pub fn model(&self) -> Option<&Model> {
+        self.derived.model.as_ref()
+    }
+
+    /// Loads a preset by name (resetting the view settings).
+    pub fn load_preset(&mut self, name: &str) {
+        match eca_cli::config::load_preset(name) {
+            Ok((spec, _)) => {
+                self.set_design(spec, name);
+                self.status = Some((true, format!("loaded preset {name}")));
+            }
+            Err(e) => self.status = Some((false, e.message().to_owned())),
+        }
+    }
+
+    /// Loads a TOML or JSON config file.
+    pub fn load_file(&mut self, path: &Path) {
+        match eca_cli::config::load_file(path) {
+            Ok((spec, _)) => {
+                self.set_design(spec, "");
+                self.state.config_path = path.display().to_string();
+                self.status = Some((true, format!("loaded {}", path.display())));
+            }
+            Err(e) => self.status = Some((false, e.message().to_owned())),
+        }
+    }
+
+    fn set_design(&mut self, spec: CameraSpec, preset: &str) {
+        self.reference = spec.clone();
+        self.state.spec = spec;
+        self.state.preset = preset.into();
+        self.state.reset_for_spec();
+        self.derived.update_model(&self.state);
+    }
+
+    /// Saves the current design as TOML (or JSON for a `.json` path),
+    /// through a temporary file so that no partial file is left behind.
+    pub fn save_file(&mut self, path: &Path) {
+        let text = if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
+            serde_json::to_string_pretty(&self.state.spec).map_err(|e| e.to_string())
+        } else {
+            toml::to_string(&self.state.spec).map_err(|e| e.to_string())
+        };
+        let result = text.and_then(|t| write_atomic(path, t.as_bytes()));
+        self.status = Some(match result {
+            Ok(()) => (true, format!("saved {}", path.display())),
+            Err(e) => (false, format!("cannot save {}: {e}", path.display())),
+        });
+    }
+
+    /// Writes the data of the current view as CSV to `stem.csv` (the plots
+    /// also write `stem-sweep.csv`).
+    pub fn export_csv(&mut self, stem: &str) {
+        let result = crate::export::write_view_csv(self, stem);
+        self.status = Some(match result {
+            Ok(files) => (true, format!("wrote {}", files.join(", "))),
+            Err(e) => (false, format!("CSV export failed: {e}")),
+        });
+    }
+
+    /// Advances the main-lens animation by `dt` seconds.
+    pub fn step_animation(&mut self, dt: f64) {
+        if !self.state.animation.playing {
+            return;
+        }
+        let Some(m) = self.state.spec.main_lens.as_mut() else {
+            self.state.animation.playing = false;
+            return;
+        };
+        if let Some(p) = self.state.animation.step(m.position, dt) {
+            m.position = p;
+        }
+    }
+
+    /// Takes a screenshot of the whole window after `frames` frames, saves it
+    /// to `path` and closes the window (the real-window smoke test).
+    pub fn auto_screenshot(&mut self, path: PathBuf, frames: u32) {
+        self.auto = Some(AutoShot {
+            path,
+            after: frames.max(1),
+            frames: 0,
+            requested: false,
+            done: Arc::new(std::sync::atomic::AtomicBool::new(false)),
+        });
+    }
+
+    fn run_auto_screenshot(&mut self, ctx: &egui::Context) {
+        let Some(a) = self.auto.as_mut() else { return };
+        a.frames += 1;
+        ctx.request_repaint();
+        if a.done.load(std::sync::atomic::Ordering::SeqCst) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        } else if a.frames >= a.after && !a.requested {
+            a.requested = true;
+            let path = a.path.clone();
+            let done = a.done.clone();
+            ctx.request_screenshot(move |img| {
+                if let Err(e) = crate::export::save_color_image(&img, None, &path) {
+                    eprintln!("eca-viz: cannot save the window screenshot: {e}");
+                }
+                done.store(true, std::sync::atomic::Ordering::SeqCst);
+            });
+        }
+    }
+
+    /// Draws one frame: the side panel and the selected view.
+    pub fn ui_root(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        // The figures follow the paper: dark ink on a light background.
+        if ctx.theme() != egui::Theme::Light {
+            ctx.set_theme(egui::Theme::Light);
+        }
+        self.run_auto_screenshot(&ctx);
+        // Files dropped on the window.
+        let dropped: Vec<PathBuf> = ui.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        if let Some(p) = dropped.first() {
+            self.load_file(p);
+        }
+        if let Ok(mut p) = self.pending.lock() {
+            if let Some(m) = p.pop() {
+                self.status = Some(m);
+            }
+            p.clear();
+        }
+        let dt = ui.input(|i| i.stable_dt) as f64;
+        self.step_animation(dt);
+        if self.state.animation.playing {
+            ui.ctx().request_repaint();
+        }
+
+        egui::Panel::left("controls")
+            .default_size(300.0)
+            .resizable(true)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            });
+        self.derived.update_model(&self.state);
+        self.derived.update_view(&self.state);
+        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for v in View::ALL {
+                if ui
+                    .selectable_label(self.state.view == v, v.title())
+                    .clicked()
+                {
+                    self.state.view = v;
+                }
+            }
+            ui.separator();
+            if let Some(m) = self.model() {
+                let pl = m.planes;
+                // Truncated, so that a narrow window does not widen the view.
+                ui.add(
+                    egui::Label::new(format!(
+                        "{} · {} · P_W {} · Q_W {} · DOF {}",
+                        pl.configuration.as_str(),
+                        m.eca.kind().as_str(),
+                        plane_text(pl.p_w),
+                        plane_text(pl.q_w),
+                        m.dof.status.as_str()
+                    ))
+                    .truncate(),
+                );
+            }
+        });
+        if let Some(e) = &self.derived.error {
+            ui.colored_label(
+                Color32::from_rgb(200, 30, 30),
+                format!("invalid design: {e} — showing the last valid one"),
+            );
+        }
+        self.derived.update_view(&self.state);
+        self.view_rect = Some(ui.available_rect_before_wrap());
+        let Some(model) = self.derived.model.as_ref() else {
+            ui.label("no valid design yet");
+            return;
+        };
+        match self.state.view {
+            View::Layout => {
+                views::layout::ui(
+                    ui,
+                    model,
+                    &mut self.state.layout,
+                    &mut self.state.selected_camera,
+                );
+            }
+            View::PhaseSpace => {
+                if let Some(Err(e)) = &self.derived.z_e {
+                    ui.colored_label(Color32::from_rgb(200, 30, 30), e);
+                }
+                if let Some(((_, zbits), cells)) = &self.derived.cells {
+                    views::phase_space::ui(
+                        ui,
+                        model,
+                        cells,
+                        self.derived.cells_serial,
+                        f64::from_bits(*zbits),
+                        &mut self.state.phase,
+                        &mut self.state.selected_camera,
+                        &mut self.derived.instances,
+                        self.gpu_ready,
+                    );
+                }
+            }
+            View::Plots => {
+                let inp = views::plots::PlotInputs {
+                    model,
+                    sweep: self.derived.sweep.as_ref().map(|s| &s.1),
+                    axis: self.derived.axis.as_ref().map(|a| &a.1),
+                    selected: self.state.selected_camera,
+                };
+                views::plots::ui(ui, &inp);
+            }
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.heading("ECA explorer");
+        ui.spacing_mut().slider_width = 130.0;
+        // Preset picker.
+        let current = if self.state.preset.is_empty() {
+            "(custom)".to_owned()
+        } else {
+            self.state.preset.clone()
+        };
+        let mut pick = None;
+        egui::ComboBox::from_label("preset")
+            .selected_text(current)
+            .show_ui(ui, |ui| {
+                for name in eca_cli::config::preset_names() {
+                    if ui
+                        .selectable_label(self.state.preset == name, name)
+                        .clicked()
+                    {
+                        pick = Some(name);
+                    }
+                }
+            });
+        if let Some(name) = pick {
+            self.load_preset(name);
+        }
+        if !self.state.spec.description.is_empty() {
+            ui.label(RichText::new(&self.state.spec.description).small());
+        }
+        self.parameters(ui);
+        self.animation_controls(ui);
+        self.phase_controls(ui);
+        egui::CollapsingHeader::new("Plots")
+            .default_open(false)
+            .show(ui, |ui| {
+                let p = &mut self.state.plots;
+                ui.add(
+                    egui::DragValue::new(&mut p.axis_from)
+                        .prefix("axis from ")
+                        .suffix(" mm"),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut p.axis_to)
+                        .prefix("axis to ")
+                        .suffix(" mm"),
+                );
+                ui.label(RichText::new("(from the main lens' front principal plane)").small());
+                ui.add(egui::Slider::new(&mut p.axis_samples, 20..=4000).text("axis samples"));
+                ui.add(egui::Slider::new(&mut p.sweep_samples, 20..=2000).text("sweep samples"));
+                ui.add(egui::Slider::new(&mut p.max_curves, 2..=300).text("camera curves"));
+            });
+        self.files(ui);
+        ui.separator();
+        if let Some(e) = &self.derived.error {
+            ui.colored_label(Color32::from_rgb(200, 30, 30), format!("invalid: {e}"));
+        }
+        if let Some((ok, msg)) = &self.status {
+            let c = if *ok {
+                Color32::from_rgb(30, 130, 30)
+            } else {
+                Color32::from_rgb(200, 30, 30)
+            };
+            ui.colored_label(c, msg);
+        }
+    }
+
+    fn parameters(&mut self, ui: &mut egui::Ui) {
+        let r = self.reference.clone();
+        let s = &mut self.state.spec;
+        egui::CollapsingHeader::new("Sensor")
+            .default_open(true)
+            .show(ui, |ui| {
+                length(
+                    ui,
+                    "pixel pitch d_s",
+                    &mut s.sensor.pixel_pitch,
+                    r.sensor.pixel_pitch,
+                );
+                count(ui, "pixels n_s", &mut s.sensor.pixels, r.sensor.pixels);
+            });
+        egui::CollapsingHeader::new("Micro-lens array")
+            .default_open(true)
+            .show(ui, |ui| {
+                length(ui, "lens pitch d_p", &mut s.mla.pitch, r.mla.pitch);
+                length(
+                    ui,
+                    "focal length f_p",
+                    &mut s.mla.focal_length,
+                    r.mla.focal_length,
+                );
+                count(ui, "lenses n_p", &mut s.mla.lenses, r.mla.lenses);
+                length(
+                    ui,
+                    "sensor distance b",
+                    &mut s.mla.sensor_distance,
+                    r.mla.sensor_distance,
+                );
+                let span = 5.0 * r.mla.pitch.abs().max(1e-9);
+                signed(ui, "shift t_p", &mut s.mla.shift, -span..=span);
+                ui.horizontal(|ui| {
+                    ui.label("afocal ECA:");
+                    ui.radio_value(&mut s.eca.afocal_centre, AfocalCentre::Qw, "Q_W-centred");
+                    ui.radio_value(&mut s.eca.afocal_centre, AfocalCentre::Pw, "P_W-centred");
+                });
+                if ui.small_button("make afocal (b = f_p)").clicked() {
+                    s.mla.sensor_distance = s.mla.focal_length;
+                }
+            });
+        egui::CollapsingHeader::new("Main lens")
+            .default_open(true)
+            .show(ui, |ui| {
+                let mut present = s.main_lens.is_some();
+                if ui.checkbox(&mut present, "main lens").changed() {
+                    s.main_lens = if present {
+                        r.main_lens.clone().or(Some(MainLensSpec {
+                            focal_length: 80.0,
+                            diameter: 40.0,
+                            principal_plane_separation: 0.0,
+                            position: 100.0,
+                        }))
+                    } else {
+                        None
+                    };
+                }
+                let rm = r.main_lens.clone().unwrap_or(MainLensSpec {
+                    focal_length: 80.0,
+                    diameter: 40.0,
+                    principal_plane_separation: 0.0,
+                    position: 100.0,
+                });
+                if let Some(m) = s.main_lens.as_mut() {
+                    length(ui, "focal length f_H", &mut m.focal_length, rm.focal_length);
+                    length(ui, "diameter", &mut m.diameter, rm.diameter);
+                    let f = rm.focal_length.abs().max(1e-9);
+                    signed(
+                        ui,
+                        "principal planes L_H",
+                        &mut m.principal_plane_separation,
+                        -f..=f,
+                    );
+                    ui.add(
+                        egui::Slider::new(&mut m.position, (0.1 * f)..=(5.0 * f))
+                            .text("main-lens position H_z")
+                            .suffix(" mm")
+                            .clamping(SliderClamping::Never),
+                    );
+                }
+            });
+    }
+
+    fn animation_controls(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Main-lens animation")
+            .default_open(true)
+            .show(ui, |ui| {
+                let has_lens = self.state.spec.main_lens.is_some();
+                let a = &mut self.state.animation;
+                ui.horizontal(|ui| {
+                    let label = if a.playing { "pause" } else { "play" };
+                    if ui.add_enabled(has_lens, egui::Button::new(label)).clicked() {
+                        a.playing = !a.playing;
+                    }
+                    egui::ComboBox::from_label("at the ends")
+                        .selected_text(a.mode.label())
+                        .show_ui(ui, |ui| {
+                            for m in LoopMode::ALL {
+                                ui.selectable_value(&mut a.mode, m, m.label());
+                            }
+                        });
+                });
+                let f = a.to.abs().max(a.from.abs()).max(1.0);
+                ui.add(
+                    egui::Slider::new(&mut a.speed, 0.0..=f)
+                        .text("speed")
+                        .suffix(" mm/s")
+                        .clamping(SliderClamping::Never),
+                );
+                ui.horizontal(|ui| {
+                    ui.add(
+                        egui::DragValue::new(&mut a.from)
+                            .prefix("from ")
+                            .suffix(" mm")
+                            .speed(0.5),
+                    );
+                    ui.add(
+                        egui::DragValue::new(&mut a.to)
+                            .prefix("to ")
+                            .suffix(" mm")
+                            .speed(0.5),
+                    );
+                });
+            });
+    }
+
+    fn phase_controls(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Evaluation plane (phase space)")
+            .default_open(true)
+            .show(ui, |ui| {
+                let Some(model) = self.derived.model.as_ref() else {
+                    return;
+                };
+                let pw = model.planes.p_w.z.finite();
+                let qw = model.planes.q_w.z.finite();
+                let ph = &mut self.state.phase;
+                ui.horizontal(|ui| {
+                    ui.label("plane");
+                    ui.radio_value(&mut ph.plane, PlaneChoice::Pw, "P_W");
+                    ui.radio_value(&mut ph.plane, PlaneChoice::Qw, "Q_W");
+                    ui.radio_value(&mut ph.plane, PlaneChoice::Custom, "custom");
+                });
+                // The slider shows the plane in use; moving it snaps to P_W / Q_W.
+                let mut z = match ph.plane {
+                    PlaneChoice::Pw => pw.unwrap_or(ph.z),
+                    PlaneChoice::Qw => qw.unwrap_or(ph.z),
+                    PlaneChoice::Custom => ph.z,
+                };
+                let pts: Vec<f64> = [
+                    pw,
+                    qw,
+                    Some(model.front_principal_plane()),
+                    Some(-model.spec.mla.sensor_distance),
+                ]
+                .into_iter()
+                .flatten()
+                .filter(|v| v.is_finite())
+                .collect();
+                let lo = pts.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = pts.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let pad = (hi - lo).abs().max(1.0) * 0.5;
+                let range = (lo - pad)..=(hi + pad);
+                let resp = ui.add(
+                    egui::Slider::new(&mut z, range)
+                        .text("evaluation plane z")
+                        .suffix(" mm")
+                        .clamping(SliderClamping::Never),
+                );
+                if resp.changed() {
+                    let snap = 0.01 * (hi - lo + 2.0 * pad);
+                    ph.plane = snap_plane(z, pw, qw, snap);
+                    ph.z = z;
+                }
+                ui.checkbox(&mut ph.auto_fit, "refit on change");
+                if ph.auto_fit && resp.changed() {
+                    ph.zoom = 1.0;
+                    ph.pan = [0.0, 0.0];
+                }
+                if ui.small_button("reset zoom").clicked() {
+                    ph.zoom = 1.0;
+                    ph.pan = [0.0, 0.0];
+                }
+            });
+    }
+
+    fn files(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Files")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    let l = ui.label("config");
+                    ui.text_edit_singleline(&mut self.state.config_path)
+                        .labelled_by(l.id);
+                });
+                ui.horizontal(|ui| {
+                    if ui.button("load").clicked() {
+                        let p = PathBuf::from(self.state.config_path.clone());
+                        self.load_file(&p);
+                    }
+                    if ui.button("save").clicked() {
+                        let p = PathBuf::from(self.state.config_path.clone());
+                        self.save_file(&p);
+                    }
+                });
+                ui.label(RichText::new("or drop a .toml / .json file on the window").small());
+                ui.horizontal(|ui| {
+                    let l = ui.label("export");
+                    ui.text_edit_singleline(&mut self.state.export_path)
+                        .labelled_by(l.id);
+                });
+                ui.horizontal(|ui| {
+                    if ui.button("export PNG").clicked() {
+                        self.export_png(ui.ctx());
+                    }
+                    if ui.button("export CSV").clicked() {
+                        let stem = self.state.export_path.clone();
+                        self.export_csv(&stem);
+                    }
+                });
+            });
+    }
+
+    /// Asks the integration for a screenshot and saves the view's part of
+    /// it as `stem.png` when it arrives.
+    pub fn export_png(&mut self, ctx: &egui::Context) {
+        let path = PathBuf::from(format!("{}.png", self.state.export_path));
+        let ppp = ctx.pixels_per_point();
+        let rect = self.view_rect.map(|r| r * ppp);
+        let pending = self.pending.clone();
+        ctx.request_screenshot(move |img| {
+            let msg = crate::export::save_color_image(&img, rect, &path)
+                .map(|()| (true, format!("wrote {}", path.display())))
+                .unwrap_or_else(|e| (false, format!("PNG export failed: {e}")));
+            if let Ok(mut p) = pending.lock() {
+                p.push(msg);
+            }
+        });
+        self.status = Some((true, "taking a screenshot…".into()));
+    }
+}
+
+fn plane_text(p: eca_core::eca::PlaneInfo) -> String {
+    match p.z {
+        eca_core::PlaneZ::Finite(z) => format!("{} ({})", views::fmt_len(z), p.class_str()),
+        eca_core::PlaneZ::Infinity => "at ∞".into(),
+    }
+}
+
+/// The plane choice for a slider value `z`: P_W or Q_W when within `snap`.
+pub fn snap_plane(z: f64, pw: Option<f64>, qw: Option<f64>, snap: f64) -> PlaneChoice {
+    let near = |p: Option<f64>| p.is_some_and(|p| (z - p).abs() <= snap);
+    if near(pw) {
+        PlaneChoice::Pw
+    } else if near(qw) {
+        PlaneChoice::Qw
+    } else {
+        PlaneChoice::Custom
+    }
+}
+
+/// A positive length: logarithmic slider over two decades around the
+/// reference value, and a numeric field that takes any value.
+fn length(ui: &mut egui::Ui, label: &str, v: &mut f64, reference: f64) {
+    let r = if reference.is_finite() && reference > 0.0 {
+        reference
+    } else {
+        1.0
+    };
+    ui.add(
+        egui::Slider::new(v, (r / 20.0)..=(r * 20.0))
+            .logarithmic(true)
+            .text(label)
+            .suffix(" mm")
+            .clamping(SliderClamping::Never),
+    );
+}
+
+fn signed(ui: &mut egui::Ui, label: &str, v: &mut f64, range: RangeInclusive<f64>) {
+    ui.add(
+        egui::Slider::new(v, range)
+            .text(label)
+            .suffix(" mm")
+            .clamping(SliderClamping::Never),
+    );
+}
+
+fn count(ui: &mut egui::Ui, label: &str, v: &mut i64, reference: i64) {
+    let hi = (reference.max(1) * 4).max(16);
+    ui.add(
+        egui::Slider::new(v, 1..=hi)
+            .logarithmic(true)
+            .text(label)
+            .clamping(SliderClamping::Never),
+    );
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or_else(|| Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(|e| e.to_string())?;
+    std::io::Write::write_all(&mut tmp, bytes).map_err(|e| e.to_string())?;
+    tmp.persist(path).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+impl eframe::App for ExplorerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.ui_root(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.state);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapping() {
+        assert_eq!(
+            snap_plane(99.5, Some(100.0), Some(300.0), 1.0),
+            PlaneChoice::Pw
+        );
+        assert_eq!(
+            snap_plane(299.5, Some(100.0), None, 1.0),
+            PlaneChoice::Custom
+        );
+        assert_eq!(
+            snap_plane(299.5, Some(100.0), Some(300.0), 1.0),
+            PlaneChoice::Qw
+        );
+    }
+
+    #[test]
+    fn an_invalid_design_keeps_the_last_model() {
+        let mut app = ExplorerApp::new(State::default(), None);
+        assert!(app.model().is_some());
+        app.state.spec.mla.lenses = 0;
+        app.derived.update_model(&app.state);
+        assert!(
+            app.derived
+                .error
+                .as_deref()
+                .is_some_and(|e| e.contains("mla.lenses"))
+        );
+        assert_eq!(app.model().map(|m| m.len()), Some(273));
+        app.state.spec.mla.lenses = 273;
+        app.derived.update_model(&app.state);
+        assert!(app.derived.error.is_none());
+    }
+
+    #[test]
+    fn the_animation_moves_the_main_lens_and_reuses_the_model() {
+        let mut app = ExplorerApp::new(State::default(), None);
+        app.state.animation.playing = true;
+        let before = app.state.spec.main_lens.as_ref().map(|m| m.position);
+        app.step_animation(0.1);
+        app.derived.update_model(&app.state);
+        let after = app.model().and_then(|m| m.main_lens_position());
+        assert_ne!(before, after);
+        assert_eq!(app.derived.rebuilds, 2);
+    }
+}

@@ -1,0 +1,224 @@
+//! The command line of `eca-viz`: arguments → initial state → window,
+//! headless screenshot or frame-time benchmark.
+
+use std::path::PathBuf;
+
+use clap::Parser;
+
+use crate::app::ExplorerApp;
+use crate::headless::Headless;
+use crate::state::{State, View};
+
+/// `eca-viz`: the desktop explorer of Equivalent Camera Arrays.
+#[derive(Clone, Debug, Parser)]
+#[command(name = "eca-viz", version, about)]
+pub struct Args {
+    /// Start from an embedded preset (e.g. bishop-focused).
+    #[arg(long, conflicts_with = "config")]
+    pub preset: Option<String>,
+    /// Start from a TOML or JSON config file.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override a parameter, `section.key=value` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// The view to show: layout, phase-space or plots.
+    #[arg(long, value_parser = parse_view)]
+    pub view: Option<View>,
+    /// Render the view offscreen to this PNG and exit (no window).
+    #[arg(long, value_name = "PNG")]
+    pub screenshot: Option<PathBuf>,
+    /// Image size for --screenshot and --benchmark, `WxH` (default 1280x800).
+    #[arg(long, value_parser = parse_size, value_name = "WxH")]
+    pub size: Option<(u32, u32)>,
+    /// Highlight this virtual camera.
+    #[arg(long, value_name = "INDEX")]
+    pub select: Option<u32>,
+    /// Start with the main-lens animation playing.
+    #[arg(long)]
+    pub play: bool,
+    /// Measure N headless frames with the main lens animating and print the
+    /// mean and 99th-percentile frame time.
+    #[arg(long, value_name = "FRAMES")]
+    pub benchmark: Option<usize>,
+    /// Window mode: save a screenshot of the real window after --frames
+    /// frames, then close (smoke test under Xvfb).
+    #[arg(long, value_name = "PNG", hide = true)]
+    pub window_screenshot: Option<PathBuf>,
+    /// Frames before --window-screenshot.
+    #[arg(long, default_value_t = 5, hide = true)]
+    pub frames: u32,
+}
+
+fn parse_view(s: &str) -> Result<View, String> {
+    View::parse(s).ok_or_else(|| format!("unknown view `{s}`; allowed: layout, phase-space, plots"))
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("size `{s}` is not WxH (e.g. 1280x800)");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(format!(
+            "size `{s}` is out of range: allowed 16..=8192 on each side"
+        ));
+    }
+    Ok((w, h))
+}
+
+/// Applies the arguments to `base`: a new design (preset or file, then the
+/// overrides), the view, the selection, the animation.
+pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
+    let source = match (&args.preset, &args.config) {
+        (Some(p), _) => Some(eca_cli::config::load_preset(p).map(|(s, _)| (s, p.clone()))),
+        (None, Some(f)) => Some(eca_cli::config::load_file(f).map(|(s, _)| (s, String::new()))),
+        (None, None) => None,
+    };
+    if let Some(r) = source {
+        let (spec, preset) = r.map_err(|e| e.message().to_owned())?;
+        let keep = base.clone();
+        base = State::for_spec(spec, &preset);
+        base.view = keep.view;
+        base.config_path = keep.config_path;
+        base.export_path = keep.export_path;
+        if let Some(f) = &args.config {
+            base.config_path = f.display().to_string();
+        }
+    }
+    for s in &args.sets {
+        eca_cli::config::apply_set(&mut base.spec, s).map_err(|e| e.message().to_owned())?;
+    }
+    if !args.sets.is_empty() {
+        base.layout.needs_fit = true;
+    }
+    if let Some(v) = args.view {
+        base.view = v;
+    }
+    if let Some(i) = args.select {
+        base.selected_camera = Some(i);
+    }
+    if args.play {
+        base.animation.playing = true;
+    }
+    Ok(base)
+}
+
+fn size(args: &Args) -> (u32, u32) {
+    args.size.unwrap_or((1280, 800))
+}
+
+/// Renders the screenshot of `args` offscreen.
+pub fn screenshot(args: &Args, path: &std::path::Path) -> anyhow::Result<()> {
+    let state = apply(args, State::default()).map_err(anyhow::Error::msg)?;
+    let (w, h) = size(args);
+    let mut hl = Headless::new(w, h)?;
+    let mut app = ExplorerApp::new(state, Some(&hl.render_state));
+    let img = hl.screenshot(&mut app, 4)?;
+    if let Some(e) = &app.derived.error {
+        eprintln!("eca-viz: warning: invalid design: {e}");
+    }
+    img.save(path)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    Ok(())
+}
+
+/// Runs the frame-time benchmark and prints the result.
+pub fn benchmark(args: &Args, frames: usize) -> anyhow::Result<()> {
+    let mut state = apply(args, State::default()).map_err(anyhow::Error::msg)?;
+    state.animation.playing = true;
+    let (w, h) = size(args);
+    let mut hl = Headless::new(w, h)?;
+    let mut app = ExplorerApp::new(state, Some(&hl.render_state));
+    let stats = hl.benchmark(&mut app, 10, frames.max(1))?;
+    println!(
+        "view={} size={w}x{h} frames={} mean_ms={:.2} p99_ms={:.2} max_ms={:.2} rebuilds={} adapter={}",
+        app.state.view.as_str(),
+        stats.frames,
+        stats.mean,
+        stats.p99,
+        stats.max,
+        app.derived.rebuilds,
+        hl.adapter_info()
+    );
+    Ok(())
+}
+
+/// Opens the window.
+pub fn window(args: &Args) -> anyhow::Result<()> {
+    // Check the arguments before opening anything.
+    let fallback = apply(args, State::default()).map_err(anyhow::Error::msg)?;
+    let (w, h) = size(args);
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_title("ECA explorer")
+            .with_inner_size([w as f32, h as f32])
+            .with_drag_and_drop(true),
+        ..Default::default()
+    };
+    let args2 = args.clone();
+    eframe::run_native(
+        "eca-viz",
+        options,
+        Box::new(move |cc| {
+            let persisted = cc
+                .storage
+                .and_then(|s| eframe::get_value::<State>(s, eframe::APP_KEY));
+            let state = match persisted {
+                Some(p) => apply(&args2, p).unwrap_or(fallback),
+                None => fallback,
+            };
+            let mut app = ExplorerApp::from_creation_context(cc, Some(state));
+            if let Some(p) = &args2.window_screenshot {
+                app.auto_screenshot(p.clone(), args2.frames);
+            }
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("cannot open the window: {e}"))
+}
+
+/// Runs the command line.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(n) = args.benchmark {
+        return benchmark(&args, n);
+    }
+    if let Some(p) = args.screenshot.clone() {
+        return screenshot(&args, &p);
+    }
+    window(&args)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(v: &[&str]) -> Args {
+        Args::parse_from(std::iter::once("eca-viz").chain(v.iter().copied()))
+    }
+
+    #[test]
+    fn arguments_build_the_state() {
+        let s = apply(
+            &args(&[
+                "--preset",
+                "bishop-afocal",
+                "--view",
+                "plots",
+                "--set",
+                "main_lens.position=120",
+            ]),
+            State::default(),
+        )
+        .unwrap();
+        assert_eq!(s.view, View::Plots);
+        assert_eq!(s.preset, "bishop-afocal");
+        assert_eq!(s.spec.main_lens.as_ref().map(|m| m.position), Some(120.0));
+        let e = apply(&args(&["--preset", "bishop-focussed"]), State::default()).unwrap_err();
+        assert!(e.contains("bishop-focused"), "{e}");
+        assert!(Args::try_parse_from(["eca-viz", "--size", "10x10"]).is_err());
+        assert!(Args::try_parse_from(["eca-viz", "--view", "map"]).is_err());
+        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+    }
+}

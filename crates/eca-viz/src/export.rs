@@ -1,0 +1,197 @@
+//! Export of the current view: its data as CSV (one value per cell, units in
+//! the header, `inf` for infinities, empty for undefined), and its pixels as
+//! PNG.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use eca_core::homogeneous::Position;
+use eca_core::{ExtReal, PlaneZ};
+
+use crate::app::ExplorerApp;
+use crate::state::View;
+
+/// A number for CSV: Rust's shortest round-trip form, `inf`/`-inf`, and an
+/// empty cell for NaN (which the core never produces).
+pub fn num(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else if v == f64::INFINITY {
+        "inf".into()
+    } else if v == f64::NEG_INFINITY {
+        "-inf".into()
+    } else {
+        format!("{v}")
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(num).unwrap_or_default()
+}
+
+fn ext(v: ExtReal) -> String {
+    num(v.to_f64())
+}
+
+/// The per-camera table of the layout view.
+pub fn cameras_csv(app: &ExplorerApp) -> Result<String, String> {
+    let m = app.model().ok_or("no valid design")?;
+    let mut s = String::from(
+        "camera,center_x_mm,center_z_mm,center_slope,sensor_z_mm,sensor_center_x_mm,\
+         sensor_min_x_mm,sensor_max_x_mm,aperture_pitch_mm,pixel_pitch_mm,pixels,\
+         view_direction_deg,angle_of_view_deg,dof_near_z_mm,dof_far_z_mm,dof_mm,dof_status\n",
+    );
+    for i in 0..m.len().min(crate::model::MAX_CACHED_CAMERAS) {
+        let Some(c) = m.camera(i) else { continue };
+        let (cx, cz, cs) = match c.centre {
+            Position::Finite { x, z } => (num(x), num(z), String::new()),
+            Position::AtInfinity { slope } => (String::new(), "inf".into(), num(slope)),
+        };
+        let sz = match c.sensor.plane {
+            PlaneZ::Finite(z) => num(z),
+            PlaneZ::Infinity => "inf".into(),
+        };
+        let d = c.depth_of_field;
+        let _ = writeln!(
+            s,
+            "{},{cx},{cz},{cs},{sz},{},{},{},{},{},{},{},{},{},{},{},{}",
+            c.index,
+            num(c.sensor.centre),
+            num(c.sensor.min),
+            num(c.sensor.max),
+            num(c.aperture_pitch),
+            num(c.sensor.pixel_pitch),
+            c.sensor.pixels,
+            num(c.view_direction.to_degrees()),
+            num(c.angle_of_view.to_degrees()),
+            ext(d.near),
+            ext(d.far),
+            ext(d.total),
+            d.status.as_str()
+        );
+    }
+    Ok(s)
+}
+
+/// The phase-space cells at the current evaluation plane.
+pub fn cells_csv(app: &ExplorerApp) -> Result<String, String> {
+    let ((_, zbits), cells) = app
+        .derived
+        .cells
+        .as_ref()
+        .ok_or("no phase space computed")?;
+    let mut s = format!(
+        "# evaluation plane z = {} mm{}\ncamera,element,u0_mm,s0,u1_mm,s1,u2_mm,s2,u3_mm,s3\n",
+        num(f64::from_bits(*zbits)),
+        if cells.per_camera {
+            " (one outline per camera)"
+        } else {
+            ""
+        }
+    );
+    for c in &cells.cells {
+        let _ = write!(s, "{},{}", c.camera, c.element);
+        for (u, v) in c.corners {
+            let _ = write!(s, ",{},{}", num(u), num(v));
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// The on-axis table of the plots view.
+pub fn axis_csv(app: &ExplorerApp) -> Result<String, String> {
+    let (_, a) = app.derived.axis.as_ref().ok_or("no axis curves computed")?;
+    let mut s = String::from(
+        "z_mm,cameras_seeing,baseline_mm,baseline_theory_mm,trans_accuracy_mm,\
+         trans_accuracy_theory_mm,long_accuracy_mm,long_accuracy_theory_mm\n",
+    );
+    for k in 0..a.baseline.len() {
+        let z = a.baseline[k].0;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{}",
+            num(z),
+            a.seeing.get(k).map_or(0, |v| v.1),
+            opt(a.baseline[k].1),
+            opt(a.baseline_theory.get(k).and_then(|v| v.1)),
+            opt(a.trans.get(k).and_then(|v| v.1)),
+            opt(a.trans_theory.get(k).and_then(|v| v.1)),
+            opt(a.long.get(k).and_then(|v| v.1)),
+            opt(a.long_theory.get(k).and_then(|v| v.1)),
+        );
+    }
+    Ok(s)
+}
+
+/// The main-lens sweep of the plots view (one row per position and camera).
+pub fn sweep_csv(app: &ExplorerApp) -> Result<String, String> {
+    let (_, w) = app.derived.sweep.as_ref().ok_or("no sweep computed")?;
+    let mut s = String::from(
+        "main_lens_position_mm,camera,view_direction_deg,angle_of_view_deg,\
+         dof_near_from_sensor_mm,dof_far_from_sensor_mm\n",
+    );
+    for (j, &cam) in w.cameras.iter().enumerate() {
+        for (k, &(h, vd)) in w.view_direction[j].iter().enumerate() {
+            let aov = w.angle_of_view[j].get(k).and_then(|v| v.1);
+            let near = w.dof_near.get(k).and_then(|v| v.1);
+            let far = w.dof_far.get(k).and_then(|v| v.1);
+            let _ = writeln!(
+                s,
+                "{},{cam},{},{},{},{}",
+                num(h),
+                opt(vd),
+                opt(aov),
+                opt(near),
+                opt(far)
+            );
+        }
+    }
+    Ok(s)
+}
+
+/// Writes the current view's data; returns the files written.
+pub fn write_view_csv(app: &ExplorerApp, stem: &str) -> Result<Vec<String>, String> {
+    let mut files = Vec::new();
+    let mut write = |path: String, text: String| -> Result<(), String> {
+        std::fs::write(&path, text).map_err(|e| format!("{path}: {e}"))?;
+        files.push(path);
+        Ok(())
+    };
+    match app.state.view {
+        View::Layout => write(format!("{stem}.csv"), cameras_csv(app)?)?,
+        View::PhaseSpace => write(format!("{stem}.csv"), cells_csv(app)?)?,
+        View::Plots => {
+            write(format!("{stem}.csv"), axis_csv(app)?)?;
+            write(format!("{stem}-sweep.csv"), sweep_csv(app)?)?;
+        }
+    }
+    Ok(files)
+}
+
+/// Saves `img` (a window screenshot) as PNG, cropped to `rect` (points)
+/// when given.
+pub fn save_color_image(
+    img: &egui::ColorImage,
+    rect: Option<egui::Rect>,
+    path: &Path,
+) -> Result<(), String> {
+    let [w, h] = img.size;
+    let mut rgba = Vec::with_capacity(w * h * 4);
+    for p in &img.pixels {
+        rgba.extend_from_slice(&p.to_array());
+    }
+    let full = image::RgbaImage::from_raw(w as u32, h as u32, rgba).ok_or("bad screenshot size")?;
+    let out = match rect {
+        Some(r) => {
+            // The screenshot is in physical pixels; estimate the scale from
+            // the image and the rect's coordinate space.
+            let (x, y) = (r.left().max(0.0) as u32, r.top().max(0.0) as u32);
+            let cw = (r.width().max(1.0) as u32).min((w as u32).saturating_sub(x));
+            let ch = (r.height().max(1.0) as u32).min((h as u32).saturating_sub(y));
+            image::imageops::crop_imm(&full, x, y, cw.max(1), ch.max(1)).to_image()
+        }
+        None => full,
+    };
+    out.save(path).map_err(|e| e.to_string())
+}

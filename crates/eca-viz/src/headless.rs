@@ -1,0 +1,364 @@
+//! The headless renderer: runs the explorer's egui UI offscreen and renders
+//! it through egui-wgpu — the same renderer, the same UI code and the same
+//! custom phase-space pipeline as the window — into a texture that is read
+//! back as an RGBA image. A software adapter (Mesa lavapipe or llvmpipe) is
+//! enough.
+
+use std::time::Instant;
+
+use eframe::egui_wgpu::{self, wgpu};
+
+use crate::app::ExplorerApp;
+
+/// Why headless rendering failed.
+#[derive(Debug)]
+pub enum HeadlessError {
+    /// No graphics adapter could be created.
+    NoAdapter(String),
+    /// Rendering or reading back failed.
+    Render(String),
+}
+
+impl std::fmt::Display for HeadlessError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HeadlessError::NoAdapter(e) => write!(
+                f,
+                "no graphics adapter found ({e}); install a software renderer, e.g. \
+                 `apt-get install mesa-vulkan-drivers libvulkan1` (lavapipe) or \
+                 `libegl-mesa0 libgl1-mesa-dri` (llvmpipe), or set WGPU_BACKEND=vulkan|gl"
+            ),
+            HeadlessError::Render(e) => write!(f, "headless rendering failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for HeadlessError {}
+
+/// An offscreen egui + wgpu renderer of a fixed size.
+pub struct Headless {
+    /// The render state (device, queue, egui renderer with the phase-space
+    /// pipeline registered).
+    pub render_state: egui_wgpu::RenderState,
+    ctx: egui::Context,
+    size: [u32; 2],
+    time: f64,
+    texture: wgpu::Texture,
+}
+
+/// The wgpu setup: no display, software adapters preferred (deterministic
+/// output on machines with a GPU too), backends from `WGPU_BACKEND`.
+fn setup() -> egui_wgpu::WgpuSetup {
+    let mut create = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    create
+        .instance_descriptor
+        .backends
+        .remove(wgpu::Backends::BROWSER_WEBGPU);
+    create.native_adapter_selector = Some(std::sync::Arc::new(|adapters, _surface| {
+        let mut all: Vec<&wgpu::Adapter> = adapters.iter().collect();
+        all.sort_by_key(|a| {
+            let info = a.get_info();
+            let device = match info.device_type {
+                wgpu::DeviceType::Cpu => 0,
+                wgpu::DeviceType::DiscreteGpu => 1,
+                _ => 2,
+            };
+            let backend = match info.backend {
+                wgpu::Backend::Vulkan => 0,
+                wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
+                wgpu::Backend::Gl => 2,
+                _ => 3,
+            };
+            (device, backend)
+        });
+        all.first()
+            .map(|a| (*a).clone())
+            .ok_or_else(|| "no adapter for the enabled backends".to_owned())
+    }));
+    egui_wgpu::WgpuSetup::CreateNew(create)
+}
+
+fn target(device: &wgpu::Device, format: wgpu::TextureFormat, size: [u32; 2]) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("eca-viz headless target"),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+impl Headless {
+    /// Creates the renderer for images of `width × height` pixels (each
+    /// 16..=8192).
+    pub fn new(width: u32, height: u32) -> Result<Headless, HeadlessError> {
+        if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
+            return Err(HeadlessError::Render(format!(
+                "size {width}x{height} is out of range: allowed 16..=8192 on each side"
+            )));
+        }
+        let setup = setup();
+        let config = egui_wgpu::WgpuConfiguration {
+            wgpu_setup: setup.clone(),
+            ..Default::default()
+        };
+        let render_state = pollster::block_on(async {
+            let instance = setup.new_instance().await;
+            egui_wgpu::RenderState::create(
+                &config,
+                &instance,
+                None,
+                egui_wgpu::RendererOptions::PREDICTABLE,
+            )
+            .await
+        })
+        .map_err(|e| HeadlessError::NoAdapter(e.to_string()))?;
+        crate::gpu::register(&render_state);
+        let ctx = egui::Context::default();
+        ctx.all_styles_mut(|s| {
+            s.animation_time = 0.0;
+            s.visuals.text_cursor.blink = false;
+        });
+        let texture = target(
+            &render_state.device,
+            render_state.target_format,
+            [width, height],
+        );
+        Ok(Headless {
+            render_state,
+            ctx,
+            size: [width, height],
+            time: 0.0,
+            texture,
+        })
+    }
+
+    /// The adapter in use, in words.
+    pub fn adapter_info(&self) -> String {
+        let i = self.render_state.adapter.get_info();
+        format!("{} ({:?}, {})", i.name, i.backend, i.driver_info)
+    }
+
+    /// Runs one egui pass of `app` advancing the clock by `dt` seconds, and
+    /// renders it (waiting for the GPU).
+    pub fn frame(&mut self, app: &mut ExplorerApp, dt: f64) -> Result<(), HeadlessError> {
+        self.time += dt;
+        let mut input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(self.size[0] as f32, self.size[1] as f32),
+            )),
+            time: Some(self.time),
+            predicted_dt: dt as f32,
+            ..Default::default()
+        };
+        if let Some(v) = input.viewports.get_mut(&egui::ViewportId::ROOT) {
+            v.native_pixels_per_point = Some(1.0);
+        }
+        let output = self.ctx.run_ui(input, |ui| app.ui_root(ui));
+        self.render(output)
+    }
+
+    fn render(&mut self, mut output: egui::FullOutput) -> Result<(), HeadlessError> {
+        let rs = &self.render_state;
+        let ppp = output.pixels_per_point;
+        let mut renderer = rs.renderer.write();
+        let mut textures = std::mem::take(&mut output.textures_delta);
+        // Sorted, so that the upload order does not depend on hashing.
+        let mut set: Vec<_> = textures.set.drain().collect();
+        set.sort_by_key(|(id, _)| *id);
+        for (id, deltas) in set {
+            for delta in &deltas {
+                renderer.update_texture(&rs.device, &rs.queue, id, delta);
+            }
+        }
+        let free: Vec<egui::TextureId> = textures.free.drain().collect();
+        let jobs = self.ctx.tessellate(output.shapes, ppp);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: self.size,
+            pixels_per_point: ppp,
+        };
+        let mut encoder = rs
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("eca-viz headless"),
+            });
+        let user = renderer.update_buffers(&rs.device, &rs.queue, &mut encoder, &jobs, &screen);
+        let view = self
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("eca-viz headless"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &view,
+                        resolve_target: None,
+                        depth_slice: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    ..Default::default()
+                })
+                .forget_lifetime();
+            renderer.render(&mut pass, &jobs, &screen);
+        }
+        rs.queue
+            .submit(user.into_iter().chain(std::iter::once(encoder.finish())));
+        for id in &free {
+            renderer.free_texture(id);
+        }
+        drop(renderer);
+        rs.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Reads the last rendered frame back as an RGBA image.
+    pub fn read_image(&self) -> Result<image::RgbaImage, HeadlessError> {
+        let rs = &self.render_state;
+        let [w, h] = self.size;
+        let unpadded = (w * 4) as usize;
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+        let padded = unpadded.div_ceil(align) * align;
+        let buffer = rs.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("eca-viz readback"),
+            size: (padded * h as usize) as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = rs
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("eca-viz readback"),
+            });
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded as u32),
+                    rows_per_image: None,
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        rs.queue.submit(std::iter::once(encoder.finish()));
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        rs.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| HeadlessError::Render(e.to_string()))?
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| HeadlessError::Render(e.to_string()))?;
+        let mut pixels = Vec::with_capacity(unpadded * h as usize);
+        for row in data.chunks_exact(padded) {
+            pixels.extend_from_slice(&row[..unpadded]);
+        }
+        drop(data);
+        buffer.unmap();
+        if matches!(
+            rs.target_format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        ) {
+            for p in pixels.chunks_exact_mut(4) {
+                p.swap(0, 2);
+            }
+        }
+        image::RgbaImage::from_raw(w, h, pixels)
+            .ok_or_else(|| HeadlessError::Render("read-back size mismatch".into()))
+    }
+
+    /// Renders `app` after `frames` passes (layout settles in two or three)
+    /// and returns the image.
+    pub fn screenshot(
+        &mut self,
+        app: &mut ExplorerApp,
+        frames: usize,
+    ) -> Result<image::RgbaImage, HeadlessError> {
+        for _ in 0..frames.max(1) {
+            self.frame(app, 1.0 / 60.0)?;
+        }
+        self.read_image()
+    }
+
+    /// Frame-time statistics of `frames` frames of `app` at 60 Hz steps
+    /// (each frame: the egui pass, tessellation, rendering and waiting for
+    /// the GPU), after `warmup` frames.
+    pub fn benchmark(
+        &mut self,
+        app: &mut ExplorerApp,
+        warmup: usize,
+        frames: usize,
+    ) -> Result<FrameStats, HeadlessError> {
+        for _ in 0..warmup {
+            self.frame(app, 1.0 / 60.0)?;
+        }
+        let mut times = Vec::with_capacity(frames);
+        for _ in 0..frames {
+            let t = Instant::now();
+            self.frame(app, 1.0 / 60.0)?;
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+        Ok(FrameStats::from_ms(times))
+    }
+}
+
+/// Frame times (ms).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameStats {
+    /// Frames measured.
+    pub frames: usize,
+    /// Mean (ms).
+    pub mean: f64,
+    /// 99th percentile (ms).
+    pub p99: f64,
+    /// Largest (ms).
+    pub max: f64,
+}
+
+impl FrameStats {
+    /// Statistics of a list of frame times in ms.
+    pub fn from_ms(mut t: Vec<f64>) -> FrameStats {
+        t.sort_by(f64::total_cmp);
+        let n = t.len();
+        let mean = if n == 0 {
+            0.0
+        } else {
+            t.iter().sum::<f64>() / n as f64
+        };
+        let p99 = if n == 0 {
+            0.0
+        } else {
+            t[((n as f64 * 0.99).ceil() as usize).clamp(1, n) - 1]
+        };
+        FrameStats {
+            frames: n,
+            mean,
+            p99,
+            max: t.last().copied().unwrap_or(0.0),
+        }
+    }
+}

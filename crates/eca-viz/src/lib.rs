@@ -1,0 +1,29 @@
+//! # eca-viz: the desktop explorer of Equivalent Camera Arrays
+//!
+//! An eframe app (wgpu renderer) that shows a light-field camera and its
+//! ECA (Mignard-Debise, Restrepo, Ihrke, IEEE TCI 2017) in three views — the
+//! optical layout (Fig. 6), the phase space (Fig. 7, drawn by a custom
+//! instanced wgpu pipeline) and the property plots (Figs. 8–12) — while the
+//! main lens moves. The same UI renders headlessly (offscreen wgpu, a
+//! software adapter is fine) for figures and tests.
+//!
+//! Architecture (three separate things):
+//! * [`state`] — what the user chose (serde, persisted);
+//! * [`model`] — what is derived from it (the ECA, its field, cells,
+//!   curves), recomputed only when the state it depends on changes;
+//! * [`gpu`] — GPU resources, built once per renderer.
+//!
+//! Views ([`views`]) draw the derived model; [`app`] ties them together;
+//! [`headless`] renders the app offscreen.
+
+pub mod app;
+pub mod cli;
+pub mod export;
+pub mod gpu;
+pub mod headless;
+pub mod model;
+pub mod state;
+pub mod views;
+
+pub use app::ExplorerApp;
+pub use state::{State, View};

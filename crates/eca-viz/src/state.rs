@@ -1,0 +1,393 @@
+//! The saved state of the explorer: everything the user chose, and nothing
+//! derived from it. It is plain serde data (`#[serde(default)]` everywhere,
+//! so a state saved by an older build still loads) and is persisted between
+//! runs by eframe.
+
+use eca_core::CameraSpec;
+use serde::{Deserialize, Serialize};
+
+/// Which view the central panel shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum View {
+    /// The optical layout of the camera and its ECA (paper Fig. 6).
+    #[default]
+    Layout,
+    /// The phase space of the two-aperture elements (paper Fig. 7).
+    PhaseSpace,
+    /// The property plots (paper Figs. 8–12).
+    Plots,
+}
+
+impl View {
+    /// Every view, in tab order.
+    pub const ALL: [View; 3] = [View::Layout, View::PhaseSpace, View::Plots];
+
+    /// The name used on the command line (`--view`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            View::Layout => "layout",
+            View::PhaseSpace => "phase-space",
+            View::Plots => "plots",
+        }
+    }
+
+    /// The title shown on the tab.
+    pub fn title(self) -> &'static str {
+        match self {
+            View::Layout => "Layout",
+            View::PhaseSpace => "Phase space",
+            View::Plots => "Plots",
+        }
+    }
+
+    /// Parses a `--view` name.
+    pub fn parse(name: &str) -> Option<View> {
+        View::ALL.into_iter().find(|v| v.as_str() == name)
+    }
+}
+
+/// What the main-lens animation does at the end of its range.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LoopMode {
+    /// Back and forth between the ends.
+    #[default]
+    PingPong,
+    /// Jump back to the start.
+    Loop,
+    /// Stop at the end.
+    Once,
+}
+
+impl LoopMode {
+    /// Every mode.
+    pub const ALL: [LoopMode; 3] = [LoopMode::PingPong, LoopMode::Loop, LoopMode::Once];
+
+    /// Name shown in the panel.
+    pub fn label(self) -> &'static str {
+        match self {
+            LoopMode::PingPong => "ping-pong",
+            LoopMode::Loop => "loop",
+            LoopMode::Once => "once",
+        }
+    }
+}
+
+/// The main-lens animation: `main_lens.position` (`H_z`) sweeps a range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Animation {
+    /// Whether the main lens is moving.
+    pub playing: bool,
+    /// Speed (mm of `H_z` per second).
+    pub speed: f64,
+    /// Start of the range (mm).
+    pub from: f64,
+    /// End of the range (mm).
+    pub to: f64,
+    /// What happens at the ends.
+    pub mode: LoopMode,
+    /// Current direction (true: toward `to`).
+    pub forward: bool,
+}
+
+impl Default for Animation {
+    fn default() -> Self {
+        Animation::for_focal_length(80.0)
+    }
+}
+
+impl Animation {
+    /// A range that brackets the interesting positions of a main lens of
+    /// focal length `f` (both Table II columns): `[0.6 f, 2.5 f]`.
+    pub fn for_focal_length(f: f64) -> Animation {
+        let f = if f.is_finite() && f > 0.0 { f } else { 80.0 };
+        Animation {
+            playing: false,
+            speed: 0.25 * f,
+            from: 0.6 * f,
+            to: 2.5 * f,
+            mode: LoopMode::PingPong,
+            forward: true,
+        }
+    }
+
+    /// Advances `position` by `dt` seconds; returns the new position, or
+    /// `None` when the range is unusable (not finite or empty), which stops
+    /// the animation.
+    pub fn step(&mut self, position: f64, dt: f64) -> Option<f64> {
+        let (lo, hi) = (self.from.min(self.to), self.from.max(self.to));
+        if !(lo.is_finite() && hi.is_finite() && hi > lo && self.speed.is_finite()) {
+            self.playing = false;
+            return None;
+        }
+        let dt = if dt.is_finite() {
+            dt.clamp(0.0, 0.25)
+        } else {
+            0.0
+        };
+        let dir = if self.forward { 1.0 } else { -1.0 };
+        let mut p = position.clamp(lo, hi) + dir * self.speed.abs() * dt;
+        match self.mode {
+            LoopMode::PingPong => {
+                if p > hi {
+                    p = hi - (p - hi).min(hi - lo);
+                    self.forward = false;
+                } else if p < lo {
+                    p = lo + (lo - p).min(hi - lo);
+                    self.forward = true;
+                }
+            }
+            LoopMode::Loop => {
+                if p > hi {
+                    p = lo;
+                } else if p < lo {
+                    p = hi;
+                }
+            }
+            LoopMode::Once => {
+                if p >= hi || p <= lo {
+                    p = p.clamp(lo, hi);
+                    self.playing = false;
+                }
+            }
+        }
+        Some(p)
+    }
+}
+
+/// Which plane the phase space is evaluated at.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlaneChoice {
+    /// The micro-lens image plane P_W (follows the main lens).
+    #[default]
+    Pw,
+    /// The pixel image plane Q_W (follows the main lens).
+    Qw,
+    /// A fixed `z` (mm).
+    Custom,
+}
+
+/// Settings of the phase-space view.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PhaseSettings {
+    /// Which plane.
+    pub plane: PlaneChoice,
+    /// The evaluation plane's `z` when [`PlaneChoice::Custom`] (mm).
+    pub z: f64,
+    /// Zoom factor around the fitted view (1 = all cells).
+    pub zoom: f64,
+    /// Centre of the view as a fraction of the fitted extent (pan).
+    pub pan: [f64; 2],
+    /// Whether the view refits to the cells when the model changes.
+    pub auto_fit: bool,
+}
+
+impl Default for PhaseSettings {
+    fn default() -> Self {
+        PhaseSettings {
+            plane: PlaneChoice::Pw,
+            z: 500.0,
+            zoom: 1.0,
+            pan: [0.0, 0.0],
+            auto_fit: true,
+        }
+    }
+}
+
+/// The camera of the layout view: a window onto the `(z, x)` plane.
+/// Scales are independent in z and x because the optical axis spans metres
+/// while the sensor spans millimetres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LayoutSettings {
+    /// `z` at the centre of the view (mm).
+    pub centre_z: f64,
+    /// `x` at the centre of the view (mm).
+    pub centre_x: f64,
+    /// Screen points per mm along z.
+    pub scale_z: f64,
+    /// Screen points per mm along x.
+    pub scale_x: f64,
+    /// Whether the view still has to be fitted to the scene.
+    pub needs_fit: bool,
+    /// Whether to draw the fields of view.
+    pub show_fov: bool,
+    /// Whether to draw the depth-of-field band.
+    pub show_dof: bool,
+}
+
+impl Default for LayoutSettings {
+    fn default() -> Self {
+        LayoutSettings {
+            centre_z: 0.0,
+            centre_x: 0.0,
+            scale_z: 1.0,
+            scale_x: 1.0,
+            needs_fit: true,
+            show_fov: true,
+            show_dof: true,
+        }
+    }
+}
+
+/// Settings of the property plots.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlotSettings {
+    /// Near end of the on-axis range (mm from the front principal plane).
+    pub axis_from: f64,
+    /// Far end of the on-axis range (mm from the front principal plane).
+    pub axis_to: f64,
+    /// Samples of the main-lens sweep.
+    pub sweep_samples: usize,
+    /// Samples along the axis.
+    pub axis_samples: usize,
+    /// Most camera curves drawn per plot (evenly spaced, ends included).
+    pub max_curves: usize,
+}
+
+impl Default for PlotSettings {
+    fn default() -> Self {
+        PlotSettings {
+            axis_from: 1.0,
+            axis_to: 1000.0,
+            sweep_samples: 240,
+            axis_samples: 600,
+            max_curves: 24,
+        }
+    }
+}
+
+/// Everything the user chose; persisted across runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct State {
+    /// The current design (possibly invalid: the panel then shows why).
+    pub spec: CameraSpec,
+    /// The preset the design started from (empty for a file or custom).
+    pub preset: String,
+    /// The view shown.
+    pub view: View,
+    /// The main-lens animation.
+    pub animation: Animation,
+    /// Phase-space settings.
+    pub phase: PhaseSettings,
+    /// Layout-view camera and toggles.
+    pub layout: LayoutSettings,
+    /// Plot settings.
+    pub plots: PlotSettings,
+    /// The path in the load/save field.
+    pub config_path: String,
+    /// The path in the export field (without extension).
+    pub export_path: String,
+    /// The highlighted virtual camera.
+    pub selected_camera: Option<u32>,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            spec: CameraSpec::table_i_focused(),
+            preset: "bishop-focused".into(),
+            view: View::Layout,
+            animation: Animation::default(),
+            phase: PhaseSettings::default(),
+            layout: LayoutSettings::default(),
+            plots: PlotSettings::default(),
+            config_path: "camera.toml".into(),
+            export_path: "eca-view".into(),
+            selected_camera: None,
+        }
+    }
+}
+
+impl State {
+    /// A state for `spec` loaded from `preset` (empty for a file): the
+    /// animation range and view settings are reset to suit the camera.
+    pub fn for_spec(spec: CameraSpec, preset: &str) -> State {
+        let mut s = State {
+            spec,
+            preset: preset.into(),
+            ..State::default()
+        };
+        s.reset_for_spec();
+        s
+    }
+
+    /// Resets the settings that depend on the camera's scale (animation
+    /// range, plot range, layout fit) after a new design was loaded.
+    pub fn reset_for_spec(&mut self) {
+        let f = self
+            .spec
+            .main_lens
+            .as_ref()
+            .map(|m| m.focal_length)
+            .unwrap_or(80.0);
+        self.animation = Animation::for_focal_length(f);
+        if let Some(m) = &self.spec.main_lens {
+            // Keep the current position inside the range.
+            if m.position.is_finite() {
+                self.animation.from = self.animation.from.min(m.position);
+                self.animation.to = self.animation.to.max(m.position);
+            }
+        }
+        let f = if f.is_finite() && f > 0.0 { f } else { 80.0 };
+        self.plots.axis_from = 0.01 * f;
+        self.plots.axis_to = 12.0 * f;
+        self.layout.needs_fit = true;
+        self.phase.zoom = 1.0;
+        self.phase.pan = [0.0, 0.0];
+        self.selected_camera = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ping_pong_turns_at_the_ends() {
+        let mut a = Animation {
+            playing: true,
+            speed: 10.0,
+            from: 0.0,
+            to: 5.0,
+            mode: LoopMode::PingPong,
+            forward: true,
+        };
+        let p = a.step(4.0, 0.2).unwrap();
+        assert!((p - 5.0).abs() < 1e-12 || p < 5.0);
+        let p = a.step(p, 0.2).unwrap();
+        assert!(!a.forward && p < 5.0);
+        let mut once = Animation {
+            mode: LoopMode::Once,
+            ..a.clone()
+        };
+        once.forward = true;
+        assert_eq!(once.step(4.9, 0.2), Some(5.0));
+        assert!(!once.playing);
+    }
+
+    #[test]
+    fn bad_ranges_stop_the_animation() {
+        let mut a = Animation {
+            playing: true,
+            from: f64::NAN,
+            ..Animation::default()
+        };
+        assert_eq!(a.step(1.0, 0.1), None);
+        assert!(!a.playing);
+    }
+
+    #[test]
+    fn state_round_trips_and_tolerates_missing_fields() {
+        let s = State::default();
+        let text = toml::to_string(&s).unwrap();
+        let back: State = toml::from_str(&text).unwrap();
+        assert_eq!(back, s);
+        let partial: State = toml::from_str("view = \"Plots\"").unwrap();
+        assert_eq!(partial.view, View::Plots);
+        assert_eq!(partial.spec, CameraSpec::table_i_focused());
+    }
+}
