@@ -32,7 +32,7 @@ fn eca_bin() -> &'static Path {
     })
 }
 
-fn eca(args: &[&str]) -> Output {
+pub(crate) fn eca(args: &[&str]) -> Output {
     Command::new(eca_bin())
         .args(args)
         .stdin(Stdio::null())
@@ -49,7 +49,7 @@ fn stderr(o: &Output) -> String {
 }
 
 /// Runs a command that must succeed and returns its stdout.
-fn ok(args: &[&str]) -> String {
+pub(crate) fn ok(args: &[&str]) -> String {
     let o = eca(args);
     assert!(
         o.status.success(),
@@ -65,7 +65,7 @@ fn ok(args: &[&str]) -> String {
 
 /// Runs a command that must fail with `code` and one stderr line containing
 /// every one of `needles`.
-fn fails(args: &[&str], code: i32, needles: &[&str]) -> String {
+pub(crate) fn fails(args: &[&str], code: i32, needles: &[&str]) -> String {
     let o = eca(args);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(code), "eca {args:?}: {err}");
@@ -79,9 +79,9 @@ fn fails(args: &[&str], code: i32, needles: &[&str]) -> String {
     err
 }
 
-type Table = (Vec<String>, Vec<Vec<String>>);
+pub(crate) type Table = (Vec<String>, Vec<Vec<String>>);
 
-fn parse_csv(text: &str) -> Table {
+pub(crate) fn parse_csv(text: &str) -> Table {
     let mut r = csv::Reader::from_reader(text.as_bytes());
     let header = r.headers().unwrap().iter().map(str::to_owned).collect();
     let rows = r
@@ -149,12 +149,12 @@ fn check_golden(args: &[&str], file: &str) -> Table {
     got
 }
 
-fn column<'t>(t: &'t Table, name: &str) -> Vec<&'t str> {
+pub(crate) fn column<'t>(t: &'t Table, name: &str) -> Vec<&'t str> {
     let j = t.0.iter().position(|h| h == name).unwrap();
     t.1.iter().map(|r| r[j].as_str()).collect()
 }
 
-fn num(s: &str) -> f64 {
+pub(crate) fn num(s: &str) -> f64 {
     s.parse().unwrap()
 }
 

@@ -1,6 +1,7 @@
 //! The integration suite: one binary, topical modules.
 
 mod cli;
+mod cli_field;
 mod exact;
 mod exact_vs_core;
 mod invariants;

@@ -31,6 +31,12 @@ pub enum Command {
     /// Any numeric parameter over a range: the per-camera table for each step
     /// (the varied value first), or one summary row per step.
     Sweep(SweepArgs),
+    /// Field properties along the axis (or a parallel line), one row per
+    /// depth: cameras seeing, real and theoretical baselines and accuracies,
+    /// depth of field.
+    Axis(AxisArgs),
+    /// Field properties over a 2D (x, z) region, as CSV or a PNG heat map.
+    Map(MapArgs),
     /// Phase-space cells of the two-aperture elements at an evaluation plane.
     PhaseSpace(PhaseSpaceArgs),
     /// The built-in camera presets: name, description, source.
@@ -115,6 +121,88 @@ pub struct SweepArgs {
     /// per camera and step.
     #[arg(long)]
     pub summary: bool,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca axis`.
+#[derive(Debug, Args)]
+pub struct AxisArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// First depth z (mm), with --to and --steps.
+    #[arg(long, value_name = "Z", allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// Last depth z (mm), inclusive.
+    #[arg(
+        long,
+        value_name = "Z",
+        allow_negative_numbers = true,
+        requires = "from"
+    )]
+    pub to: Option<f64>,
+    /// Number of depths from --from to --to inclusive.
+    #[arg(long, value_name = "N", requires = "from")]
+    pub steps: Option<u64>,
+    /// Depths as a comma-separated list (mm; `inf` for the point at infinity).
+    #[arg(long, value_name = "Z1,Z2,...", allow_hyphen_values = true)]
+    pub at: Option<String>,
+    /// Depths from a file, one z (mm) or `inf` per line (`#` comments).
+    #[arg(long, value_name = "FILE")]
+    pub at_file: Option<PathBuf>,
+    /// Transversal position of the line (mm); 0 is the optical axis.
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub x: Option<f64>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Output format of `eca map`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MapFormat {
+    /// One CSV row per grid point.
+    Csv,
+    /// A heat map of one --quantity.
+    Png,
+}
+
+/// Arguments of `eca map`.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// Transversal range START:STOP (mm), inclusive.
+    #[arg(long, value_name = "X0:X1", allow_hyphen_values = true)]
+    pub x_range: String,
+    /// Axial range START:STOP (mm), inclusive.
+    #[arg(long, value_name = "Z0:Z1", allow_hyphen_values = true)]
+    pub z_range: String,
+    /// Grid points along x.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub nx: usize,
+    /// Grid points along z.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub nz: usize,
+    /// Output format (default: png when -o ends in .png, else csv).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<MapFormat>,
+    /// The quantity of a PNG map (a column name of `eca axis`, default
+    /// baseline_mm).
+    #[arg(long, value_name = "COLUMN")]
+    pub quantity: Option<String>,
+    /// Logarithmic colour scale for a PNG map.
+    #[arg(long)]
+    pub log: bool,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -24,6 +24,7 @@ pub mod commands;
 pub mod config;
 pub mod csvout;
 pub mod error;
+pub mod heatmap;
 
 use std::ffi::OsString;
 use std::io::Write;

@@ -176,6 +176,9 @@ impl SpecError {
     }
 }
 
+/// Values are written with `{:?}`, the shortest round-trip form that also
+/// switches to exponent notation for huge or tiny magnitudes (`1e300`, not
+/// 301 digits).
 impl fmt::Display for SpecError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -191,7 +194,7 @@ impl fmt::Display for SpecError {
                 parameter,
                 value,
                 reason,
-            } => write!(f, "{parameter} = {value} is inconsistent: {reason}"),
+            } => write!(f, "{parameter} = {value:?} is inconsistent: {reason}"),
             SpecError::UnknownKey { key, suggestion } => {
                 write!(f, "unknown parameter `{key}`")?;
                 match suggestion {

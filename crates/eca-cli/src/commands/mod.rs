@@ -1,11 +1,13 @@
 //! The commands: each turns its raw arguments into a validated job, runs it
 //! through the core and writes the result.
 //!
-//! New commands (`axis`, `map`, once the core has field properties) follow
-//! the same pattern: a module with a column enum ([`crate::columns::Column`]),
-//! a `run(args) -> Result<()>`, and a line in [`run`].
+//! Every command follows the same pattern: a module with a column enum
+//! ([`crate::columns::Column`]), a `run(args) -> Result<()>`, and a line in
+//! [`run`].
 
+mod axis;
 mod cameras;
+mod map;
 mod phase_space;
 mod planes;
 mod presets;
@@ -22,7 +24,9 @@ use crate::config::{self, Loaded};
 use crate::csvout::{CsvOut, Sink};
 use crate::error::Result;
 
+pub use axis::AxisColumn;
 pub use cameras::CameraColumn;
+pub use map::MapColumn;
 pub use phase_space::CellColumn;
 pub use planes::PlaneColumn;
 pub use presets::PresetColumn;
@@ -34,6 +38,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Cameras(a) => cameras::run(a),
         Command::Planes(a) => planes::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Axis(a) => axis::run(a),
+        Command::Map(a) => map::run(a),
         Command::PhaseSpace(a) => phase_space::run(a),
         Command::Presets(a) => presets::run(a),
         Command::Validate(a) => validate::run(a),

@@ -1,0 +1,231 @@
+//! `eca axis`: field properties along the optical axis (or a line parallel
+//! to it), one row per depth (DESIGN.md §6; paper Figs. 11–12).
+
+use std::path::Path;
+
+use eca_core::ExtReal;
+use eca_core::field::{Field, ObjectPoint, PointProperties, Quantities};
+
+use super::{Progress, load_eca, write_table};
+use crate::args::AxisArgs;
+use crate::columns::{self, Column};
+use crate::csvout::CsvOut;
+use crate::error::{CliError, Result};
+
+/// The columns of the axis table (and of the map table after `x_mm`).
+///
+/// * `cameras_seeing`: how many virtual cameras' fields of view contain the
+///   point (closed cones).
+/// * `baseline_mm`: the real baseline, the largest distance between the
+///   centres of the cameras that see the point (0 for one camera, empty for
+///   none, `inf` for cameras at infinity); `baseline_theory_mm`: the same for
+///   the continuous, unclamped camera family.
+/// * `trans_accuracy_mm`, `long_accuracy_mm`: x- and z-extent of the
+///   intersection of the pixel cones of the two extreme cameras (empty with
+///   fewer than two cameras, `inf` when unbounded); `_theory_` variants:
+///   pixels centred on the point's projections in the theoretical end
+///   cameras.
+/// * `in_dof`: `true` when the depth is inside the common depth of field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum AxisColumn {
+    Z,
+    CamerasSeeing,
+    Baseline,
+    BaselineTheory,
+    TransAccuracy,
+    TransAccuracyTheory,
+    LongAccuracy,
+    LongAccuracyTheory,
+    InDof,
+}
+
+impl Column for AxisColumn {
+    const ALL: &'static [AxisColumn] = &[
+        AxisColumn::Z,
+        AxisColumn::CamerasSeeing,
+        AxisColumn::Baseline,
+        AxisColumn::BaselineTheory,
+        AxisColumn::TransAccuracy,
+        AxisColumn::TransAccuracyTheory,
+        AxisColumn::LongAccuracy,
+        AxisColumn::LongAccuracyTheory,
+        AxisColumn::InDof,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            AxisColumn::Z => "z_mm",
+            AxisColumn::CamerasSeeing => "cameras_seeing",
+            AxisColumn::Baseline => "baseline_mm",
+            AxisColumn::BaselineTheory => "baseline_theory_mm",
+            AxisColumn::TransAccuracy => "trans_accuracy_mm",
+            AxisColumn::TransAccuracyTheory => "trans_accuracy_theory_mm",
+            AxisColumn::LongAccuracy => "long_accuracy_mm",
+            AxisColumn::LongAccuracyTheory => "long_accuracy_theory_mm",
+            AxisColumn::InDof => "in_dof",
+        }
+    }
+}
+
+/// The quantities the chosen columns need (nothing else is computed).
+pub(super) fn quantities(cols: &[AxisColumn]) -> Quantities {
+    let has = |c: AxisColumn| cols.contains(&c);
+    Quantities {
+        baseline: has(AxisColumn::Baseline),
+        baseline_theory: has(AxisColumn::BaselineTheory),
+        accuracy: has(AxisColumn::TransAccuracy) || has(AxisColumn::LongAccuracy),
+        accuracy_theory: has(AxisColumn::TransAccuracyTheory)
+            || has(AxisColumn::LongAccuracyTheory),
+    }
+}
+
+fn opt_ext(out: &mut CsvOut<'_>, v: Option<ExtReal>) -> Result<()> {
+    match v {
+        Some(x) => out.ext(x),
+        None => out.empty(),
+    }
+}
+
+/// Writes the property cells of one point (every column but `z_mm`).
+pub(super) fn write_point(out: &mut CsvOut<'_>, c: AxisColumn, p: &PointProperties) -> Result<()> {
+    match c {
+        AxisColumn::Z => Ok(()),
+        AxisColumn::CamerasSeeing => out.u64(u64::from(p.cameras_seeing)),
+        AxisColumn::Baseline => opt_ext(out, p.baseline),
+        AxisColumn::BaselineTheory => opt_ext(out, p.baseline_theory),
+        AxisColumn::TransAccuracy => opt_ext(out, p.trans_accuracy),
+        AxisColumn::TransAccuracyTheory => opt_ext(out, p.trans_accuracy_theory),
+        AxisColumn::LongAccuracy => opt_ext(out, p.long_accuracy),
+        AxisColumn::LongAccuracyTheory => opt_ext(out, p.long_accuracy_theory),
+        AxisColumn::InDof => out.str(if p.in_dof { "true" } else { "false" }),
+    }
+}
+
+/// Parses one depth: a finite number or `inf` (the point at infinity).
+fn parse_depth(s: &str, what: &str) -> Result<Option<f64>> {
+    let t = s.trim();
+    if matches!(t, "inf" | "+inf" | "infinity" | "+infinity") {
+        return Ok(None);
+    }
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(Some(v)),
+        _ => Err(CliError::input(format!(
+            "{what} = `{t}` is not a depth: allowed a finite number of mm or `inf`"
+        ))),
+    }
+}
+
+/// The depths of the command, in order (`None` is the point at infinity).
+fn depths(args: &AxisArgs) -> Result<Vec<Option<f64>>> {
+    let given = [
+        args.at.is_some(),
+        args.at_file.is_some(),
+        args.from.is_some(),
+    ]
+    .iter()
+    .filter(|&&b| b)
+    .count();
+    if given != 1 {
+        return Err(CliError::input(
+            "depths: give exactly one of --from/--to/--steps, --at Z1,Z2,... or --at-file FILE",
+        ));
+    }
+    if let Some(list) = &args.at {
+        return list
+            .split(',')
+            .map(|s| parse_depth(s, "--at"))
+            .collect::<Result<Vec<_>>>();
+    }
+    if let Some(path) = &args.at_file {
+        return read_depth_file(path);
+    }
+    let (Some(from), Some(to), Some(steps)) = (args.from, args.to, args.steps) else {
+        return Err(CliError::input(
+            "depths: --from, --to and --steps go together (e.g. --from 150 --to 1000 --steps 851)",
+        ));
+    };
+    if !from.is_finite() || !to.is_finite() {
+        return Err(CliError::input(format!(
+            "--from {from} --to {to}: allowed finite depths in mm"
+        )));
+    }
+    if steps == 0 || steps > 100_000_000 {
+        return Err(CliError::input(format!(
+            "--steps = {steps} is out of range: allowed 1 to 100000000"
+        )));
+    }
+    Ok((0..steps)
+        .map(|i| {
+            Some(if steps == 1 {
+                from
+            } else {
+                from + (to - from) * (i as f64 / (steps - 1) as f64)
+            })
+        })
+        .collect())
+}
+
+fn read_depth_file(path: &Path) -> Result<Vec<Option<f64>>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::io(format_args!("--at-file {}", path.display()), &e))?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        out.push(parse_depth(
+            line,
+            &format!("--at-file {} line {}", path.display(), i + 1),
+        )?);
+    }
+    if out.is_empty() {
+        return Err(CliError::input(format!(
+            "--at-file {}: no depth in the file; allowed one z (mm) or `inf` per line",
+            path.display()
+        )));
+    }
+    Ok(out)
+}
+
+pub(super) fn run(args: AxisArgs) -> Result<()> {
+    let cols = columns::select::<AxisColumn>(args.columns.columns.as_deref(), "axis", &[])?;
+    if let Some(x) = args.x {
+        if !x.is_finite() {
+            return Err(CliError::input(format!(
+                "--x = {x} is out of range: allowed a finite transversal position in mm"
+            )));
+        }
+    }
+    let zs = depths(&args)?;
+    let (_, _, eca) = load_eca(&args.source)?;
+    let field = Field::new(&eca);
+    let want = quantities(&cols);
+    let x = args.x.unwrap_or(0.0);
+    write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        let progress = Progress::new(zs.len() as u64, 200_000, to_terminal, "axis");
+        for z in &zs {
+            let point = match z {
+                Some(z) => ObjectPoint::Finite { x, z: *z },
+                None => ObjectPoint::AtInfinity { slope: 0.0 },
+            };
+            let p = field.query(point, want);
+            for &c in &cols {
+                match c {
+                    AxisColumn::Z => match z {
+                        Some(z) => out.f64(*z)?,
+                        None => out.ext(ExtReal::PosInfinity)?,
+                    },
+                    _ => write_point(out, c, &p)?,
+                }
+            }
+            out.end_row()?;
+            progress.inc(1);
+        }
+        progress.finish();
+        Ok(())
+    })
+}

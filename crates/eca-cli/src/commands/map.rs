@@ -1,0 +1,176 @@
+//! `eca map`: field properties over a 2D `(x, z)` region — the paper's
+//! "baseline map of the whole object space" — as CSV or a PNG heat map.
+
+use eca_core::ExtReal;
+use eca_core::field::{Field, PointProperties};
+
+use super::axis::{AxisColumn, quantities, write_point};
+use super::{Progress, load_eca, write_table};
+use crate::args::{MapArgs, MapFormat};
+use crate::columns::{self, Column};
+use crate::csvout::{CsvOut, Sink};
+use crate::error::{CliError, Result};
+
+/// The columns of the map table: `x_mm`, then the columns of `eca axis`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum MapColumn {
+    X,
+    Prop(AxisColumn),
+}
+
+impl Column for MapColumn {
+    const ALL: &'static [MapColumn] = &[
+        MapColumn::X,
+        MapColumn::Prop(AxisColumn::Z),
+        MapColumn::Prop(AxisColumn::CamerasSeeing),
+        MapColumn::Prop(AxisColumn::Baseline),
+        MapColumn::Prop(AxisColumn::BaselineTheory),
+        MapColumn::Prop(AxisColumn::TransAccuracy),
+        MapColumn::Prop(AxisColumn::TransAccuracyTheory),
+        MapColumn::Prop(AxisColumn::LongAccuracy),
+        MapColumn::Prop(AxisColumn::LongAccuracyTheory),
+        MapColumn::Prop(AxisColumn::InDof),
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            MapColumn::X => "x_mm",
+            MapColumn::Prop(c) => c.name(),
+        }
+    }
+}
+
+/// Parses `A:B` into two finite numbers.
+fn range(s: &str, what: &str) -> Result<(f64, f64)> {
+    let bad = || {
+        CliError::input(format!(
+            "{what} = `{s}` is not a range: allowed START:STOP with finite numbers in mm"
+        ))
+    };
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let a: f64 = a.trim().parse().map_err(|_| bad())?;
+    let b: f64 = b.trim().parse().map_err(|_| bad())?;
+    if !a.is_finite() || !b.is_finite() {
+        return Err(bad());
+    }
+    Ok((a, b))
+}
+
+fn count(n: usize, what: &str) -> Result<usize> {
+    if (1..=20_000).contains(&n) {
+        Ok(n)
+    } else {
+        Err(CliError::input(format!(
+            "{what} = {n} is out of range: allowed 1 to 20000"
+        )))
+    }
+}
+
+pub(super) fn run(args: MapArgs) -> Result<()> {
+    let xr = range(&args.x_range, "--x-range")?;
+    let zr = range(&args.z_range, "--z-range")?;
+    let nx = count(args.nx, "--nx")?;
+    let nz = count(args.nz, "--nz")?;
+    let format = match args.format {
+        Some(f) => f,
+        None => match args.output.output.as_deref().and_then(|p| p.extension()) {
+            Some(e) if e.eq_ignore_ascii_case("png") => MapFormat::Png,
+            _ => MapFormat::Csv,
+        },
+    };
+    match format {
+        MapFormat::Csv => run_csv(&args, xr, zr, nx, nz),
+        MapFormat::Png => run_png(&args, xr, zr, nx, nz),
+    }
+}
+
+fn run_csv(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize) -> Result<()> {
+    let cols = columns::select::<MapColumn>(args.columns.columns.as_deref(), "map", &[])?;
+    let props: Vec<AxisColumn> = cols
+        .iter()
+        .filter_map(|c| match c {
+            MapColumn::Prop(p) => Some(*p),
+            MapColumn::X => None,
+        })
+        .collect();
+    let (_, _, eca) = load_eca(&args.source)?;
+    let field = Field::new(&eca);
+    let want = quantities(&props);
+    write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        let progress = Progress::new((nx * nz) as u64, 200_000, to_terminal, "map");
+        let mut result = Ok(());
+        field.map(xr, zr, nx, nz, want, |_, _, x, z, p| {
+            if result.is_err() {
+                return;
+            }
+            result = (|| {
+                for &c in &cols {
+                    match c {
+                        MapColumn::X => out.f64(x)?,
+                        MapColumn::Prop(AxisColumn::Z) => out.f64(z)?,
+                        MapColumn::Prop(c) => write_point(out, c, p)?,
+                    }
+                }
+                out.end_row()?;
+                progress.inc(1);
+                Ok(())
+            })();
+        });
+        progress.finish();
+        result
+    })
+}
+
+/// The value of the mapped quantity at a point: `None` undefined, or an
+/// extended real.
+fn value(c: AxisColumn, p: &PointProperties) -> Option<ExtReal> {
+    match c {
+        AxisColumn::Z => None,
+        AxisColumn::CamerasSeeing => Some(ExtReal::Finite(f64::from(p.cameras_seeing))),
+        AxisColumn::Baseline => p.baseline,
+        AxisColumn::BaselineTheory => p.baseline_theory,
+        AxisColumn::TransAccuracy => p.trans_accuracy,
+        AxisColumn::TransAccuracyTheory => p.trans_accuracy_theory,
+        AxisColumn::LongAccuracy => p.long_accuracy,
+        AxisColumn::LongAccuracyTheory => p.long_accuracy_theory,
+        AxisColumn::InDof => Some(ExtReal::Finite(if p.in_dof { 1.0 } else { 0.0 })),
+    }
+}
+
+fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize) -> Result<()> {
+    let name = args.quantity.as_deref().unwrap_or("baseline_mm");
+    let quantity = AxisColumn::ALL
+        .iter()
+        .copied()
+        .filter(|c| *c != AxisColumn::Z)
+        .find(|c| c.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = AxisColumn::ALL[1..].iter().map(|c| c.name()).collect();
+            let hint = eca_core::spec::closest_key(name, &names)
+                .map(|s| format!(" (did you mean `{s}`?)"))
+                .unwrap_or_default();
+            CliError::input(format!(
+                "--quantity = `{name}` is unknown{hint}; allowed: {}",
+                names.join(", ")
+            ))
+        })?;
+    if args.columns.columns.is_some() {
+        return Err(CliError::input(
+            "--columns applies to CSV maps; a PNG map shows one --quantity",
+        ));
+    }
+    let (_, _, eca) = load_eca(&args.source)?;
+    let field = Field::new(&eca);
+    let want = quantities(&[quantity]);
+    let mut values: Vec<Option<ExtReal>> = Vec::with_capacity(nx * nz);
+    field.map(xr, zr, nx, nz, want, |_, _, _, _, p| {
+        values.push(value(quantity, p));
+    });
+    let image = crate::heatmap::render(&values, nx, nz, args.log);
+    let mut sink = Sink::open(args.output.output.as_deref())?;
+    crate::heatmap::write_png(&mut sink.writer(), &image, nx, nz)?;
+    sink.commit()
+}
