@@ -12,6 +12,7 @@
 use eca_core::eca::{PlaneReport, TwoApertureElement};
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::phase_space::{Cell, cell};
+use eca_core::properties::CameraAperture;
 use eca_core::{CameraSpec, DepthOfField, DofStatus, Eca, ExtReal, PlaneZ, VirtualCamera};
 
 /// Cameras kept in memory (and the most a [`Field`] is built for).
@@ -109,6 +110,32 @@ impl Model {
             Some(c) => Some(*c),
             None if self.cameras.is_empty() => self.eca.camera(i),
             None => None,
+        }
+    }
+
+    /// The first and last element `(lens, pixel)` of camera `i`, in O(1)
+    /// (a camera may own up to 2³⁰ elements).
+    pub fn element_range(&self, i: usize) -> Option<((u32, u32), (u32, u32))> {
+        let c = self.camera(i)?;
+        let k0 = c.sensor.first_element;
+        let k1 = k0.checked_add(c.sensor.pixels.checked_sub(1)?)?;
+        match c.aperture {
+            CameraAperture::MicroLens(t) => Some(((t, k0), (t, k1))),
+            CameraAperture::PixelOffset(j) => {
+                let m = self.pixels_per_lens();
+                let v = |k: u32| u32::try_from(m * k as i64 + j).ok();
+                Some(((k0, v(k0)?), (k1, v(k1)?)))
+            }
+        }
+    }
+
+    /// Pixels per micro-lens pitch, rounded (the afocal grouping grid).
+    pub fn pixels_per_lens(&self) -> i64 {
+        let r = self.spec.mla.pitch / self.spec.sensor.pixel_pitch;
+        if r.is_finite() {
+            (r.round() as i64).max(1)
+        } else {
+            1
         }
     }
 
@@ -220,36 +247,23 @@ impl CellSet {
         };
         let mut i = 0;
         while i < n {
-            let mut elems = eca.camera_elements(i);
-            let Some((t0, v0)) = elems.next() else {
+            let Some(((t0, v0), (t1, v1))) = model.element_range(i) else {
                 i += stride;
                 continue;
             };
             let first = eca.element_of(t0, v0);
-            let mut last = first;
-            let mut k = 0u32;
+            let last = eca.element_of(t1, v1);
             if !per_camera {
-                if let Some(c) = cell(&first, z_e).filter(finite_corners) {
-                    out.cells.push(CellRec {
-                        camera: i as u32,
-                        element: 0,
-                        corners: c.corners,
-                    });
-                }
-                for (t, v) in elems {
-                    k += 1;
+                for (k, (t, v)) in eca.camera_elements(i).enumerate() {
                     let e = eca.element_of(t, v);
                     if let Some(c) = cell(&e, z_e).filter(finite_corners) {
                         out.cells.push(CellRec {
                             camera: i as u32,
-                            element: k,
+                            element: k as u32,
                             corners: c.corners,
                         });
                     }
-                    last = e;
                 }
-            } else if let Some((t, v)) = elems.last() {
-                last = eca.element_of(t, v);
             }
             if let Some(c) = cell(&outline_of(&first, &last), z_e).filter(finite_corners) {
                 let rec = CellRec {
@@ -549,6 +563,18 @@ mod tests {
         let cs = CellSet::compute(&a, z);
         assert_eq!(cs.cells.len(), 4095);
         assert_eq!(cs.outlines.len(), 15);
+    }
+
+    #[test]
+    fn element_ranges_match_the_elements() {
+        for spec in [CameraSpec::table_i_focused(), CameraSpec::table_i_afocal()] {
+            let m = model(spec);
+            for i in [0, 3, m.len() - 1] {
+                let all: Vec<(u32, u32)> = m.eca.camera_elements(i).collect();
+                let r = m.element_range(i).unwrap();
+                assert_eq!(r, (all[0], all[all.len() - 1]), "camera {i}");
+            }
+        }
     }
 
     #[test]

@@ -624,37 +624,33 @@ pub fn draw(
     // The selected camera's pixels and lens.
     if let Some(i) = selected.filter(|&i| (i as usize) < n) {
         let orange = Stroke::new(5.0, MARKER_COLOR.gamma_multiply(0.8));
-        let elems: Vec<(u32, u32)> = model
-            .eca
-            .camera_elements(i as usize)
-            .take(1 << 20)
-            .collect();
-        if let (Some(&(t0, v0)), Some(&(t1, v1))) = (elems.first(), elems.last()) {
-            let cam = spec.validate().ok();
-            if let Some(cam) = cam {
-                let (va, vb) = (v0.min(v1), v0.max(v1));
+        if let (Some(((t0, v0), (t1, v1))), Ok(cam)) =
+            (model.element_range(i as usize), spec.validate())
+        {
+            let (va, vb) = (v0.min(v1), v0.max(v1));
+            if model.kind_is_pixel_offset() {
+                // Pixels at one offset, spread over the lenses (sampled).
+                let m = model.pixels_per_lens() as u32;
+                let step = ((t1 - t0) / 400).max(1);
+                let mut k = 0;
+                while k <= t1 - t0 {
+                    let c = cam.pixel_centre(va + k * m);
+                    painter
+                        .line_segment([t.pos(-b, c - 0.5 * ds), t.pos(-b, c + 0.5 * ds)], orange);
+                    k += step;
+                }
+            } else {
                 let lo = cam.pixel_centre(va) - 0.5 * ds;
                 let hi = cam.pixel_centre(vb) + 0.5 * ds;
-                if model.kind_is_pixel_offset() {
-                    // Pixels at one offset, spread over the lenses.
-                    for &(_, v) in elems.iter().step_by((elems.len() / 400).max(1)) {
-                        let c = cam.pixel_centre(v);
-                        painter.line_segment(
-                            [t.pos(-b, c - 0.5 * ds), t.pos(-b, c + 0.5 * ds)],
-                            orange,
-                        );
-                    }
-                } else {
-                    painter.line_segment([t.pos(-b, lo), t.pos(-b, hi)], orange);
-                }
-                let (ta, tb) = (t0.min(t1), t0.max(t1));
-                let la = cam.lens_centre(ta) - 0.5 * dp;
-                let lb = cam.lens_centre(tb) + 0.5 * dp;
-                painter.line_segment(
-                    [t.pos(0.0, la), t.pos(0.0, lb)],
-                    Stroke::new(3.0, MARKER_COLOR),
-                );
+                painter.line_segment([t.pos(-b, lo), t.pos(-b, hi)], orange);
             }
+            let (ta, tb) = (t0.min(t1), t0.max(t1));
+            let la = cam.lens_centre(ta) - 0.5 * dp;
+            let lb = cam.lens_centre(tb) + 0.5 * dp;
+            painter.line_segment(
+                [t.pos(0.0, la), t.pos(0.0, lb)],
+                Stroke::new(3.0, MARKER_COLOR),
+            );
         }
     }
 

@@ -101,10 +101,14 @@ pub fn instances(
     (out, lod)
 }
 
+/// What the instances depend on: cells serial, window bits, rect size,
+/// selection.
+type InstanceKey = (u64, [u64; 4], [u32; 2], Option<u32>);
+
 /// Per-frame cache of the instances (rebuilt only when their inputs change).
 #[derive(Default)]
 pub struct InstanceCache {
-    key: Option<(u64, [u64; 4], [u32; 2], Option<u32>)>,
+    key: Option<InstanceKey>,
     /// The instances of the last key.
     pub instances: Arc<Vec<CellInstance>>,
     /// Whether the level of detail was used.
