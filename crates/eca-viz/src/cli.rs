@@ -130,14 +130,20 @@ pub fn benchmark(args: &Args, frames: usize) -> anyhow::Result<()> {
     let (w, h) = size(args);
     let mut hl = Headless::new(w, h)?;
     let mut app = ExplorerApp::new(state, Some(&hl.render_state));
-    let stats = hl.benchmark(&mut app, 10, frames.max(1))?;
+    let b = hl.benchmark(&mut app, 10, frames.max(1))?;
     println!(
-        "view={} size={w}x{h} frames={} mean_ms={:.2} p99_ms={:.2} max_ms={:.2} rebuilds={} adapter={}",
+        "view={} size={w}x{h} frames={} mean_ms={:.2} p99_ms={:.2} max_ms={:.2} \
+         cpu_mean_ms={:.2} cpu_p99_ms={:.2} gpu_wait_mean_ms={:.2} blank_frame_mean_ms={:.2} \
+         model_rebuilds={} adapter={}",
         app.state.view.as_str(),
-        stats.frames,
-        stats.mean,
-        stats.p99,
-        stats.max,
+        b.total.frames,
+        b.total.mean,
+        b.total.p99,
+        b.total.max,
+        b.cpu.mean,
+        b.cpu.p99,
+        b.gpu_mean,
+        b.blank.mean,
         app.derived.rebuilds,
         hl.adapter_info()
     );

@@ -148,7 +148,16 @@ impl Headless {
 
     /// Runs one egui pass of `app` advancing the clock by `dt` seconds, and
     /// renders it (waiting for the GPU).
-    pub fn frame(&mut self, app: &mut ExplorerApp, dt: f64) -> Result<(), HeadlessError> {
+    pub fn frame(&mut self, app: &mut ExplorerApp, dt: f64) -> Result<FrameTiming, HeadlessError> {
+        self.frame_with(dt, |ui| app.ui_root(ui))
+    }
+
+    /// One frame of any UI (the benchmark's baseline uses a blank one).
+    pub fn frame_with(
+        &mut self,
+        dt: f64,
+        mut ui_fn: impl FnMut(&mut egui::Ui),
+    ) -> Result<FrameTiming, HeadlessError> {
         self.time += dt;
         let mut input = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(
@@ -162,11 +171,21 @@ impl Headless {
         if let Some(v) = input.viewports.get_mut(&egui::ViewportId::ROOT) {
             v.native_pixels_per_point = Some(1.0);
         }
-        let output = self.ctx.run_ui(input, |ui| app.ui_root(ui));
-        self.render(output)
+        let t0 = Instant::now();
+        let output = self.ctx.run_ui(input, |ui| ui_fn(ui));
+        let ui_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let (cpu_ms, gpu_ms) = self.render(output)?;
+        Ok(FrameTiming {
+            ui_ms,
+            render_cpu_ms: cpu_ms,
+            gpu_ms,
+        })
     }
 
-    fn render(&mut self, mut output: egui::FullOutput) -> Result<(), HeadlessError> {
+    /// Tessellates, uploads and renders; returns the CPU time and the time
+    /// spent waiting for the GPU (ms).
+    fn render(&mut self, mut output: egui::FullOutput) -> Result<(f64, f64), HeadlessError> {
+        let t0 = Instant::now();
         let rs = &self.render_state;
         let ppp = output.pixels_per_point;
         let mut renderer = rs.renderer.write();
@@ -218,10 +237,12 @@ impl Headless {
             renderer.free_texture(id);
         }
         drop(renderer);
+        let t1 = Instant::now();
         rs.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| HeadlessError::Render(e.to_string()))?;
-        Ok(())
+        let gpu_ms = t1.elapsed().as_secs_f64() * 1e3;
+        Ok(((t1 - t0).as_secs_f64() * 1e3, gpu_ms))
     }
 
     /// Reads the last rendered frame back as an RGBA image.
@@ -306,24 +327,65 @@ impl Headless {
 
     /// Frame-time statistics of `frames` frames of `app` at 60 Hz steps
     /// (each frame: the egui pass, tessellation, rendering and waiting for
-    /// the GPU), after `warmup` frames.
+    /// the GPU), after `warmup` frames; then the same for a blank egui frame
+    /// of the same size (the renderer's floor on this machine).
     pub fn benchmark(
         &mut self,
         app: &mut ExplorerApp,
         warmup: usize,
         frames: usize,
-    ) -> Result<FrameStats, HeadlessError> {
+    ) -> Result<Benchmark, HeadlessError> {
         for _ in 0..warmup {
             self.frame(app, 1.0 / 60.0)?;
         }
-        let mut times = Vec::with_capacity(frames);
+        let mut total = Vec::with_capacity(frames);
+        let mut parts = Vec::with_capacity(frames);
         for _ in 0..frames {
             let t = Instant::now();
-            self.frame(app, 1.0 / 60.0)?;
-            times.push(t.elapsed().as_secs_f64() * 1e3);
+            let f = self.frame(app, 1.0 / 60.0)?;
+            total.push(t.elapsed().as_secs_f64() * 1e3);
+            parts.push(f);
         }
-        Ok(FrameStats::from_ms(times))
+        let mut blank = Vec::with_capacity(frames.min(60));
+        for _ in 0..frames.min(60) {
+            let t = Instant::now();
+            self.frame_with(1.0 / 60.0, |ui| {
+                egui::CentralPanel::default().show(ui, |ui| ui.label("blank"));
+            })?;
+            blank.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+        let n = parts.len().max(1) as f64;
+        Ok(Benchmark {
+            total: FrameStats::from_ms(total),
+            cpu: FrameStats::from_ms(parts.iter().map(|p| p.ui_ms + p.render_cpu_ms).collect()),
+            gpu_mean: parts.iter().map(|p| p.gpu_ms).sum::<f64>() / n,
+            blank: FrameStats::from_ms(blank),
+        })
     }
+}
+
+/// Where one headless frame spent its time (ms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTiming {
+    /// The egui pass: the app's UI, model updates, view drawing.
+    pub ui_ms: f64,
+    /// Tessellation, uploads, command recording and submission.
+    pub render_cpu_ms: f64,
+    /// Waiting for the GPU (on a software adapter: rasterisation).
+    pub gpu_ms: f64,
+}
+
+/// The result of [`Headless::benchmark`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Benchmark {
+    /// Whole frames.
+    pub total: FrameStats,
+    /// The CPU part of each frame (egui pass + render CPU).
+    pub cpu: FrameStats,
+    /// Mean wait for the GPU (ms).
+    pub gpu_mean: f64,
+    /// Whole frames of a blank egui UI of the same size.
+    pub blank: FrameStats,
 }
 
 /// Frame times (ms).

@@ -699,29 +699,55 @@ pub fn draw(
         }
     };
     let all = sample_indices(n, 4000, selected.map(|i| i as usize));
+    // Level of detail: many virtual sensors on one plane are drawn as their
+    // union plus a tick at each sensor's edge, instead of overlapping strokes.
+    let merge = all.len() > 40;
+    let mut union: Option<(f64, f64, f64)> = None;
     for &i in &all {
         let Some(c) = model.camera(i) else { continue };
-        if let PlaneZ::Finite(zs) = c.sensor.plane {
-            if zs >= z0 - 1.0 / t.scale.0
-                && zs <= z1 + 1.0 / t.scale.0
-                && c.sensor.max >= x0
-                && c.sensor.min <= x1
-            {
-                let col = if i % 2 == 0 {
-                    QW_COLOR
-                } else {
-                    Color32::from_rgb(90, 140, 255)
-                };
-                let off = if i % 2 == 0 { -1.5 } else { 1.5 };
+        let PlaneZ::Finite(zs) = c.sensor.plane else {
+            continue;
+        };
+        let visible = zs >= z0 - 1.0 / t.scale.0
+            && zs <= z1 + 1.0 / t.scale.0
+            && c.sensor.max >= x0
+            && c.sensor.min <= x1;
+        if !visible {
+            continue;
+        }
+        if merge {
+            union = Some(match union {
+                None => (zs, c.sensor.min, c.sensor.max),
+                Some((z, a, b)) => (z, a.min(c.sensor.min), b.max(c.sensor.max)),
+            });
+            if i % 8 == 0 {
+                let p = t.pos(zs, c.sensor.min);
                 painter.line_segment(
-                    [
-                        t.pos(zs, c.sensor.min) + vec2(off, 0.0),
-                        t.pos(zs, c.sensor.max) + vec2(off, 0.0),
-                    ],
-                    Stroke::new(2.0, col.gamma_multiply(0.7)),
+                    [p - vec2(3.0, 0.0), p + vec2(3.0, 0.0)],
+                    Stroke::new(1.0, QW_COLOR),
                 );
             }
+        } else {
+            let col = if i % 2 == 0 {
+                QW_COLOR
+            } else {
+                Color32::from_rgb(90, 140, 255)
+            };
+            let off = if i % 2 == 0 { -1.5 } else { 1.5 };
+            painter.line_segment(
+                [
+                    t.pos(zs, c.sensor.min) + vec2(off, 0.0),
+                    t.pos(zs, c.sensor.max) + vec2(off, 0.0),
+                ],
+                Stroke::new(2.0, col.gamma_multiply(0.7)),
+            );
         }
+    }
+    if let Some((zs, a, b)) = union {
+        painter.line_segment(
+            [t.pos(zs, a), t.pos(zs, b)],
+            Stroke::new(3.0, QW_COLOR.gamma_multiply(0.7)),
+        );
     }
     // Selected camera's virtual pixels.
     if let Some(c) = selected.and_then(|i| model.camera(i as usize)) {
