@@ -4,5 +4,6 @@ mod cli;
 mod cli_field;
 mod exact;
 mod exact_vs_core;
+mod field_exact;
 mod invariants;
 mod paper_facts;

@@ -11,8 +11,12 @@
 //! * [`geometry`]: homogeneous points and matrices (thin lens, translation,
 //!   lens with an offset axis and separated principal planes);
 //! * [`reference`]: pairing, grouping and every per-camera property, the
-//!   depth of field and the plane report, from the matrices alone.
+//!   depth of field and the plane report, from the matrices alone;
+//! * [`field`]: which cameras see a point, real and theoretical baselines and
+//!   accuracies, the depth of field at a point, and the continuous camera
+//!   family, from the exact cameras and matrices.
 
+pub mod field;
 pub mod geometry;
 pub mod rational;
 pub mod reference;
