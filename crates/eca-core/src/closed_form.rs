@@ -397,6 +397,32 @@ impl Terms {
         }
     }
 
+    /// The rounding residual of the camera-centre plane's z: the exact z is
+    /// `z.to_f64() + residual` to about 106 bits.
+    pub(crate) fn centre_residual(&self, kind: EcaKind) -> f64 {
+        let z = match kind {
+            EcaKind::AfocalQw => Some(self.front_focal),
+            _ => self.z_p,
+        };
+        z.map_or(0.0, |z| {
+            let hi = z.to_f64();
+            z.sub(Dd::from_f64(hi)).to_f64()
+        })
+    }
+
+    /// The rounding residual of the coincidence plane's z (front focal
+    /// plane, or P_W for the afocal Q_W ECA).
+    pub(crate) fn coincidence_residual(&self, kind: EcaKind) -> f64 {
+        let z = match kind {
+            EcaKind::AfocalQw => self.z_p,
+            _ => Some(self.front_focal),
+        };
+        z.map_or(0.0, |z| {
+            let hi = z.to_f64();
+            z.sub(Dd::from_f64(hi)).to_f64()
+        })
+    }
+
     /// The plane report (Table II).
     pub(crate) fn plane_report(&self, c: &Camera) -> PlaneReport {
         let lens_position = if self.p_at_infinity() {

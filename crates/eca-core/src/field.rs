@@ -167,6 +167,15 @@ pub struct Field {
     jitter: f64,
     dof: DepthOfField,
     kind: EcaKind,
+    /// The plane where the fields of view of the whole continuous family
+    /// coincide (κ = 0): the main lens' front focal plane for micro-lens-
+    /// centred ECAs, the virtual-sensor plane for afocal Q_W ones.
+    coincidence_z: Option<f64>,
+    /// Rounding residual of the centre plane's z (exact ≈ z_c + residual):
+    /// depth offsets from the centre plane keep their digits close to it.
+    zc_lo: f64,
+    /// Rounding residual of the coincidence plane's z.
+    zstar_lo: f64,
 }
 
 /// Projection of a point onto the sensor plane through a camera centre of
@@ -205,6 +214,19 @@ impl Field {
                 pitch: cam.sensor.pixel_pitch,
             });
         }
+        let coincidence_z = match (centre_z, sensor_z) {
+            (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => match eca.kind() {
+                // de = 0: the family's sensors coincide on the sensor plane.
+                EcaKind::AfocalQw => Some(zs),
+                // Derived from the matrices: the view lines of all lens
+                // cameras cross at the front focal point (docs/appendix-errata.md).
+                _ => eca.planes().front_focal_plane.or_else(|| {
+                    let den = family.dc - family.de;
+                    (den != 0.0).then(|| zc + (zs - zc) * family.dc / den)
+                }),
+            },
+            _ => None,
+        };
         Field {
             centre_z,
             sensor_z,
@@ -213,6 +235,36 @@ impl Field {
             jitter,
             dof: eca.depth_of_field(),
             kind: eca.kind(),
+            coincidence_z,
+            zc_lo: eca.centre_plane_residual(),
+            zstar_lo: eca
+                .main
+                .terms
+                .as_ref()
+                .map_or(0.0, |t| t.coincidence_residual(eca.kind())),
+        }
+    }
+
+    /// `z - z_c` with the centre plane's rounding residual taken into
+    /// account.
+    #[inline]
+    fn dz(&self, z: f64, zc: f64) -> f64 {
+        (z - zc) - self.zc_lo
+    }
+
+    /// `κ = b·dc - de` for the point's projection `p = a + b c`: how fast the
+    /// projection moves across the family's sensors. Between finite planes it
+    /// is `(dc - de)(z - z*)/(z - z_c)` with `z*` the coincidence plane, which
+    /// keeps its digits (and is exactly 0) near `z*`.
+    fn kappa(&self, point: ObjectPoint, proj: Proj) -> f64 {
+        let f = &self.family;
+        match (point, self.centre_z, self.coincidence_z) {
+            // A depth given as the reported (rounded) plane is on the plane.
+            (ObjectPoint::Finite { z, .. }, PlaneZ::Finite(_), Some(zstar)) if z == zstar => 0.0,
+            (ObjectPoint::Finite { z, .. }, PlaneZ::Finite(zc), Some(zstar)) if z != zc => {
+                (f.dc - f.de) * (((z - zstar) - self.zstar_lo) / self.dz(z, zc))
+            }
+            _ => proj.b * f.dc - f.de,
         }
     }
 
@@ -241,7 +293,7 @@ impl Field {
                 if z == zc {
                     return None;
                 }
-                let lambda = (zs - zc) / (z - zc);
+                let lambda = (zs - zc) / self.dz(z, zc);
                 Some(Proj {
                     a: lambda * x,
                     b: 1.0 - lambda,
@@ -263,7 +315,7 @@ impl Field {
                 if z == zc {
                     return None;
                 }
-                let k = 1.0 / (z - zc);
+                let k = 1.0 / self.dz(z, zc);
                 Some(Proj { a: x * k, b: -k })
             }
             (PlaneZ::Finite(_), PlaneZ::Infinity, ObjectPoint::AtInfinity { slope }) => {
@@ -282,7 +334,7 @@ impl Field {
 
     /// The candidate index range `[i0, i1]` from the continuous family,
     /// widened by the jitter of the real sensors.
-    fn candidates(&self, proj: Proj) -> (usize, usize) {
+    fn candidates(&self, proj: Proj, kappa: f64) -> (usize, usize) {
         let n = self.cams.len();
         if n == 0 {
             return (1, 0);
@@ -290,7 +342,6 @@ impl Field {
         let f = &self.family;
         // Camera τ sees the point iff l0 + τ de - J ≤ a + b (c0 + τ dc) ≤ h0 + τ de + J,
         // i.e. l0 - J - a - b c0 ≤ τ κ ≤ h0 + J - a - b c0 with κ = b dc - de.
-        let kappa = proj.b * f.dc - f.de;
         let base = proj.a + proj.b * f.c0;
         let scale =
             f.l0.abs_()
@@ -334,7 +385,7 @@ impl Field {
             _ => None,
         };
         let (i0, i1) = match proj {
-            Some(p) => self.candidates(p),
+            Some(p) => self.candidates(p, self.kappa(point, p)),
             None => (1, 0),
         };
         let range = if i0 <= i1 { i0..i1 + 1 } else { 0..0 };
@@ -376,7 +427,7 @@ impl Field {
             out.baseline = extreme.map(|(a, b)| self.centre_distance(a, b));
         }
         let theory = if want.baseline_theory || want.accuracy_theory {
-            self.projection(point).map(|p| self.theory_ends(p))
+            self.projection(point).map(|p| self.theory_ends(point, p))
         } else {
             None
         };
@@ -385,7 +436,7 @@ impl Field {
                 // On the centre plane only the family camera through the
                 // point sees it.
                 None if self.on_centre_plane(point) => Some(ExtReal::Finite(0.0)),
-                Some(TheoryEnds::Bounded(ta, tb)) => Some(self.family_distance(ta, tb)),
+                Some(TheoryEnds::Bounded(_, _, width)) => Some(self.family_width(width)),
                 Some(TheoryEnds::All) => Some(ExtReal::PosInfinity),
                 Some(TheoryEnds::None) | None => None,
             };
@@ -399,7 +450,9 @@ impl Field {
         }
         if want.accuracy_theory {
             match theory {
-                Some(TheoryEnds::Bounded(ta, tb)) if ta != tb => {
+                Some(TheoryEnds::Bounded(ta, tb, _))
+                    if ta != tb && ta.is_finite() && tb.is_finite() =>
+                {
                     let (t, l) = self.theory_accuracy(point, ta, tb);
                     out.trans_accuracy_theory = Some(t);
                     out.long_accuracy_theory = Some(l);
@@ -440,20 +493,26 @@ impl Field {
         ExtReal::Finite(d)
     }
 
-    fn family_distance(&self, ta: f64, tb: f64) -> ExtReal {
+    /// The distance spanned by a family interval of `width` (in τ).
+    fn family_width(&self, width: f64) -> ExtReal {
         if self.centre_z.is_at_infinity() {
-            return if ta == tb {
+            return if width == 0.0 {
                 ExtReal::Finite(0.0)
             } else {
                 ExtReal::PosInfinity
             };
         }
-        ExtReal::Finite(((tb - ta) * self.family.dc).abs_())
+        let d = (width * self.family.dc).abs_();
+        if d.is_finite() {
+            ExtReal::Finite(d)
+        } else {
+            ExtReal::PosInfinity
+        }
     }
 
-    fn theory_ends(&self, proj: Proj) -> TheoryEnds {
+    fn theory_ends(&self, point: ObjectPoint, proj: Proj) -> TheoryEnds {
         let f = &self.family;
-        let kappa = proj.b * f.dc - f.de;
+        let kappa = self.kappa(point, proj);
         let base = proj.a + proj.b * f.c0;
         if kappa == 0.0 {
             return if f.l0 <= base && base <= f.h0 {
@@ -464,10 +523,13 @@ impl Field {
         }
         let ta = (f.l0 - base) / kappa;
         let tb = (f.h0 - base) / kappa;
+        // The interval's width directly, not as a difference of its ends
+        // (which loses digits, or overflows, far from the axis).
+        let width = (f.h0 - f.l0) / kappa.abs_();
         if ta <= tb {
-            TheoryEnds::Bounded(ta, tb)
+            TheoryEnds::Bounded(ta, tb, width)
         } else {
-            TheoryEnds::Bounded(tb, ta)
+            TheoryEnds::Bounded(tb, ta, width)
         }
     }
 
@@ -478,26 +540,12 @@ impl Field {
         };
         let w = match (self.centre_z, self.sensor_z) {
             (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => {
-                self.family.pixel * ((z - zc) / (zs - zc)).abs_()
+                self.family.pixel * (self.dz(z, zc) / (zs - zc)).abs_()
             }
             (PlaneZ::Infinity, _) => self.family.pixel,
-            (PlaneZ::Finite(zc), PlaneZ::Infinity) => self.family.pixel * (z - zc).abs_(),
+            (PlaneZ::Finite(zc), PlaneZ::Infinity) => self.family.pixel * self.dz(z, zc).abs_(),
         };
         Some(ExtReal::Finite(w))
-    }
-
-    fn centre_point(&self, c: f64) -> Pt {
-        match self.centre_z {
-            PlaneZ::Finite(z) => Pt::Point(c, z),
-            PlaneZ::Infinity => Pt::Dir(c),
-        }
-    }
-
-    fn sensor_point(&self, e: f64) -> Pt {
-        match self.sensor_z {
-            PlaneZ::Finite(z) => Pt::Point(e, z),
-            PlaneZ::Infinity => Pt::Dir(e),
-        }
     }
 
     fn real_accuracy(&self, point: ObjectPoint, a: usize, b: usize) -> (ExtReal, ExtReal) {
@@ -516,9 +564,9 @@ impl Field {
             let m = m.clamp(0.0, cam.pixels as f64 - 1.0);
             let e0 = cam.lo + m * cam.pixel;
             let e1 = cam.lo + (m + 1.0) * cam.pixel;
-            wedges[k] = self.wedge(cam.c, e0, e1, (x, z), proj);
+            wedges[k] = self.wedge(cam.c, x - cam.c, e0 - p, e1 - p, z);
         }
-        region_extent(&wedges, (x, z))
+        region_extent(&wedges)
     }
 
     fn theory_accuracy(&self, point: ObjectPoint, ta: f64, tb: f64) -> (ExtReal, ExtReal) {
@@ -529,32 +577,61 @@ impl Field {
             return (ExtReal::PosInfinity, ExtReal::PosInfinity);
         };
         let f = self.family;
+        let kappa = self.kappa(point, proj);
         let mut wedges = [Wedge::EMPTY; 2];
         for (k, &t) in [ta, tb].iter().enumerate() {
             let c = f.c0 + t * f.dc;
-            let p = proj.a + proj.b * c;
-            wedges[k] = self.wedge(c, p - 0.5 * f.pixel, p + 0.5 * f.pixel, (x, z), proj);
+            // The end cameras' offsets from the point without cancellation:
+            // with τ0 the family camera centred on x, c(τ) - x is
+            // dc (l(τ0) - x)/κ or dc (h(τ0) - x)/κ (from p(τ) = l(τ), h(τ)).
+            let xc = match (self.centre_z, self.sensor_z, self.coincidence_z) {
+                (PlaneZ::Finite(_), PlaneZ::Finite(_), Some(_)) if f.dc != 0.0 && kappa != 0.0 => {
+                    let shift = f.de * ((x - f.c0) / f.dc);
+                    let edge = if (k == 0) == (f.dc / kappa > 0.0) {
+                        f.l0 + shift - x
+                    } else {
+                        f.h0 + shift - x
+                    };
+                    let xc = -(f.dc * (edge / kappa));
+                    // Both ends, ordered: fall back to the direct form if the
+                    // identity does not match the ordering (degenerate input).
+                    if xc.is_finite() { xc } else { x - c }
+                }
+                _ => x - c,
+            };
+            // The pixel is centred on the projection: offsets are exact.
+            wedges[k] = self.wedge(c, xc, -0.5 * f.pixel, 0.5 * f.pixel, z);
         }
-        region_extent(&wedges, (x, z))
+        region_extent(&wedges)
     }
 
-    /// The pixel cone of centre `c` over sensor values `[e0, e1]`, as the two
-    /// half-planes that contain the nappe on the point's side.
-    fn wedge(&self, c: f64, e0: f64, e1: f64, x: (f64, f64), proj: Proj) -> Wedge {
-        let centre = self.centre_point(c);
-        // Interior reference: the point at the query depth that projects onto
-        // the pixel centre (p = a + b c is affine in x at fixed depth).
-        let pm = 0.5 * (e0 + e1);
-        let p_here = proj.a + proj.b * c;
-        let dpdx = self.dp_dx(x.1);
-        let inside = if dpdx != 0.0 {
-            (x.0 + (pm - p_here) / dpdx, x.1)
-        } else {
-            x
+    /// The pixel cone of centre value `c` (at offset `xc = x - c` from the
+    /// point) over the sensor values `[p + d0, p + d1]`, `p` the projection
+    /// of the point through the centre, as its two boundary lines in
+    /// coordinates relative to the point (anchored at the point's depth `z`,
+    /// so that intersections are computed among small numbers), each oriented
+    /// toward the nappe that contains the point. Offsets, not absolute
+    /// values, keep the digits when the centre is far away or very close.
+    fn wedge(&self, c: f64, xc: f64, d0: f64, d1: f64, z: f64) -> Wedge {
+        let dpdx = self.dp_dx(z);
+        // Slope of the line from the centre through sensor value p + d.
+        let slope = |d: f64| match (self.centre_z, self.sensor_z) {
+            // p - c = λ (x - c).
+            (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => (dpdx * xc + d) / (zs - zc),
+            (PlaneZ::Infinity, _) => c,
+            // p = (x - c) / (z - z_c).
+            (PlaneZ::Finite(_), PlaneZ::Infinity) => dpdx * xc + d,
         };
+        // Where the line crosses the point's depth, relative to the point.
+        let u_m = 0.5 * (d0 + d1) / dpdx;
         let mut lines = [Line::ZERO; 2];
-        for (k, e) in [e0, e1].into_iter().enumerate() {
-            lines[k] = Line::through(centre, self.sensor_point(e)).oriented(inside);
+        for (k, d) in [d0, d1].into_iter().enumerate() {
+            let u = d / dpdx;
+            lines[k] = Line {
+                u,
+                s: slope(d),
+                sign: if u - u_m < 0.0 { -1.0 } else { 1.0 },
+            };
         }
         Wedge { lines }
     }
@@ -562,9 +639,9 @@ impl Field {
     /// `∂p/∂x` at depth `z` (the factor `λ` of the projection).
     fn dp_dx(&self, z: f64) -> f64 {
         match (self.centre_z, self.sensor_z) {
-            (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => (zs - zc) / (z - zc),
+            (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => (zs - zc) / self.dz(z, zc),
             (PlaneZ::Infinity, _) => 1.0,
-            (PlaneZ::Finite(zc), PlaneZ::Infinity) => 1.0 / (z - zc),
+            (PlaneZ::Finite(zc), PlaneZ::Infinity) => 1.0 / self.dz(z, zc),
         }
     }
 
@@ -665,7 +742,8 @@ impl Field {
 }
 
 enum TheoryEnds {
-    Bounded(f64, f64),
+    /// Interval ends and width (in τ).
+    Bounded(f64, f64, f64),
     All,
     None,
 }
@@ -681,52 +759,31 @@ impl DepthOfField {
     }
 }
 
-/// A finite point or a direction (slope) at infinity.
-#[derive(Clone, Copy, Debug)]
-enum Pt {
-    Point(f64, f64),
-    Dir(f64),
-}
-
-/// A line `n · (q - p0) = 0`, oriented so that `n · (q - p0) ≥ 0` is the
-/// kept side.
+/// A boundary line in coordinates relative to the query point: it crosses
+/// the point's depth at transversal offset `u` with slope `s = dx/dz`. The
+/// kept side is `sign · (s·z - (x - u)) ≥ 0`.
 #[derive(Clone, Copy, Debug)]
 struct Line {
-    p0: (f64, f64),
-    d: (f64, f64),
-    n: (f64, f64),
+    u: f64,
+    s: f64,
+    sign: f64,
 }
 
 impl Line {
     const ZERO: Line = Line {
-        p0: (0.0, 0.0),
-        d: (0.0, 1.0),
-        n: (1.0, 0.0),
+        u: 0.0,
+        s: 0.0,
+        sign: 1.0,
     };
 
-    fn through(a: Pt, b: Pt) -> Line {
-        let (p0, d) = match (a, b) {
-            (Pt::Point(xa, za), Pt::Point(xb, zb)) => ((xa, za), (xb - xa, zb - za)),
-            (Pt::Point(xa, za), Pt::Dir(s)) => ((xa, za), (s, 1.0)),
-            (Pt::Dir(s), Pt::Point(xb, zb)) => ((xb, zb), (s, 1.0)),
-            (Pt::Dir(_), Pt::Dir(s)) => ((0.0, 0.0), (s, 1.0)),
-        };
-        Line {
-            p0,
-            d,
-            n: (-d.1, d.0),
-        }
-    }
-
-    fn oriented(mut self, inside: (f64, f64)) -> Line {
-        if self.eval(inside) < 0.0 {
-            self.n = (-self.n.0, -self.n.1);
-        }
-        self
-    }
-
-    fn eval(&self, q: (f64, f64)) -> f64 {
-        self.n.0 * (q.0 - self.p0.0) + self.n.1 * (q.1 - self.p0.1)
+    /// Signed side value of the local point `(x, z)` and its scale.
+    #[inline]
+    fn side(&self, x: f64, z: f64) -> (f64, f64) {
+        let sz = self.s * z;
+        (
+            self.sign * (sz - (x - self.u)),
+            sz.abs_() + x.abs_() + self.u.abs_(),
+        )
     }
 }
 
@@ -741,38 +798,40 @@ impl Wedge {
     };
 }
 
+/// Relative tolerance of the region's side tests.
+const REGION_TOL: f64 = 1e-12;
+
 /// x- and z-extent of the intersection of two wedges (a convex region, the
-/// cell of Fig. 5), infinite when unbounded.
-fn region_extent(w: &[Wedge; 2], x: (f64, f64)) -> (ExtReal, ExtReal) {
+/// cell of Fig. 5), infinite when unbounded. Works in coordinates relative to
+/// the query point; a value that cannot be represented is reported as
+/// infinite, never NaN.
+fn region_extent(w: &[Wedge; 2]) -> (ExtReal, ExtReal) {
     let lines = [w[0].lines[0], w[0].lines[1], w[1].lines[0], w[1].lines[1]];
-    let scale = lines
-        .iter()
-        .map(|l| l.p0.0.abs_().max(l.p0.1.abs_()))
-        .fold(x.0.abs_().max(x.1.abs_()), f64::max)
-        .max(1.0);
-    let tol = 1e-9 * scale;
-    // Recession directions: d with n_k · d ≥ 0 for all k. The cone's edges
-    // are among the lines' directions.
+    let feasible = |x: f64, z: f64| {
+        lines.iter().all(|l| {
+            let (v, scale) = l.side(x, z);
+            v >= -REGION_TOL * scale
+        })
+    };
+    // Recession directions d = (dx, dz) with every side value of d ≥ 0; the
+    // cone's edges are among the lines' directions ±(s, 1).
     let mut rec: [(f64, f64); 8] = [(0.0, 0.0); 8];
     let mut nrec = 0;
     for l in &lines {
-        let len = (l.d.0 * l.d.0 + l.d.1 * l.d.1).sqrt_();
-        if len == 0.0 {
-            continue;
-        }
-        for s in [1.0, -1.0] {
-            let d = (s * l.d.0 / len, s * l.d.1 / len);
-            if lines.iter().all(|m| {
-                let nl = (m.n.0 * m.n.0 + m.n.1 * m.n.1).sqrt_();
-                m.n.0 * d.0 + m.n.1 * d.1 >= -1e-12 * nl
-            }) {
+        let len = (l.s * l.s + 1.0).sqrt_();
+        for sgn in [1.0, -1.0] {
+            let d = (sgn * l.s / len, sgn / len);
+            let ok = lines.iter().all(|m| {
+                let v = m.sign * (m.s * d.1 - d.0);
+                v >= -REGION_TOL * ((m.s * d.1).abs_() + d.0.abs_())
+            });
+            if ok {
                 rec[nrec] = d;
                 nrec += 1;
             }
         }
     }
-    let mut x_inf = false;
-    let mut z_inf = false;
+    let (mut x_inf, mut z_inf) = (false, false);
     if nrec > 0 {
         let d0 = rec[0];
         let spread = rec[..nrec]
@@ -786,41 +845,37 @@ fn region_extent(w: &[Wedge; 2], x: (f64, f64)) -> (ExtReal, ExtReal) {
             z_inf = d0.1.abs_() > 1e-15;
         }
     }
-    let (mut xmin, mut xmax, mut zmin, mut zmax) = (x.0, x.0, x.1, x.1);
+    // The point itself lies in the region (local origin).
+    let (mut xmin, mut xmax, mut zmin, mut zmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for i in 0..4 {
         for j in i + 1..4 {
             let (a, b) = (&lines[i], &lines[j]);
-            let det = a.d.0 * (-b.d.1) - a.d.1 * (-b.d.0);
-            if det == 0.0 {
+            let ds = a.s - b.s;
+            if ds == 0.0 {
                 continue;
             }
-            // a.p0 + s a.d = b.p0 + t b.d.
-            let rx = b.p0.0 - a.p0.0;
-            let rz = b.p0.1 - a.p0.1;
-            let s = (rx * (-b.d.1) - rz * (-b.d.0)) / det;
-            let v = (a.p0.0 + s * a.d.0, a.p0.1 + s * a.d.1);
-            if lines.iter().all(|l| {
-                let nl = (l.n.0 * l.n.0 + l.n.1 * l.n.1).sqrt_();
-                l.eval(v) >= -tol * nl
-            }) {
-                xmin = xmin.min(v.0);
-                xmax = xmax.max(v.0);
-                zmin = zmin.min(v.1);
-                zmax = zmax.max(v.1);
+            // u_a + s_a z = u_b + s_b z.
+            let z = (b.u - a.u) / ds;
+            let x = a.u + a.s * z;
+            if x.is_finite() && z.is_finite() && feasible(x, z) {
+                xmin = xmin.min(x);
+                xmax = xmax.max(x);
+                zmin = zmin.min(z);
+                zmax = zmax.max(z);
             }
         }
     }
-    let t = if x_inf {
-        ExtReal::PosInfinity
-    } else {
-        ExtReal::Finite(xmax - xmin)
+    let finite_or_inf = |inf: bool, v: f64| {
+        if inf || !v.is_finite() {
+            ExtReal::PosInfinity
+        } else {
+            ExtReal::Finite(v)
+        }
     };
-    let l = if z_inf {
-        ExtReal::PosInfinity
-    } else {
-        ExtReal::Finite(zmax - zmin)
-    };
-    (t, l)
+    (
+        finite_or_inf(x_inf, xmax - xmin),
+        finite_or_inf(z_inf, zmax - zmin),
+    )
 }
 
 impl Eca {
@@ -831,6 +886,14 @@ impl Eca {
             Some(t) => t.family(self.kind(), m),
             None => crate::eca::matrix::family(self, m),
         }
+    }
+
+    /// Rounding residual of the camera-centre plane's z (0 when unknown).
+    pub(crate) fn centre_plane_residual(&self) -> f64 {
+        self.main
+            .terms
+            .as_ref()
+            .map_or(0.0, |t| t.centre_residual(self.kind()))
     }
 
     /// The family parameter `τ` of camera `index` (lens index for micro-lens
