@@ -144,6 +144,21 @@ pub fn fit(model: &Model, rect: Rect, s: &mut LayoutSettings) {
     s.needs_fit = false;
 }
 
+/// Zooms the view by `fz` along z and `fx` along x, keeping the world point
+/// under `p` where it is; scales stay within [`SCALE_RANGE`].
+pub fn zoom_about(s: &mut LayoutSettings, rect: Rect, p: Pos2, fz: f64, fx: f64) {
+    let before = Xform::new(rect, s).world(p);
+    if fz.is_finite() && fz > 0.0 {
+        s.scale_z = (s.scale_z * fz).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
+    }
+    if fx.is_finite() && fx > 0.0 {
+        s.scale_x = (s.scale_x * fx).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
+    }
+    let after = Xform::new(rect, s).world(p);
+    s.centre_z += before.0 - after.0;
+    s.centre_x += before.1 - after.1;
+}
+
 /// A line in screen space: a point and a direction.
 #[derive(Clone, Copy, Debug)]
 struct SLine {
@@ -352,12 +367,7 @@ pub fn ui(ui: &mut egui::Ui, model: &Model, s: &mut LayoutSettings, selected: &m
         let fz = (scroll.y as f64 * 0.0025).exp() * zoom as f64;
         let fx = (scroll.x as f64 * 0.0025).exp();
         if fz != 1.0 || fx != 1.0 {
-            let before = Xform::new(rect, s).world(hp);
-            s.scale_z = (s.scale_z * fz).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
-            s.scale_x = (s.scale_x * fz * fx).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
-            let after = Xform::new(rect, s).world(hp);
-            s.centre_z += before.0 - after.0;
-            s.centre_x += before.1 - after.1;
+            zoom_about(s, rect, hp, fz, fz * fx);
         }
     }
     let t = Xform::new(rect, s);
@@ -956,6 +966,45 @@ mod tests {
         let p = clip_polygon(&[(50.0, 25.0), (1e9, -1e9), (1e9, 1e9)], r);
         assert!(p.len() >= 3);
         assert!(p.iter().all(|q| q.x <= 101.5 && q.y >= -1.5 && q.y <= 51.5));
+    }
+
+    #[test]
+    fn zoom_spans_six_decades_and_keeps_the_pointer_fixed() {
+        let m = Model::build(&eca_core::CameraSpec::table_i_focused(), None, 1).unwrap();
+        let rect = Rect::from_min_size(pos2(0.0, 0.0), vec2(800.0, 600.0));
+        let mut s = LayoutSettings::default();
+        fit(&m, rect, &mut s);
+        // Zoom onto one pixel of the sensor: 9 µm must span many points.
+        let b = m.spec.mla.sensor_distance;
+        let target = (-b, 0.0045);
+        let p = Xform::new(rect, &s).pos(target.0, target.1);
+        let fitted = (s.scale_z, s.scale_x);
+        let start = Xform::new(rect, &s).world(p);
+        for _ in 0..60 {
+            zoom_about(&mut s, rect, p, 1.5, 1.5);
+        }
+        let t = Xform::new(rect, &s);
+        let w = t.world(p);
+        // The point under the pointer stays put to rounding...
+        let rel = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-3);
+        assert!(rel(w.0, start.0) && rel(w.1, start.1), "{w:?} vs {start:?}");
+        // ...and it is the pixel aimed at (up to the f32 pointer position).
+        assert!((w.0 - target.0).abs() < 1e-3 && (w.1 - target.1).abs() < 1e-4);
+        assert!(s.scale_x / fitted.1 > 1e6, "{} -> {}", fitted.1, s.scale_x);
+        assert!(
+            0.009 * s.scale_x > 100.0,
+            "a pixel spans {} points",
+            0.009 * s.scale_x
+        );
+        // And out to metres, clamped at the range.
+        for _ in 0..200 {
+            zoom_about(&mut s, rect, p, 0.5, 0.5);
+        }
+        assert_eq!((s.scale_z, s.scale_x), (SCALE_RANGE.0, SCALE_RANGE.0));
+        assert!(
+            rect.width() as f64 / s.scale_z > 1e6,
+            "view spans more than a kilometre"
+        );
     }
 
     #[test]

@@ -20,7 +20,8 @@ pub fn fmt_len(mm: f64) -> String {
         };
     }
     let a = mm.abs();
-    let (v, unit) = if a == 0.0 {
+    // Below a femtometre a length is rounding noise of a zero.
+    let (v, unit) = if a < 1e-12 {
         (0.0, "mm")
     } else if a < 1e-3 {
         (mm * 1e6, "nm")
@@ -123,5 +124,6 @@ mod tests {
         assert_eq!(fmt_len(2e-6), "2 nm");
         assert_eq!(fmt_len(f64::INFINITY), "∞");
         assert_eq!(fmt_num(-0.0), "0");
+        assert_eq!(fmt_len(-5.9e-13), "0 mm");
     }
 }
