@@ -769,7 +769,7 @@ impl Harness {
 // ---------------------------------------------------------------------------
 // Configurations.
 
-fn with_main(spec: &CameraSpec, f: impl FnOnce(&mut MainLensSpec)) -> CameraSpec {
+pub fn with_main(spec: &CameraSpec, f: impl FnOnce(&mut MainLensSpec)) -> CameraSpec {
     let mut s = spec.clone();
     if let Some(m) = s.main_lens.as_mut() {
         f(m);
@@ -777,12 +777,12 @@ fn with_main(spec: &CameraSpec, f: impl FnOnce(&mut MainLensSpec)) -> CameraSpec
     s
 }
 
-fn at_h(spec: &CameraSpec, h: f64) -> CameraSpec {
+pub fn at_h(spec: &CameraSpec, h: f64) -> CameraSpec {
     with_main(spec, |m| m.position = h)
 }
 
 /// `x (1 + r)` in f64.
-fn rel(x: f64, r: f64) -> f64 {
+pub fn rel(x: f64, r: f64) -> f64 {
     x * (1.0 + r)
 }
 
@@ -893,7 +893,7 @@ fn table_i_sweep(kind_name: &str, base: &CameraSpec) -> Vec<Config> {
     out
 }
 
-fn run(title: &str, configs: &[Config]) {
+pub fn run(title: &str, configs: &[Config]) {
     let mut h = Harness::default();
     for c in configs {
         h.check(c);

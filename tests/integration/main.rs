@@ -2,8 +2,9 @@
 
 mod cli;
 mod cli_field;
-mod exact;
+pub(crate) use eca_tests::exact;
 mod exact_vs_core;
 mod field_exact;
 mod invariants;
 mod paper_facts;
+mod stress;

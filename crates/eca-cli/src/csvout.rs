@@ -130,12 +130,25 @@ impl Sink {
 ///
 /// Write the header with [`CsvOut::header`], then for each row one call per
 /// cell and [`CsvOut::end_row`]; [`CsvOut::finish`] flushes.
+///
+/// Text cells go through the csv crate's quoting (`csv_core`, the engine of
+/// the `csv` crate, with its `Necessary` quote style: a cell is quoted when
+/// it holds a comma, a quote or a line break, and a record of one empty cell
+/// is written as `""`). Numeric cells (floats, `inf`, integers) can never
+/// need quoting, so they are appended to the output buffer directly: the
+/// per-byte quoting scan of every numeric cell was a fifth of the run time
+/// of a large sweep (docs/benchmarks.md, "CLI sweep").
 pub struct CsvOut<'w> {
-    wtr: csv::Writer<Box<dyn Write + 'w>>,
+    out: Box<dyn Write + 'w>,
+    buf: Vec<u8>,
+    quoting: csv_core::Writer,
     floats: ryu::Buffer,
     ints: itoa::Buffer,
     names: Vec<String>,
     field: usize,
+    /// Bytes of the current record so far (to write `""` for a record that
+    /// is one empty cell, as the csv crate does).
+    record_start: usize,
     row: u64,
     /// Per column, the last float written and its text: many columns hold
     /// one value for many rows (a plane's z, the depth of field), and
@@ -158,22 +171,23 @@ impl Formatted {
     };
 }
 
-/// Capacity of the csv writer's buffer.
+/// Size of the output buffer: it is written out once it holds this much.
 const BUFFER: usize = 1 << 16;
 
 impl<'w> CsvOut<'w> {
     /// A table writer on `out`.
     pub fn new(out: Box<dyn Write + 'w>) -> CsvOut<'w> {
-        let wtr = csv::WriterBuilder::new()
-            .buffer_capacity(BUFFER)
-            .flexible(false)
-            .from_writer(out);
         CsvOut {
-            wtr,
+            out,
+            buf: Vec::with_capacity(BUFFER + 1024),
+            quoting: csv_core::WriterBuilder::new()
+                .quote_style(csv_core::QuoteStyle::Necessary)
+                .build(),
             floats: ryu::Buffer::new(),
             ints: itoa::Buffer::new(),
             names: Vec::new(),
             field: 0,
+            record_start: 0,
             row: 0,
             cache: Vec::new(),
         }
@@ -183,19 +197,41 @@ impl<'w> CsvOut<'w> {
     pub fn header<S: AsRef<str>>(&mut self, names: &[S]) -> Result<()> {
         self.names = names.iter().map(|s| s.as_ref().to_owned()).collect();
         for n in names {
-            self.wtr
-                .write_field(n.as_ref())
-                .map_err(|e| CliError::csv("writing the output", e))?;
+            self.text(n.as_ref().as_bytes());
         }
         self.end_line()
     }
 
+    /// Starts a cell: the delimiter before every cell but the first.
     #[inline]
-    fn raw(&mut self, bytes: &[u8]) -> Result<()> {
+    fn sep(&mut self) {
+        if self.field > 0 {
+            self.buf.push(b',');
+        }
         self.field += 1;
-        self.wtr
-            .write_field(bytes)
-            .map_err(|e| CliError::csv("writing the output", e))
+    }
+
+    /// A cell that never needs quoting (a number or `inf`).
+    #[inline]
+    fn raw(&mut self, bytes: &[u8]) {
+        self.sep();
+        self.buf.extend_from_slice(bytes);
+    }
+
+    /// A text cell, quoted when needed.
+    fn text(&mut self, bytes: &[u8]) {
+        self.sep();
+        if self.quoting.should_quote(bytes) {
+            // At most 2 + 2·len bytes: every byte a doubled quote.
+            let at = self.buf.len();
+            self.buf.resize(at + 2 + 2 * bytes.len(), 0);
+            self.buf[at] = b'"';
+            let (_, _, n) = csv_core::quote(bytes, &mut self.buf[at + 1..], b'"', b'\\', true);
+            self.buf[at + 1 + n] = b'"';
+            self.buf.truncate(at + 2 + n);
+        } else {
+            self.buf.extend_from_slice(bytes);
+        }
     }
 
     /// A float cell: shortest round-trip, `inf`/`-inf`; NaN is an internal
@@ -220,16 +256,20 @@ impl<'w> CsvOut<'w> {
                 c.len = n as u8;
                 c.bits = bits;
             }
+            if self.field > 0 {
+                self.buf.push(b',');
+            }
             self.field += 1;
-            self.wtr
-                .write_field(&c.text[..c.len as usize])
-                .map_err(|e| CliError::csv("writing the output", e))
+            self.buf.extend_from_slice(&c.text[..c.len as usize]);
+            Ok(())
         } else if v.is_nan() {
             Err(self.nan())
         } else if v > 0.0 {
-            self.raw(b"inf")
+            self.raw(b"inf");
+            Ok(())
         } else {
-            self.raw(b"-inf")
+            self.raw(b"-inf");
+            Ok(())
         }
     }
 
@@ -247,43 +287,45 @@ impl<'w> CsvOut<'w> {
     pub fn ext(&mut self, v: ExtReal) -> Result<()> {
         match v {
             ExtReal::Finite(x) => self.f64(x),
-            ExtReal::PosInfinity => self.raw(b"inf"),
-            ExtReal::NegInfinity => self.raw(b"-inf"),
+            ExtReal::PosInfinity => {
+                self.raw(b"inf");
+                Ok(())
+            }
+            ExtReal::NegInfinity => {
+                self.raw(b"-inf");
+                Ok(())
+            }
         }
     }
 
     /// An unsigned integer cell.
     #[inline]
     pub fn u64(&mut self, v: u64) -> Result<()> {
-        let s = self.ints.format(v);
-        let bytes: &[u8] = s.as_bytes();
-        self.field += 1;
-        self.wtr
-            .write_field(bytes)
-            .map_err(|e| CliError::csv("writing the output", e))
+        self.sep();
+        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
+        Ok(())
     }
 
     /// A signed integer cell.
     #[inline]
     pub fn i64(&mut self, v: i64) -> Result<()> {
-        let s = self.ints.format(v);
-        let bytes: &[u8] = s.as_bytes();
-        self.field += 1;
-        self.wtr
-            .write_field(bytes)
-            .map_err(|e| CliError::csv("writing the output", e))
+        self.sep();
+        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
+        Ok(())
     }
 
-    /// A text cell (quoted by the csv writer when needed).
+    /// A text cell (quoted when needed).
     #[inline]
     pub fn str(&mut self, s: &str) -> Result<()> {
-        self.raw(s.as_bytes())
+        self.text(s.as_bytes());
+        Ok(())
     }
 
     /// An empty cell (undefined value).
     #[inline]
     pub fn empty(&mut self) -> Result<()> {
-        self.raw(b"")
+        self.sep();
+        Ok(())
     }
 
     /// Ends the current row.
@@ -295,10 +337,25 @@ impl<'w> CsvOut<'w> {
 
     #[inline]
     fn end_line(&mut self) -> Result<()> {
+        if self.field == 1 && self.buf.len() == self.record_start {
+            // One empty cell: `""`, so that the line is not read as blank.
+            self.buf.extend_from_slice(b"\"\"");
+        }
+        self.buf.push(b'\n');
         self.field = 0;
-        self.wtr
-            .write_record(None::<&[u8]>)
-            .map_err(|e| CliError::csv("writing the output", e))
+        if self.buf.len() >= BUFFER {
+            self.flush_buffer()?;
+        }
+        self.record_start = self.buf.len();
+        Ok(())
+    }
+
+    fn flush_buffer(&mut self) -> Result<()> {
+        self.out
+            .write_all(&self.buf)
+            .map_err(|e| CliError::io("writing the output", &e))?;
+        self.buf.clear();
+        Ok(())
     }
 
     /// Number of data rows written so far.
@@ -308,7 +365,8 @@ impl<'w> CsvOut<'w> {
 
     /// Flushes everything written to the underlying writer.
     pub fn finish(mut self) -> Result<()> {
-        self.wtr
+        self.flush_buffer()?;
+        self.out
             .flush()
             .map_err(|e| CliError::io("writing the output", &e))
     }
@@ -380,5 +438,71 @@ mod tests {
         })
         .unwrap();
         assert_eq!(s, "t\n\"a, b\"\n");
+    }
+
+    #[test]
+    fn same_bytes_as_the_csv_crate() {
+        // Every kind of cell, against the csv crate's own writer.
+        let texts = ["plain", "a,b", "say \"hi\"", "two\nlines", "", "cr\r"];
+        let mine = table(|o| {
+            o.header(&["h1", "h,2"])?;
+            for t in texts {
+                o.str(t)?;
+                o.f64(-0.0)?;
+                o.end_row()?;
+            }
+            o.empty()?;
+            o.empty()?;
+            o.end_row()
+        })
+        .unwrap();
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(["h1", "h,2"]).unwrap();
+        for t in texts {
+            w.write_record([t, "0.0"]).unwrap();
+        }
+        w.write_record(["", ""]).unwrap();
+        let theirs = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        assert_eq!(mine, theirs);
+    }
+
+    #[test]
+    fn a_record_of_one_empty_cell_is_quoted() {
+        let s = table(|o| {
+            o.header(&["only"])?;
+            o.empty()?;
+            o.end_row()?;
+            o.f64(1.0)?;
+            o.end_row()
+        })
+        .unwrap();
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(["only"]).unwrap();
+        w.write_record([""]).unwrap();
+        w.write_record(["1.0"]).unwrap();
+        assert_eq!(s, String::from_utf8(w.into_inner().unwrap()).unwrap());
+    }
+
+    #[test]
+    fn large_tables_are_flushed_in_pieces_and_complete() {
+        let s = table(|o| {
+            o.header(&["i", "x"])?;
+            for i in 0..20_000u64 {
+                o.u64(i)?;
+                o.f64(i as f64 * 0.1)?;
+                o.end_row()?;
+            }
+            Ok(())
+        })
+        .unwrap();
+        let mut r = csv::Reader::from_reader(s.as_bytes());
+        let mut n = 0u64;
+        for (i, rec) in r.records().enumerate() {
+            let rec = rec.unwrap();
+            assert_eq!(rec[0].parse::<u64>().unwrap(), i as u64);
+            assert_eq!(rec[1].parse::<f64>().unwrap(), i as f64 * 0.1);
+            n += 1;
+        }
+        assert_eq!(n, 20_000);
     }
 }

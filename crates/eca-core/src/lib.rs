@@ -66,6 +66,7 @@ pub mod numeric;
 pub mod optics;
 pub mod phase_space;
 pub mod properties;
+pub mod raytrace;
 pub mod spec;
 
 pub use eca::{Eca, EcaKind, Method, PlaneReport};

@@ -488,7 +488,7 @@ impl Eca {
         }
     }
 
-    fn layout(&self, index: usize) -> Option<Layout> {
+    pub(crate) fn layout(&self, index: usize) -> Option<Layout> {
         match &self.sensor.afocal {
             Some(g) => {
                 let j = *g.offsets.get(index)?;

@@ -23,6 +23,8 @@
 //! checked against the matrix path and an exact-rational reference in the
 //! test suite.
 
+pub mod plain;
+
 use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 

@@ -309,6 +309,11 @@ impl Eca {
         self.layouts.len()
     }
 
+    /// Whether the ECA has no camera.
+    pub fn is_empty(&self) -> bool {
+        self.layouts.is_empty()
+    }
+
     /// `L_main · L_t`.
     pub fn full_matrix(&self, t: i64) -> M3 {
         let lt = M3::lens(&self.inp.fp, &self.inp.lens_x(t), &Q::zero(), &Q::zero());

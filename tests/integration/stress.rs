@@ -1,0 +1,253 @@
+//! Numerical stress tests (issue 6): the default (closed-form) path against
+//! the exact-rational reference on
+//!
+//! * random valid configurations (proptest) spanning several decades of
+//!   every length, both signs of `L_H` and `t_p`, Keplerian, Galilean and
+//!   afocal (Q_W- and P_W-centred) cameras, main lens in front of and behind
+//!   its focal point (`γ < 1` and `γ > 1`);
+//! * sequences approaching each singularity, `x (1 ± ε)` for
+//!   `ε = 1e-1, 1e-2, …, 1e-15`: main lens one focal length from the MLA
+//!   (P_W at infinity), Q_W at infinity, `b → f_p`, both hyperfocal
+//!   positions (focused and afocal), and `γ < 1` (Galilean Q_W at infinity).
+//!
+//! Each configuration goes through the harness of [`super::exact_vs_core`]:
+//! every quantity within [`super::exact_vs_core::CF_MAX_ULPS`] ulps of the
+//! exact value of the exact binary inputs, every classification (plane at
+//! infinity exactly when its exact weight is zero, natures, depth-of-field
+//! status, pairing) identical, and no NaN.
+
+use eca_core::CameraSpec;
+use eca_core::spec::AfocalCentre;
+use proptest::prelude::*;
+
+use super::exact_vs_core::{
+    Class, Config, afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions,
+    q_infinity_position, rel, run, with_main,
+};
+use crate::exact::rational::{Q, q, to_f64};
+
+/// `ε = 1e-1 … 1e-15`.
+const EPS: [f64; 15] = [
+    1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14, 1e-15,
+];
+
+/// The harness class of a configuration `ε` (relative) from a singularity:
+/// it only sets the tolerance of the (unrounded) matrix path, which is
+/// reported beside the closed form; the closed form is held to the same
+/// ulp bound everywhere.
+fn class_of(eps: f64) -> Class {
+    if eps > 1e-2 {
+        Class::Regular
+    } else if eps >= 1e-9 {
+        Class::Near
+    } else {
+        Class::VeryNear
+    }
+}
+
+/// `x (1 ± ε)` for every ε, with names.
+fn approach(name: &str, x: &Q) -> Vec<(String, f64, Class)> {
+    let n = to_f64(x);
+    let mut out = Vec::new();
+    for eps in EPS {
+        for s in [-1.0, 1.0] {
+            out.push((
+                format!("{name}(1{:+e})", s * eps),
+                rel(n, s * eps),
+                class_of(eps),
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn approach_p_w_at_infinity() {
+    // H_z → f_H from both sides, for focused (Keplerian), Galilean and
+    // afocal cameras: γ − 1 → 0.
+    let mut configs = Vec::new();
+    let mut galilean = CameraSpec::table_i_focused();
+    galilean.mla.sensor_distance = 0.28;
+    let mut pw = CameraSpec::table_i_afocal();
+    pw.eca.afocal_centre = AfocalCentre::Pw;
+    for (kind, base) in [
+        ("focused", CameraSpec::table_i_focused()),
+        ("galilean", galilean),
+        ("afocal", CameraSpec::table_i_afocal()),
+        ("afocal-pw", pw),
+    ] {
+        for (n, h, class) in approach("H_z=f_H", &q(80.0)) {
+            configs.push(Config::new(format!("{kind} {n}"), at_h(&base, h), class));
+        }
+    }
+    run("approaching P_W at infinity (H_z → f_H)", &configs);
+}
+
+#[test]
+fn approach_q_w_at_infinity() {
+    let mut configs = Vec::new();
+    let base = CameraSpec::table_i_focused();
+    for (n, h, class) in approach("H_z=H_Q", &q_infinity_position(&base)) {
+        configs.push(Config::new(format!("focused {n}"), at_h(&base, h), class));
+    }
+    // γ < 1: a Galilean camera has Q_W at infinity with the main lens inside
+    // its focal length (H_z < f_H).
+    let mut galilean = CameraSpec::table_i_focused();
+    galilean.mla.sensor_distance = 0.28;
+    let hq = q_infinity_position(&galilean);
+    assert!(to_f64(&hq) < 80.0, "Galilean Q_W at infinity needs γ < 1");
+    for (n, h, class) in approach("H_z=H_Q", &hq) {
+        configs.push(Config::new(
+            format!("galilean γ<1 {n}"),
+            at_h(&galilean, h),
+            class,
+        ));
+    }
+    run("approaching Q_W at infinity", &configs);
+}
+
+#[test]
+fn approach_afocal_sensor_distance() {
+    // b → f_p: the focused camera becomes afocal.
+    let base = CameraSpec::table_i_focused();
+    let mut configs = Vec::new();
+    for (n, b, class) in approach("b=f_p", &q(0.35)) {
+        let mut s = base.clone();
+        s.mla.sensor_distance = b;
+        configs.push(Config::new(format!("focused {n}"), s.clone(), class));
+        let s = at_h(&s, 81.0);
+        configs.push(Config::new(format!("focused H_z=81 {n}"), s, class));
+    }
+    run("approaching b = f_p", &configs);
+}
+
+#[test]
+fn approach_hyperfocal_positions() {
+    let mut configs = Vec::new();
+    let base = CameraSpec::table_i_focused();
+    for hz in focused_hyperfocal_positions(&base) {
+        for (n, h, class) in approach("H_z=hyperfocal", &hz) {
+            configs.push(Config::new(
+                format!("focused {:.4} {n}", to_f64(&hz)),
+                at_h(&base, h),
+                class,
+            ));
+        }
+    }
+    let afocal = CameraSpec::table_i_afocal();
+    let positions = afocal_hyperfocal_positions(&afocal);
+    assert!(!positions.is_empty());
+    for hz in positions {
+        for (n, h, class) in approach("H_z=hyperfocal", &hz) {
+            configs.push(Config::new(
+                format!("afocal {:.4} {n}", to_f64(&hz)),
+                at_h(&afocal, h),
+                class,
+            ));
+        }
+    }
+    run("approaching the hyperfocal positions", &configs);
+}
+
+/// Kind of a random camera.
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    Keplerian,
+    Galilean,
+    AfocalQw,
+    AfocalPw,
+}
+
+/// A random valid camera: every length of the Table I camera scaled by a
+/// common factor `10^scale` and by independent factors of up to a decade
+/// each, both signs of `L_H` and `t_p`, the main lens at `γ = H_z / f_H`
+/// anywhere in `[0.2, 5]` (both sides of 1).
+#[allow(clippy::too_many_arguments)]
+fn random_spec(
+    kind: Kind,
+    scale: f64,
+    pixel: f64,
+    ratio: f64,
+    m: i64,
+    lenses: i64,
+    fp: f64,
+    b_over_fp: f64,
+    f_main: f64,
+    gamma: f64,
+    l_h: f64,
+    shift: f64,
+) -> CameraSpec {
+    let s = 10f64.powf(scale);
+    let mut spec = match kind {
+        Kind::AfocalQw | Kind::AfocalPw => CameraSpec::table_i_afocal(),
+        _ => CameraSpec::table_i_focused(),
+    };
+    let ds = 0.009 * s * pixel;
+    spec.sensor.pixel_pitch = ds;
+    let per_lens = match kind {
+        Kind::AfocalQw | Kind::AfocalPw => m as f64,
+        _ => ratio,
+    };
+    let dp = ds * per_lens;
+    spec.mla.pitch = dp;
+    spec.mla.lenses = lenses;
+    spec.sensor.pixels = ((lenses as f64) * per_lens).ceil() as i64 + 1;
+    let fpv = 0.35 * s * fp;
+    spec.mla.focal_length = fpv;
+    spec.mla.sensor_distance = match kind {
+        Kind::AfocalQw | Kind::AfocalPw => fpv,
+        Kind::Keplerian => fpv * b_over_fp,
+        Kind::Galilean => fpv / b_over_fp,
+    };
+    spec.mla.shift = shift * dp;
+    if let Kind::AfocalPw = kind {
+        spec.eca.afocal_centre = AfocalCentre::Pw;
+    }
+    let f = 80.0 * s * f_main;
+    with_main(&spec, |ml| {
+        ml.focal_length = f;
+        ml.diameter = f / 2.0;
+        ml.position = f * gamma;
+        ml.principal_plane_separation = l_h * f;
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    #[test]
+    fn random_configurations_against_exact(
+        kind in prop_oneof![
+            Just(Kind::Keplerian), Just(Kind::Galilean), Just(Kind::AfocalQw), Just(Kind::AfocalPw)
+        ],
+        scale in -2.0f64..2.0,
+        pixel in 0.3f64..3.0,
+        ratio in 1.0f64..40.0,
+        m in 2i64..30,
+        lenses in 3i64..60,
+        fp in 0.3f64..3.0,
+        b_over_fp in 1.01f64..3.0,
+        f_main in 0.3f64..3.0,
+        gamma in prop_oneof![0.2f64..0.99, 1.01f64..5.0],
+        l_h in -0.5f64..0.5,
+        shift in -0.5f64..0.5,
+    ) {
+        let spec = random_spec(
+            kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift,
+        );
+        let name = format!(
+            "{kind:?} scale=1e{scale:.2} d_s={} d_p={} f_p={} b={} f_H={:?}",
+            spec.sensor.pixel_pitch, spec.mla.pitch, spec.mla.focal_length,
+            spec.mla.sensor_distance, spec.main_lens.as_ref().map(|m| (m.focal_length, m.position, m.principal_plane_separation))
+        );
+        prop_assume!(spec.validate().is_ok());
+        // Near: random configurations may lie close to a singularity, so the
+        // unrounded matrix path gets its near tolerance; the closed form is
+        // held to ulps whatever the class.
+        run("random configuration", &[Config::new(name, spec, Class::Near)]);
+    }
+}
