@@ -9,6 +9,11 @@
 //! * `eca/new`, `eca/cameras_only`: the two halves of `eca/all_cameras`.
 //! * `eca/sweep_10k`: 10 000 main-lens positions from 81 to 200 mm, each
 //!   with all cameras (one iteration = one sweep).
+//! * `eca/bare_f64`, `eca/plain_f32`: every camera from the plain closed
+//!   forms (`closed_form::plain`) in `f64` — the bare scalar loop, the
+//!   yardstick of the performance targets — and in `f32`.
+//! * `eca/sweep_10k_par` (feature `rayon`): `sweep_10k` through
+//!   `Eca::par_sweep`; run with `--features rayon`.
 //! * `eca/camera_136`: a single camera.
 //! * `eca/all_cameras_matrix`: every camera through the matrix path, for
 //!   comparison with the closed form.
@@ -25,6 +30,7 @@ use std::time::Duration;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
+use eca_core::closed_form::plain::PlainTerms;
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::{Camera, CameraSpec, Eca, Method, phase_space};
 
@@ -92,6 +98,30 @@ fn bench_eca(c: &mut Criterion) {
         });
     }
 
+    // The bare scalar loop: the plain closed forms over every camera.
+    for (name, camera) in presets() {
+        let eca = Eca::new(&camera);
+        g.throughput(Throughput::Elements(eca.len() as u64));
+        g.bench_with_input(BenchmarkId::new("bare_f64", name), &eca, |b, eca| {
+            b.iter(|| {
+                let eca = black_box(eca);
+                let t = PlainTerms::<f64>::new(eca).expect("a main lens");
+                for i in 0..eca.len() {
+                    black_box(t.camera(eca, i));
+                }
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("plain_f32", name), &eca, |b, eca| {
+            b.iter(|| {
+                let eca = black_box(eca);
+                let t = PlainTerms::<f32>::new(eca).expect("a main lens");
+                for i in 0..eca.len() {
+                    black_box(t.camera(eca, i));
+                }
+            })
+        });
+    }
+
     let (_, focused) = &presets()[0];
     let eca = Eca::new(focused);
 
@@ -125,6 +155,13 @@ fn bench_eca(c: &mut Criterion) {
                     .expect("81..200 mm is a valid main-lens position");
                 all_cameras(&moved);
             }
+        })
+    });
+    #[cfg(feature = "rayon")]
+    g.bench_function(BenchmarkId::new("sweep_10k_par", "focused"), |b| {
+        b.iter(|| {
+            eca.par_sweep(black_box(&positions), all_cameras)
+                .expect("81..200 mm is a valid main-lens position")
         })
     });
     g.finish();

@@ -84,18 +84,20 @@ pub(crate) struct Terms {
 struct Coeffs {
     /// P_W value of lens-plane `x`: `kp · x` (`-f/g`, or `-1/f` at infinity).
     kp: Dd,
-    /// Q_W value of pixel-plane `x` behind lens `x_t`:
-    /// `kq · (f_p (x - x_t) - e x_t)` (`f/w_Q`, or `1/(H e - b f_p)`).
-    kq: Dd,
-    /// `e = b - f_p`, exact.
-    e: Dd,
-    /// Chief-ray slope through lens `x_t` and pixel-plane `x`:
-    /// `(g (x - x_t) - b x_t) · inv_bf`.
-    inv_bf: Dd,
     /// Afocal: centre x of offset `o` is `fo · o` (`f/f_p`); chief-ray slope
     /// through lens-plane `x` is `(g o + f_p x) · inv_fpf` (`-1/(f_p f)`).
     fo: Dd,
     inv_fpf: Dd,
+    /// Focused, per pixel-plane coordinate `a` (pixel units) behind lens
+    /// `x_t`: the Q_W value is `kq (f_p d_s a - b x_t)` (because
+    /// `f_p + e = b`, with `e = b - f_p`) and the chief-ray slope
+    /// `s_a a - s_b x_t`, with `kq = f / w_Q` (`1 / (H e - b f_p)` when Q_W
+    /// is at infinity), `s_a = g d_s / (b f)` and `s_b = (g + b) / (b f)`.
+    /// Three products per value instead of eight.
+    kq: Dd,
+    fp_ds: Dd,
+    s_a: Dd,
+    s_b: Dd,
 }
 
 impl Coeffs {
@@ -105,28 +107,31 @@ impl Coeffs {
         b: f64,
         fp: f64,
         g: Dd,
-        e: Dd,
         w_q: Dd,
         p_inf: bool,
         q_inf: bool,
         q_inf_den: Dd,
+        ds: f64,
     ) -> Coeffs {
         let one = Dd::from_f64(1.0);
+        let kq = if q_inf {
+            one.div(q_inf_den)
+        } else {
+            Dd::from_f64(f).div(w_q)
+        };
+        let inv_bf = one.div(Dd::prod(b, f));
         Coeffs {
             kp: if p_inf {
                 one.div(Dd::from_f64(f)).neg()
             } else {
                 Dd::from_f64(f).div(g).neg()
             },
-            kq: if q_inf {
-                one.div(q_inf_den)
-            } else {
-                Dd::from_f64(f).div(w_q)
-            },
-            e,
-            inv_bf: one.div(Dd::prod(b, f)),
             fo: Dd::from_f64(f).div(Dd::from_f64(fp)),
             inv_fpf: one.div(Dd::prod(fp, f)).neg(),
+            kq,
+            fp_ds: Dd::prod(fp, ds),
+            s_a: g.mul_f64(ds).mul(inv_bf),
+            s_b: g.add_f64(b).mul(inv_bf),
         }
     }
 }
@@ -177,7 +182,17 @@ impl Terms {
                 Nature::Virtual
             }
         };
-        let k = Coeffs::new(f, b, fp, g, e, w_q, z_p.is_none(), z_q.is_none(), q_inf_den);
+        let k = Coeffs::new(
+            f,
+            b,
+            fp,
+            g,
+            w_q,
+            z_p.is_none(),
+            z_q.is_none(),
+            q_inf_den,
+            c.pixel_pitch(),
+        );
         let mut terms = Terms {
             f,
             h,
@@ -466,24 +481,21 @@ impl Terms {
                         z: z.to_f64(),
                     },
                 };
-                let e_xt = k.e.mul(x_t);
-                let b_xt = x_t.mul_f64(self.b);
+                let b_x = x_t.mul_f64(self.b);
+                let s_x = k.s_b.mul(x_t);
                 // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
+                // The Q_W numerator `f_p d_s a - b x_t` first, then the
+                // singular factor: a near-zero value keeps its digits.
                 let at = |a: f64| {
-                    let off = Dd::prod(self.ds, a).sub(x_t);
-                    let q = off.mul_f64(self.fp).sub(e_xt).mul(k.kq).to_f64();
-                    let s = self.g.mul(off).sub(b_xt).mul(k.inv_bf).to_f64();
+                    let q = k.fp_ds.mul_f64(a).sub(b_x).mul(k.kq).to_f64();
+                    let s = k.s_a.mul_f64(a).sub(s_x).to_f64();
                     (q, s)
                 };
                 let (q_lo, s_lo) = at(v_lo as f64 - self.c_s - 0.5);
                 let (q_hi, s_hi) = at(v_hi as f64 - self.c_s + 0.5);
                 let (q_mid, s_mid) = at((v_lo as f64 + v_hi as f64) * 0.5 - self.c_s);
                 let n = v_hi - v_lo + 1;
-                let span = self
-                    .g
-                    .mul(Dd::prod(self.ds, n as f64))
-                    .mul(k.inv_bf)
-                    .to_f64();
+                let span = k.s_a.mul_f64(n as f64).to_f64();
                 VirtualCamera {
                     index,
                     aperture: CameraAperture::MicroLens(t),

@@ -32,6 +32,7 @@
 
 pub(crate) mod matrix;
 pub(crate) mod pairing;
+mod sweep;
 
 use alloc::sync::Arc;
 use alloc::vec::Vec;
