@@ -3,3 +3,4 @@
 //! accuracy report (`src/bin/accuracy-report.rs`).
 
 pub mod exact;
+pub mod stress_set;

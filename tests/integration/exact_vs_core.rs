@@ -34,6 +34,9 @@ use num_traits::Zero;
 
 use crate::exact::rational::{Q, q, qi, rel_err, to_f64, ulps};
 use crate::exact::reference::{self as exact, Ext, Kind, Layout};
+pub use eca_tests::stress_set::{
+    afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions, q_infinity_position, with_main,
+};
 
 /// Largest ulp error accepted from the closed-form (default) path.
 pub const CF_MAX_ULPS: u64 = 4;
@@ -769,18 +772,6 @@ impl Harness {
 // ---------------------------------------------------------------------------
 // Configurations.
 
-pub fn with_main(spec: &CameraSpec, f: impl FnOnce(&mut MainLensSpec)) -> CameraSpec {
-    let mut s = spec.clone();
-    if let Some(m) = s.main_lens.as_mut() {
-        f(m);
-    }
-    s
-}
-
-pub fn at_h(spec: &CameraSpec, h: f64) -> CameraSpec {
-    with_main(spec, |m| m.position = h)
-}
-
 /// `x (1 + r)` in f64.
 pub fn rel(x: f64, r: f64) -> f64 {
     x * (1.0 + r)
@@ -811,51 +802,6 @@ fn around(x: &Q) -> Vec<(String, f64, Class)> {
         ("nearest".into(), n, Class::VeryNear),
         ("nearest+1ulp".into(), next_up(n), Class::VeryNear),
     ]
-}
-
-/// The exact main-lens positions at which the focused camera is
-/// hyperfocal: `d_p |w_Q| = f_p d_s |H_z - f_H|`, `w_Q = g e - b f_p`.
-pub fn focused_hyperfocal_positions(spec: &CameraSpec) -> Vec<Q> {
-    let i = exact::Inputs::of(spec);
-    let (f, _, _) = i.main.clone().expect("main lens");
-    let e = &i.b - &i.fp;
-    let bfp = &i.b * &i.fp;
-    let mut out = Vec::new();
-    for s in [1i64, -1] {
-        // d_p (g e - b f_p) = s f_p d_s g  ⇒  g = d_p b f_p / (d_p e - s f_p d_s)
-        let den = &i.dp * &e - qi(s) * &i.fp * &i.ds;
-        if den.is_zero() {
-            continue;
-        }
-        let g = &i.dp * &bfp / den;
-        let wq = &g * &e - &bfp;
-        let lhs = &i.dp * crate::exact::rational::abs(&wq);
-        let rhs = &i.fp * &i.ds * crate::exact::rational::abs(&g);
-        let h = &f + &g;
-        if lhs == rhs && h > Q::zero() {
-            out.push(h);
-        }
-    }
-    out.sort();
-    out
-}
-
-/// Exact `H_z` putting Q_W at infinity: `(H_z - f_H)(b - f_p) = b f_p`.
-pub fn q_infinity_position(spec: &CameraSpec) -> Q {
-    let i = exact::Inputs::of(spec);
-    let (f, _, _) = i.main.clone().expect("main lens");
-    &f + &i.b * &i.fp / (&i.b - &i.fp)
-}
-
-/// Exact afocal hyperfocal positions: `d_s |g| = f_p d_p`.
-pub fn afocal_hyperfocal_positions(spec: &CameraSpec) -> Vec<Q> {
-    let i = exact::Inputs::of(spec);
-    let (f, _, _) = i.main.clone().expect("main lens");
-    let g = &i.fp * &i.dp / &i.ds;
-    vec![&f - &g, &f + &g]
-        .into_iter()
-        .filter(|h| *h > Q::zero())
-        .collect()
 }
 
 fn table_i_sweep(kind_name: &str, base: &CameraSpec) -> Vec<Config> {

@@ -20,10 +20,12 @@ use eca_core::CameraSpec;
 use eca_core::spec::AfocalCentre;
 use proptest::prelude::*;
 
-use super::exact_vs_core::{
-    Class, Config, afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions,
-    q_infinity_position, rel, run, with_main,
+use eca_tests::stress_set::{
+    Kind, afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions, q_infinity_position,
+    random_spec,
 };
+
+use super::exact_vs_core::{Class, Config, rel, run};
 use crate::exact::rational::{Q, q, to_f64};
 
 /// `ε = 1e-1 … 1e-15`.
@@ -147,69 +149,6 @@ fn approach_hyperfocal_positions() {
         }
     }
     run("approaching the hyperfocal positions", &configs);
-}
-
-/// Kind of a random camera.
-#[derive(Clone, Copy, Debug)]
-enum Kind {
-    Keplerian,
-    Galilean,
-    AfocalQw,
-    AfocalPw,
-}
-
-/// A random valid camera: every length of the Table I camera scaled by a
-/// common factor `10^scale` and by independent factors of up to a decade
-/// each, both signs of `L_H` and `t_p`, the main lens at `γ = H_z / f_H`
-/// anywhere in `[0.2, 5]` (both sides of 1).
-#[allow(clippy::too_many_arguments)]
-fn random_spec(
-    kind: Kind,
-    scale: f64,
-    pixel: f64,
-    ratio: f64,
-    m: i64,
-    lenses: i64,
-    fp: f64,
-    b_over_fp: f64,
-    f_main: f64,
-    gamma: f64,
-    l_h: f64,
-    shift: f64,
-) -> CameraSpec {
-    let s = 10f64.powf(scale);
-    let mut spec = match kind {
-        Kind::AfocalQw | Kind::AfocalPw => CameraSpec::table_i_afocal(),
-        _ => CameraSpec::table_i_focused(),
-    };
-    let ds = 0.009 * s * pixel;
-    spec.sensor.pixel_pitch = ds;
-    let per_lens = match kind {
-        Kind::AfocalQw | Kind::AfocalPw => m as f64,
-        _ => ratio,
-    };
-    let dp = ds * per_lens;
-    spec.mla.pitch = dp;
-    spec.mla.lenses = lenses;
-    spec.sensor.pixels = ((lenses as f64) * per_lens).ceil() as i64 + 1;
-    let fpv = 0.35 * s * fp;
-    spec.mla.focal_length = fpv;
-    spec.mla.sensor_distance = match kind {
-        Kind::AfocalQw | Kind::AfocalPw => fpv,
-        Kind::Keplerian => fpv * b_over_fp,
-        Kind::Galilean => fpv / b_over_fp,
-    };
-    spec.mla.shift = shift * dp;
-    if let Kind::AfocalPw = kind {
-        spec.eca.afocal_centre = AfocalCentre::Pw;
-    }
-    let f = 80.0 * s * f_main;
-    with_main(&spec, |ml| {
-        ml.focal_length = f;
-        ml.diameter = f / 2.0;
-        ml.position = f * gamma;
-        ml.principal_plane_separation = l_h * f;
-    })
 }
 
 proptest! {
