@@ -42,7 +42,6 @@ use eca_tests::stress_set::{
     Kind, afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions, q_infinity_position,
     random_spec,
 };
-use image::{Rgb, RgbImage};
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 
@@ -602,70 +601,88 @@ fn fmt_time(t: f64) -> String {
     }
 }
 
-/// Colours of the methods in the plot, in `methods()` order, then exact.
-pub const COLOURS: [[u8; 3]; 8] = [
-    [220, 30, 30],  // closed form f64: red
-    [30, 90, 220],  // matrix: blue
-    [30, 160, 60],  // plain f64: green
-    [230, 140, 0],  // plain f32: orange
-    [150, 60, 200], // ray-traced 16: purple
-    [110, 40, 160], // ray-traced 256: darker purple
-    [70, 20, 120],  // ray-traced 4096: darkest purple
-    [0, 0, 0],      // exact: black
+/// Colours of the methods in the plot, in `methods()` order.
+const COLOURS: [(u8, u8, u8); 7] = [
+    (220, 30, 30),  // closed form f64: red
+    (30, 90, 220),  // matrix: blue
+    (30, 160, 60),  // plain f64: green
+    (230, 140, 0),  // plain f32: orange
+    (190, 90, 230), // ray-traced 16
+    (130, 50, 180), // ray-traced 256
+    (70, 20, 120),  // ray-traced 4096
 ];
 
-/// Log-log plot of time per camera (x, 10 ns … 10 ms) against error (y,
-/// 1e-18 … 1): a filled square at the median error and a hollow one at the
-/// maximum, joined, per method; decade grid lines. Errors of exactly 0 are
-/// drawn at the bottom edge.
+/// Log-log plot of time per camera against error: per method a filled
+/// circle at the median and a ring at the maximum relative error (over the
+/// stress set, worst property), joined; errors of exactly 0 sit on the
+/// bottom edge (1e-18). The exact reference is the black square.
 fn plot(
     points: &[(&str, f64, f64, f64)],
     exact_time: f64,
     path: &std::path::Path,
-) -> image::ImageResult<()> {
-    let (w, h) = (800u32, 560u32);
-    let (l, r, t, b) = (60.0, 20.0, 20.0, 40.0);
-    let mut img = RgbImage::from_pixel(w, h, Rgb([255, 255, 255]));
-    let (x0, x1) = (-8.0f64, -2.0f64);
-    let (y0, y1) = (-18.0f64, 0.0f64);
-    let px = |t: f64| l + (t.log10().clamp(x0, x1) - x0) / (x1 - x0) * (w as f64 - l - r);
-    let py = |e: f64| {
-        let v = if e > 0.0 { e.log10().clamp(y0, y1) } else { y0 };
-        t + (y1 - v) / (y1 - y0) * (h as f64 - t - b)
-    };
-    // Grid.
-    for d in (x0 as i32)..=(x1 as i32) {
-        let x = px(10f64.powi(d)) as u32;
-        for y in (t as u32)..(h - b as u32) {
-            img.put_pixel(x.min(w - 1), y, Rgb([215, 215, 215]));
-        }
+) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    plotters::style::register_font(
+        "sans-serif",
+        FontStyle::Normal,
+        epaint_default_fonts::HACK_REGULAR,
+    )
+    .map_err(|_| "cannot load the plot font")?;
+    let root = BitMapBackend::new(path, (960, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let floor = 1e-18;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "ECA methods: time per camera against error (stress set, worst property)",
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d((1e-8f64..1e-1f64).log_scale(), (floor..10f64).log_scale())
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("time per camera (s)")
+        .y_desc("relative error against exact")
+        .x_label_formatter(&|x| format!("{x:.0e}"))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| err(&e))?;
+    for (k, (name, t, med, mx)) in points.iter().enumerate() {
+        let (r, g, b) = COLOURS[k.min(COLOURS.len() - 1)];
+        let c = RGBColor(r, g, b);
+        let (med, mx) = (med.max(floor), mx.max(floor));
+        chart
+            .draw_series(LineSeries::new([(*t, med), (*t, mx)], c.stroke_width(2)))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(Circle::new((*t, mx), 7, c.stroke_width(2))))
+            .map_err(|e| err(&e))?;
+        chart
+            .draw_series(std::iter::once(Circle::new((*t, med), 7, c.filled())))
+            .map_err(|e| err(&e))?
+            .label(*name)
+            .legend(move |(x, y)| Circle::new((x, y), 6, c.filled()));
     }
-    for d in (y0 as i32)..=(y1 as i32) {
-        let y = py(10f64.powi(d)) as u32;
-        for x in (l as u32)..(w - r as u32) {
-            let c = if d % 3 == 0 { 180 } else { 230 };
-            img.put_pixel(x, y.min(h - 1), Rgb([c, c, c]));
-        }
-    }
-    let mut square = |cx: f64, cy: f64, c: [u8; 3], filled: bool| {
-        for dy in -5i32..=5 {
-            for dx in -5i32..=5 {
-                let edge = dx.abs() == 5 || dy.abs() == 5;
-                if filled || edge {
-                    let (x, y) = (cx as i32 + dx, cy as i32 + dy);
-                    if x >= 0 && y >= 0 && (x as u32) < w && (y as u32) < h {
-                        img.put_pixel(x as u32, y as u32, Rgb(c));
-                    }
-                }
-            }
-        }
-    };
-    for (k, (_, time, med, mx)) in points.iter().enumerate() {
-        let c = COLOURS[k.min(6)];
-        let x = px(*time);
-        square(x, py(*med), c, true);
-        square(x, py(*mx), c, false);
-    }
-    square(px(exact_time), py(0.0), COLOURS[7], true);
-    img.save(path)
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(exact_time / 1.3, floor), (exact_time * 1.3, floor * 3.0)],
+            BLACK.filled(),
+        )))
+        .map_err(|e| err(&e))?
+        .label("exact (BigRational)")
+        .legend(|(x, y)| Rectangle::new([(x - 5, y - 5), (x + 5, y + 5)], BLACK.filled()));
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 13))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
 }

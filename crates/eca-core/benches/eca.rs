@@ -23,6 +23,8 @@
 //!   z ∈ [150, 1000] mm.
 //! * `phase_space/cells_4095`: the element and phase-space cell of every
 //!   pixel.
+//! * `scaling/{new,all_cameras,camera_middle}/N`: the Table I camera scaled
+//!   to `N` pixels (15 per lens), up to 1.5·10⁶ pixels (10⁵ cameras).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -219,6 +221,37 @@ fn bench_field(c: &mut Criterion) {
     g.finish();
 }
 
+/// How the cost grows with the sensor: the Table I focused camera with
+/// `n_s` pixels and `n_s / 15` micro-lenses (the same 15 pixels per lens),
+/// from 4095 pixels (273 cameras) to 10⁶ pixels (66 666 cameras). `Eca::new`
+/// stays O(1) (the pairing is evaluated per camera, on demand); all cameras
+/// cost O(n_s / 15).
+fn bench_scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scaling");
+    g.sample_size(10);
+    g.sampling_mode(SamplingMode::Flat);
+    g.warm_up_time(Duration::from_millis(500));
+    for pixels in [4095i64, 15_000, 150_000, 1_500_000] {
+        let mut spec = CameraSpec::table_i_focused();
+        spec.sensor.pixels = pixels;
+        spec.mla.lenses = pixels / 15;
+        let camera = spec.validate().expect("a valid scaled camera");
+        let eca = Eca::new(&camera);
+        g.throughput(Throughput::Elements(1));
+        g.bench_function(BenchmarkId::new("new", pixels), |b| {
+            b.iter(|| Eca::new(black_box(&camera)))
+        });
+        g.throughput(Throughput::Elements(eca.len() as u64));
+        g.bench_function(BenchmarkId::new("all_cameras", pixels), |b| {
+            b.iter(|| all_cameras(black_box(&eca)))
+        });
+        g.bench_function(BenchmarkId::new("camera_middle", pixels), |b| {
+            b.iter(|| black_box(&eca).camera(black_box(eca.len() / 2)))
+        });
+    }
+    g.finish();
+}
+
 fn bench_phase_space(c: &mut Criterion) {
     let mut g = c.benchmark_group("phase_space");
     for (name, camera) in presets() {
@@ -239,5 +272,11 @@ fn bench_phase_space(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_eca, bench_field, bench_phase_space);
+criterion_group!(
+    benches,
+    bench_eca,
+    bench_field,
+    bench_phase_space,
+    bench_scaling
+);
 criterion_main!(benches);
