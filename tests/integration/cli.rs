@@ -289,6 +289,45 @@ fn sweep_rows_equal_single_runs() {
 }
 
 #[test]
+fn parallel_position_sweep_is_the_sequential_table() {
+    // 150 steps span three parallel batches (64 steps each). Every step's
+    // rows must be byte for byte those of `cameras` at that position, in
+    // step order.
+    let text = ok(&[
+        "sweep",
+        "--preset",
+        "bishop-afocal",
+        "--vary",
+        "main_lens.position=81:200:150",
+        "--columns",
+        "camera,center_x_mm,view_direction_deg,dof_far_z_mm",
+    ]);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 150 * 15);
+    for step in [0usize, 63, 64, 127, 128, 149] {
+        let v = 81.0 + (200.0 - 81.0) * step as f64 / 149.0;
+        let v = if step == 149 { 200.0 } else { v };
+        let single = ok(&[
+            "cameras",
+            "--preset",
+            "bishop-afocal",
+            "--set",
+            &format!("main_lens.position={v:?}"),
+            "--columns",
+            "camera,center_x_mm,view_direction_deg,dof_far_z_mm",
+        ]);
+        let want: Vec<&str> = single.lines().skip(1).collect();
+        let got: Vec<&str> = lines[1 + step * 15..1 + (step + 1) * 15]
+            .iter()
+            .map(|l| l.split_once(',').expect("a lead column").1)
+            .collect();
+        assert_eq!(got, want, "step {step} (H_z = {v})");
+        let lead = lines[1 + step * 15].split_once(',').unwrap().0;
+        assert_eq!(lead.parse::<f64>().unwrap(), v, "step {step}");
+    }
+}
+
+#[test]
 fn sweep_other_keys_and_summary() {
     // Sensor distance through b = f_p: focused, afocal, focused.
     let t = parse_csv(&ok(&[

@@ -193,6 +193,35 @@ impl<'w> CsvOut<'w> {
         }
     }
 
+    /// A writer of a fragment of a table: rows only, no header, the column
+    /// `names` and the number of the fragment's first data row (0-based)
+    /// given so that a bad cell is named as in the whole table. Append the
+    /// finished fragment to the table with [`CsvOut::append_rows`].
+    pub fn fragment(out: Box<dyn Write + 'w>, names: &[String], first_row: u64) -> CsvOut<'w> {
+        let mut o = CsvOut::new(out);
+        o.names = names.to_vec();
+        o.row = first_row;
+        o
+    }
+
+    /// The column names given to [`CsvOut::header`].
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Appends `rows` complete rows already formatted by a
+    /// [`CsvOut::fragment`] writer.
+    pub fn append_rows(&mut self, bytes: &[u8], rows: u64) -> Result<()> {
+        debug_assert_eq!(self.field, 0, "append_rows in the middle of a row");
+        self.buf.extend_from_slice(bytes);
+        self.row += rows;
+        if self.buf.len() >= BUFFER {
+            self.flush_buffer()?;
+        }
+        self.record_start = self.buf.len();
+        Ok(())
+    }
+
     /// Writes the header row; the names are kept to name a bad cell.
     pub fn header<S: AsRef<str>>(&mut self, names: &[S]) -> Result<()> {
         self.names = names.iter().map(|s| s.as_ref().to_owned()).collect();

@@ -307,16 +307,67 @@ pub(super) fn run(args: SweepArgs) -> Result<()> {
             names.extend(cameras::names(&cols));
             out.header(&names)?;
             let progress = Progress::new(vary.steps, 200, to_terminal, "sweep");
-            for i in 0..vary.steps {
-                let eca = stepper.eca(&vary, i)?;
-                let lead = vary.lead(vary.value(i));
-                cameras::write_rows(out, &eca, &cols, Some(lead), None)?;
-                progress.inc(1);
+            if let Stepper::Position(base) = &stepper {
+                position_rows(out, base, &vary, &cols, &progress)?;
+            } else {
+                for i in 0..vary.steps {
+                    let eca = stepper.eca(&vary, i)?;
+                    let lead = vary.lead(vary.value(i));
+                    cameras::write_rows(out, &eca, &cols, Some(lead), None)?;
+                    progress.inc(1);
+                }
             }
             progress.finish();
             Ok(())
         })
     }
+}
+
+/// Steps formatted in parallel per batch (bounded memory: about
+/// `BATCH × cameras × row length` bytes, ≈ 5 MB for the Table I camera).
+const BATCH: u64 = 64;
+
+/// The per-camera rows of a main-lens position sweep. Batches of steps are
+/// computed and formatted in parallel (rayon), each step into its own
+/// fragment, and written in step order, so the output is byte for byte the
+/// sequential one. Every step has the same cameras (the sensor side does not
+/// change), which numbers the rows of each fragment.
+fn position_rows(
+    out: &mut CsvOut<'_>,
+    base: &Eca,
+    vary: &Vary,
+    cols: &[CameraColumn],
+    progress: &Progress,
+) -> Result<()> {
+    use rayon::prelude::*;
+    let per_step = base.len() as u64;
+    let names = out.names().to_vec();
+    let mut i = 0;
+    while i < vary.steps {
+        let end = (i + BATCH).min(vary.steps);
+        let parts: Vec<Result<Vec<u8>>> = (i..end)
+            .into_par_iter()
+            .map(|k| {
+                let v = vary.value(k);
+                let eca = base
+                    .with_main_lens_position(v)
+                    .map_err(|e| step_error(vary, k, v, &e))?;
+                let mut buf = Vec::with_capacity(per_step as usize * 96);
+                {
+                    let mut frag = CsvOut::fragment(Box::new(&mut buf), &names, k * per_step);
+                    cameras::write_rows(&mut frag, &eca, cols, Some(vary.lead(v)), None)?;
+                    frag.finish()?;
+                }
+                Ok(buf)
+            })
+            .collect();
+        for part in parts {
+            out.append_rows(&part?, per_step)?;
+        }
+        progress.inc(end - i);
+        i = end;
+    }
+    Ok(())
 }
 
 /// Checks every step before any output.
