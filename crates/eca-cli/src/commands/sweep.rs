@@ -342,10 +342,10 @@ fn position_rows(
     use rayon::prelude::*;
     let per_step = base.len() as u64;
     let names = out.names().to_vec();
-    let mut i = 0;
-    while i < vary.steps {
+    // One batch of steps, formatted in parallel, one fragment per step.
+    let batch = |i: u64| -> Vec<Result<Vec<u8>>> {
         let end = (i + BATCH).min(vary.steps);
-        let parts: Vec<Result<Vec<u8>>> = (i..end)
+        (i..end)
             .into_par_iter()
             .map(|k| {
                 let v = vary.value(k);
@@ -360,12 +360,28 @@ fn position_rows(
                 }
                 Ok(buf)
             })
-            .collect();
-        for part in parts {
-            out.append_rows(&part?, per_step)?;
-        }
-        progress.inc(end - i);
-        i = end;
+            .collect()
+    };
+    // Pipelined: the next batch is computed on the pool while this thread
+    // writes the current one (the output stays on this thread).
+    let mut i = 0;
+    let mut ready = batch(0);
+    while i < vary.steps {
+        let next_i = i + BATCH;
+        let mut next = None;
+        let written = rayon::in_place_scope(|s| -> Result<u64> {
+            if next_i < vary.steps {
+                s.spawn(|_| next = Some(batch(next_i)));
+            }
+            let n = ready.len() as u64;
+            for part in ready.drain(..) {
+                out.append_rows(&part?, per_step)?;
+            }
+            Ok(n)
+        });
+        progress.inc(written?);
+        ready = next.unwrap_or_default();
+        i = next_i;
     }
     Ok(())
 }
