@@ -4,7 +4,7 @@
 //! ## Number format (fixed, documented in the README)
 //!
 //! * Floats: the shortest decimal that round-trips to the same `f64`
-//!   (ryu), e.g. `0.135`, `100.0`, `-12.925553`, `1.5e-7`.
+//!   (the `zmij` crate, Schubfach-based like ryu and faster), e.g. `0.135`, `100.0`, `-12.925553`, `1.5e-7`.
 //! * Zero is `0.0` (a negative zero too).
 //! * Infinities: `inf` and `-inf`.
 //! * Undefined values: an empty cell.
@@ -142,7 +142,7 @@ pub struct CsvOut<'w> {
     out: Box<dyn Write + 'w>,
     buf: Vec<u8>,
     quoting: csv_core::Writer,
-    floats: ryu::Buffer,
+    floats: zmij::Buffer,
     ints: itoa::Buffer,
     names: Vec<String>,
     field: usize,
@@ -183,7 +183,7 @@ impl<'w> CsvOut<'w> {
             quoting: csv_core::WriterBuilder::new()
                 .quote_style(csv_core::QuoteStyle::Necessary)
                 .build(),
-            floats: ryu::Buffer::new(),
+            floats: zmij::Buffer::new(),
             ints: itoa::Buffer::new(),
             names: Vec::new(),
             field: 0,
@@ -279,7 +279,7 @@ impl<'w> CsvOut<'w> {
             let c = &mut self.cache[slot];
             if c.len == 0 || c.bits != bits {
                 let s = self.floats.format_finite(v).as_bytes();
-                // ryu writes at most 24 bytes.
+                // A shortest f64 is at most 24 bytes.
                 let n = s.len().min(c.text.len());
                 c.text[..n].copy_from_slice(&s[..n]);
                 c.len = n as u8;
@@ -443,6 +443,43 @@ mod tests {
         })
         .unwrap();
         assert_eq!(s, "a,b,c,d,e,f,g\n0.135,100.0,inf,-inf,,1.5e-7,273\n");
+    }
+
+    #[test]
+    fn floats_round_trip_exactly() {
+        // Bit patterns spread over every exponent (a fixed xorshift walk),
+        // the extremes and subnormals: each cell re-reads as the same f64.
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut values = vec![
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -1e300,
+            1e-300,
+            0.1,
+            1e16,
+        ];
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                values.push(v);
+            }
+        }
+        let s = table(|o| {
+            o.header(&["v"])?;
+            for &v in &values {
+                o.f64(v)?;
+                o.end_row()?;
+            }
+            Ok(())
+        })
+        .unwrap();
+        for (line, &v) in s.lines().skip(1).zip(&values) {
+            assert_eq!(line.parse::<f64>().unwrap(), v, "{line}");
+        }
     }
 
     #[test]
