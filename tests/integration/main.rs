@@ -7,3 +7,4 @@ mod exact_vs_core;
 mod field_exact;
 mod invariants;
 mod paper_facts;
+mod validation;

@@ -43,6 +43,14 @@ pub enum Command {
     Presets(PresetsArgs),
     /// Check a camera description and print a readable summary.
     Validate(ValidateArgs),
+    /// Simulated ray data: the world ray of every pixel for each main-lens
+    /// displacement, from the first-order model (paper Sec. VI), with
+    /// optional noise and tilt.
+    SimulateRays(SimulateRaysArgs),
+    /// Fit the main lens (f_H, L_H, H_z at ΔZ = 0) and the MLA shift t_p to
+    /// ray data, measured or simulated: the paper's global weighted
+    /// least-squares fit (Sec. VI, eq. 11).
+    Fit(FitArgs),
 }
 
 /// Which camera to use: a preset or a config file, with overrides.
@@ -262,6 +270,63 @@ pub struct ValidateArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub source: CameraSource,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// Arguments of `eca simulate-rays`.
+#[derive(Debug, Args)]
+pub struct SimulateRaysArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// Main-lens displacements ΔZ (mm, added to main_lens.position):
+    /// FROM:TO:N gives N values from FROM to TO inclusive.
+    #[arg(long, value_name = "FROM:TO:N", allow_hyphen_values = true)]
+    pub displacements: String,
+    /// Standard deviation of Gaussian noise on the ray points' x and z (mm),
+    /// and on the ray directions' angle (rad) unless --noise-angle is given.
+    #[arg(long, value_name = "SIGMA", default_value_t = 0.0)]
+    pub noise: f64,
+    /// Standard deviation of Gaussian noise on the ray directions' angle
+    /// (degrees); default: --noise, taken in radians.
+    #[arg(long, value_name = "DEG")]
+    pub noise_angle: Option<f64>,
+    /// Seed of the noise generator (the same seed gives the same file).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Tilt of the main lens' axis relative to the MLA (degrees, about the
+    /// lens' back principal point): a misalignment the model does not have.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub tilt: f64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+}
+
+/// Arguments of `eca fit`.
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// The rays file (CSV, the columns of `eca simulate-rays`).
+    #[arg(long, value_name = "FILE")]
+    pub rays: PathBuf,
+    /// Exclude this many sub-views at each end of the sub-view range (the
+    /// paper ignores the outer-most ones).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub exclude: u32,
+    /// Also write a PNG of measured (squares) against fitted (lines)
+    /// properties per displacement (the paper's Figs. 15 and 16).
+    #[arg(long, value_name = "FILE.png")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -25,6 +25,7 @@ pub mod config;
 pub mod csvout;
 pub mod error;
 pub mod heatmap;
+pub mod validation;
 
 use std::ffi::OsString;
 use std::io::Write;

@@ -7,10 +7,12 @@
 
 mod axis;
 mod cameras;
+mod fit;
 mod map;
 mod phase_space;
 mod planes;
 mod presets;
+mod simulate_rays;
 mod sweep;
 mod validate;
 
@@ -43,6 +45,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::PhaseSpace(a) => phase_space::run(a),
         Command::Presets(a) => presets::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::SimulateRays(a) => simulate_rays::run(a),
+        Command::Fit(a) => fit::run(a),
     }
 }
 
