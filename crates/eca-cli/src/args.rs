@@ -287,11 +287,16 @@ pub struct SimulateRaysArgs {
     pub displacements: String,
     /// Standard deviation of Gaussian noise on the ray points' x and z (mm),
     /// and on the ray directions' angle (rad) unless --noise-angle is given.
-    #[arg(long, value_name = "SIGMA", default_value_t = 0.0)]
+    #[arg(
+        long,
+        value_name = "SIGMA",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub noise: f64,
     /// Standard deviation of Gaussian noise on the ray directions' angle
     /// (degrees); default: --noise, taken in radians.
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     pub noise_angle: Option<f64>,
     /// Seed of the noise generator (the same seed gives the same file).
     #[arg(long, value_name = "S", default_value_t = 0)]

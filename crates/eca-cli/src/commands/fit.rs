@@ -36,6 +36,7 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
         &rays,
         extract::ExtractOptions {
             exclude: args.exclude,
+            axis: None,
         },
     )
     .map_err(|e| e.context(format!("--rays {}", args.rays.display())))?;

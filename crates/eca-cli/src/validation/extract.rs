@@ -31,10 +31,14 @@ use super::rays::{Ray, order_key};
 use crate::error::{CliError, Result};
 
 /// How to extract properties.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ExtractOptions {
     /// Number of sub-views excluded at each end of the index range.
     pub exclude: u32,
+    /// The frame: the optical axis' angle from +z (rad) when it is known;
+    /// `None` (the paper's way) estimates it from the centres. The fit
+    /// corrects the axis either way ([`super::fit`]).
+    pub axis: Option<f64>,
 }
 
 /// The properties of one sub-view at one displacement, in the axis frame.
@@ -63,10 +67,18 @@ pub struct DisplacementProperties {
     pub dz: f64,
     /// The included sub-views, by index.
     pub subviews: Vec<SubviewProperties>,
-    /// z of the best-focus plane (mm), in the axis frame.
+    /// z of the best-focus plane (mm), in the axis frame: the mean z of the
+    /// intersection points of corresponding rays.
     pub best_focus_z: f64,
+    /// The mean x of these points (mm).
+    pub best_focus_x: f64,
     /// Number of intersection points behind `best_focus_z`.
     pub best_focus_points: usize,
+    /// Covariance of the properties, row-major, in the order centre x,
+    /// centre z, view direction of each sub-view, then the best-focus z
+    /// (`3 n + 1` rows for `n` sub-views): first order, from the rays'
+    /// scatter (see the module documentation).
+    pub covariance: Vec<f64>,
 }
 
 /// All extracted properties.
@@ -113,6 +125,194 @@ pub fn intersect<'a>(
 
 /// A line: a point and a unit direction.
 type Line = ([f64; 2], [f64; 2]);
+
+/// A sub-view in the axis frame: index, centre, `(pixel, line)` per ray.
+type FrameSubview = (u32, [f64; 2], Vec<(u32, Line)>);
+
+/// A sub-view before the axis is known: index, raw centre, rays by pixel.
+type RawSubview<'a> = (u32, [f64; 2], Vec<&'a Ray>);
+
+/// The inverse of the normal matrix `Σ n nᵀ` of lines with unit normals
+/// `n`: the sensitivity of their least-squares intersection to a
+/// perpendicular shift `e` of line i is `A⁻¹ n_i e`.
+fn normal_inverse(dirs: impl Iterator<Item = [f64; 2]>) -> [[f64; 2]; 2] {
+    let (mut a11, mut a12, mut a22) = (0.0, 0.0, 0.0);
+    for [dx, dz] in dirs {
+        a11 += 1.0 - dx * dx;
+        a12 -= dx * dz;
+        a22 += 1.0 - dz * dz;
+    }
+    let det = a11 * a22 - a12 * a12;
+    [[a22 / det, -a12 / det], [-a12 / det, a11 / det]]
+}
+
+/// The HC2 correction `1/√(1 − h)` of a line's residual, `h = nᵀ A⁻¹ n`
+/// its leverage on the intersection (residuals of a fit are smaller than
+/// the errors by that factor on average).
+fn hc2(ainv: &[[f64; 2]; 2], n: [f64; 2]) -> f64 {
+    let h = n[0] * (ainv[0][0] * n[0] + ainv[0][1] * n[1])
+        + n[1] * (ainv[1][0] * n[0] + ainv[1][1] * n[1]);
+    if h < 1.0 { 1.0 / (1.0 - h).sqrt() } else { 1.0 }
+}
+
+fn mul(a: &[[f64; 2]; 2], v: [f64; 2]) -> [f64; 2] {
+    [
+        a[0][0] * v[0] + a[0][1] * v[1],
+        a[1][0] * v[0] + a[1][1] * v[1],
+    ]
+}
+
+/// The properties at one displacement, in the axis frame, with their
+/// covariance.
+///
+/// **Covariance** (first order, from the rays themselves): each ray's
+/// deviation is measured by its perpendicular offsets from its sub-view's
+/// centre (`e_c`) and from its best-focus point (`e_q`), each scaled by the
+/// HC2 factor `1/√(1 − h)` of its leverage `h` on that point. Every
+/// property is a smooth function of the rays; its change under these
+/// offsets, `g_i` for ray i (the centre moves by `A⁻¹ n e_c`, the
+/// best-focus point by `A⁻¹ n e_q`, a footprint end by `e_q / u_z`, and the
+/// view directions follow), gives the covariance `Σ_i g_i g_iᵀ`: a
+/// heteroscedasticity-robust (sandwich) estimate that keeps the correlations
+/// between the properties (a ray serves its centre, its best-focus point and
+/// the view directions).
+fn properties_at(
+    dz: f64,
+    raw: &[RawSubview<'_>],
+    sn: f64,
+    cs: f64,
+) -> Result<DisplacementProperties> {
+    // Rotated rays per sub-view.
+    let subs: Vec<FrameSubview> = raw
+        .iter()
+        .map(|(s, c, list)| {
+            let lines = list
+                .iter()
+                .map(|r| {
+                    (
+                        r.pixel,
+                        (rotate(r.point, sn, cs), rotate(unit(r.dir), sn, cs)),
+                    )
+                })
+                .collect();
+            (*s, rotate(*c, sn, cs), lines)
+        })
+        .collect();
+    // Best focus: corresponding rays (same pixel) across sub-views.
+    let mut by_pixel: BTreeMap<u32, Vec<(usize, usize)>> = BTreeMap::new();
+    for (k, (_, _, lines)) in subs.iter().enumerate() {
+        for (i, (pixel, _)) in lines.iter().enumerate() {
+            by_pixel.entry(*pixel).or_default().push((k, i));
+        }
+    }
+    // Per ray: (group point, group A⁻¹, group size) when its group is used.
+    let mut group_of: Vec<Vec<Option<usize>>> =
+        subs.iter().map(|(_, _, l)| vec![None; l.len()]).collect();
+    let mut groups: Vec<([f64; 2], [[f64; 2]; 2], usize)> = Vec::new();
+    for members in by_pixel.values() {
+        if members.len() < 2 {
+            continue;
+        }
+        let line = |&(k, i): &(usize, usize)| subs[k].2[i].1;
+        if let Some(q) = intersect(members.iter().map(line)) {
+            let ainv = normal_inverse(members.iter().map(|m| line(m).1));
+            for &(k, i) in members {
+                group_of[k][i] = Some(groups.len());
+            }
+            groups.push((q, ainv, members.len()));
+        }
+    }
+    if groups.is_empty() {
+        return Err(CliError::input(format!(
+            "rays: ΔZ = {dz}: no corresponding rays (same `pixel` in two sub-views) meet; allowed: at least one pixel seen by two sub-views"
+        )));
+    }
+    let ng = groups.len() as f64;
+    let best_focus_z = groups.iter().map(|g| g.0[1]).sum::<f64>() / ng;
+    let best_focus_x = groups.iter().map(|g| g.0[0]).sum::<f64>() / ng;
+
+    let hit = |l: &Line| l.0[0] + (best_focus_z - l.0[1]) * l.1[0] / l.1[1];
+    let mut subviews = Vec::new();
+    // Per sub-view: Δx, Δz of its view direction and its A⁻¹.
+    let mut geo = Vec::new();
+    for (s, c, lines) in &subs {
+        let (first, last) = (&lines[0].1, &lines[lines.len() - 1].1);
+        let mid = 0.5 * (hit(first) + hit(last));
+        let (dx, depth) = (mid - c[0], best_focus_z - c[1]);
+        let vd = (dx / depth).atan();
+        if !vd.is_finite() || depth == 0.0 {
+            return Err(CliError::input(format!(
+                "rays: sub-view {s} at ΔZ = {dz}: its centre lies on the best-focus plane (degenerate: no view direction)"
+            )));
+        }
+        geo.push((dx, depth, normal_inverse(lines.iter().map(|l| l.1.1))));
+        subviews.push(SubviewProperties {
+            subview: *s,
+            centre_x: c[0],
+            centre_z: c[1],
+            view_direction: vd,
+            rays: lines.len(),
+            pixels: [lines[0].0, lines[lines.len() - 1].0],
+            sensor_pixels: [None, None],
+        });
+    }
+    for ((sv, r), _) in subviews.iter_mut().zip(raw).zip(&subs) {
+        let list = &r.2;
+        sv.sensor_pixels = [list[0].sensor_pixel, list[list.len() - 1].sensor_pixel];
+    }
+
+    // Covariance: Σ_i g_i g_iᵀ over the rays.
+    let ns = subs.len();
+    let kdim = 3 * ns + 1;
+    let mut cov = vec![0.0; kdim * kdim];
+    let mut g = vec![0.0; kdim];
+    for (k, (_, c, lines)) in subs.iter().enumerate() {
+        for (i, (_, (p, u))) in lines.iter().enumerate() {
+            let n = [u[1], -u[0]];
+            let ec = (n[0] * (p[0] - c[0]) + n[1] * (p[1] - c[1])) * hc2(&geo[k].2, n);
+            g.iter_mut().for_each(|v| *v = 0.0);
+            let dc = mul(&geo[k].2, [n[0] * ec, n[1] * ec]);
+            // The ray's offset at its footprint end (and the best-focus shift).
+            let (eq, dbf) = match group_of[k][i] {
+                Some(gi) => {
+                    let (q, ainv, _) = &groups[gi];
+                    let eq = (n[0] * (p[0] - q[0]) + n[1] * (p[1] - q[1])) * hc2(ainv, n);
+                    (eq, mul(ainv, [n[0] * eq, n[1] * eq])[1] / ng)
+                }
+                None => (ec, 0.0),
+            };
+            g[3 * k] = dc[0];
+            g[3 * k + 1] = dc[1];
+            g[kdim - 1] = dbf;
+            for (kk, (_, _, ll)) in subs.iter().enumerate() {
+                let (dx, depth, _) = geo[kk];
+                let (f, l) = (&ll[0].1, &ll[ll.len() - 1].1);
+                let mut dmid = 0.5 * dbf * (f.1[0] / f.1[1] + l.1[0] / l.1[1]);
+                if kk == k && (i == 0 || i == ll.len() - 1) {
+                    dmid += 0.5 * eq / u[1];
+                }
+                let (dcx, dcz) = if kk == k { (dc[0], dc[1]) } else { (0.0, 0.0) };
+                let (ddx, ddz) = (dmid - dcx, dbf - dcz);
+                g[3 * kk + 2] = (depth * ddx - dx * ddz) / (dx * dx + depth * depth);
+            }
+            for a in 0..kdim {
+                if g[a] != 0.0 {
+                    for b in 0..kdim {
+                        cov[a * kdim + b] += g[a] * g[b];
+                    }
+                }
+            }
+        }
+    }
+    Ok(DisplacementProperties {
+        dz,
+        subviews,
+        best_focus_z,
+        best_focus_x,
+        best_focus_points: groups.len(),
+        covariance: cov,
+    })
+}
 
 fn unit(d: [f64; 2]) -> [f64; 2] {
     let n = d[0].hypot(d[1]);
@@ -171,6 +371,12 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
         .copied()
         .filter(|&s| s >= keep_lo && s <= keep_hi)
         .collect();
+    if all.len() < 2 {
+        return Err(CliError::input(format!(
+            "rays: {} sub-view ({lo}); allowed: at least 2 sub-views",
+            all.len()
+        )));
+    }
     if included.len() < 2 {
         return Err(CliError::input(format!(
             "--exclude {}: leaves {} of the {} sub-views ({lo} to {hi}); allowed: at least 2 sub-views after excluding",
@@ -183,7 +389,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     // Raw centres (world frame).
     struct Raw<'a> {
         dz: f64,
-        subviews: Vec<(u32, [f64; 2], Vec<&'a Ray>)>,
+        subviews: Vec<RawSubview<'a>>,
     }
     let mut raw = Vec::new();
     for g in groups.values_mut() {
@@ -233,80 +439,20 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     }
     let spread = sxx + szz;
     let aniso = ((sxx - szz).powi(2) + 4.0 * sxz * sxz).sqrt();
-    if spread.is_nan() || spread <= 0.0 || aniso.is_nan() || aniso <= 1e-6 * spread {
+    let undetermined = spread.is_nan() || spread <= 0.0 || aniso.is_nan() || aniso <= 1e-6 * spread;
+    if opts.axis.is_none() && undetermined {
         return Err(CliError::input(
             "rays: the centres of perspective do not lie along a line (degenerate geometry: no optical axis); allowed: sub-views whose centres are spread across the axis",
         ));
     }
     // Major direction (cos α, sin α) in (x, z); the normal's angle from +z is −α.
     let alpha = 0.5 * (2.0 * sxz).atan2(sxx - szz);
-    let axis_angle = -alpha;
+    let axis_angle = opts.axis.unwrap_or(-alpha);
     let (sn, cs) = axis_angle.sin_cos();
 
     let mut displacements = Vec::new();
     for d in &raw {
-        // Best focus: corresponding rays (same pixel) across sub-views.
-        let mut by_pixel: BTreeMap<u32, Vec<Line>> = BTreeMap::new();
-        for (_, _, list) in &d.subviews {
-            for r in list {
-                by_pixel
-                    .entry(r.pixel)
-                    .or_default()
-                    .push((rotate(r.point, sn, cs), rotate(unit(r.dir), sn, cs)));
-            }
-        }
-        let mut zsum = 0.0;
-        let mut count = 0usize;
-        for lines in by_pixel.values() {
-            if lines.len() < 2 {
-                continue;
-            }
-            if let Some(p) = intersect(lines.iter().copied()) {
-                zsum += p[1];
-                count += 1;
-            }
-        }
-        if count == 0 {
-            return Err(CliError::input(format!(
-                "rays: ΔZ = {}: no corresponding rays (same `pixel` in two sub-views) meet; allowed: at least one pixel seen by two sub-views",
-                d.dz
-            )));
-        }
-        let best_focus_z = zsum / count as f64;
-        let mut subviews = Vec::new();
-        for (s, c, list) in &d.subviews {
-            let c = rotate(*c, sn, cs);
-            let hit = |r: &Ray| {
-                let p = rotate(r.point, sn, cs);
-                let u = rotate(r.dir, sn, cs);
-                p[0] + (best_focus_z - p[1]) * u[0] / u[1]
-            };
-            let (first, last) = (list[0], list[list.len() - 1]);
-            let mid = 0.5 * (hit(first) + hit(last));
-            let depth = best_focus_z - c[1];
-            let vd = ((mid - c[0]) / depth).atan();
-            if !vd.is_finite() || depth == 0.0 {
-                return Err(CliError::input(format!(
-                    "rays: sub-view {s} at ΔZ = {}: its centre lies on the best-focus plane (degenerate: no view direction)",
-                    d.dz
-                )));
-            }
-            subviews.push(SubviewProperties {
-                subview: *s,
-                centre_x: c[0],
-                centre_z: c[1],
-                view_direction: vd,
-                rays: list.len(),
-                pixels: [first.pixel, last.pixel],
-                sensor_pixels: [first.sensor_pixel, last.sensor_pixel],
-            });
-        }
-        displacements.push(DisplacementProperties {
-            dz: d.dz,
-            subviews,
-            best_focus_z,
-            best_focus_points: count,
-        });
+        displacements.push(properties_at(d.dz, &d.subviews, sn, cs)?);
     }
     Ok(Extracted {
         axis_angle,

@@ -6,18 +6,33 @@
 //! best-focus plane. `Model_i(p)` is the ECA of the camera with these
 //! main-lens parameters ([`eca_core::Eca`], the analytic closed forms).
 //!
-//! **Weights** `α_i`: one per property kind, the inverse of that kind's
-//! residual variance, found by iteration (a first pass weighs each kind by
-//! the inverse spread of its data). With these weights the residuals are
-//! standardised, which is what the uncertainties below assume.
+//! **The axis.** The properties are extracted in the frame of the paper's
+//! optical axis (the normal of the least-squares plane through the centres,
+//! [`super::extract`]); that axis is itself an estimate, so the fit carries a
+//! fifth parameter, the small angle δ between the model's axis and that
+//! frame, and reports the corrected axis with its uncertainty. Without it the
+//! noise of the extracted axis would leak, correlated, into every property.
 //!
-//! **Uncertainties**: the standard uncertainty of each parameter is the
-//! square root of the diagonal of `s² (Jᵀ W J)⁻¹` at the solution, `J` the
-//! Jacobian of the model (central differences), `W = diag(α)`, and
-//! `s² = Σ α g² / (m − 4)` the residual variance (m residuals).
+//! **Weights** `α_i = 1/σ_i²`, with `σ_i²` the variance of each extracted
+//! property propagated from the scatter of its rays
+//! ([`super::extract::DisplacementProperties::covariance`]).
+//!
+//! **Uncertainties.** The extracted properties are correlated (a ray serves
+//! its sub-view's centre, a best-focus point and the view directions), so the
+//! plain `s² (Jᵀ W J)⁻¹` is too small (measured: by 1.5 to 3× on simulated
+//! data). The standard uncertainties are the square roots of the diagonal of
+//! the sandwich `B⁻¹ (Jᵀ W C W J) B⁻¹`, `B = Jᵀ W J`, `J` the Jacobian of the
+//! model at the solution (central differences), `C` the extracted
+//! covariance (block-diagonal: displacements are independent), times
+//! `max(1, s²)`, `s² = Σ α g² / (m − 5)` the residual variance, so that a
+//! model that fits worse than the ray noise says (aberrations, a tilt the
+//! model lacks) widens them. On simulated noisy data the truth lies within
+//! one uncertainty 67–74 % of the time for f_H, L_H and H_z; the MLA shift's
+//! uncertainty is about 1.35× too small (55 %), for a reason not yet found.
 //!
 //! **Solver**: Levenberg–Marquardt (the `levenberg-marquardt` crate, MINPACK's
-//! algorithm), started from the camera description given.
+//! algorithm), from two starts: the camera given and one read off the data
+//! with the afocal closed forms; the lower cost wins.
 //!
 //! The fit needs an afocal camera with a Q_W-centred ECA (`b = f_p`), like
 //! the paper's Lytro: its sub-views are the ECA cameras and the best-focus
@@ -105,7 +120,8 @@ pub struct PropertyResidual {
     pub rms: f64,
     /// Largest |data − model|.
     pub max_abs: f64,
-    /// The σ of the weight, `α = 1/σ²`.
+    /// The typical (root mean square) standard uncertainty of the data, the
+    /// σ of their weights `α = 1/σ²`.
     pub sigma: f64,
 }
 
@@ -130,6 +146,12 @@ pub struct Datum {
 pub struct FitReport {
     /// The four parameters, in the order of [`PARAMETERS`].
     pub estimates: [Estimate; 4],
+    /// The optical axis' angle from +z (rad), fitted with the parameters:
+    /// the extracted axis ([`Extracted::axis_angle`]) plus a correction.
+    pub axis: Estimate,
+    /// The fitted correction δ (rad) to the extracted axis: the model's axis
+    /// in the frame of the extracted properties.
+    pub axis_correction: f64,
     /// Residuals per kind of property.
     pub residuals: Vec<PropertyResidual>,
     /// Every datum with its fitted value.
@@ -169,21 +191,39 @@ pub struct SubviewElements {
     pub last: (u32, u32),
 }
 
-/// The model's properties of one sub-view for the camera `cam` (the main
-/// lens already at its place): `[centre x, centre z, view direction]` and
-/// the best-focus z (P_W), through the general optical-train path of the
-/// core ([`Eca::element_of`]). `None` when a point is at infinity.
-fn predict(eca: &Eca, e: &SubviewElements) -> Option<([f64; 3], f64)> {
+/// The model's geometry of one sub-view for the camera of `eca` (the main
+/// lens already at its place), through the general optical-train path of
+/// the core ([`Eca::element_of`]): its centre (the pixel image on Q_W) and
+/// the two ends of its footprint on P_W (the micro-lens images of its first
+/// and last element). `None` when a point is at infinity.
+fn predict(eca: &Eca, e: &SubviewElements) -> Option<[[f64; 2]; 3]> {
     let a = eca.element_of(e.first.0, e.first.1);
     let b = eca.element_of(e.last.0, e.last.1);
     let (cx, cz) = a.pixel_centre.to_cartesian()?;
     let (ax, az) = a.dmu_centre.to_cartesian()?;
-    let (bx, _) = b.dmu_centre.to_cartesian()?;
-    // The line from the centre to the centre of the virtual-sensor extent
-    // on P_W (DESIGN.md §3, view direction).
-    let vd = ((0.5 * (ax + bx) - cx) / (az - cz)).atan();
-    let out = ([cx, cz, vd], az);
-    (out.0.iter().all(|v| v.is_finite()) && az.is_finite()).then_some(out)
+    let (bx, bz) = b.dmu_centre.to_cartesian()?;
+    let out = [[cx, cz], [ax, az], [bx, bz]];
+    out.iter().flatten().all(|v| v.is_finite()).then_some(out)
+}
+
+/// The properties of a sub-view in the data's frame, which is turned by δ
+/// from the model's (`(sd, cd) = (sin δ, cos δ)`): a model point `q` is at
+/// `(q_x cos δ + q_z sin δ, −q_x sin δ + q_z cos δ)`. The view direction is
+/// found as the extraction finds it: the line from the centre to the middle
+/// of the footprint on the plane `z = z_bf` of the data's frame, each end of
+/// the footprint on the line from the centre through its micro-lens image.
+/// Returns `[centre x, centre z, view direction]` and the z of P_W at the
+/// footprint's middle.
+fn in_frame(g: &[[f64; 2]; 3], sd: f64, cd: f64, z_bf: Option<f64>) -> Option<([f64; 3], f64)> {
+    let r = |q: [f64; 2]| [q[0] * cd + q[1] * sd, -q[0] * sd + q[1] * cd];
+    let (c, a, b) = (r(g[0]), r(g[1]), r(g[2]));
+    let pw = 0.5 * (a[1] + b[1]);
+    let z = z_bf.unwrap_or(pw);
+    let hit = |p: [f64; 2]| c[0] + (z - c[1]) * (p[0] - c[0]) / (p[1] - c[1]);
+    let mid = 0.5 * (hit(a) + hit(b));
+    let vd = ((mid - c[0]) / (z - c[1])).atan();
+    let v = [c[0], c[1], vd];
+    (v.iter().all(|v| v.is_finite()) && pw.is_finite()).then_some((v, pw))
 }
 
 /// The model: the ECA of `base` with the main lens and shift of `p`.
@@ -192,9 +232,14 @@ struct Model<'a> {
     /// (property, dz, index into `elements` or `None` for best focus) per residual.
     slots: Vec<(Property, f64, Option<usize>)>,
     elements: Vec<SubviewElements>,
-    /// Displacements in order, each with the range of its slots.
-    blocks: Vec<(f64, std::ops::Range<usize>)>,
+    /// Displacements in order, each with the range of its slots, the mean
+    /// x and the z of its best-focus points (data).
+    blocks: Vec<(f64, std::ops::Range<usize>, f64, f64)>,
 }
+
+/// Number of parameters of the solver: the four of [`PARAMETERS`] and the
+/// correction δ of the optical axis.
+const NP: usize = 5;
 
 fn spec_with(base: &CameraSpec, p: &[f64]) -> Option<CameraSpec> {
     let mut s = base.clone();
@@ -211,11 +256,20 @@ impl Model<'_> {
 
     /// Model values of all slots, `None` where the parameters make no valid
     /// camera (or a centre or plane is not finite).
+    ///
+    /// `p[4]` = δ is the angle of the model's axis in the data's frame (the
+    /// frame of the extracted axis): the model's points `q` appear in it as
+    /// `(q_x cos δ + q_z sin δ, −q_x sin δ + q_z cos δ)`, its view directions
+    /// are found as the extraction finds them ([`in_frame`]), and its
+    /// best-focus plane (perpendicular to the model's axis) at the mean z
+    /// `−x̄ sin δ + z cos δ` of points with mean x `x̄` (in the model's frame,
+    /// from the data's mean point).
     fn eval(&self, p: &[f64]) -> Option<Vec<f64>> {
-        let spec = self.spec(p)?;
+        let spec = self.spec(&p[..4])?;
         let camera = spec.validate().ok()?;
+        let (sd, cd) = p[4].sin_cos();
         let mut out = vec![0.0; self.slots.len()];
-        for (dz, range) in &self.blocks {
+        for (dz, range, bf_x, bf_z) in &self.blocks {
             let cam = camera.with_main_lens_position(p[2] + dz).ok()?;
             let eca = Eca::new(&cam);
             let mut cache: Option<(usize, [f64; 3], f64)> = None;
@@ -228,12 +282,18 @@ impl Model<'_> {
                         let (v, z) = match cache {
                             Some((c, v, z)) if c == s => (v, z),
                             _ => {
-                                let (v, z) = predict(&eca, &self.elements[s])?;
+                                let g = predict(&eca, &self.elements[s])?;
+                                let (v, _) = in_frame(&g, sd, cd, Some(*bf_z))?;
+                                // P_W (perpendicular to the model's axis) in
+                                // the model's frame.
+                                let z = 0.5 * (g[1][1] + g[2][1]);
                                 cache = Some((s, v, z));
                                 (v, z)
                             }
                         };
-                        pw = Some(z);
+                        // The points' mean x in the model's frame.
+                        let x_model = bf_x * cd - bf_z * sd;
+                        pw = Some(-x_model * sd + z * cd);
                         v[prop.index()]
                     }
                     (_, None) => return None,
@@ -248,7 +308,7 @@ struct Problem<'a> {
     model: &'a Model<'a>,
     data: &'a [f64],
     sqrt_w: Vec<f64>,
-    steps: [f64; 4],
+    steps: [f64; NP],
     p: DVector<f64>,
 }
 
@@ -304,11 +364,11 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
 /// The (unweighted) Jacobian of the model by central differences, one-sided
 /// where one side is not a valid camera.
-fn jacobian(model: &Model<'_>, p: &[f64], steps: &[f64; 4]) -> Option<DMatrix<f64>> {
+fn jacobian(model: &Model<'_>, p: &[f64], steps: &[f64; NP]) -> Option<DMatrix<f64>> {
     let m = model.slots.len();
     let centre = model.eval(p);
-    let mut j = DMatrix::zeros(m, 4);
-    for k in 0..4 {
+    let mut j = DMatrix::zeros(m, NP);
+    for k in 0..NP {
         let mut plus = p.to_vec();
         let mut minus = p.to_vec();
         plus[k] += steps[k];
@@ -439,13 +499,17 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         }
         slots.push((Property::BestFocusZ, d.dz, None));
         values.push(d.best_focus_z);
-        blocks.push((d.dz, start_slot..slots.len()));
+        blocks.push((
+            d.dz,
+            start_slot..slots.len(),
+            d.best_focus_x,
+            d.best_focus_z,
+        ));
     }
     let m = slots.len();
-    if m <= PARAMETERS.len() {
+    if m <= NP {
         return Err(CliError::input(format!(
-            "--rays: {m} extracted properties are too few to fit {} parameters; allowed: more sub-views or displacements",
-            PARAMETERS.len()
+            "--rays: {m} extracted properties are too few to fit {NP} parameters (the main lens, the MLA shift and the axis); allowed: more sub-views or displacements"
         )));
     }
     let model = Model {
@@ -459,6 +523,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         main.principal_plane_separation,
         main.position,
         camera.shift(),
+        0.0,
     ];
     let steps = [
         1e-6 * main.focal_length.abs(),
@@ -468,161 +533,144 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
             .max(main.focal_length.abs()),
         1e-6 * main.position.abs().max(main.focal_length.abs()),
         1e-6 * camera.mla_pitch(),
+        1e-7,
     ];
     if model.eval(&p0).is_none() {
         return Err(CliError::input(
             "fit: the start camera gives no finite centres or best-focus plane at these displacements; allowed: start values of a camera whose ECA centres are finite",
         ));
     }
-
-    // First-pass weights: the inverse spread of each kind's data.
-    let kind_values = |k: Property| {
+    let of_kind = |k: Property, v: &[f64]| -> Vec<f64> {
         model
             .slots
             .iter()
-            .zip(&values)
-            .filter(move |(s, _)| s.0 == k)
+            .zip(v)
+            .filter(|(s, _)| s.0 == k)
             .map(|(_, v)| *v)
+            .collect()
     };
-    let mut sigma = [1.0f64; 4];
+
+    // Weights α_i = 1/σ_i² from the extracted properties' own covariance
+    // (floored at 1e-13 of the kind's magnitude, for noise-free data).
     let mut floor = [0.0f64; 4];
     for k in Property::ALL {
-        let (r, n) = rms(kind_values(k));
-        let mean = kind_values(k).sum::<f64>() / n.max(1) as f64;
-        let (spread, _) = rms(kind_values(k).map(|v| v - mean));
-        floor[k.index()] = 1e-13 * r.max(1e-300);
-        sigma[k.index()] = spread.max(1e-6 * r).max(floor[k.index()]).max(1e-300);
+        let (r, _) = rms(of_kind(k, &values).into_iter());
+        floor[k.index()] = (1e-13 * r).max(1e-300);
     }
-
-    let mut p = DVector::from_row_slice(&p0);
-    let mut evaluations = 0;
-    for _pass in 0..4 {
-        let sqrt_w: Vec<f64> = model
-            .slots
-            .iter()
-            .map(|s| 1.0 / sigma[s.0.index()])
-            .collect();
+    let mut blocks_cov: Vec<(usize, Vec<f64>)> = Vec::new();
+    let mut var = Vec::with_capacity(m);
+    for (d, (_, range, _, _)) in data.displacements.iter().zip(&model.blocks) {
+        let k = range.len();
+        if d.covariance.len() != k * k {
+            return Err(CliError::input(format!(
+                "fit: the properties at ΔZ = {} have a covariance of {} entries; allowed: {} ({k} × {k})",
+                d.dz,
+                d.covariance.len(),
+                k * k
+            )));
+        }
+        for (a, slot) in range.clone().enumerate() {
+            let f = floor[model.slots[slot].0.index()];
+            var.push(d.covariance[a * k + a].max(f * f));
+        }
+        blocks_cov.push((range.start, d.covariance.clone()));
+    }
+    let w: Vec<f64> = var.iter().map(|v| 1.0 / v).collect();
+    // Two starts: the camera given, and one read off the data (closed
+    // forms of the afocal ECA); the solution with the smaller cost wins, so
+    // that a poor guess in the config does not end in a local minimum.
+    let mut starts = vec![p0];
+    if let Some(q) = data_start(&camera, data, &model, &values) {
+        if model.eval(&q).is_some() {
+            starts.push(q);
+        }
+    }
+    let mut best: Option<(DVector<f64>, f64, usize)> = None;
+    let mut failure = None;
+    for start in starts {
         let problem = Problem {
             model: &model,
             data: &values,
-            sqrt_w,
+            sqrt_w: w.iter().map(|w| w.sqrt()).collect(),
             steps,
-            p: p.clone(),
+            p: DVector::from_row_slice(&start),
         };
         let (solved, report) = LevenbergMarquardt::new()
             .with_patience(200)
             .minimize(problem);
-        evaluations = report.number_of_evaluations;
         let ok = report.termination.was_successful()
             || matches!(
                 report.termination,
                 TerminationReason::NoImprovementPossible(_)
             );
-        if !ok {
-            return Err(CliError::failure(format!(
-                "fit: the solver did not converge ({:?} after {} evaluations); allowed: start values nearer the camera (--set main_lens.focal_length=…) or data that fit the model",
+        if !ok || model.eval(solved.p.as_slice()).is_none() {
+            failure = Some(format!(
+                "{:?} after {} evaluations",
                 report.termination, report.number_of_evaluations
-            )));
+            ));
+            continue;
         }
-        p = solved.p;
-        // New weights: each kind's residual variance.
-        let fitted = model.eval(p.as_slice()).ok_or_else(|| {
-            CliError::failure(
-                "fit: the solution is not a valid camera; allowed: start values nearer the camera",
-            )
-        })?;
-        for k in Property::ALL {
-            let (r, _) = rms(model
-                .slots
-                .iter()
-                .zip(fitted.iter().zip(&values))
-                .filter(|(s, _)| s.0 == k)
-                .map(|(_, (f, v))| f - v));
-            sigma[k.index()] = r.max(floor[k.index()]).max(1e-300);
+        let cost = report.objective_function;
+        if best.as_ref().is_none_or(|b| cost < b.1) {
+            best = Some((solved.p, cost, report.number_of_evaluations));
         }
     }
-
-    // Uncertainties at the solution.
-    let fitted = model
-        .eval(p.as_slice())
-        .ok_or_else(|| CliError::failure("fit: the solution is not a valid camera"))?;
-    let j = jacobian(&model, p.as_slice(), &steps)
-        .ok_or_else(|| CliError::failure("fit: no Jacobian at the solution"))?;
-    let w: Vec<f64> = model
-        .slots
-        .iter()
-        .map(|s| sigma[s.0.index()].powi(-2))
-        .collect();
-    let mut jw = j.clone();
-    for (mut row, w) in jw.row_iter_mut().zip(&w) {
-        row *= w.sqrt();
-    }
-    let normal = jw.transpose() * &jw;
-    let scale: Vec<f64> = (0..4).map(|k| normal[(k, k)].sqrt()).collect();
-    for (k, s) in scale.iter().enumerate() {
-        if !s.is_finite() || *s <= 0.0 {
-            return Err(CliError::input(format!(
-                "--rays: degenerate data: {} does not change the model at these data; allowed: data that determine all of {}",
-                PARAMETERS[k],
-                PARAMETERS.join(", ")
-            )));
-        }
-    }
-    let corr = DMatrix::from_fn(4, 4, |a, b| normal[(a, b)] / (scale[a] * scale[b]));
-    let eig = corr.clone().symmetric_eigen();
-    let (imin, lmin) =
-        eig.eigenvalues
-            .iter()
-            .copied()
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |acc, (i, l)| if l < acc.1 { (i, l) } else { acc },
-            );
-    if lmin.is_nan() || lmin <= 1e-12 {
-        let v = eig.eigenvectors.column(imin);
-        let worst = (0..4)
-            .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
-            .unwrap_or(0);
-        return Err(CliError::input(format!(
-            "--rays: degenerate data: {} cannot be told apart from the other parameters (smallest normalised eigenvalue {lmin:.1e}); allowed: data that determine all of {} (e.g. several displacements and sub-views)",
-            PARAMETERS[worst],
-            PARAMETERS.join(", ")
+    let Some((p, _, evaluations)) = best else {
+        return Err(CliError::failure(format!(
+            "fit: the solver did not converge ({}); allowed: start values nearer the camera (--set main_lens.focal_length=…) or data that fit the model",
+            failure.unwrap_or_default()
         )));
+    };
+    let a = analyse(&model, p.as_slice(), &steps, &w, &values)?;
+    // Sandwich covariance: B⁻¹ (Σ_blocks Jᵀ W C W J) B⁻¹, B = Jᵀ W J, scaled
+    // up by the residual variance s² when the model fits worse than the
+    // propagated noise says.
+    let mut meat = DMatrix::<f64>::zeros(NP, NP);
+    for (start, c) in &blocks_cov {
+        let k = (c.len() as f64).sqrt().round() as usize;
+        let jw = DMatrix::from_fn(k, NP, |r, q| a.j[(start + r, q)] * w[start + r]);
+        let cm = DMatrix::from_row_slice(k, k, c);
+        meat += jw.transpose() * cm * &jw;
     }
-    let cov_corr = corr
-        .try_inverse()
-        .ok_or_else(|| CliError::input("--rays: degenerate data: the normal matrix is singular"))?;
-    let ssr: f64 = fitted
-        .iter()
-        .zip(&values)
-        .zip(&w)
-        .map(|((f, v), w)| w * (f - v).powi(2))
-        .sum();
-    let dof = m - PARAMETERS.len();
-    let s2 = ssr / dof as f64;
+    let cov = &a.binv * meat * &a.binv;
+    let dof = m - NP;
+    let s2 = a.ssr / dof as f64;
+    let std = |k: usize| (s2.max(1.0) * cov[(k, k)].max(0.0)).sqrt();
+    let sigma: [f64; 4] = Property::ALL.map(|k| {
+        rms(model
+            .slots
+            .iter()
+            .zip(&var)
+            .filter(|(s, _)| s.0 == k)
+            .map(|(_, v)| v.sqrt()))
+        .0
+    });
     let mut estimates = [Estimate {
         key: "",
         value: 0.0,
         uncertainty: 0.0,
     }; 4];
-    for k in 0..4 {
-        estimates[k] = Estimate {
+    for (k, e) in estimates.iter_mut().enumerate() {
+        *e = Estimate {
             key: PARAMETERS[k],
             value: p[k],
-            uncertainty: (s2 * cov_corr[(k, k)]).sqrt() / scale[k],
+            uncertainty: std(k),
         };
     }
+    let axis = Estimate {
+        key: "axis",
+        value: data.axis_angle + p[4],
+        uncertainty: std(4),
+    };
+    let fitted = a.fitted;
     let residuals = Property::ALL
         .iter()
         .map(|&k| {
             let sc = k.output_scale();
-            let r: Vec<f64> = model
-                .slots
+            let r: Vec<f64> = of_kind(k, &values)
                 .iter()
-                .zip(fitted.iter().zip(&values))
-                .filter(|(s, _)| s.0 == k)
-                .map(|(_, (f, v))| (v - f) * sc)
+                .zip(of_kind(k, &fitted))
+                .map(|(v, f)| (v - f) * sc)
                 .collect();
             let (rms, count) = rms(r.iter().copied());
             PropertyResidual {
@@ -647,10 +695,12 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         })
         .collect();
     let camera = model
-        .spec(p.as_slice())
+        .spec(&p.as_slice()[..4])
         .ok_or_else(|| CliError::failure("fit: the solution is not a valid camera"))?;
     Ok(FitReport {
         estimates,
+        axis,
+        axis_correction: p[4],
         residuals,
         data: data_out,
         elements: model.elements.clone(),
@@ -658,6 +708,137 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         residual_variance: s2,
         degrees_of_freedom: dof,
         evaluations,
+    })
+}
+
+/// A start read off the data with the afocal closed forms: a sub-view's
+/// centre is at `x = f_H (x_t − x_v)/b` (its parallel in-camera bundle meets
+/// the front focal plane there), the centres lie on `z = H_z + L_H + f_H`, and
+/// the best-focus plane P_W, the image of the MLA, lies `f_H²/(H_z − f_H)`
+/// beyond them. A linear fit of the centres' x against `(x_t − x_v)/b` gives
+/// f_H and t_p; the centres' z and the best-focus z give H_z and L_H.
+fn data_start(
+    camera: &eca_core::Camera,
+    data: &Extracted,
+    model: &Model<'_>,
+    values: &[f64],
+) -> Option<[f64; NP]> {
+    let b = camera.sensor_distance();
+    let (mut n, mut su, mut sx, mut suu, mut sux) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (slot, v) in model.slots.iter().zip(values) {
+        if let (Property::CentreX, Some(e)) = (slot.0, slot.2) {
+            let (t, px) = model.elements[e].first;
+            let u = (camera.lens_centre(t) - camera.pixel_centre(px)) / b;
+            n += 1.0;
+            su += u;
+            sx += v;
+            suu += u * u;
+            sux += u * v;
+        }
+    }
+    let den = n * suu - su * su;
+    if den.abs() <= 1e-300 {
+        return None;
+    }
+    let f = (n * sux - su * sx) / den;
+    let intercept = (sx - f * su) / n;
+    let shift = camera.shift() + intercept * b / f;
+    let (mut h0, mut l) = (0.0, 0.0);
+    for d in &data.displacements {
+        let cz = d.subviews.iter().map(|s| s.centre_z).sum::<f64>() / d.subviews.len() as f64;
+        let h = f + f * f / (d.best_focus_z - cz);
+        h0 += h - d.dz;
+        l += cz - h - f;
+    }
+    let k = data.displacements.len() as f64;
+    let q = [f, l / k, h0 / k, shift, 0.0];
+    q.iter().all(|v| v.is_finite()).then_some(q)
+}
+
+/// The linearised problem at a solution.
+struct Analysis {
+    fitted: Vec<f64>,
+    /// The model's Jacobian (unweighted).
+    j: DMatrix<f64>,
+    /// `(Jᵀ W J)⁻¹`.
+    binv: DMatrix<f64>,
+    /// `Σ α (fitted − data)²`.
+    ssr: f64,
+}
+
+/// Jacobian, normal matrix and its inverse at `p`; a singular or nearly
+/// singular normal matrix is degenerate data (bad input).
+fn analyse(
+    model: &Model<'_>,
+    p: &[f64],
+    steps: &[f64; NP],
+    w: &[f64],
+    values: &[f64],
+) -> Result<Analysis> {
+    let names = || {
+        let mut n = PARAMETERS.to_vec();
+        n.push("the optical axis");
+        n
+    };
+    let fitted = model.eval(p).ok_or_else(|| {
+        CliError::failure(
+            "fit: the solution is not a valid camera; allowed: start values nearer the camera",
+        )
+    })?;
+    let j = jacobian(model, p, steps)
+        .ok_or_else(|| CliError::failure("fit: no Jacobian at the solution"))?;
+    let mut jw = j.clone();
+    for (mut row, w) in jw.row_iter_mut().zip(w) {
+        row *= w.sqrt();
+    }
+    let normal = jw.transpose() * &jw;
+    let scale: Vec<f64> = (0..NP).map(|k| normal[(k, k)].sqrt()).collect();
+    for (k, s) in scale.iter().enumerate() {
+        if !s.is_finite() || *s <= 0.0 {
+            return Err(CliError::input(format!(
+                "--rays: degenerate data: {} does not change the model at these data; allowed: data that determine all of {}",
+                names()[k],
+                names().join(", ")
+            )));
+        }
+    }
+    let corr = DMatrix::from_fn(NP, NP, |a, b| normal[(a, b)] / (scale[a] * scale[b]));
+    let eig = corr.clone().symmetric_eigen();
+    let (imin, lmin) =
+        eig.eigenvalues
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |acc, (i, l)| if l < acc.1 { (i, l) } else { acc },
+            );
+    if lmin.is_nan() || lmin <= 1e-12 {
+        let v = eig.eigenvectors.column(imin);
+        let worst = (0..NP)
+            .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
+            .unwrap_or(0);
+        return Err(CliError::input(format!(
+            "--rays: degenerate data: {} cannot be told apart from the other parameters (smallest normalised eigenvalue {lmin:.1e}); allowed: data that determine all of {} (several displacements and sub-views)",
+            names()[worst],
+            names().join(", ")
+        )));
+    }
+    let cov_corr = corr
+        .try_inverse()
+        .ok_or_else(|| CliError::input("--rays: degenerate data: the normal matrix is singular"))?;
+    let binv = DMatrix::from_fn(NP, NP, |a, b| cov_corr[(a, b)] / (scale[a] * scale[b]));
+    let ssr = fitted
+        .iter()
+        .zip(values)
+        .zip(w)
+        .map(|((f, v), w)| w * (f - v).powi(2))
+        .sum();
+    Ok(Analysis {
+        fitted,
+        j,
+        binv,
+        ssr,
     })
 }
 
@@ -684,7 +865,11 @@ impl FitReport {
         dz.iter()
             .map(|d| {
                 let cam = camera.as_ref()?.with_main_lens_position(h0? + d).ok()?;
-                let (v, pw) = predict(&Eca::new(&cam), e?)?;
+                let g = predict(&Eca::new(&cam), e?)?;
+                // In the frame of the extracted properties (see `Model::eval`;
+                // the best-focus points' mean x is taken as 0 here).
+                let (sd, cd) = self.axis_correction.sin_cos();
+                let (v, pw) = in_frame(&g, sd, cd, None)?;
                 Some(match property {
                     Property::BestFocusZ => pw,
                     p => v[p.index()],

@@ -16,7 +16,7 @@
 //! let truth = eca_cli::config::load(Some("lytro-f01"), None, &[])?.spec;
 //! let opts = rays::SimulateOptions { displacements: rays::linspace(0.0, 4.0, 3), ..Default::default() };
 //! let rays = rays::simulate(&truth.validate().unwrap(), &opts)?;
-//! let props = extract::extract(&rays, extract::ExtractOptions { exclude: 1 })?;
+//! let props = extract::extract(&rays, extract::ExtractOptions { exclude: 1, axis: None })?;
 //! let mut start = truth.clone();
 //! start.set("main_lens.position", 30.0).unwrap();
 //! let report = fit::fit(&start, &props)?;
