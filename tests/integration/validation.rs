@@ -70,25 +70,40 @@ fn noise_free_rays_recover_the_papers_main_lens() {
 }
 
 #[test]
-fn a_tilted_frame_is_fitted_exactly() {
-    // Rays extracted in a frame turned by 0.1 mrad: the fitted axis
-    // correction undoes it and the parameters stay exact.
+fn a_turned_camera_is_fitted_exactly() {
+    // All rays turned by 0.1 mrad about the origin (the MLA centre): the
+    // extracted axis follows and the parameters stay exact.
     let opts = SimulateOptions {
         displacements: linspace(0.0, 10.0, 6),
         ..Default::default()
     };
-    let rays = simulate(&lytro().validate().unwrap(), &opts).unwrap();
+    let (sn, cs) = 1e-4f64.sin_cos();
+    let turn = |p: [f64; 2]| [p[0] * cs + p[1] * sn, -p[0] * sn + p[1] * cs];
+    let rays: Vec<_> = simulate(&lytro().validate().unwrap(), &opts)
+        .unwrap()
+        .into_iter()
+        .map(|mut r| {
+            r.point = turn(r.point);
+            r.dir = turn(r.dir);
+            r
+        })
+        .collect();
     let props = extract(
         &rays,
         ExtractOptions {
             exclude: 1,
-            axis: Some(1e-4),
+            axis: None,
         },
     )
     .unwrap();
+    assert!(
+        (props.axis_angle - 1e-4).abs() < 1e-12,
+        "{}",
+        props.axis_angle
+    );
     let r = fit(&perturbed(), &props).unwrap();
     assert_recovers(&r, 1e-9);
-    assert!(r.axis.value.abs() < 1e-12, "axis {}", r.axis.value);
+    assert!((r.axis.value - 1e-4).abs() < 1e-12, "axis {}", r.axis.value);
 }
 
 /// Over many seeds, the truth lies within the reported standard uncertainty
@@ -246,7 +261,7 @@ fn cli_noise_is_seeded() {
 }
 
 #[test]
-fn cli_fit_reports_a_tilt_as_its_axis() {
+fn cli_fit_finds_a_tilt_in_the_centres_plane() {
     let dir = tmp();
     let rays = path(dir.path(), "rays.csv");
     ok(&[
@@ -257,6 +272,8 @@ fn cli_fit_reports_a_tilt_as_its_axis() {
         "0:10:6",
         "--tilt",
         "0.5",
+        "--noise",
+        "1e-5",
         "-o",
         &rays,
     ]);
@@ -273,8 +290,31 @@ fn cli_fit_reports_a_tilt_as_its_axis() {
         .lines()
         .find(|l| l.starts_with("# optical axis"))
         .unwrap();
-    let deg: f64 = line.split_whitespace().nth(3).unwrap().parse().unwrap();
-    assert!((deg - 0.5).abs() < 0.05, "{line}");
+    // "... the centres' least-squares plane gives X deg)": the paper's axis
+    // is the tilted lens' axis (Q_W is its front focal plane).
+    let plane: f64 = line
+        .rsplit("gives ")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((plane - 0.5).abs() < 0.02, "{line}");
+    // The model has no tilt: the fitted axis moves off the plane's by many
+    // uncertainties, which flags the misalignment.
+    let fitted: f64 = line.split_whitespace().nth(3).unwrap().parse().unwrap();
+    let u: f64 = line
+        .split("± ")
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((fitted - plane).abs() > 5.0 * u, "{line}");
 }
 
 /// Writes a rays file: the simulated one with `edit` applied to its text.

@@ -108,6 +108,38 @@ fn subcommands() -> Vec<String> {
         .collect()
 }
 
+/// The rays file format, in the help of `simulate-rays` and `fit`.
+const RAYS_HELP: &str = "\
+Rays file (CSV, one row per pixel and displacement; columns by name, any order):
+  dz_mm         main-lens displacement ΔZ (mm), added to main_lens.position
+  subview       sub-view index: the ECA camera index of `eca cameras`
+  pixel         pixel of the sub-view image; rays with the same pixel in different
+                sub-views correspond (afocal: the micro-lens index t; focused: the
+                pixel's place in its micro-image)
+  sensor_pixel  sensor pixel index v (optional)
+  x_mm, z_mm    a point of the ray (mm); simulated rays: where they leave the main
+                lens (its front principal plane)
+  dir_x, dir_z  the ray direction toward object space (any non-zero length)
+Simulated rays are the chief rays of the first-order model: pixel centre -> micro-lens
+centre -> thick main lens (optionally tilted about its back principal point).";
+
+/// The output of `fit`, in its help.
+const FIT_HELP: &str = "\
+Rays file: the columns of `eca simulate-rays --help` (dz_mm, subview, pixel,
+[sensor_pixel,] x_mm, z_mm, dir_x, dir_z).
+
+Output (-o FILE or stdout), TOML for the fitted keys, with comments:
+  main_lens.focal_length = F # ± U mm (standard uncertainty)
+  main_lens.principal_plane_separation, main_lens.position (at ΔZ = 0), mla.shift alike
+  # residual centre_x_mm | centre_z_mm | view_direction_deg | best_focus_z_mm: count, rms,
+    max |measured - fitted|, sigma (typical standard uncertainty of the data)
+  # optical axis (fitted) and the residual variance
+The camera given (--preset/--config/--set) is the start of the fit and supplies the
+sensor and micro-lens array; it must be afocal (b = f_p), like the paper's Lytro.
+Errors (exit 2): missing columns, bad or non-finite numbers (row and column named),
+fewer than 2 sub-views, parallel rays, data that do not determine the parameters.
+A solver that does not converge exits with 1.";
+
 /// The clap command, with the valid column names (and sweep keys) in each
 /// command's help, taken from the column enums so they cannot drift.
 fn command() -> clap::Command {
@@ -137,6 +169,8 @@ fn command() -> clap::Command {
         .mut_subcommand("phase-space", |c| {
             c.after_help(format!("Columns: {}", names::<commands::CellColumn>()))
         })
+        .mut_subcommand("simulate-rays", |c| c.after_help(RAYS_HELP))
+        .mut_subcommand("fit", |c| c.after_help(FIT_HELP))
         .mut_subcommand("presets", |c| {
             c.after_help(format!("Columns: {}", names::<commands::PresetColumn>()))
         })

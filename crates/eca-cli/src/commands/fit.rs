@@ -39,7 +39,13 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
             axis: None,
         },
     )
-    .map_err(|e| e.context(format!("--rays {}", args.rays.display())))?;
+    .map_err(|e| {
+        if e.message().starts_with("--") {
+            e
+        } else {
+            e.context(format!("--rays {}", args.rays.display()))
+        }
+    })?;
     let report = fit::fit(&loaded.spec, &props)?;
 
     // Write the plot first, then the text: both or neither.
@@ -80,7 +86,7 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
         }
         writeln!(
             w,
-            "# residuals (measured − fitted): property, count, rms, max |r|, weight σ"
+            "# residuals (measured − fitted) per property; sigma: the typical standard uncertainty of the data"
         )
         .map_err(io)?;
         for r in &report.residuals {
@@ -97,11 +103,16 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
         }
         writeln!(
             w,
-            "# optical axis: {} deg from +z; residual variance s² = {:.4}, {} degrees of freedom; {} solver evaluations",
-            show(props.axis_angle.to_degrees()),
-            report.residual_variance,
-            report.degrees_of_freedom,
-            report.evaluations
+            "# optical axis: {} deg from +z ± {:.3e} deg (fitted; the centres' least-squares plane gives {} deg)",
+            show(report.axis.value.to_degrees()),
+            report.axis.uncertainty.to_degrees(),
+            show(props.axis_angle.to_degrees())
+        )
+        .map_err(io)?;
+        writeln!(
+            w,
+            "# residual variance s² = {:.4} ({} degrees of freedom); {} solver evaluations",
+            report.residual_variance, report.degrees_of_freedom, report.evaluations
         )
         .map_err(io)?;
         w.flush().map_err(io)?;

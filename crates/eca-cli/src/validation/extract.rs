@@ -86,6 +86,9 @@ pub struct DisplacementProperties {
 pub struct Extracted {
     /// Angle (rad) of the common optical axis from +z, positive toward +x.
     pub axis_angle: f64,
+    /// Its standard uncertainty (rad): the scatter of the centres about
+    /// their displacement's line over their spread along it.
+    pub axis_uncertainty: f64,
     /// One entry per displacement, ascending ΔZ.
     pub displacements: Vec<DisplacementProperties>,
     /// The included sub-view indices (ascending).
@@ -224,7 +227,7 @@ fn properties_at(
     }
     if groups.is_empty() {
         return Err(CliError::input(format!(
-            "rays: ΔZ = {dz}: no corresponding rays (same `pixel` in two sub-views) meet; allowed: at least one pixel seen by two sub-views"
+            "ΔZ = {dz}: no corresponding rays (same `pixel` in two sub-views) meet; allowed: at least one pixel seen by two sub-views"
         )));
     }
     let ng = groups.len() as f64;
@@ -242,7 +245,7 @@ fn properties_at(
         let vd = (dx / depth).atan();
         if !vd.is_finite() || depth == 0.0 {
             return Err(CliError::input(format!(
-                "rays: sub-view {s} at ΔZ = {dz}: its centre lies on the best-focus plane (degenerate: no view direction)"
+                "sub-view {s} at ΔZ = {dz}: its centre lies on the best-focus plane (degenerate: no view direction)"
             )));
         }
         geo.push((dx, depth, normal_inverse(lines.iter().map(|l| l.1.1))));
@@ -357,9 +360,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     let (lo, hi) = match (all.first(), all.last()) {
         (Some(&a), Some(&b)) => (a, b),
         _ => {
-            return Err(CliError::input(
-                "rays: no rays; allowed: at least two sub-views",
-            ));
+            return Err(CliError::input("no rays; allowed: at least two sub-views"));
         }
     };
     let (keep_lo, keep_hi) = (
@@ -373,7 +374,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
         .collect();
     if all.len() < 2 {
         return Err(CliError::input(format!(
-            "rays: {} sub-view ({lo}); allowed: at least 2 sub-views",
+            "{} sub-view ({lo}); allowed: at least 2 sub-views",
             all.len()
         )));
     }
@@ -403,20 +404,20 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
             list.sort_by_key(|r| r.pixel);
             if list.len() < 2 {
                 return Err(CliError::input(format!(
-                    "rays: sub-view {s} at ΔZ = {dz} has {} ray; allowed: at least 2 rays per sub-view",
+                    "sub-view {s} at ΔZ = {dz} has {} ray; allowed: at least 2 rays per sub-view",
                     list.len()
                 )));
             }
             let c = intersect(list.iter().map(|r| (r.point, unit(r.dir)))).ok_or_else(|| {
                 CliError::input(format!(
-                    "rays: sub-view {s} at ΔZ = {dz}: its rays are parallel (degenerate: no centre of perspective); allowed: rays that meet"
+                    "sub-view {s} at ΔZ = {dz}: its rays are parallel (degenerate: no centre of perspective); allowed: rays that meet"
                 ))
             })?;
             subviews.push((s, c, list.clone()));
         }
         if subviews.len() < 2 {
             return Err(CliError::input(format!(
-                "rays: ΔZ = {dz} has {} included sub-view; allowed: at least 2 per displacement",
+                "ΔZ = {dz} has {} included sub-view; allowed: at least 2 per displacement",
                 subviews.len()
             )));
         }
@@ -442,12 +443,23 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     let undetermined = spread.is_nan() || spread <= 0.0 || aniso.is_nan() || aniso <= 1e-6 * spread;
     if opts.axis.is_none() && undetermined {
         return Err(CliError::input(
-            "rays: the centres of perspective do not lie along a line (degenerate geometry: no optical axis); allowed: sub-views whose centres are spread across the axis",
+            "the centres of perspective do not lie along a line (degenerate geometry: no optical axis); allowed: sub-views whose centres are spread across the axis",
         ));
     }
     // Major direction (cos α, sin α) in (x, z); the normal's angle from +z is −α.
     let alpha = 0.5 * (2.0 * sxz).atan2(sxx - szz);
     let axis_angle = opts.axis.unwrap_or(-alpha);
+    // Scatter across the fitted lines (the smaller eigenvalue) over the
+    // spread along them (the larger): the uncertainty of the direction.
+    let along = 0.5 * (spread + aniso);
+    let across = (0.5 * (spread - aniso)).max(0.0);
+    let n_centres: usize = raw.iter().map(|d| d.subviews.len()).sum();
+    let dof = n_centres.saturating_sub(raw.len() + 1).max(1) as f64;
+    let axis_uncertainty = if opts.axis.is_some() {
+        0.0
+    } else {
+        (across / dof / along).sqrt()
+    };
     let (sn, cs) = axis_angle.sin_cos();
 
     let mut displacements = Vec::new();
@@ -456,6 +468,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     }
     Ok(Extracted {
         axis_angle,
+        axis_uncertainty,
         displacements,
         included,
     })

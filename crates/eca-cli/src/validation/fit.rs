@@ -12,6 +12,11 @@
 //! fifth parameter, the small angle δ between the model's axis and that
 //! frame, and reports the corrected axis with its uncertainty. Without it the
 //! noise of the extracted axis would leak, correlated, into every property.
+//! The extracted axis enters as a measurement too (δ = 0 within its
+//! uncertainty). A fitted axis many uncertainties away from the centres'
+//! plane flags a misalignment the first-order model lacks, such as a tilt
+//! of the main lens (`eca simulate-rays --tilt`, the paper's Scheimpflug
+//! effect); the fitted parameters are then biased.
 //!
 //! **Weights** `α_i = 1/σ_i²`, with `σ_i²` the variance of each extracted
 //! property propagated from the scatter of its rays
@@ -24,11 +29,15 @@
 //! the sandwich `B⁻¹ (Jᵀ W C W J) B⁻¹`, `B = Jᵀ W J`, `J` the Jacobian of the
 //! model at the solution (central differences), `C` the extracted
 //! covariance (block-diagonal: displacements are independent), times
-//! `max(1, s²)`, `s² = Σ α g² / (m − 5)` the residual variance, so that a
+//! `max(1, s²)`, `s² = Σ α g² / (m + 1 − 5)` the residual variance (the axis prior counts as a datum), so that a
 //! model that fits worse than the ray noise says (aberrations, a tilt the
-//! model lacks) widens them. On simulated noisy data the truth lies within
-//! one uncertainty 67–74 % of the time for f_H, L_H and H_z; the MLA shift's
-//! uncertainty is about 1.35× too small (55 %), for a reason not yet found.
+//! model lacks) widens them. On simulated noisy data (`lytro-f01`, 6
+//! displacements, 300 seeds) the truth lies within one uncertainty 74 %,
+//! 73 % and 69 % of the time for f_H, L_H and H_z, within three 100 %,
+//! 99.7 % and 98.7 %; the MLA shift's uncertainty is about 1.35× too small
+//! (55 % and 97 %) and the fitted axis' about 3× too small, for a reason not
+//! yet found (the extracted covariance itself matches the scatter of
+//! repeated simulations).
 //!
 //! **Solver**: Levenberg–Marquardt (the `levenberg-marquardt` crate, MINPACK's
 //! algorithm), from two starts: the camera given and one read off the data
@@ -268,7 +277,9 @@ impl Model<'_> {
         let spec = self.spec(&p[..4])?;
         let camera = spec.validate().ok()?;
         let (sd, cd) = p[4].sin_cos();
-        let mut out = vec![0.0; self.slots.len()];
+        // The slots, then the axis correction itself (its prior, see `fit`).
+        let mut out = vec![0.0; self.slots.len() + 1];
+        out[self.slots.len()] = p[4];
         for (dz, range, bf_x, bf_z) in &self.blocks {
             let cam = camera.with_main_lens_position(p[2] + dz).ok()?;
             let eca = Eca::new(&cam);
@@ -365,7 +376,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 /// The (unweighted) Jacobian of the model by central differences, one-sided
 /// where one side is not a valid camera.
 fn jacobian(model: &Model<'_>, p: &[f64], steps: &[f64; NP]) -> Option<DMatrix<f64>> {
-    let m = model.slots.len();
+    let m = model.slots.len() + 1;
     let centre = model.eval(p);
     let mut j = DMatrix::zeros(m, NP);
     for k in 0..NP {
@@ -575,6 +586,13 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         }
         blocks_cov.push((range.start, d.covariance.clone()));
     }
+    // The prior of the axis correction: the extracted axis is itself a
+    // measurement, δ = 0 ± its uncertainty. It keeps a misalignment the model
+    // lacks (a tilt) from being absorbed by δ.
+    let sigma_axis = data.axis_uncertainty.max(1e-15);
+    values.push(0.0);
+    var.push(sigma_axis * sigma_axis);
+    blocks_cov.push((m, vec![sigma_axis * sigma_axis]));
     let w: Vec<f64> = var.iter().map(|v| 1.0 / v).collect();
     // Two starts: the camera given, and one read off the data (closed
     // forms of the afocal ECA); the solution with the smaller cost wins, so
@@ -633,7 +651,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         meat += jw.transpose() * cm * &jw;
     }
     let cov = &a.binv * meat * &a.binv;
-    let dof = m - NP;
+    let dof = m + 1 - NP;
     let s2 = a.ssr / dof as f64;
     let std = |k: usize| (s2.max(1.0) * cov[(k, k)].max(0.0)).sqrt();
     let sigma: [f64; 4] = Property::ALL.map(|k| {
