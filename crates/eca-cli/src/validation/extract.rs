@@ -155,7 +155,9 @@ fn normal_inverse(dirs: impl Iterator<Item = [f64; 2]>) -> [[f64; 2]; 2] {
 fn hc2(ainv: &[[f64; 2]; 2], n: [f64; 2]) -> f64 {
     let h = n[0] * (ainv[0][0] * n[0] + ainv[0][1] * n[1])
         + n[1] * (ainv[1][0] * n[0] + ainv[1][1] * n[1]);
-    if h < 1.0 { 1.0 / (1.0 - h).sqrt() } else { 1.0 }
+    // Capped at 3 (h ≤ 8/9): two lines meet exactly (h = 1) and their zero
+    // residuals say nothing about the errors.
+    1.0 / (1.0 - h).max(1.0 / 9.0).sqrt()
 }
 
 fn mul(a: &[[f64; 2]; 2], v: [f64; 2]) -> [f64; 2] {
