@@ -370,6 +370,14 @@ fn cli_bad_input_is_one_line_exit_2() {
     )
     .unwrap();
     fit(&parallel, &[], &["sub-view 0", "parallel", "degenerate"]);
+    // Two sub-views with one centre: no optical axis.
+    let same = path(d, "same.csv");
+    std::fs::write(
+        &same,
+        "dz_mm,subview,pixel,x_mm,z_mm,dir_x,dir_z\n0,0,0,0,0,0,1\n0,0,1,0,0,0.1,1\n0,1,0,0,0,0.2,1\n0,1,1,0,0,-0.1,1\n",
+    )
+    .unwrap();
+    fit(&same, &[], &["centres", "degenerate", "no optical axis"]);
     // One sub-view only.
     let one = edited(d, "one.csv", |t| {
         t.lines()
