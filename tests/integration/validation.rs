@@ -130,7 +130,7 @@ fn uncertainties_cover_the_truth_at_the_expected_rate() {
     }
     eprintln!("{seeds} seeds: within 1σ {within1:?}, within 3σ {within3:?}");
     // Binomial: 68.3 ± 4.7 of 100; allow 3.5 standard deviations.
-    for k in 0..3 {
+    for k in 0..4 {
         assert!(
             (52..=85).contains(&within1[k]),
             "{}: {} of {seeds} within 1σ",
@@ -144,12 +144,6 @@ fn uncertainties_cover_the_truth_at_the_expected_rate() {
             within3[k]
         );
     }
-    // The MLA shift's uncertainty is known to be ~1.35× too small (see
-    // the fit's documentation): a looser bound.
-    assert!(
-        within1[3] >= 40 && within3[3] >= 88,
-        "mla.shift: {within1:?} {within3:?}"
-    );
 }
 
 fn tmp() -> tempfile::TempDir {

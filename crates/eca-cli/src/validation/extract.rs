@@ -149,15 +149,14 @@ fn normal_inverse(dirs: impl Iterator<Item = [f64; 2]>) -> [[f64; 2]; 2] {
     [[a22 / det, -a12 / det], [-a12 / det, a11 / det]]
 }
 
-/// The HC2 correction `1/√(1 − h)` of a line's residual, `h = nᵀ A⁻¹ n`
-/// its leverage on the intersection (residuals of a fit are smaller than
-/// the errors by that factor on average).
-fn hc2(ainv: &[[f64; 2]; 2], n: [f64; 2]) -> f64 {
+/// `1/(1 − h)` for a line's leverage `h = nᵀ A⁻¹ n` on an intersection:
+/// residuals of a fit are smaller than the errors (`E[r²] = (1 − h) σ²`).
+/// Capped at 9 (h ≤ 8/9): two lines meet exactly (h = 1) and their zero
+/// residuals say nothing about the errors.
+fn inv_one_minus_leverage(ainv: &[[f64; 2]; 2], n: [f64; 2]) -> f64 {
     let h = n[0] * (ainv[0][0] * n[0] + ainv[0][1] * n[1])
         + n[1] * (ainv[1][0] * n[0] + ainv[1][1] * n[1]);
-    // Capped at 3 (h ≤ 8/9): two lines meet exactly (h = 1) and their zero
-    // residuals say nothing about the errors.
-    1.0 / (1.0 - h).max(1.0 / 9.0).sqrt()
+    1.0 / (1.0 - h).max(1.0 / 9.0)
 }
 
 fn mul(a: &[[f64; 2]; 2], v: [f64; 2]) -> [f64; 2] {
@@ -172,15 +171,18 @@ fn mul(a: &[[f64; 2]; 2], v: [f64; 2]) -> [f64; 2] {
 ///
 /// **Covariance** (first order, from the rays themselves): each ray's
 /// deviation is measured by its perpendicular offsets from its sub-view's
-/// centre (`e_c`) and from its best-focus point (`e_q`), each scaled by the
-/// HC2 factor `1/√(1 − h)` of its leverage `h` on that point. Every
-/// property is a smooth function of the rays; its change under these
-/// offsets, `g_i` for ray i (the centre moves by `A⁻¹ n e_c`, the
-/// best-focus point by `A⁻¹ n e_q`, a footprint end by `e_q / u_z`, and the
-/// view directions follow), gives the covariance `Σ_i g_i g_iᵀ`: a
-/// heteroscedasticity-robust (sandwich) estimate that keeps the correlations
-/// between the properties (a ray serves its centre, its best-focus point and
-/// the view directions).
+/// centre (`e_c`) and from its best-focus point (`e_q`); their 2×2
+/// covariance `S_k` is pooled over the rays of each sub-view k from the
+/// residuals, corrected for the leverage `h` of each ray on each point
+/// (`E[r_c r_q] = (1 − h_c)(1 − h_q) σ_cq`, `E[r²] = (1 − h) σ²`). Every
+/// property is a smooth function of the rays; its changes per unit offset of
+/// ray i, `G_i` (the centre moves by `A⁻¹ n e_c`, the best-focus point by
+/// `A⁻¹ n e_q`, a footprint end by `e_q / u_z`, and the view directions
+/// follow), give the covariance `Σ_i G_i S_k G_iᵀ`, which keeps the
+/// correlations between the properties (a ray serves its centre, its
+/// best-focus point and the view directions). Pooling matters: a view
+/// direction rests on two rays, whose own residuals would give a variance
+/// estimate with two degrees of freedom.
 fn properties_at(
     dz: f64,
     raw: &[RawSubview<'_>],
@@ -266,45 +268,88 @@ fn properties_at(
         sv.sensor_pixels = [list[0].sensor_pixel, list[list.len() - 1].sensor_pixel];
     }
 
-    // Covariance: Σ_i g_i g_iᵀ over the rays.
+    // Covariance. Each ray's error is seen as its perpendicular offsets
+    // from its centre (e_c) and from its best-focus point (e_q); a ray
+    // without a best-focus point uses e_c for both.
     let ns = subs.len();
     let kdim = 3 * ns + 1;
-    let mut cov = vec![0.0; kdim * kdim];
-    let mut g = vec![0.0; kdim];
-    for (k, (_, c, lines)) in subs.iter().enumerate() {
-        for (i, (_, (p, u))) in lines.iter().enumerate() {
-            let n = [u[1], -u[0]];
-            let ec = (n[0] * (p[0] - c[0]) + n[1] * (p[1] - c[1])) * hc2(&geo[k].2, n);
-            g.iter_mut().for_each(|v| *v = 0.0);
-            let dc = mul(&geo[k].2, [n[0] * ec, n[1] * ec]);
-            // The ray's offset at its footprint end (and the best-focus shift).
-            let (eq, dbf) = match group_of[k][i] {
-                Some(gi) => {
-                    let (q, ainv, _) = &groups[gi];
-                    let eq = (n[0] * (p[0] - q[0]) + n[1] * (p[1] - q[1])) * hc2(ainv, n);
-                    (eq, mul(ainv, [n[0] * eq, n[1] * eq])[1] / ng)
-                }
-                None => (ec, 0.0),
-            };
-            g[3 * k] = dc[0];
-            g[3 * k + 1] = dc[1];
-            g[kdim - 1] = dbf;
-            for (kk, (_, _, ll)) in subs.iter().enumerate() {
-                let (dx, depth, _) = geo[kk];
-                let (f, l) = (&ll[0].1, &ll[ll.len() - 1].1);
-                let mut dmid = 0.5 * dbf * (f.1[0] / f.1[1] + l.1[0] / l.1[1]);
-                if kk == k && (i == 0 || i == ll.len() - 1) {
-                    dmid += 0.5 * eq / u[1];
-                }
-                let (dcx, dcz) = if kk == k { (dc[0], dc[1]) } else { (0.0, 0.0) };
-                let (ddx, ddz) = (dmid - dcx, dbf - dcz);
-                g[3 * kk + 2] = (depth * ddx - dx * ddz) / (dx * dx + depth * depth);
+    // Per ray: its residual offsets (r_c, r_q), their factors 1/(1 − h) for
+    // the leverages h on the two points, and its best-focus point.
+    let offsets = |k: usize, i: usize| -> (f64, f64, f64, f64, Option<usize>) {
+        let (_, c, lines) = &subs[k];
+        let (p, u) = lines[i].1;
+        let n = [u[1], -u[0]];
+        let rc = n[0] * (p[0] - c[0]) + n[1] * (p[1] - c[1]);
+        let fc = inv_one_minus_leverage(&geo[k].2, n);
+        match group_of[k][i] {
+            Some(gi) => {
+                let (q, ainv, _) = &groups[gi];
+                let rq = n[0] * (p[0] - q[0]) + n[1] * (p[1] - q[1]);
+                (rc, rq, fc, inv_one_minus_leverage(ainv, n), Some(gi))
             }
-            for a in 0..kdim {
-                if g[a] != 0.0 {
-                    for b in 0..kdim {
-                        cov[a * kdim + b] += g[a] * g[b];
+            None => (rc, rc, fc, fc, None),
+        }
+    };
+    // The 2×2 covariance of (e_c, e_q), pooled over each sub-view's rays: a
+    // view direction rests on two rays (the ends of its footprint), whose
+    // own residuals would give a very noisy variance.
+    let pooled: Vec<[f64; 3]> = (0..ns)
+        .map(|k| {
+            let m = subs[k].2.len() as f64;
+            let mut acc = [0.0; 3];
+            for i in 0..subs[k].2.len() {
+                // E[r_c²] = (1 − h_c) σ_c², E[r_q²] = (1 − h_q) σ_q² and
+                // E[r_c r_q] = (1 − h_c)(1 − h_q) σ_cq (the two fits share
+                // only this ray).
+                let (rc, rq, fc, fq, _) = offsets(k, i);
+                acc[0] += rc * rc * fc / m;
+                acc[1] += rc * rq * fc * fq / m;
+                acc[2] += rq * rq * fq / m;
+            }
+            acc
+        })
+        .collect();
+    let mut cov = vec![0.0; kdim * kdim];
+    // The change of every property per unit e_c (gc) and per unit e_q (gq)
+    // of one ray.
+    let mut gc = vec![0.0; kdim];
+    let mut gq = vec![0.0; kdim];
+    for (k, (_, _, lines)) in subs.iter().enumerate() {
+        for (i, (_, (_, u))) in lines.iter().enumerate() {
+            let n = [u[1], -u[0]];
+            let (_, _, _, _, group) = offsets(k, i);
+            for (g, (ec, eq)) in [(&mut gc, (1.0, 0.0)), (&mut gq, (0.0, 1.0))] {
+                g.iter_mut().for_each(|v| *v = 0.0);
+                let dc = mul(&geo[k].2, [n[0] * ec, n[1] * ec]);
+                // Without a best-focus point the footprint end moves with e_c.
+                let (eq, dbf) = match group {
+                    Some(gi) => (eq, mul(&groups[gi].1, [n[0] * eq, n[1] * eq])[1] / ng),
+                    None => (ec, 0.0),
+                };
+                g[3 * k] = dc[0];
+                g[3 * k + 1] = dc[1];
+                g[kdim - 1] = dbf;
+                for (kk, (_, _, ll)) in subs.iter().enumerate() {
+                    let (dx, depth, _) = geo[kk];
+                    let (f, l) = (&ll[0].1, &ll[ll.len() - 1].1);
+                    let mut dmid = 0.5 * dbf * (f.1[0] / f.1[1] + l.1[0] / l.1[1]);
+                    if kk == k && (i == 0 || i == ll.len() - 1) {
+                        dmid += 0.5 * eq / u[1];
                     }
+                    let (dcx, dcz) = if kk == k { (dc[0], dc[1]) } else { (0.0, 0.0) };
+                    let (ddx, ddz) = (dmid - dcx, dbf - dcz);
+                    g[3 * kk + 2] = (depth * ddx - dx * ddz) / (dx * dx + depth * depth);
+                }
+            }
+            let [scc, scq, sqq] = pooled[k];
+            for a in 0..kdim {
+                if gc[a] == 0.0 && gq[a] == 0.0 {
+                    continue;
+                }
+                for b in 0..kdim {
+                    cov[a * kdim + b] += scc * gc[a] * gc[b]
+                        + scq * (gc[a] * gq[b] + gq[a] * gc[b])
+                        + sqq * gq[a] * gq[b];
                 }
             }
         }

@@ -31,13 +31,13 @@
 //! covariance (block-diagonal: displacements are independent), times
 //! `max(1, s²)`, `s² = Σ α g² / (m + 1 − 5)` the residual variance (the axis prior counts as a datum), so that a
 //! model that fits worse than the ray noise says (aberrations, a tilt the
-//! model lacks) widens them. On simulated noisy data (`lytro-f01`, 6
-//! displacements, 300 seeds) the truth lies within one uncertainty 74 %,
-//! 73 % and 69 % of the time for f_H, L_H and H_z, within three 100 %,
-//! 99.7 % and 98.7 %; the MLA shift's uncertainty is about 1.35× too small
-//! (55 % and 97 %) and the fitted axis' about 3× too small, for a reason not
-//! yet found (the extracted covariance itself matches the scatter of
-//! repeated simulations).
+//! model lacks) widens them. On simulated data (`lytro-f01`, 6
+//! displacements, ray noise 1e-5 mm and rad, 300 seeds) the truth lies
+//! within one uncertainty 70 %, 67 %, 67 % and 66 % of the time for f_H,
+//! L_H, H_z and t_p, within three 100 %, 99.3 %, 100 % and 100 %. They are
+//! first-order: at larger noise (1e-4 and more) the best-focus plane, an
+//! intersection of nearly parallel rays, is biased (∝ σ²), and H_z and L_H
+//! with it, beyond their uncertainties.
 //!
 //! **Solver**: Levenberg–Marquardt (the `levenberg-marquardt` crate, MINPACK's
 //! algorithm), from two starts: the camera given and one read off the data
