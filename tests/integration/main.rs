@@ -8,3 +8,4 @@ mod field_exact;
 mod invariants;
 mod paper_facts;
 mod stress;
+mod validation;
