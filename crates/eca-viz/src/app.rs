@@ -42,6 +42,9 @@ pub struct Derived {
     pub instances: views::phase_space::InstanceCache,
     /// How many times the model was rebuilt (for tests and the benchmark).
     pub rebuilds: u64,
+    /// Increases when the design changes in more than the main-lens
+    /// position (the plots then refit their ranges to the new data).
+    pub design: u64,
 }
 
 impl Derived {
@@ -54,6 +57,13 @@ impl Derived {
         self.generation += 1;
         match Model::build(&state.spec, self.model.as_ref(), self.generation) {
             Ok(m) => {
+                let moved_only = self
+                    .model
+                    .as_ref()
+                    .is_some_and(|old| crate::model::only_position_differs(&old.spec, &m.spec));
+                if !moved_only {
+                    self.design += 1;
+                }
                 self.model = Some(m);
                 self.error = None;
                 self.rebuilds += 1;
@@ -125,6 +135,8 @@ pub struct ExplorerApp {
     pub gpu_ready: bool,
     /// The last message of a load, save or export.
     pub status: Option<(bool, String)>,
+    /// The lines of the layout view's read-out in the last frame.
+    pub layout_readout: Vec<String>,
     /// Messages from asynchronous work (window screenshots).
     pending: Arc<Mutex<Vec<(bool, String)>>>,
     /// The design the slider ranges are centred on (last preset or file).
@@ -133,7 +145,14 @@ pub struct ExplorerApp {
     view_rect: Option<egui::Rect>,
     /// A screenshot to take of the window, then close (smoke tests).
     auto: Option<AutoShot>,
+    /// What the plots' ranges were last fitted to (see [`Self::plot_fit_key`]).
+    plots_fitted: Option<PlotFitKey>,
 }
+
+/// The inputs that refit the plots' ranges when they change: the design
+/// (not the main-lens position, which the animation moves), the animation
+/// range (the sweep's x range) and the axis range.
+type PlotFitKey = (u64, [u64; 4]);
 
 /// A screenshot of the whole window after some frames, then close.
 struct AutoShot {
@@ -161,9 +180,11 @@ impl ExplorerApp {
             derived: Derived::default(),
             gpu_ready,
             status: None,
+            layout_readout: Vec::new(),
             pending: Arc::new(Mutex::new(Vec::new())),
             view_rect: None,
             auto: None,
+            plots_fitted: None,
         };
         app.derived.update_model(&app.state);
         app.derived.update_view(&app.state);
@@ -182,9 +203,39 @@ impl ExplorerApp {
         ExplorerApp::new(state, cc.wgpu_render_state.as_ref())
     }
 
+    /// What the plots' ranges depend on: when it changes, the plots drop a
+    /// range the user zoomed or panned to (or one persisted from an earlier
+    /// run) and fit the new data.
+    pub fn plot_fit_key(&self) -> PlotFitKey {
+        let a = &self.state.animation;
+        let p = &self.state.plots;
+        (
+            self.derived.design,
+            [
+                a.from.to_bits(),
+                a.to.to_bits(),
+                p.axis_from.to_bits(),
+                p.axis_to.to_bits(),
+            ],
+        )
+    }
+
     /// The rect of the central view in the last frame (below the tabs).
     pub fn view_rect(&self) -> Option<egui::Rect> {
         self.view_rect
+    }
+
+    /// The state to persist: the current one, except that an invalid design
+    /// is replaced by the last valid one, so that the next run starts with
+    /// a picture.
+    pub fn persisted_state(&self) -> State {
+        let mut s = self.state.clone();
+        if self.derived.error.is_some() {
+            if let Some(m) = self.model() {
+                s.spec = m.spec.clone();
+            }
+        }
+        s
     }
 
     /// The current model, if any design was ever valid.
@@ -380,7 +431,7 @@ impl ExplorerApp {
         };
         match self.state.view {
             View::Layout => {
-                views::layout::ui(
+                self.layout_readout = views::layout::ui(
                     ui,
                     model,
                     &mut self.state.layout,
@@ -406,13 +457,16 @@ impl ExplorerApp {
                 }
             }
             View::Plots => {
+                let key = self.plot_fit_key();
                 let inp = views::plots::PlotInputs {
                     model,
                     sweep: self.derived.sweep.as_ref().map(|s| &s.1),
                     axis: self.derived.axis.as_ref().map(|a| &a.1),
                     selected: self.state.selected_camera,
+                    refit: self.plots_fitted != Some(key),
                 };
                 views::plots::ui(ui, &inp);
+                self.plots_fitted = Some(key);
             }
         }
     }
@@ -796,7 +850,7 @@ impl eframe::App for ExplorerApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, &self.state);
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted_state());
     }
 }
 

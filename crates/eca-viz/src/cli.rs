@@ -41,6 +41,10 @@ pub struct Args {
     /// mean and 99th-percentile frame time.
     #[arg(long, value_name = "FRAMES")]
     pub benchmark: Option<usize>,
+    /// Benchmark with the snapshots' predictable renderer options (texture
+    /// filtering in the shader) instead of the window's.
+    #[arg(long, hide = true)]
+    pub predictable: bool,
     /// Window mode: save a screenshot of the real window after --frames
     /// frames, then close (smoke test under Xvfb).
     #[arg(long, value_name = "PNG", hide = true)]
@@ -128,13 +132,20 @@ pub fn benchmark(args: &Args, frames: usize) -> anyhow::Result<()> {
     let mut state = apply(args, State::default()).map_err(anyhow::Error::msg)?;
     state.animation.playing = true;
     let (w, h) = size(args);
-    let mut hl = Headless::new(w, h)?;
+    // The window's renderer options, not the snapshots' predictable ones
+    // (unless asked for, to compare).
+    let options = if args.predictable {
+        eframe::egui_wgpu::RendererOptions::PREDICTABLE
+    } else {
+        Headless::window_options()
+    };
+    let mut hl = Headless::with_options(w, h, options)?;
     let mut app = ExplorerApp::new(state, Some(&hl.render_state));
     let b = hl.benchmark(&mut app, 10, frames.max(1))?;
     println!(
         "view={} size={w}x{h} frames={} mean_ms={:.2} p99_ms={:.2} max_ms={:.2} \
-         cpu_mean_ms={:.2} cpu_p99_ms={:.2} gpu_wait_mean_ms={:.2} blank_frame_mean_ms={:.2} \
-         model_rebuilds={} adapter={}",
+         cpu_mean_ms={:.2} cpu_p99_ms={:.2} gpu_wait_mean_ms={:.2} blank_frame_mean_ms={:.2} triangles={:.0} coverage={:.2} process_cpu_ms={} \
+         model_rebuilds={} renderer={} adapter={}",
         app.state.view.as_str(),
         b.total.frames,
         b.total.mean,
@@ -144,10 +155,29 @@ pub fn benchmark(args: &Args, frames: usize) -> anyhow::Result<()> {
         b.cpu.p99,
         b.gpu_mean,
         b.blank.mean,
+        b.triangles_mean,
+        b.coverage_mean,
+        b.process_cpu
+            .map_or("n/a".to_owned(), |v| format!("{v:.1}")),
         app.derived.rebuilds,
+        if args.predictable {
+            "predictable"
+        } else {
+            "window"
+        },
         hl.adapter_info()
     );
     Ok(())
+}
+
+/// The window's first state: the persisted one (design, view, settings of
+/// the last run) with the arguments applied on top, or `fallback` (the
+/// arguments on the default state) when nothing was persisted.
+pub fn initial_state(args: &Args, persisted: Option<State>, fallback: State) -> State {
+    match persisted {
+        Some(p) => apply(args, p).unwrap_or(fallback),
+        None => fallback,
+    }
 }
 
 /// Opens the window.
@@ -171,10 +201,7 @@ pub fn window(args: &Args) -> anyhow::Result<()> {
             let persisted = cc
                 .storage
                 .and_then(|s| eframe::get_value::<State>(s, eframe::APP_KEY));
-            let state = match persisted {
-                Some(p) => apply(&args2, p).unwrap_or(fallback),
-                None => fallback,
-            };
+            let state = initial_state(&args2, persisted, fallback);
             let mut app = ExplorerApp::from_creation_context(cc, Some(state));
             if let Some(p) = &args2.window_screenshot {
                 app.auto_screenshot(p.clone(), args2.frames);
@@ -226,5 +253,22 @@ mod tests {
         assert!(Args::try_parse_from(["eca-viz", "--size", "10x10"]).is_err());
         assert!(Args::try_parse_from(["eca-viz", "--view", "map"]).is_err());
         assert_eq!(parse_size("640x480"), Ok((640, 480)));
+    }
+
+    #[test]
+    fn the_window_starts_from_the_persisted_state() {
+        let mut saved = State::for_spec(eca_core::CameraSpec::table_i_afocal(), "bishop-afocal");
+        saved.view = View::PhaseSpace;
+        let none = args(&[]);
+        let fallback = apply(&none, State::default()).unwrap();
+        let s = initial_state(&none, Some(saved.clone()), fallback.clone());
+        assert_eq!(s, saved);
+        // A preset on the command line replaces the design, keeps the view.
+        let a = args(&["--preset", "bishop-focused"]);
+        let s = initial_state(&a, Some(saved), fallback.clone());
+        assert_eq!(s.preset, "bishop-focused");
+        assert_eq!(s.spec, eca_core::CameraSpec::table_i_focused());
+        assert_eq!(s.view, View::PhaseSpace);
+        assert_eq!(initial_state(&none, None, fallback.clone()), fallback);
     }
 }

@@ -97,8 +97,42 @@ fn target(device: &wgpu::Device, format: wgpu::TextureFormat, size: [u32; 2]) ->
 
 impl Headless {
     /// Creates the renderer for images of `width × height` pixels (each
-    /// 16..=8192).
+    /// 16..=8192), with the options of snapshots and screenshots:
+    /// [`egui_wgpu::RendererOptions::PREDICTABLE`] (no dithering, texture
+    /// filtering done in the shader, so images do not depend on the adapter).
     pub fn new(width: u32, height: u32) -> Result<Headless, HeadlessError> {
+        Headless::with_options(width, height, egui_wgpu::RendererOptions::PREDICTABLE)
+    }
+
+    /// The renderer options of the window (eframe's defaults: no MSAA,
+    /// dithering, hardware texture filtering). The frame-time benchmark uses
+    /// them, so that it measures what the window draws: the predictable
+    /// texture filtering of [`Headless::new`] costs four texel loads per
+    /// fragment, which a software rasteriser pays on every pixel.
+    pub fn window_options() -> egui_wgpu::RendererOptions {
+        let native = eframe::NativeOptions::default();
+        egui_wgpu::RendererOptions {
+            msaa_samples: u32::from(native.multisampling),
+            depth_stencil_format: egui_wgpu::depth_format_from_bits(
+                native.depth_buffer,
+                native.stencil_buffer,
+            ),
+            dithering: native.dithering,
+            ..Default::default()
+        }
+    }
+
+    /// Creates the renderer with explicit renderer options.
+    pub fn with_options(
+        width: u32,
+        height: u32,
+        options: egui_wgpu::RendererOptions,
+    ) -> Result<Headless, HeadlessError> {
+        if options.msaa_samples > 1 || options.depth_stencil_format.is_some() {
+            return Err(HeadlessError::Render(
+                "the headless target has one sample and no depth buffer".into(),
+            ));
+        }
         if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
             return Err(HeadlessError::Render(format!(
                 "size {width}x{height} is out of range: allowed 16..=8192 on each side"
@@ -111,13 +145,7 @@ impl Headless {
         };
         let render_state = pollster::block_on(async {
             let instance = setup.new_instance().await;
-            egui_wgpu::RenderState::create(
-                &config,
-                &instance,
-                None,
-                egui_wgpu::RendererOptions::PREDICTABLE,
-            )
-            .await
+            egui_wgpu::RenderState::create(&config, &instance, None, options).await
         })
         .map_err(|e| HeadlessError::NoAdapter(e.to_string()))?;
         crate::gpu::register(&render_state);
@@ -174,17 +202,23 @@ impl Headless {
         let t0 = Instant::now();
         let output = self.ctx.run_ui(input, |ui| ui_fn(ui));
         let ui_ms = t0.elapsed().as_secs_f64() * 1e3;
-        let (cpu_ms, gpu_ms) = self.render(output)?;
+        let (cpu_ms, gpu_ms, load) = self.render(output)?;
         Ok(FrameTiming {
             ui_ms,
             render_cpu_ms: cpu_ms,
             gpu_ms,
+            triangles: load.0,
+            coverage: load.1,
         })
     }
 
     /// Tessellates, uploads and renders; returns the CPU time and the time
-    /// spent waiting for the GPU (ms).
-    fn render(&mut self, mut output: egui::FullOutput) -> Result<(f64, f64), HeadlessError> {
+    /// spent waiting for the GPU (ms), and the rasteriser's load
+    /// (triangles, coverage).
+    fn render(
+        &mut self,
+        mut output: egui::FullOutput,
+    ) -> Result<(f64, f64, (usize, f64)), HeadlessError> {
         let t0 = Instant::now();
         let rs = &self.render_state;
         let ppp = output.pixels_per_point;
@@ -200,6 +234,7 @@ impl Headless {
         }
         let free: Vec<egui::TextureId> = textures.free.drain().collect();
         let jobs = self.ctx.tessellate(output.shapes, ppp);
+        let load = raster_load(&jobs, self.size);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: self.size,
             pixels_per_point: ppp,
@@ -242,7 +277,7 @@ impl Headless {
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| HeadlessError::Render(e.to_string()))?;
         let gpu_ms = t1.elapsed().as_secs_f64() * 1e3;
-        Ok(((t1 - t0).as_secs_f64() * 1e3, gpu_ms))
+        Ok(((t1 - t0).as_secs_f64() * 1e3, gpu_ms, load))
     }
 
     /// Reads the last rendered frame back as an RGBA image.
@@ -340,12 +375,16 @@ impl Headless {
         }
         let mut total = Vec::with_capacity(frames);
         let mut parts = Vec::with_capacity(frames);
+        let cpu0 = process_cpu_ms();
         for _ in 0..frames {
             let t = Instant::now();
             let f = self.frame(app, 1.0 / 60.0)?;
             total.push(t.elapsed().as_secs_f64() * 1e3);
             parts.push(f);
         }
+        let process_cpu = cpu0
+            .zip(process_cpu_ms())
+            .map(|(a, b)| (b - a) / frames.max(1) as f64);
         let mut blank = Vec::with_capacity(frames.min(60));
         for _ in 0..frames.min(60) {
             let t = Instant::now();
@@ -359,9 +398,64 @@ impl Headless {
             total: FrameStats::from_ms(total),
             cpu: FrameStats::from_ms(parts.iter().map(|p| p.ui_ms + p.render_cpu_ms).collect()),
             gpu_mean: parts.iter().map(|p| p.gpu_ms).sum::<f64>() / n,
+            triangles_mean: parts.iter().map(|p| p.triangles as f64).sum::<f64>() / n,
+            coverage_mean: parts.iter().map(|p| p.coverage).sum::<f64>() / n,
+            process_cpu,
             blank: FrameStats::from_ms(blank),
         })
     }
+}
+
+/// What the rasteriser is given: the triangles of egui's meshes, and the
+/// area they cover (each clipped to its clip rectangle's bounding box) as a
+/// multiple of the image's area — the overdraw. A software rasteriser pays
+/// per triangle (set-up, binning) and per covered pixel (shading, blending).
+pub fn raster_load(jobs: &[egui::ClippedPrimitive], size: [u32; 2]) -> (usize, f64) {
+    let mut triangles = 0;
+    let mut area = 0.0f64;
+    for job in jobs {
+        let egui::epaint::Primitive::Mesh(m) = &job.primitive else {
+            continue;
+        };
+        let clip = job.clip_rect;
+        triangles += m.indices.len() / 3;
+        for t in m.indices.chunks_exact(3) {
+            let p = |k: usize| {
+                m.vertices
+                    .get(t[k] as usize)
+                    .map_or(egui::Pos2::ZERO, |v| v.pos)
+            };
+            let (a, b, c) = (p(0), p(1), p(2));
+            let bb = egui::Rect::from_points(&[a, b, c]);
+            if !bb.intersects(clip) {
+                continue;
+            }
+            let full = 0.5 * ((b - a).x * (c - a).y - (b - a).y * (c - a).x).abs() as f64;
+            // Scale by the part of the bounding box inside the clip.
+            let inside = bb.intersect(clip).area() as f64;
+            let whole = bb.area() as f64;
+            area += if whole > 0.0 {
+                full * inside / whole
+            } else {
+                0.0
+            };
+        }
+    }
+    let screen = (size[0] as f64 * size[1] as f64).max(1.0);
+    (triangles, area / screen)
+}
+
+/// CPU time used by this process so far (ms, all threads), from
+/// `/proc/self/stat` (Linux); `None` elsewhere.
+pub fn process_cpu_ms() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses): utime and
+    // stime are the 12th and 13th, in clock ticks (100 per second on Linux).
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) * 10.0)
 }
 
 /// Where one headless frame spent its time (ms).
@@ -373,6 +467,10 @@ pub struct FrameTiming {
     pub render_cpu_ms: f64,
     /// Waiting for the GPU (on a software adapter: rasterisation).
     pub gpu_ms: f64,
+    /// Triangles in egui's meshes (the paint callbacks' are not counted).
+    pub triangles: usize,
+    /// Area covered by those triangles over the image area (overdraw).
+    pub coverage: f64,
 }
 
 /// The result of [`Headless::benchmark`].
@@ -384,6 +482,15 @@ pub struct Benchmark {
     pub cpu: FrameStats,
     /// Mean wait for the GPU (ms).
     pub gpu_mean: f64,
+    /// Mean triangles per frame (egui meshes).
+    pub triangles_mean: f64,
+    /// Mean coverage (overdraw) per frame.
+    pub coverage_mean: f64,
+    /// CPU time of the whole process per frame (ms, all threads: the UI and
+    /// a software rasteriser's workers), where the OS reports it (Linux).
+    /// Unlike wall time it does not grow when other processes load the
+    /// machine.
+    pub process_cpu: Option<f64>,
     /// Whole frames of a blank egui UI of the same size.
     pub blank: FrameStats,
 }

@@ -171,3 +171,116 @@ fn bad_arguments_fail_without_a_picture() {
     assert!(String::from_utf8_lossy(&r.stderr).contains("mla.lenses"));
     assert!(!out.exists());
 }
+
+/// The column with the most pixels of the current-state marker colour in
+/// the top-left plot (view direction against H_z) of a plots screenshot.
+fn marker_column(img: &image::RgbaImage) -> Option<(u32, u32)> {
+    let m = eca_viz::views::MARKER_COLOR;
+    let (w, h) = img.dimensions();
+    let mut best: Option<(u32, u32)> = None;
+    // The first row of plots is the upper third of the image; the view
+    // direction plot is its left one (the side panel is left of it).
+    for x in 0..w * 13 / 20 {
+        let n = (0..h / 3)
+            .filter(|&y| close(rgb(img.get_pixel(x, y)), [m.r(), m.g(), m.b()]))
+            .count() as u32;
+        if n > best.map_or(0, |b| b.1) {
+            best = Some((x, n));
+        }
+    }
+    best
+}
+
+#[test]
+fn the_plots_screenshot_follows_config_and_set() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let config = dir.path().join("focused.toml");
+    let text = toml::to_string(&eca_core::CameraSpec::table_i_focused()).expect("TOML");
+    std::fs::write(&config, text).expect("write");
+    let shot = |pos: f64| {
+        let out = dir.path().join(format!("plots-{pos}.png"));
+        let set = format!("main_lens.position={pos}");
+        let r = screenshot_cli(
+            &[
+                "--config",
+                config.to_str().expect("utf-8 path"),
+                "--set",
+                &set,
+                "--view",
+                "plots",
+                "--size",
+                "1000x700",
+            ],
+            &out,
+        );
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let img = image::open(&out).expect("a PNG").to_rgba8();
+        assert_eq!(img.dimensions(), (1000, 700));
+        img
+    };
+    // The vertical current-H_z marker: a long orange line in the top plots.
+    let (x1, n1) = marker_column(&shot(70.0)).expect("a marker");
+    let (x2, n2) = marker_column(&shot(150.0)).expect("a marker");
+    assert!(n1 > 60 && n2 > 60, "marker lines of {n1} and {n2} pixels");
+    assert!(
+        x2 > x1 + 20,
+        "the marker moves right with H_z: {x1} -> {x2}"
+    );
+}
+
+#[test]
+fn the_benchmark_measures_the_window_renderer() {
+    let r = Command::new(env!("CARGO_BIN_EXE_eca-viz"))
+        .args([
+            "--benchmark",
+            "3",
+            "--preset",
+            "bishop-focused",
+            "--view",
+            "phase-space",
+            "--size",
+            "160x100",
+        ])
+        .output()
+        .expect("eca-viz runs");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let out = String::from_utf8_lossy(&r.stdout);
+    // The window's renderer options (hardware texture filtering, dithering),
+    // not the snapshots' predictable ones.
+    assert!(out.contains("renderer=window"), "{out}");
+    let field = |k: &str| -> f64 {
+        out.split_whitespace()
+            .find_map(|w| w.strip_prefix(k))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no {k} in {out}"))
+    };
+    assert!(field("mean_ms=") > 0.0 && field("p99_ms=") >= field("mean_ms="));
+    // The lens moved every frame: one rebuild per frame after the first.
+    assert!(field("model_rebuilds=") >= 13.0, "{out}");
+}
+
+#[test]
+fn views_shade_each_pixel_about_once() {
+    // A software rasteriser pays per covered pixel: the views draw no
+    // background of their own over the panels', and the plots none under
+    // their curves. Before, the layout covered 1.9 screens per frame, the
+    // phase space 2.3 and the plots 1.8 (with 99k triangles).
+    let mut hl = Headless::with_options(1280, 800, Headless::window_options()).expect("adapter");
+    for (view, max_cov, max_tris) in [
+        (View::Layout, 1.4, 20_000),
+        (View::PhaseSpace, 1.3, 20_000),
+        (View::Plots, 1.5, 75_000),
+    ] {
+        let mut app = ExplorerApp::new(state("bishop-focused", view), Some(&hl.render_state));
+        let mut f = hl.frame(&mut app, 1.0 / 60.0).expect("frame");
+        for _ in 0..2 {
+            f = hl.frame(&mut app, 1.0 / 60.0).expect("frame");
+        }
+        assert!(
+            f.coverage <= max_cov && f.triangles <= max_tris,
+            "{view:?}: coverage {:.2}, {} triangles",
+            f.coverage,
+            f.triangles
+        );
+    }
+}

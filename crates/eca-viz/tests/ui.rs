@@ -156,3 +156,357 @@ fn snapshot_afocal_phase_space() {
 fn snapshot_afocal_plots() {
     snapshot("bishop-afocal", View::Plots, None);
 }
+
+/// A harness tall enough that the whole side panel (down to the Files
+/// section) is on screen.
+fn tall_harness(state: State) -> Harness<'static, ExplorerApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 1700.0))
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())))
+}
+
+fn afocal_toml(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("afocal.toml");
+    let text = toml::to_string(&eca_core::CameraSpec::table_i_afocal()).expect("TOML");
+    std::fs::write(&path, text).expect("write");
+    path
+}
+
+/// A file dropped on the window, as the native integration reports it.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn dropped(path: &std::path::Path) -> egui::DroppedFileHandle {
+    std::sync::Arc::new(Dropped(path.to_path_buf()))
+}
+
+#[test]
+fn dropping_a_config_file_on_the_window_loads_it() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = afocal_toml(dir.path());
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.input_mut().dropped_files.push(dropped(&path));
+    h.run();
+    let app = h.state();
+    assert_eq!(app.model().map(|m| m.len()), Some(15), "{:?}", app.status);
+    assert_eq!(app.state.config_path, path.display().to_string());
+    assert!(app.state.preset.is_empty());
+
+    // A file that is not a config: its error in the panel, the picture kept.
+    let junk = dir.path().join("junk.toml");
+    std::fs::write(&junk, [0xff, 0x00, 0x9f, b'=', b'[']).expect("write");
+    h.input_mut().dropped_files.push(dropped(&junk));
+    h.run();
+    let app = h.state();
+    assert!(matches!(app.status, Some((false, _))), "{:?}", app.status);
+    assert_eq!(app.model().map(|m| m.len()), Some(15));
+    let msg = app.status.clone().map(|s| s.1).unwrap_or_default();
+    assert!(
+        h.query_by_label_contains(&msg[..msg.len().min(20)])
+            .is_some()
+    );
+}
+
+#[test]
+fn the_path_field_saves_and_loads_a_config() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("saved.toml");
+    let state = State {
+        config_path: String::new(),
+        ..State::default()
+    };
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "config").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "config")
+        .type_text(&path.display().to_string());
+    h.run();
+    assert_eq!(h.state().state.config_path, path.display().to_string());
+    slider(&h, "lenses n_p").set_value_accesskit(101.0);
+    h.run();
+    h.get_by_label("save").click();
+    h.run();
+    let text = std::fs::read_to_string(&path).expect("the file was written");
+    let saved: eca_core::CameraSpec = toml::from_str(&text).expect("valid TOML");
+    assert_eq!(saved.mla.lenses, 101);
+    // Change the design, then load the file back.
+    slider(&h, "lenses n_p").set_value_accesskit(50.0);
+    h.run();
+    assert_eq!(h.state().model().map(|m| m.len()), Some(50));
+    h.get_by_label("load").click();
+    h.run();
+    assert_eq!(h.state().model().map(|m| m.len()), Some(101));
+    assert!(h.query_by_label_contains("loaded ").is_some());
+}
+
+#[test]
+fn csv_export_writes_the_data_of_the_current_view() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let stem = dir.path().join("view");
+    let state = State {
+        export_path: stem.display().to_string(),
+        ..State::default()
+    };
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_label("export CSV").click();
+    h.run();
+    let text = std::fs::read_to_string(dir.path().join("view.csv")).expect("layout CSV");
+    assert!(text.starts_with("camera,center_x_mm"), "{text:.80}");
+    assert_eq!(text.lines().count(), 1 + 273);
+
+    h.get_by_role_and_label(Role::Button, "Plots").click();
+    h.run();
+    h.get_by_label("export CSV").click();
+    h.run();
+    let axis = std::fs::read_to_string(dir.path().join("view.csv")).expect("axis CSV");
+    assert!(
+        axis.starts_with("z_mm,cameras_seeing,baseline_mm"),
+        "{axis:.80}"
+    );
+    let sweep = std::fs::read_to_string(dir.path().join("view-sweep.csv")).expect("sweep CSV");
+    assert!(
+        sweep.starts_with("main_lens_position_mm,camera"),
+        "{sweep:.80}"
+    );
+    assert!(h.query_by_label_contains("wrote ").is_some());
+}
+
+#[test]
+fn png_export_writes_the_current_view() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let stem = dir.path().join("shot");
+    let state = State {
+        export_path: stem.display().to_string(),
+        ..State::default()
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 1700.0))
+        .wgpu()
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.get_by_label("export PNG").click();
+    h.run();
+    let view = h.state().view_rect().expect("the view was drawn");
+    let img = image::open(dir.path().join("shot.png"))
+        .expect("the PNG was written")
+        .to_rgba8();
+    assert_eq!(
+        img.dimensions(),
+        (view.width() as u32, view.height() as u32),
+        "the export is the view, without the panel"
+    );
+    // The layout's light background, not the panel's widgets.
+    let p = img.get_pixel(img.width() / 2, 5);
+    assert!(p[0] > 240 && p[1] > 240 && p[2] > 240, "{p:?}");
+    assert!(h.query_by_label_contains("wrote ").is_some());
+}
+
+/// The screen position of camera `i`'s centre in the layout view.
+fn centre_on_screen(app: &ExplorerApp, i: usize) -> egui::Pos2 {
+    let t = eca_viz::views::layout::Xform::new(
+        app.view_rect().expect("the view was drawn"),
+        &app.state.layout,
+    );
+    let c = app.model().and_then(|m| m.camera(i)).expect("camera");
+    let eca_core::homogeneous::Position::Finite { x, z } = c.centre else {
+        panic!("finite centre expected")
+    };
+    let (sx, sy) = t.screen(z, x);
+    egui::pos2(sx as f32, sy as f32)
+}
+
+fn click_at(h: &mut Harness<'_, ExplorerApp>, p: egui::Pos2) {
+    h.hover_at(p);
+    h.run();
+    h.event(egui::Event::PointerButton {
+        pos: p,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run();
+    h.event(egui::Event::PointerButton {
+        pos: p,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run();
+}
+
+#[test]
+fn hovering_and_clicking_a_camera_in_the_layout() {
+    // The afocal Table I camera: 15 cameras, centres spread on Q_W.
+    let (spec, _) = eca_cli::config::load_preset("bishop-afocal").expect("preset");
+    let mut h = logic_harness(State::for_spec(spec, "bishop-afocal"));
+    h.run();
+    let p = centre_on_screen(h.state(), 3);
+    h.hover_at(p);
+    h.run();
+    let lines = h.state().layout_readout.clone();
+    assert!(lines.iter().any(|l| l.starts_with("z = ")), "{lines:?}");
+    assert!(
+        lines.iter().any(|l| l.starts_with("camera 3:")),
+        "{lines:?}"
+    );
+    click_at(&mut h, p);
+    assert_eq!(h.state().state.selected_camera, Some(3));
+    assert!(
+        h.state()
+            .layout_readout
+            .iter()
+            .any(|l| l.starts_with("selected: camera 3:"))
+    );
+    // A click on empty space clears the selection.
+    let r = h.state().view_rect().expect("drawn");
+    click_at(&mut h, r.left_top() + egui::vec2(30.0, 60.0));
+    assert_eq!(h.state().state.selected_camera, None);
+}
+
+#[test]
+fn cameras_with_centres_at_infinity_are_picked_by_their_field() {
+    // No main lens, afocal: orthographic cameras (centres at infinity).
+    let mut spec = eca_core::CameraSpec::table_i_afocal();
+    spec.main_lens = None;
+    let mut h = logic_harness(State::for_spec(spec, ""));
+    h.run();
+    let app = h.state();
+    let m = app.model().expect("model");
+    let c = m.camera(12).expect("camera 12");
+    let eca_core::homogeneous::Position::AtInfinity { slope } = c.centre else {
+        panic!("centre at infinity expected")
+    };
+    let zs = c.sensor.plane.finite().expect("finite sensor plane");
+    let t = eca_viz::views::layout::Xform::new(app.view_rect().expect("drawn"), &app.state.layout);
+    // A point on the axis of camera 12's field, well away from the sensor.
+    let rect = t.rect;
+    let (_, z1, _, _) = t.window();
+    let z = zs + 0.8 * (z1 - zs);
+    let (sx, sy) = t.screen(z, c.sensor.centre + slope * (z - zs));
+    let p = egui::pos2(sx as f32, sy as f32);
+    assert!(rect.contains(p), "{p:?} outside {rect:?}");
+    click_at(&mut h, p);
+    assert_eq!(h.state().state.selected_camera, Some(12));
+}
+
+#[test]
+fn plots_refit_their_ranges_when_the_design_changes() {
+    use eca_viz::views::plots::plot_id;
+    let state = State {
+        view: View::Plots,
+        ..State::default()
+    };
+    let mut h = logic_harness(state);
+    h.run();
+    // A range the user zoomed to (or one persisted from an earlier run).
+    let ctx = h.ctx.clone();
+    let silly = egui_plot::PlotBounds::from_min_max([1e6, 1e6], [1e6 + 1.0, 1e6 + 1.0]);
+    let mut mem = egui_plot::PlotMemory::load(&ctx, plot_id("aov")).expect("plot memory");
+    mem.auto_bounds = false.into();
+    mem.set_bounds(silly);
+    mem.store(&ctx, plot_id("aov"));
+    h.run();
+    let kept = *egui_plot::PlotMemory::load(&ctx, plot_id("aov"))
+        .expect("memory")
+        .bounds();
+    assert_eq!(kept, silly, "nothing changed: the user's range stays");
+    // The main lens moves (animation): the range stays too.
+    slider(&h, "main-lens position H_z").set_value_accesskit(120.0);
+    h.run();
+    let kept = *egui_plot::PlotMemory::load(&ctx, plot_id("aov"))
+        .expect("memory")
+        .bounds();
+    assert_eq!(kept, silly);
+    // A new design: the plot fits its data again (angles of a few degrees).
+    slider(&h, "focal length f_p").set_value_accesskit(0.5);
+    h.run();
+    h.run();
+    let b = *egui_plot::PlotMemory::load(&ctx, plot_id("aov"))
+        .expect("memory")
+        .bounds();
+    assert!(b.max()[1] < 1e3 && b.min()[0] < 1e3, "{b:?}");
+}
+
+#[test]
+fn the_persisted_design_is_the_last_valid_one() {
+    struct Mem(std::collections::HashMap<String, String>);
+    impl eframe::Storage for Mem {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.0.get(key).cloned()
+        }
+        fn set_string(&mut self, key: &str, value: String) {
+            self.0.insert(key.to_owned(), value);
+        }
+        fn remove_string(&mut self, key: &str) {
+            self.0.remove(key);
+        }
+        fn flush(&mut self) {}
+    }
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.get_by_label("Phase space").click();
+    h.run();
+    slider(&h, "lenses n_p").set_value_accesskit(99.0);
+    h.run();
+    let mut storage = Mem(Default::default());
+    eframe::App::save(h.state_mut(), &mut storage);
+    let back: State = eframe::get_value(&storage, eframe::APP_KEY).expect("saved");
+    assert_eq!(back.view, View::PhaseSpace);
+    assert_eq!(back.spec.mla.lenses, 99);
+    // An invalid value is not persisted: the next run starts with a picture.
+    slider(&h, "lenses n_p").set_value_accesskit(0.0);
+    h.run();
+    assert!(h.state().derived.error.is_some());
+    eframe::App::save(h.state_mut(), &mut storage);
+    let back: State = eframe::get_value(&storage, eframe::APP_KEY).expect("saved");
+    assert_eq!(back.spec.mla.lenses, 99);
+}
+
+#[test]
+fn no_parameter_value_panics_in_any_view() {
+    let labels = [
+        "pixel pitch d_s",
+        "pixels n_s",
+        "lens pitch d_p",
+        "focal length f_p",
+        "lenses n_p",
+        "sensor distance b",
+        "shift t_p",
+        "focal length f_H",
+        "diameter",
+        "principal planes L_H",
+        "main-lens position H_z",
+    ];
+    let mut h = logic_harness(State::default());
+    h.run();
+    for view in ["Layout", "Phase space", "Plots"] {
+        h.get_by_role_and_label(Role::Button, view).click();
+        h.run();
+        for label in labels {
+            let before = h.state().state.spec.clone();
+            for v in [0.0, -1.0, 1e-15, 1e15, f64::INFINITY] {
+                slider(&h, label).set_value_accesskit(v);
+                h.run_steps(2);
+                // Either a picture or its error, never nothing.
+                let app = h.state();
+                assert!(app.model().is_some(), "{label} = {v} in {view}");
+            }
+            // Back to a valid design before the next parameter.
+            h.state_mut().state.spec = before;
+            h.run_steps(2);
+            assert!(h.state().derived.error.is_none(), "{label} in {view}");
+        }
+    }
+}

@@ -327,27 +327,54 @@ pub struct Hover {
     pub seeing: Option<u32>,
 }
 
-/// Index of the camera whose centre is nearest `p` on screen, within
-/// `radius` points.
+/// Index of the camera nearest `p` on screen, within `radius` points: by
+/// its centre, or — for a camera whose centre is at infinity (an
+/// orthographic camera, which has no point to click) — by the axis of its
+/// field of view, the line of its direction through its virtual sensor's
+/// centre.
 pub fn camera_at(model: &Model, t: &Xform, p: Pos2, radius: f32) -> Option<u32> {
     let n = model.len();
-    let mut best: Option<(f32, u32)> = None;
+    let mut best: Option<(f64, u32)> = None;
+    let (px, py) = (p.x as f64, p.y as f64);
     let idx = sample_indices(n, 20_000, None);
     for i in idx {
         let Some(c) = model.camera(i) else { continue };
-        let Position::Finite { x, z } = c.centre else {
-            continue;
+        let d = match (c.centre, c.sensor.plane) {
+            (Position::Finite { x, z }, _) => {
+                let (sx, sy) = t.screen(z, x);
+                (sx - px).hypot(sy - py)
+            }
+            (Position::AtInfinity { slope }, PlaneZ::Finite(zs)) => {
+                let a = t.screen(zs, c.sensor.centre);
+                line_distance((px, py), a, t.dir(1.0, slope))
+            }
+            (Position::AtInfinity { .. }, PlaneZ::Infinity) => continue,
         };
-        let d = t.pos(z, x).distance(p);
-        if d <= radius && best.is_none_or(|(bd, _)| d < bd) {
+        if d <= radius as f64 && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, i as u32));
         }
     }
     best.map(|(_, i)| i)
 }
 
-/// Draws the layout of `model` and handles pan, zoom, hover and click.
-pub fn ui(ui: &mut egui::Ui, model: &Model, s: &mut LayoutSettings, selected: &mut Option<u32>) {
+/// Distance from `p` to the line through `a` along `d` (screen points, in
+/// `f64` so that far-off lines do not overflow).
+fn line_distance(p: (f64, f64), a: (f64, f64), d: (f64, f64)) -> f64 {
+    let len = d.0.hypot(d.1);
+    if !(len > 0.0 && len.is_finite()) {
+        return (p.0 - a.0).hypot(p.1 - a.1);
+    }
+    ((p.0 - a.0) * d.1 - (p.1 - a.1) * d.0).abs() / len
+}
+
+/// Draws the layout of `model` and handles pan, zoom, hover and click;
+/// returns the lines of the read-out it drew (hover, selection, summary).
+pub fn ui(
+    ui: &mut egui::Ui,
+    model: &Model,
+    s: &mut LayoutSettings,
+    selected: &mut Option<u32>,
+) -> Vec<String> {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     if s.needs_fit || !(s.scale_z > 0.0 && s.scale_x > 0.0) {
@@ -392,7 +419,9 @@ pub fn ui(ui: &mut egui::Ui, model: &Model, s: &mut LayoutSettings, selected: &m
             seeing,
         }
     });
-    readout(&painter, model, &t, hover.as_ref(), *selected);
+    let lines = readout_lines(model, hover.as_ref(), *selected);
+    readout(&painter, &t, &lines);
+    lines
 }
 
 fn plane_label(name: &str, nature: Nature, front_focal: bool) -> String {
@@ -417,7 +446,9 @@ pub fn draw(
     selected: Option<u32>,
 ) {
     let r = t.rect;
-    painter.rect_filled(r, 0.0, Color32::from_gray(252));
+    // No background fill of our own: the central panel's fill is the
+    // background. A second full-view fill would double the pixels that a
+    // software rasteriser shades every frame.
     let (z0, z1, x0, x1) = t.window();
     let spec = &model.spec;
     let font = FontId::proportional(12.0);
@@ -561,7 +592,7 @@ pub fn draw(
                 painter.text(
                     pos2(xe - 44.0, label_y),
                     Align2::RIGHT_TOP,
-                    format!("{name} → ∞"),
+                    format!("{name} at ∞"),
                     font.clone(),
                     color,
                 );
@@ -877,16 +908,10 @@ fn scale_bar(painter: &egui::Painter, t: &Xform) {
     );
 }
 
-fn readout(
-    painter: &egui::Painter,
-    model: &Model,
-    t: &Xform,
-    hover: Option<&Hover>,
-    selected: Option<u32>,
-) {
-    let r = t.rect;
-    let font = FontId::monospace(12.0);
-    let col = Color32::from_gray(10);
+/// The lines of the read-out: the point under the pointer (and how many
+/// cameras see it), the camera under the pointer, the selected camera, and
+/// a summary with the controls.
+pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>) -> Vec<String> {
     let mut lines = Vec::new();
     if let Some(h) = hover {
         if let Some((z, x)) = h.world {
@@ -912,6 +937,13 @@ fn readout(
         model.eca.kind().as_str(),
         sample_indices(model.len(), MAX_FOV, None).len()
     ));
+    lines
+}
+
+fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
+    let r = t.rect;
+    let font = FontId::monospace(12.0);
+    let col = Color32::from_gray(10);
     let mut y = r.bottom() - 4.0;
     for l in lines.iter().rev() {
         painter.text(

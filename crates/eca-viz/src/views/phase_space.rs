@@ -167,8 +167,9 @@ pub fn ui(
     let (u0, u1, s0, s1) = win;
 
     let painter = ui.painter_at(full);
-    painter.rect_filled(full, 0.0, Color32::from_gray(250));
-    painter.rect_filled(rect, 0.0, Color32::WHITE);
+    // No background fill of our own: the cells sit on the central panel's
+    // fill (a second fill would double the pixels a software rasteriser
+    // shades every frame).
 
     let key = (
         cells_key,

@@ -32,6 +32,33 @@ pub fn segments(curve: &Curve, f: impl Fn(f64) -> Option<f64>) -> Vec<Vec<[f64; 
     out
 }
 
+/// Drops the points of `seg` that lie on the straight line between their
+/// neighbours (to `1e-9` of the values' magnitude, so nothing changes on
+/// screen at any zoom): a constant or linear run becomes one segment. The
+/// view-direction curves are constant, and every point costs a software
+/// rasteriser a few triangles per frame.
+pub fn simplify(seg: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    if seg.len() < 3 {
+        return seg;
+    }
+    let mut out: Vec<[f64; 2]> = Vec::with_capacity(seg.len());
+    out.push(seg[0]);
+    for k in 1..seg.len() - 1 {
+        let (a, b, c) = (out[out.len() - 1], seg[k], seg[k + 1]);
+        let dx = c[0] - a[0];
+        let on_line = dx != 0.0 && {
+            let y = a[1] + (c[1] - a[1]) * (b[0] - a[0]) / dx;
+            let scale = a[1].abs().max(b[1].abs()).max(c[1].abs());
+            (b[1] - y).abs() <= 1e-9 * scale
+        };
+        if !on_line {
+            out.push(b);
+        }
+    }
+    out.push(seg[seg.len() - 1]);
+    out
+}
+
 fn add_curve(
     plot: &mut egui_plot::PlotUi<'_>,
     name: &str,
@@ -40,7 +67,31 @@ fn add_curve(
     width: f32,
     f: impl Fn(f64) -> Option<f64>,
 ) {
-    for (k, seg) in segments(curve, f).into_iter().enumerate() {
+    add_segments(plot, name, segments(curve, f), color, width);
+}
+
+/// Like [`add_curve`], for the smooth curves against the main-lens position
+/// (view direction, angle of view): their straight runs are drawn as one
+/// segment ([`simplify`]). Not for the step curves along the axis.
+fn add_smooth_curve(
+    plot: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    curve: &Curve,
+    color: Color32,
+    width: f32,
+) {
+    let segs = segments(curve, Some).into_iter().map(simplify).collect();
+    add_segments(plot, name, segs, color, width);
+}
+
+fn add_segments(
+    plot: &mut egui_plot::PlotUi<'_>,
+    name: &str,
+    segs: Vec<Vec<[f64; 2]>>,
+    color: Color32,
+    width: f32,
+) {
+    for (k, seg) in segs.into_iter().enumerate() {
         // One legend entry per curve: later segments have no name.
         let n = if k == 0 { name } else { "" };
         plot.line(Line::new(n, PlotPoints::new(seg)).color(color).width(width));
@@ -85,6 +136,26 @@ pub struct PlotInputs<'a> {
     pub axis: Option<&'a AxisCurves>,
     /// The highlighted camera.
     pub selected: Option<u32>,
+    /// Drop the ranges in the plots' memory (zoomed, panned or persisted)
+    /// and fit the data: the design changed.
+    pub refit: bool,
+}
+
+/// The egui id of plot `name` (`vd`, `aov`, `dof`, `baseline`, `trans`,
+/// `long`), for tests that read its memory.
+pub fn plot_id(name: &str) -> egui::Id {
+    egui::Id::unique(("eca-viz plot", name))
+}
+
+/// A plot with the view's common settings.
+fn plot(name: &str, refit: bool) -> Plot<'static> {
+    // No background fill: the plots sit on the panel's fill, so that a
+    // software rasteriser does not shade their pixels twice.
+    let p = Plot::new(name)
+        .id(plot_id(name))
+        .allow_scroll(false)
+        .show_background(false);
+    if refit { p.reset() } else { p }
 }
 
 /// Draws the six plots in a 2 × 3 grid filling the available space.
@@ -104,12 +175,11 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
     let sweep_plot = |ui: &mut egui::Ui, id: &str, title: &str, which: usize| {
         ui.vertical(|ui| {
             ui.label(title);
-            Plot::new(id)
+            plot(id, inp.refit)
                 .width(w)
                 .height(h)
                 .legend(legend())
                 .x_axis_label("main-lens position H_z (mm)")
-                .allow_scroll(false)
                 .show(ui, |p| {
                     let curves = if which == 0 {
                         &sw.view_direction
@@ -129,7 +199,7 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
                         } else {
                             camera_color(i as u32)
                         };
-                        add_curve(p, &name, curve, col, if sel { 2.5 } else { 1.2 }, Some);
+                        add_smooth_curve(p, &name, curve, col, if sel { 2.5 } else { 1.2 });
                     }
                     if sw.focal_length > 0.0 {
                         p.vline(
@@ -174,13 +244,12 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
         ui.vertical(|ui| {
             ui.label("Depth-of-field limits from the virtual-sensor plane (mm) — Fig. 10");
             let (lo, hi) = robust_range(&[&sw.dof_near, &sw.dof_far], true).unwrap_or((-1.0, 1.0));
-            Plot::new("dof")
+            plot("dof", inp.refit)
                 .default_y_bounds(lo, hi)
                 .width(w)
                 .height(h)
                 .legend(legend())
                 .x_axis_label("main-lens position H_z (mm)")
-                .allow_scroll(false)
                 .show(ui, |p| {
                     for &(a, b) in &sw.infinite_ranges {
                         p.span(
@@ -214,6 +283,7 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
             h,
             Some((0.0, hi)),
             model,
+            inp.refit,
             |p| {
                 add_curve(p, "real", &ax.baseline, Color32::BLACK, 1.5, Some);
                 add_curve(
@@ -244,6 +314,7 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
             h,
             None,
             model,
+            inp.refit,
             |p| {
                 add_curve(p, "real", &ax.trans, Color32::BLACK, 1.5, log10);
                 add_curve(p, "theoretical", &ax.trans_theory, FOCAL_COLOR, 1.5, log10);
@@ -258,6 +329,7 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
             h,
             None,
             model,
+            inp.refit,
             |p| {
                 add_curve(p, "real", &ax.long, Color32::BLACK, 1.5, log10);
                 add_curve(p, "theoretical", &ax.long_theory, FOCAL_COLOR, 1.5, log10);
@@ -276,19 +348,19 @@ fn axis_plot(
     h: f32,
     y_bounds: Option<(f64, f64)>,
     model: &Model,
+    refit: bool,
     add: impl FnOnce(&mut egui_plot::PlotUi<'_>),
 ) {
     ui.vertical(|ui| {
         ui.label(title);
-        let mut plot = Plot::new(id);
+        let mut p = plot(id, refit);
         if let Some((lo, hi)) = y_bounds {
-            plot = plot.default_y_bounds(lo, hi);
+            p = p.default_y_bounds(lo, hi);
         }
-        plot.width(w)
+        p.width(w)
             .height(h)
             .legend(Legend::default().position(egui_plot::Corner::RightTop))
             .x_axis_label("z on the optical axis (mm)")
-            .allow_scroll(false)
             .show(ui, |p| {
                 add(p);
                 let pl = &model.planes;
@@ -336,5 +408,18 @@ mod tests {
         let s = segments(&c, log10);
         assert_eq!(s.len(), 2);
         assert_eq!(s[1], vec![[2.0, 2f64.log10()]]);
+    }
+
+    #[test]
+    fn straight_runs_become_one_segment() {
+        let flat: Vec<[f64; 2]> = (0..240).map(|k| [k as f64, 7.5]).collect();
+        assert_eq!(simplify(flat), vec![[0.0, 7.5], [239.0, 7.5]]);
+        let v: Vec<[f64; 2]> = (0..=10)
+            .map(|k| [k as f64, (k as f64 - 4.0).abs()])
+            .collect();
+        assert_eq!(simplify(v), vec![[0.0, 4.0], [4.0, 0.0], [10.0, 6.0]]);
+        // A curve keeps its points.
+        let c: Vec<[f64; 2]> = (0..50).map(|k| [k as f64, (k as f64).sqrt()]).collect();
+        assert_eq!(simplify(c.clone()), c);
     }
 }
