@@ -510,3 +510,31 @@ fn no_parameter_value_panics_in_any_view() {
         }
     }
 }
+
+#[test]
+fn the_read_out_resolves_a_micrometre_far_from_the_origin() {
+    // Zoomed so that a point is a nanometre, around P_W (z = 500 mm).
+    let mut state = State::default();
+    state.layout.needs_fit = false;
+    state.layout.centre_z = 500.0;
+    state.layout.centre_x = 0.0;
+    state.layout.scale_z = 1e6;
+    state.layout.scale_x = 1e6;
+    let mut h = logic_harness(state);
+    h.run();
+    let r = h.state().view_rect().expect("drawn");
+    let z_line = |h: &mut Harness<'_, ExplorerApp>, p: egui::Pos2| {
+        h.hover_at(p);
+        h.run();
+        h.state()
+            .layout_readout
+            .iter()
+            .find(|l| l.starts_with("z = "))
+            .cloned()
+            .expect("a coordinate line")
+    };
+    let a = z_line(&mut h, r.center());
+    let b = z_line(&mut h, r.center() + egui::vec2(3.0, 0.0));
+    assert_ne!(a, b, "3 nm apart must read differently");
+    assert!(a.starts_with("z = 500.000000"), "{a}");
+}

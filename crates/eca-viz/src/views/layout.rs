@@ -13,7 +13,9 @@ use eca_core::homogeneous::{Nature, PlaneZ, Position};
 use eca_core::{DofStatus, ExtReal, VirtualCamera};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
 
-use super::{FOCAL_COLOR, MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_num};
+use super::{
+    FOCAL_COLOR, MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_len_at, fmt_num,
+};
 use crate::model::{Model, sample_indices};
 use crate::state::LayoutSettings;
 
@@ -325,6 +327,9 @@ pub struct Hover {
     pub camera: Option<u32>,
     /// How many cameras see the point under the pointer.
     pub seeing: Option<u32>,
+    /// World length of one screen point (z, x), mm: the precision the
+    /// coordinates are printed with.
+    pub resolution: (f64, f64),
 }
 
 /// Index of the camera nearest `p` on screen, within `radius` points: by
@@ -417,6 +422,7 @@ pub fn ui(
             world: Some((z, x)),
             camera: camera_at(model, &t, p, 12.0),
             seeing,
+            resolution: (1.0 / t.scale.0, 1.0 / t.scale.1),
         }
     });
     let lines = readout_lines(model, hover.as_ref(), *selected);
@@ -915,7 +921,8 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
     let mut lines = Vec::new();
     if let Some(h) = hover {
         if let Some((z, x)) = h.world {
-            let mut l = format!("z = {}, x = {}", fmt_len(z), fmt_len(x));
+            let (rz, rx) = h.resolution;
+            let mut l = format!("z = {}, x = {}", fmt_len_at(z, rz), fmt_len_at(x, rx));
             if let Some(n) = h.seeing {
                 l.push_str(&format!(
                     "  ·  seen by {n} camera{}",

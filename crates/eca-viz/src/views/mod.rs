@@ -37,6 +37,41 @@ pub fn fmt_len(mm: f64) -> String {
     format!("{} {unit}", fmt_num(v))
 }
 
+/// A length read off the screen, where one screen point spans `res` mm:
+/// [`fmt_len`] when its four significant digits resolve `res`, else in mm
+/// with as many decimals as `res` needs — zoomed onto a pixel far from the
+/// origin, `z = 500.001234 mm` rather than `z = 500 mm` for every point.
+pub fn fmt_len_at(mm: f64, res: f64) -> String {
+    if !(mm.is_finite() && res.is_finite() && res > 0.0) {
+        return fmt_len(mm);
+    }
+    // The step of fmt_len's last digit: its unit times its decimals.
+    let a = mm.abs();
+    let (unit, v) = if a < 1e-3 {
+        (1e-6, a * 1e6)
+    } else if a < 1.0 {
+        (1e-3, a * 1e3)
+    } else if a < 1e3 {
+        (1.0, a)
+    } else if a < 1e6 {
+        (1e3, a * 1e-3)
+    } else {
+        (1e6, a * 1e-6)
+    };
+    let decimals = if v >= 100.0 {
+        1
+    } else if v >= 1.0 {
+        3
+    } else {
+        4
+    };
+    if res >= unit * 10f64.powi(-decimals) {
+        return fmt_len(mm);
+    }
+    let decimals = (-res.log10()).ceil().clamp(0.0, 15.0) as usize;
+    format!("{mm:.decimals$} mm")
+}
+
 /// A number with four significant digits, without trailing noise.
 pub fn fmt_num(v: f64) -> String {
     if !v.is_finite() {
@@ -125,5 +160,14 @@ mod tests {
         assert_eq!(fmt_len(f64::INFINITY), "∞");
         assert_eq!(fmt_num(-0.0), "0");
         assert_eq!(fmt_len(-5.9e-13), "0 mm");
+    }
+
+    #[test]
+    fn read_out_lengths_resolve_the_zoom() {
+        assert_eq!(fmt_len_at(500.001234, 1.0), "500 mm");
+        assert_eq!(fmt_len_at(500.001234, 1e-6), "500.001234 mm");
+        assert_ne!(fmt_len_at(500.000001, 1e-7), fmt_len_at(500.000002, 1e-7));
+        assert_eq!(fmt_len_at(0.0045, 1e-6), "4.5 µm");
+        assert_eq!(fmt_len_at(f64::INFINITY, 1e-6), "∞");
     }
 }
