@@ -137,6 +137,8 @@ pub struct ExplorerApp {
     pub status: Option<(bool, String)>,
     /// The lines of the layout view's read-out in the last frame.
     pub layout_readout: Vec<String>,
+    /// The phase-space read-out under the pointer in the last frame.
+    pub phase_readout: Option<String>,
     /// Messages from asynchronous work (window screenshots).
     pending: Arc<Mutex<Vec<(bool, String)>>>,
     /// The design the slider ranges are centred on (last preset or file).
@@ -181,6 +183,7 @@ impl ExplorerApp {
             gpu_ready,
             status: None,
             layout_readout: Vec::new(),
+            phase_readout: None,
             pending: Arc::new(Mutex::new(Vec::new())),
             view_rect: None,
             auto: None,
@@ -443,7 +446,7 @@ impl ExplorerApp {
                     ui.colored_label(Color32::from_rgb(200, 30, 30), e);
                 }
                 if let Some(((_, zbits), cells)) = &self.derived.cells {
-                    views::phase_space::ui(
+                    self.phase_readout = views::phase_space::ui(
                         ui,
                         model,
                         cells,

@@ -538,3 +538,34 @@ fn the_read_out_resolves_a_micrometre_far_from_the_origin() {
     assert_ne!(a, b, "3 nm apart must read differently");
     assert!(a.starts_with("z = 500.000000"), "{a}");
 }
+
+#[test]
+fn the_phase_space_read_out_follows_the_zoom() {
+    let mut state = State {
+        view: View::PhaseSpace,
+        ..State::default()
+    };
+    // Far from u = 0 and s = 0, where four significant digits are too few.
+    state.phase.zoom = 1e6;
+    state.phase.pan = [0.4, 0.4];
+    state.phase.auto_fit = false;
+    let mut h = logic_harness(state);
+    h.run();
+    let full = h.state().view_rect().expect("drawn");
+    let rect = eca_viz::views::phase_space::plot_rect(full);
+    let line = |h: &mut Harness<'_, ExplorerApp>, p: egui::Pos2| {
+        h.hover_at(p);
+        h.run();
+        h.state().phase_readout.clone().expect("a read-out")
+    };
+    let a = line(&mut h, rect.center());
+    let b = line(&mut h, rect.center() + egui::vec2(3.0, -3.0));
+    let (ua, sa) = a.split_once(", s = ").expect("u and s");
+    let (ub, sb) = b.split_once(", s = ").expect("u and s");
+    assert_ne!(ua, ub, "{a} / {b}");
+    assert_ne!(
+        sa.split_whitespace().next(),
+        sb.split_whitespace().next(),
+        "{a} / {b}"
+    );
+}

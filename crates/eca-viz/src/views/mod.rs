@@ -72,6 +72,30 @@ pub fn fmt_len_at(mm: f64, res: f64) -> String {
     format!("{mm:.decimals$} mm")
 }
 
+/// A number read off the screen, where one screen point spans `res`:
+/// [`fmt_num`] when its digits resolve `res`, else with as many decimals as
+/// `res` needs.
+pub fn fmt_num_at(v: f64, res: f64) -> String {
+    if !(v.is_finite() && res.is_finite() && res > 0.0) {
+        return fmt_num(v);
+    }
+    let a = v.abs();
+    let step = if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        a * 1e-3
+    } else if a >= 100.0 {
+        0.1
+    } else if a >= 1.0 {
+        1e-3
+    } else {
+        1e-4
+    };
+    if res >= step {
+        return fmt_num(v);
+    }
+    let decimals = (-res.log10()).ceil().clamp(0.0, 17.0) as usize;
+    format!("{v:.decimals$}")
+}
+
 /// A number with four significant digits, without trailing noise.
 pub fn fmt_num(v: f64) -> String {
     if !v.is_finite() {
@@ -169,5 +193,7 @@ mod tests {
         assert_ne!(fmt_len_at(500.000001, 1e-7), fmt_len_at(500.000002, 1e-7));
         assert_eq!(fmt_len_at(0.0045, 1e-6), "4.5 µm");
         assert_eq!(fmt_len_at(f64::INFINITY, 1e-6), "∞");
+        assert_eq!(fmt_num_at(0.0021, 1e-3), "0.0021");
+        assert_eq!(fmt_num_at(0.00213456, 1e-7), "0.0021346");
     }
 }

@@ -13,7 +13,7 @@ use std::sync::Arc;
 use eframe::egui_wgpu;
 use egui::{Align2, Color32, FontId, Rect, Sense, Stroke, pos2, vec2};
 
-use super::{PW_COLOR, QW_COLOR, camera_color, fmt_len, fmt_num};
+use super::{PW_COLOR, QW_COLOR, camera_color, fmt_len, fmt_len_at, fmt_num, fmt_num_at};
 use crate::gpu::{CellInstance, CellsCallback, Transform};
 use crate::model::{CellRec, CellSet, Model};
 use crate::state::PhaseSettings;
@@ -117,7 +117,8 @@ pub struct InstanceCache {
     pub serial: u64,
 }
 
-/// Draws the phase space and handles pan (drag) and zoom (wheel).
+/// Draws the phase space and handles pan (drag), zoom (wheel) and click;
+/// returns the read-out line under the pointer, if it is over the cells.
 #[allow(clippy::too_many_arguments)]
 pub fn ui(
     ui: &mut egui::Ui,
@@ -129,7 +130,7 @@ pub fn ui(
     selected: &mut Option<u32>,
     cache: &mut InstanceCache,
     gpu: bool,
-) {
+) -> Option<String> {
     let full = ui.available_rect_before_wrap();
     let rect = plot_rect(full);
     let response = ui.allocate_rect(full, Sense::click_and_drag());
@@ -308,21 +309,28 @@ pub fn ui(
         let u = u0 + ((p.x - rect.left()) / rect.width()) as f64 * (u1 - u0);
         let sl = s0 + ((rect.bottom() - p.y) / rect.height()) as f64 * (s1 - s0);
         let cam = cell_at(cells, u, sl);
-        let mut l = format!("u = {}, s = {}", fmt_len(u), fmt_num(sl));
+        // Printed to the zoom's resolution: one screen point in u and s.
+        let (ru, rs) = (
+            (u1 - u0) / rect.width().max(1.0) as f64,
+            (s1 - s0) / rect.height().max(1.0) as f64,
+        );
+        let mut l = format!("u = {}, s = {}", fmt_len_at(u, ru), fmt_num_at(sl, rs));
         if let Some((c, e)) = cam {
             l.push_str(&format!("  ·  camera {c}, element {e}"));
         }
         painter.text(
             rect.left_bottom() + vec2(6.0, -4.0),
             Align2::LEFT_BOTTOM,
-            l,
+            &l,
             FontId::monospace(12.0),
             Color32::BLACK,
         );
         if response.clicked() {
             *selected = cam.map(|(c, _)| c);
         }
+        return Some(l);
     }
+    None
 }
 
 /// The cell (camera, element) containing `(u, s)`, if any.
