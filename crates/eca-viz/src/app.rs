@@ -149,6 +149,8 @@ pub struct ExplorerApp {
     auto: Option<AutoShot>,
     /// What the plots' ranges were last fitted to (see [`Self::plot_fit_key`]).
     plots_fitted: Option<PlotFitKey>,
+    /// The file browser, while it is open.
+    pub browser: Option<crate::browser::FileBrowser>,
 }
 
 /// The inputs that refit the plots' ranges when they change: the design
@@ -188,6 +190,7 @@ impl ExplorerApp {
             view_rect: None,
             auto: None,
             plots_fitted: None,
+            browser: None,
         };
         app.derived.update_model(&app.state);
         app.derived.update_view(&app.state);
@@ -391,6 +394,7 @@ impl ExplorerApp {
         self.derived.update_model(&self.state);
         self.derived.update_view(&self.state);
         egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+        self.browser_window(&ctx);
     }
 
     fn central(&mut self, ui: &mut egui::Ui) {
@@ -735,6 +739,10 @@ impl ExplorerApp {
                         .labelled_by(l.id);
                 });
                 ui.horizontal(|ui| {
+                    if ui.button("browse…").clicked() {
+                        let p = PathBuf::from(self.state.config_path.clone());
+                        self.browser = Some(crate::browser::FileBrowser::open(&p));
+                    }
                     if ui.button("load").clicked() {
                         let p = PathBuf::from(self.state.config_path.clone());
                         self.load_file(&p);
@@ -760,6 +768,22 @@ impl ExplorerApp {
                     }
                 });
             });
+    }
+
+    /// The file browser's window: a picked file is loaded (and its path put
+    /// in the path field, for a later save).
+    fn browser_window(&mut self, ctx: &egui::Context) {
+        let Some(b) = self.browser.as_mut() else {
+            return;
+        };
+        match b.show(ctx) {
+            crate::browser::Action::None => {}
+            crate::browser::Action::Close => self.browser = None,
+            crate::browser::Action::Pick(p) => {
+                self.browser = None;
+                self.load_file(&p);
+            }
+        }
     }
 
     /// Asks the integration for a screenshot and saves the view's part of

@@ -17,6 +17,7 @@
 //! [`headless`] renders the app offscreen.
 
 pub mod app;
+pub mod browser;
 pub mod cli;
 pub mod export;
 pub mod gpu;

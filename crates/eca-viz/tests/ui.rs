@@ -569,3 +569,29 @@ fn the_phase_space_read_out_follows_the_zoom() {
         "{a} / {b}"
     );
 }
+
+#[test]
+fn the_file_browser_opens_folders_and_loads_a_config() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    std::fs::create_dir(dir.path().join("presets")).expect("mkdir");
+    let sub = dir.path().join("presets");
+    afocal_toml(&sub);
+    std::fs::write(dir.path().join("notes.txt"), "not a config").expect("write");
+    let state = State {
+        config_path: dir.path().join("camera.toml").display().to_string(),
+        ..State::default()
+    };
+    let mut h = tall_harness(state);
+    h.run();
+    h.get_by_label("browse…").click();
+    h.run();
+    assert!(h.query_by_label("notes.txt").is_none(), "only configs");
+    h.get_by_label("presets/").click();
+    h.run();
+    h.get_by_label("afocal.toml").click();
+    h.run();
+    let app = h.state();
+    assert!(app.browser.is_none(), "picking a file closes the browser");
+    assert_eq!(app.model().map(|m| m.len()), Some(15), "{:?}", app.status);
+    assert!(app.state.config_path.ends_with("afocal.toml"));
+}
