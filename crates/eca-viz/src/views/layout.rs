@@ -427,8 +427,13 @@ pub fn ui(
     });
     let lines = readout_lines(model, hover.as_ref(), *selected);
     readout(&painter, &t, &lines);
+    // Above the read-out, whose lines can run the whole width.
+    scale_bar(&painter, &t, READOUT_LINE * lines.len() as f32);
     lines
 }
+
+/// Height of one read-out line (points).
+const READOUT_LINE: f32 = 15.0;
 
 fn plane_label(name: &str, nature: Nature, front_focal: bool) -> String {
     let n = match nature {
@@ -857,8 +862,6 @@ pub fn draw(
             );
         }
     }
-
-    scale_bar(painter, t);
 }
 
 impl Model {
@@ -886,13 +889,14 @@ fn nice(target: f64) -> f64 {
     k * base
 }
 
-fn scale_bar(painter: &egui::Painter, t: &Xform) {
+/// The scale bars at the bottom right, `lift` points above the bottom.
+fn scale_bar(painter: &egui::Painter, t: &Xform, lift: f32) {
     let r = t.rect;
     let col = Color32::from_gray(20);
     let font = FontId::proportional(11.0);
     let lz = nice(100.0 / t.scale.0);
     let w = (lz * t.scale.0) as f32;
-    let o = pos2(r.right() - 20.0 - w, r.bottom() - 40.0);
+    let o = pos2(r.right() - 20.0 - w, r.bottom() - 22.0 - lift);
     painter.line_segment([o, o + vec2(w, 0.0)], Stroke::new(2.0, col));
     painter.text(
         o + vec2(w * 0.5, 3.0),
@@ -903,7 +907,7 @@ fn scale_bar(painter: &egui::Painter, t: &Xform) {
     );
     let lx = nice(60.0 / t.scale.1);
     let h = (lx * t.scale.1) as f32;
-    let o2 = pos2(r.right() - 14.0, r.bottom() - 60.0);
+    let o2 = pos2(r.right() - 14.0, r.bottom() - 42.0 - lift);
     painter.line_segment([o2, o2 - vec2(0.0, h)], Stroke::new(2.0, col));
     painter.text(
         o2 - vec2(4.0, h * 0.5),
@@ -939,11 +943,12 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
         lines.push(format!("selected: {}", camera_summary(&c)));
     }
     lines.push(format!(
-        "{} cameras ({}), fields of view of {} shown  ·  drag: pan, wheel: zoom, shift+wheel: zoom x, double-click: fit",
+        "{} cameras ({}), fields of view of {} shown",
         model.len(),
         model.eca.kind().as_str(),
         sample_indices(model.len(), MAX_FOV, None).len()
     ));
+    lines.push("drag: pan · wheel: zoom · shift+wheel: zoom x · double-click: fit".into());
     lines
 }
 
@@ -960,7 +965,17 @@ fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
             font.clone(),
             col,
         );
-        y -= 15.0;
+        y -= READOUT_LINE;
+    }
+}
+
+/// An angle in degrees; below a nano-degree it is rounding noise of a zero
+/// (the central camera's view direction comes out as 1e-13° otherwise).
+fn fmt_deg(deg: f64) -> String {
+    if deg.abs() < 1e-9 {
+        "0".into()
+    } else {
+        fmt_num(deg)
     }
 }
 
@@ -973,8 +988,8 @@ pub fn camera_summary(c: &VirtualCamera) -> String {
     format!(
         "camera {}: {centre}, view {}°, angle of view {}°, {} virtual pixels",
         c.index,
-        fmt_num(c.view_direction.to_degrees()),
-        fmt_num(c.angle_of_view.to_degrees()),
+        fmt_deg(c.view_direction.to_degrees()),
+        fmt_deg(c.angle_of_view.to_degrees()),
         c.sensor.pixels
     )
 }
@@ -1044,6 +1059,15 @@ mod tests {
             rect.width() as f64 / s.scale_z > 1e6,
             "view spans more than a kilometre"
         );
+    }
+
+    #[test]
+    fn a_zero_view_direction_reads_zero() {
+        let m = Model::build(&eca_core::CameraSpec::table_i_afocal(), None, 1).unwrap();
+        let c = m.camera(7).unwrap();
+        assert!(c.view_direction.abs() < 1e-12);
+        let s = camera_summary(&c);
+        assert!(s.contains("view 0°"), "{s}");
     }
 
     #[test]
