@@ -595,3 +595,30 @@ fn the_file_browser_opens_folders_and_loads_a_config() {
     assert_eq!(app.model().map(|m| m.len()), Some(15), "{:?}", app.status);
     assert!(app.state.config_path.ends_with("afocal.toml"));
 }
+
+#[test]
+fn only_the_visible_view_is_computed_and_the_shear_follows_the_lens() {
+    let mut h = logic_harness(State::default());
+    h.run();
+    // The layout needs neither cells nor curves.
+    assert!(h.state().derived.cells.is_none());
+    assert!(h.state().derived.sweep.is_none() && h.state().derived.axis.is_none());
+    h.get_by_role_and_label(Role::Button, "Phase space").click();
+    h.run();
+    let corners = |h: &Harness<'_, ExplorerApp>| {
+        h.state()
+            .derived
+            .cells
+            .as_ref()
+            .map(|c| c.1.cells[100].corners)
+            .expect("cells")
+    };
+    let before = corners(&h);
+    assert!(h.state().derived.sweep.is_none(), "no plots computed");
+    h.get_by_label("play").click();
+    h.run_steps(5);
+    let after = corners(&h);
+    assert_ne!(before, after, "the cells move with the main lens");
+    h.get_by_label("pause").click();
+    h.run_steps(2);
+}
