@@ -622,3 +622,27 @@ fn only_the_visible_view_is_computed_and_the_shear_follows_the_lens() {
     h.get_by_label("pause").click();
     h.run_steps(2);
 }
+
+#[test]
+fn the_six_plots_fit_in_the_view() {
+    use eca_viz::views::plots::plot_id;
+    for size in [egui::vec2(1100.0, 720.0), egui::vec2(1280.0, 800.0)] {
+        let state = State {
+            view: View::Plots,
+            ..State::default()
+        };
+        let mut h = Harness::builder()
+            .with_size(size)
+            .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+        h.run();
+        let view = h.state().view_rect().expect("drawn");
+        for name in ["vd", "aov", "dof", "baseline", "trans", "long"] {
+            let mem = egui_plot::PlotMemory::load(&h.ctx, plot_id(name)).expect("plot memory");
+            let frame = *mem.transform().frame();
+            assert!(
+                view.expand(1.0).contains_rect(frame),
+                "{name} at {frame:?} leaves the view {view:?} ({size:?})"
+            );
+        }
+    }
+}

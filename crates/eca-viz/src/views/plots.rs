@@ -141,6 +141,22 @@ pub struct PlotInputs<'a> {
     pub refit: bool,
 }
 
+/// A plot's title, cut to the plot's width (a long title must not push the
+/// plot beside it out of the view).
+fn title_label(ui: &mut egui::Ui, title: &str, w: f32) {
+    ui.set_max_width(w);
+    ui.add(egui::Label::new(title).truncate());
+}
+
+/// The plots' legend: small and see-through, so that it hides little of
+/// the curves under it.
+fn legend() -> Legend {
+    Legend::default()
+        .position(egui_plot::Corner::RightTop)
+        .text_style(egui::TextStyle::Small)
+        .background_alpha(0.55)
+}
+
 /// The egui id of plot `name` (`vd`, `aov`, `dof`, `baseline`, `trans`,
 /// `long`), for tests that read its memory.
 pub fn plot_id(name: &str) -> egui::Id {
@@ -162,7 +178,9 @@ fn plot(name: &str, refit: bool) -> Plot<'static> {
 pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
     let avail = ui.available_size();
     let gap = 6.0;
-    let w = ((avail.x - gap) / 2.0).max(120.0);
+    // Two plots, the gap and the spacing around each: all inside the view.
+    let sp = ui.spacing().item_spacing.x;
+    let w = ((avail.x - gap - 3.0 * sp) / 2.0).max(120.0);
     let h = ((avail.y - 3.0 * 22.0 - 2.0 * gap) / 3.0).max(80.0);
     let model = inp.model;
     let hz = model.main_lens_position();
@@ -170,11 +188,10 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
     let sw = inp.sweep.unwrap_or(&empty);
     let empty_axis = AxisCurves::default();
     let ax = inp.axis.unwrap_or(&empty_axis);
-    let legend = || Legend::default().position(egui_plot::Corner::RightTop);
 
     let sweep_plot = |ui: &mut egui::Ui, id: &str, title: &str, which: usize| {
         ui.vertical(|ui| {
-            ui.label(title);
+            title_label(ui, title, w);
             plot(id, inp.refit)
                 .width(w)
                 .height(h)
@@ -242,7 +259,11 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
     ui.add_space(gap);
     ui.horizontal(|ui| {
         ui.vertical(|ui| {
-            ui.label("Depth-of-field limits from the virtual-sensor plane (mm) — Fig. 10");
+            title_label(
+                ui,
+                "DOF limits from the virtual-sensor plane (mm) — Fig. 10",
+                w,
+            );
             let (lo, hi) = robust_range(&[&sw.dof_near, &sw.dof_far], true).unwrap_or((-1.0, 1.0));
             plot("dof", inp.refit)
                 .default_y_bounds(lo, hi)
@@ -352,14 +373,14 @@ fn axis_plot(
     add: impl FnOnce(&mut egui_plot::PlotUi<'_>),
 ) {
     ui.vertical(|ui| {
-        ui.label(title);
+        title_label(ui, title, w);
         let mut p = plot(id, refit);
         if let Some((lo, hi)) = y_bounds {
             p = p.default_y_bounds(lo, hi);
         }
         p.width(w)
             .height(h)
-            .legend(Legend::default().position(egui_plot::Corner::RightTop))
+            .legend(legend())
             .x_axis_label("z on the optical axis (mm)")
             .show(ui, |p| {
                 add(p);
