@@ -13,7 +13,9 @@ use eca_core::homogeneous::{Nature, PlaneZ, Position};
 use eca_core::{DofStatus, ExtReal, VirtualCamera};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
 
-use super::{FOCAL_COLOR, MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_num};
+use super::{
+    FOCAL_COLOR, MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_len_at, fmt_num,
+};
 use crate::model::{Model, sample_indices};
 use crate::state::LayoutSettings;
 
@@ -325,29 +327,59 @@ pub struct Hover {
     pub camera: Option<u32>,
     /// How many cameras see the point under the pointer.
     pub seeing: Option<u32>,
+    /// World length of one screen point (z, x), mm: the precision the
+    /// coordinates are printed with.
+    pub resolution: (f64, f64),
 }
 
-/// Index of the camera whose centre is nearest `p` on screen, within
-/// `radius` points.
+/// Index of the camera nearest `p` on screen, within `radius` points: by
+/// its centre, or — for a camera whose centre is at infinity (an
+/// orthographic camera, which has no point to click) — by the axis of its
+/// field of view, the line of its direction through its virtual sensor's
+/// centre.
 pub fn camera_at(model: &Model, t: &Xform, p: Pos2, radius: f32) -> Option<u32> {
     let n = model.len();
-    let mut best: Option<(f32, u32)> = None;
+    let mut best: Option<(f64, u32)> = None;
+    let (px, py) = (p.x as f64, p.y as f64);
     let idx = sample_indices(n, 20_000, None);
     for i in idx {
         let Some(c) = model.camera(i) else { continue };
-        let Position::Finite { x, z } = c.centre else {
-            continue;
+        let d = match (c.centre, c.sensor.plane) {
+            (Position::Finite { x, z }, _) => {
+                let (sx, sy) = t.screen(z, x);
+                (sx - px).hypot(sy - py)
+            }
+            (Position::AtInfinity { slope }, PlaneZ::Finite(zs)) => {
+                let a = t.screen(zs, c.sensor.centre);
+                line_distance((px, py), a, t.dir(1.0, slope))
+            }
+            (Position::AtInfinity { .. }, PlaneZ::Infinity) => continue,
         };
-        let d = t.pos(z, x).distance(p);
-        if d <= radius && best.is_none_or(|(bd, _)| d < bd) {
+        if d <= radius as f64 && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, i as u32));
         }
     }
     best.map(|(_, i)| i)
 }
 
-/// Draws the layout of `model` and handles pan, zoom, hover and click.
-pub fn ui(ui: &mut egui::Ui, model: &Model, s: &mut LayoutSettings, selected: &mut Option<u32>) {
+/// Distance from `p` to the line through `a` along `d` (screen points, in
+/// `f64` so that far-off lines do not overflow).
+fn line_distance(p: (f64, f64), a: (f64, f64), d: (f64, f64)) -> f64 {
+    let len = d.0.hypot(d.1);
+    if !(len > 0.0 && len.is_finite()) {
+        return (p.0 - a.0).hypot(p.1 - a.1);
+    }
+    ((p.0 - a.0) * d.1 - (p.1 - a.1) * d.0).abs() / len
+}
+
+/// Draws the layout of `model` and handles pan, zoom, hover and click;
+/// returns the lines of the read-out it drew (hover, selection, summary).
+pub fn ui(
+    ui: &mut egui::Ui,
+    model: &Model,
+    s: &mut LayoutSettings,
+    selected: &mut Option<u32>,
+) -> Vec<String> {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     if s.needs_fit || !(s.scale_z > 0.0 && s.scale_x > 0.0) {
@@ -390,10 +422,18 @@ pub fn ui(ui: &mut egui::Ui, model: &Model, s: &mut LayoutSettings, selected: &m
             world: Some((z, x)),
             camera: camera_at(model, &t, p, 12.0),
             seeing,
+            resolution: (1.0 / t.scale.0, 1.0 / t.scale.1),
         }
     });
-    readout(&painter, model, &t, hover.as_ref(), *selected);
+    let lines = readout_lines(model, hover.as_ref(), *selected);
+    readout(&painter, &t, &lines);
+    // Above the read-out, whose lines can run the whole width.
+    scale_bar(&painter, &t, READOUT_LINE * lines.len() as f32);
+    lines
 }
+
+/// Height of one read-out line (points).
+const READOUT_LINE: f32 = 15.0;
 
 fn plane_label(name: &str, nature: Nature, front_focal: bool) -> String {
     let n = match nature {
@@ -417,7 +457,9 @@ pub fn draw(
     selected: Option<u32>,
 ) {
     let r = t.rect;
-    painter.rect_filled(r, 0.0, Color32::from_gray(252));
+    // No background fill of our own: the central panel's fill is the
+    // background. A second full-view fill would double the pixels that a
+    // software rasteriser shades every frame.
     let (z0, z1, x0, x1) = t.window();
     let spec = &model.spec;
     let font = FontId::proportional(12.0);
@@ -561,7 +603,7 @@ pub fn draw(
                 painter.text(
                     pos2(xe - 44.0, label_y),
                     Align2::RIGHT_TOP,
-                    format!("{name} → ∞"),
+                    format!("{name} at ∞"),
                     font.clone(),
                     color,
                 );
@@ -820,8 +862,6 @@ pub fn draw(
             );
         }
     }
-
-    scale_bar(painter, t);
 }
 
 impl Model {
@@ -849,13 +889,14 @@ fn nice(target: f64) -> f64 {
     k * base
 }
 
-fn scale_bar(painter: &egui::Painter, t: &Xform) {
+/// The scale bars at the bottom right, `lift` points above the bottom.
+fn scale_bar(painter: &egui::Painter, t: &Xform, lift: f32) {
     let r = t.rect;
     let col = Color32::from_gray(20);
     let font = FontId::proportional(11.0);
     let lz = nice(100.0 / t.scale.0);
     let w = (lz * t.scale.0) as f32;
-    let o = pos2(r.right() - 20.0 - w, r.bottom() - 40.0);
+    let o = pos2(r.right() - 20.0 - w, r.bottom() - 22.0 - lift);
     painter.line_segment([o, o + vec2(w, 0.0)], Stroke::new(2.0, col));
     painter.text(
         o + vec2(w * 0.5, 3.0),
@@ -866,7 +907,7 @@ fn scale_bar(painter: &egui::Painter, t: &Xform) {
     );
     let lx = nice(60.0 / t.scale.1);
     let h = (lx * t.scale.1) as f32;
-    let o2 = pos2(r.right() - 14.0, r.bottom() - 60.0);
+    let o2 = pos2(r.right() - 14.0, r.bottom() - 42.0 - lift);
     painter.line_segment([o2, o2 - vec2(0.0, h)], Stroke::new(2.0, col));
     painter.text(
         o2 - vec2(4.0, h * 0.5),
@@ -877,20 +918,15 @@ fn scale_bar(painter: &egui::Painter, t: &Xform) {
     );
 }
 
-fn readout(
-    painter: &egui::Painter,
-    model: &Model,
-    t: &Xform,
-    hover: Option<&Hover>,
-    selected: Option<u32>,
-) {
-    let r = t.rect;
-    let font = FontId::monospace(12.0);
-    let col = Color32::from_gray(10);
+/// The lines of the read-out: the point under the pointer (and how many
+/// cameras see it), the camera under the pointer, the selected camera, and
+/// a summary with the controls.
+pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>) -> Vec<String> {
     let mut lines = Vec::new();
     if let Some(h) = hover {
         if let Some((z, x)) = h.world {
-            let mut l = format!("z = {}, x = {}", fmt_len(z), fmt_len(x));
+            let (rz, rx) = h.resolution;
+            let mut l = format!("z = {}, x = {}", fmt_len_at(z, rz), fmt_len_at(x, rx));
             if let Some(n) = h.seeing {
                 l.push_str(&format!(
                     "  ·  seen by {n} camera{}",
@@ -907,11 +943,19 @@ fn readout(
         lines.push(format!("selected: {}", camera_summary(&c)));
     }
     lines.push(format!(
-        "{} cameras ({}), fields of view of {} shown  ·  drag: pan, wheel: zoom, shift+wheel: zoom x, double-click: fit",
+        "{} cameras ({}), fields of view of {} shown",
         model.len(),
         model.eca.kind().as_str(),
         sample_indices(model.len(), MAX_FOV, None).len()
     ));
+    lines.push("drag: pan · wheel: zoom · shift+wheel: zoom x · double-click: fit".into());
+    lines
+}
+
+fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
+    let r = t.rect;
+    let font = FontId::monospace(12.0);
+    let col = Color32::from_gray(10);
     let mut y = r.bottom() - 4.0;
     for l in lines.iter().rev() {
         painter.text(
@@ -921,7 +965,17 @@ fn readout(
             font.clone(),
             col,
         );
-        y -= 15.0;
+        y -= READOUT_LINE;
+    }
+}
+
+/// An angle in degrees; below a nano-degree it is rounding noise of a zero
+/// (the central camera's view direction comes out as 1e-13° otherwise).
+fn fmt_deg(deg: f64) -> String {
+    if deg.abs() < 1e-9 {
+        "0".into()
+    } else {
+        fmt_num(deg)
     }
 }
 
@@ -934,8 +988,8 @@ pub fn camera_summary(c: &VirtualCamera) -> String {
     format!(
         "camera {}: {centre}, view {}°, angle of view {}°, {} virtual pixels",
         c.index,
-        fmt_num(c.view_direction.to_degrees()),
-        fmt_num(c.angle_of_view.to_degrees()),
+        fmt_deg(c.view_direction.to_degrees()),
+        fmt_deg(c.angle_of_view.to_degrees()),
         c.sensor.pixels
     )
 }
@@ -1005,6 +1059,15 @@ mod tests {
             rect.width() as f64 / s.scale_z > 1e6,
             "view spans more than a kilometre"
         );
+    }
+
+    #[test]
+    fn a_zero_view_direction_reads_zero() {
+        let m = Model::build(&eca_core::CameraSpec::table_i_afocal(), None, 1).unwrap();
+        let c = m.camera(7).unwrap();
+        assert!(c.view_direction.abs() < 1e-12);
+        let s = camera_summary(&c);
+        assert!(s.contains("view 0°"), "{s}");
     }
 
     #[test]
