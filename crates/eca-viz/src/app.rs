@@ -76,7 +76,7 @@ impl Derived {
     pub fn update_view(&mut self, state: &State) {
         let Some(model) = &self.model else { return };
         match state.view {
-            View::Layout => {}
+            View::Layout | View::Fit => {}
             View::PhaseSpace => {
                 let z = evaluation_plane(model, state.phase.plane, state.phase.z);
                 if let Ok(z) = z {
@@ -151,6 +151,9 @@ pub struct ExplorerApp {
     plots_fitted: Option<PlotFitKey>,
     /// The file browser, while it is open.
     pub browser: Option<crate::browser::FileBrowser>,
+    /// The last fit to a rays file (run on load or on "run fit", not per
+    /// frame).
+    pub fit: Option<views::fit::FitOutcome>,
 }
 
 /// The inputs that refit the plots' ranges when they change: the design
@@ -191,6 +194,7 @@ impl ExplorerApp {
             auto: None,
             plots_fitted: None,
             browser: None,
+            fit: None,
         };
         app.derived.update_model(&app.state);
         app.derived.update_view(&app.state);
@@ -270,6 +274,20 @@ impl ExplorerApp {
             }
             Err(e) => self.status = Some((false, e.message().to_owned())),
         }
+    }
+
+    /// Reads a rays CSV and fits the current design's main lens to it (as
+    /// `eca fit`), then shows the fit view. The result, or its error, is
+    /// kept until the next fit.
+    pub fn load_rays(&mut self, path: &Path) {
+        self.state.rays_path = path.display().to_string();
+        let outcome = views::fit::run(&self.state.spec, path);
+        self.status = Some(match &outcome.result {
+            Ok(_) => (true, format!("fitted {}", path.display())),
+            Err(_) => (false, "the fit failed (see the Fit view)".into()),
+        });
+        self.fit = Some(outcome);
+        self.state.view = View::Fit;
     }
 
     fn set_design(&mut self, spec: CameraSpec, preset: &str) {
@@ -371,7 +389,12 @@ impl ExplorerApp {
                 .collect()
         });
         if let Some(p) = dropped.first() {
-            self.load_file(p);
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            if name.is_some_and(|n| crate::browser::is_rays(&n)) {
+                self.load_rays(p);
+            } else {
+                self.load_file(p);
+            }
         }
         if let Ok(mut p) = self.pending.lock() {
             if let Some(m) = p.pop() {
@@ -475,6 +498,7 @@ impl ExplorerApp {
                 views::plots::ui(ui, &inp);
                 self.plots_fitted = Some(key);
             }
+            View::Fit => views::fit::ui(ui, self.fit.as_ref(), &self.state.spec),
         }
     }
 
@@ -529,6 +553,7 @@ impl ExplorerApp {
                 ui.add(egui::Slider::new(&mut p.max_curves, 2..=300).text("camera curves"));
             });
         self.files(ui);
+        self.fit_controls(ui);
         ui.separator();
         if let Some(e) = &self.derived.error {
             ui.colored_label(Color32::from_rgb(200, 30, 30), format!("invalid: {e}"));
@@ -770,8 +795,40 @@ impl ExplorerApp {
             });
     }
 
+    fn fit_controls(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Fit to ray data")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    let l = ui.label("rays");
+                    ui.text_edit_singleline(&mut self.state.rays_path)
+                        .labelled_by(l.id);
+                });
+                ui.horizontal(|ui| {
+                    if ui.button("browse rays…").clicked() {
+                        let p = PathBuf::from(self.state.rays_path.clone());
+                        self.browser = Some(crate::browser::FileBrowser::open_for(
+                            &p,
+                            crate::browser::Kind::Rays,
+                        ));
+                    }
+                    if ui.button("run fit").clicked() {
+                        let p = PathBuf::from(self.state.rays_path.clone());
+                        self.load_rays(&p);
+                    }
+                });
+                ui.label(
+                    RichText::new(
+                        "fits the main lens of this (afocal) design to a rays CSV, \
+                         as `eca fit`; or drop a .csv file on the window",
+                    )
+                    .small(),
+                );
+            });
+    }
+
     /// The file browser's window: a picked file is loaded (and its path put
-    /// in the path field, for a later save).
+    /// in the path field, for a later save); a picked rays file is fitted.
     fn browser_window(&mut self, ctx: &egui::Context) {
         let Some(b) = self.browser.as_mut() else {
             return;
@@ -780,8 +837,12 @@ impl ExplorerApp {
             crate::browser::Action::None => {}
             crate::browser::Action::Close => self.browser = None,
             crate::browser::Action::Pick(p) => {
+                let kind = b.kind;
                 self.browser = None;
-                self.load_file(&p);
+                match kind {
+                    crate::browser::Kind::Config => self.load_file(&p),
+                    crate::browser::Kind::Rays => self.load_rays(&p),
+                }
             }
         }
     }

@@ -1,7 +1,8 @@
 //! A small file browser inside the explorer (no native dialog: that would
 //! need a desktop portal or a GUI toolkit the explorer does not otherwise
-//! use): it lists the folders and the `.toml` / `.json` files of one
-//! folder; clicking a folder opens it, clicking a file picks it.
+//! use): it lists the folders and the `.toml` / `.json` files (or, for the
+//! fit, the `.csv` rays files) of one folder; clicking a folder opens it,
+//! clicking a file picks it.
 
 use std::path::{Path, PathBuf};
 
@@ -25,9 +26,45 @@ pub enum Action {
     Close,
 }
 
+/// What the browser looks for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kind {
+    /// Config files (`.toml`, `.json`).
+    #[default]
+    Config,
+    /// Rays files (`.csv`).
+    Rays,
+}
+
+impl Kind {
+    /// Whether `name` is a file of this kind.
+    pub fn accepts(self, name: &str) -> bool {
+        match self {
+            Kind::Config => is_config(name),
+            Kind::Rays => is_rays(name),
+        }
+    }
+
+    fn title(self) -> &'static str {
+        match self {
+            Kind::Config => "Open a config",
+            Kind::Rays => "Open a rays file",
+        }
+    }
+
+    fn what(self) -> &'static str {
+        match self {
+            Kind::Config => ".toml / .json",
+            Kind::Rays => ".csv",
+        }
+    }
+}
+
 /// The browser's folder and its listing.
 #[derive(Clone, Debug)]
 pub struct FileBrowser {
+    /// What it lists and picks.
+    pub kind: Kind,
     /// The folder shown.
     pub dir: PathBuf,
     /// Its folders, then its config files, each sorted by name.
@@ -42,10 +79,21 @@ pub fn is_config(name: &str) -> bool {
     n.ends_with(".toml") || n.ends_with(".json")
 }
 
+/// Whether `name` looks like a rays file (CSV).
+pub fn is_rays(name: &str) -> bool {
+    name.to_ascii_lowercase().ends_with(".csv")
+}
+
 impl FileBrowser {
     /// A browser on the folder of `path` (the folder itself when `path` is
     /// one; the current folder when `path` is empty or has no folder).
     pub fn open(path: &Path) -> FileBrowser {
+        FileBrowser::open_for(path, Kind::Config)
+    }
+
+    /// A browser for files of `kind`, on the folder of `path` (as
+    /// [`FileBrowser::open`]).
+    pub fn open_for(path: &Path, kind: Kind) -> FileBrowser {
         let dir = if path.is_dir() {
             path.to_path_buf()
         } else {
@@ -54,6 +102,7 @@ impl FileBrowser {
                 .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
         };
         let mut b = FileBrowser {
+            kind,
             dir: std::fs::canonicalize(&dir).unwrap_or(dir),
             entries: Vec::new(),
             error: None,
@@ -79,7 +128,7 @@ impl FileBrowser {
                 continue;
             }
             let is_dir = e.path().is_dir();
-            if is_dir || is_config(&name) {
+            if is_dir || self.kind.accepts(&name) {
                 self.entries.push(Entry { name, is_dir });
             }
         }
@@ -98,7 +147,7 @@ impl FileBrowser {
         let mut open = true;
         let mut action = Action::None;
         let mut go: Option<PathBuf> = None;
-        egui::Window::new("Open a config")
+        egui::Window::new(self.kind.title())
             .open(&mut open)
             .default_size([360.0, 320.0])
             .collapsible(false)
@@ -120,7 +169,7 @@ impl FileBrowser {
                 }
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     if self.entries.is_empty() && self.error.is_none() {
-                        ui.label("no folders or .toml / .json files here");
+                        ui.label(format!("no folders or {} files here", self.kind.what()));
                     }
                     for e in &self.entries {
                         let label = if e.is_dir {

@@ -22,7 +22,7 @@ pub struct Args {
     /// Override a parameter, `section.key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// The view to show: layout, phase-space or plots.
+    /// The view to show: layout, phase-space, plots or fit.
     #[arg(long, value_parser = parse_view)]
     pub view: Option<View>,
     /// Render the view offscreen to this PNG and exit (no window).
@@ -31,6 +31,10 @@ pub struct Args {
     /// Image size for --screenshot and --benchmark, `WxH` (default 1280x800).
     #[arg(long, value_parser = parse_size, value_name = "WxH")]
     pub size: Option<(u32, u32)>,
+    /// Fit the design's main lens to this rays CSV (as `eca fit --rays`)
+    /// and show the fit view (unless --view says otherwise).
+    #[arg(long, value_name = "FILE")]
+    pub rays: Option<PathBuf>,
     /// Highlight this virtual camera.
     #[arg(long, value_name = "INDEX")]
     pub select: Option<u32>,
@@ -55,7 +59,10 @@ pub struct Args {
 }
 
 fn parse_view(s: &str) -> Result<View, String> {
-    View::parse(s).ok_or_else(|| format!("unknown view `{s}`; allowed: layout, phase-space, plots"))
+    View::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = View::ALL.iter().map(|v| v.as_str()).collect();
+        format!("unknown view `{s}`; allowed: {}", names.join(", "))
+    })
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -96,6 +103,10 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     if !args.sets.is_empty() {
         base.layout.needs_fit = true;
     }
+    if let Some(r) = &args.rays {
+        base.rays_path = r.display().to_string();
+        base.view = View::Fit;
+    }
     if let Some(v) = args.view {
         base.view = v;
     }
@@ -108,6 +119,16 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     Ok(base)
 }
 
+/// Runs the fit of `--rays` (once, before the first frame), keeping the
+/// view the arguments chose.
+fn fit_rays(args: &Args, app: &mut ExplorerApp) {
+    if let Some(r) = &args.rays {
+        let view = app.state.view;
+        app.load_rays(r);
+        app.state.view = view;
+    }
+}
+
 fn size(args: &Args) -> (u32, u32) {
     args.size.unwrap_or((1280, 800))
 }
@@ -118,9 +139,13 @@ pub fn screenshot(args: &Args, path: &std::path::Path) -> anyhow::Result<()> {
     let (w, h) = size(args);
     let mut hl = Headless::new(w, h)?;
     let mut app = ExplorerApp::new(state, Some(&hl.render_state));
+    fit_rays(args, &mut app);
     let img = hl.screenshot(&mut app, 4)?;
     if let Some(e) = &app.derived.error {
         eprintln!("eca-viz: warning: invalid design: {e}");
+    }
+    if let Some(Err(e)) = app.fit.as_ref().map(|f| &f.result) {
+        eprintln!("eca-viz: warning: cannot fit: {e}");
     }
     img.save(path)
         .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
@@ -203,6 +228,7 @@ pub fn window(args: &Args) -> anyhow::Result<()> {
                 .and_then(|s| eframe::get_value::<State>(s, eframe::APP_KEY));
             let state = initial_state(&args2, persisted, fallback);
             let mut app = ExplorerApp::from_creation_context(cc, Some(state));
+            fit_rays(&args2, &mut app);
             if let Some(p) = &args2.window_screenshot {
                 app.auto_screenshot(p.clone(), args2.frames);
             }
@@ -253,6 +279,16 @@ mod tests {
         assert!(Args::try_parse_from(["eca-viz", "--size", "10x10"]).is_err());
         assert!(Args::try_parse_from(["eca-viz", "--view", "map"]).is_err());
         assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        // --rays shows the fit view unless --view says otherwise.
+        let s = apply(&args(&["--rays", "r.csv"]), State::default()).unwrap();
+        assert_eq!((s.view, s.rays_path.as_str()), (View::Fit, "r.csv"));
+        let s = apply(
+            &args(&["--rays", "r.csv", "--view", "plots"]),
+            State::default(),
+        )
+        .unwrap();
+        assert_eq!(s.view, View::Plots);
+        assert_eq!(View::parse("fit"), Some(View::Fit));
     }
 
     #[test]

@@ -150,6 +150,30 @@ pub fn sweep_csv(app: &ExplorerApp) -> Result<String, String> {
     Ok(s)
 }
 
+/// The fit view's data: measured and fitted value of each property per
+/// displacement and sub-view (output units: mm, degrees).
+fn fit_csv(app: &ExplorerApp) -> Result<String, String> {
+    let data = match app.fit.as_ref().map(|f| &f.result) {
+        Some(Ok(d)) => d,
+        Some(Err(e)) => return Err(format!("no fit to export: {e}")),
+        None => return Err("no fit to export: load a rays file first".into()),
+    };
+    let mut s = String::from("property,subview,dz_mm,measured,fitted\n");
+    for d in &data.report.data {
+        let sc = d.property.output_scale();
+        let sub = d.subview.map(|v| v.to_string()).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "{},{sub},{},{},{}",
+            d.property.name(),
+            d.dz,
+            d.measured * sc,
+            d.fitted * sc
+        );
+    }
+    Ok(s)
+}
+
 /// Writes the current view's data; returns the files written.
 pub fn write_view_csv(app: &ExplorerApp, stem: &str) -> Result<Vec<String>, String> {
     let mut files = Vec::new();
@@ -165,6 +189,7 @@ pub fn write_view_csv(app: &ExplorerApp, stem: &str) -> Result<Vec<String>, Stri
             write(format!("{stem}.csv"), axis_csv(app)?)?;
             write(format!("{stem}-sweep.csv"), sweep_csv(app)?)?;
         }
+        View::Fit => write(format!("{stem}.csv"), fit_csv(app)?)?,
     }
     Ok(files)
 }

@@ -16,11 +16,14 @@ pub enum View {
     PhaseSpace,
     /// The property plots (paper Figs. 8–12).
     Plots,
+    /// Measured against fitted properties of a rays file (paper Figs. 15
+    /// and 16).
+    Fit,
 }
 
 impl View {
     /// Every view, in tab order.
-    pub const ALL: [View; 3] = [View::Layout, View::PhaseSpace, View::Plots];
+    pub const ALL: [View; 4] = [View::Layout, View::PhaseSpace, View::Plots, View::Fit];
 
     /// The name used on the command line (`--view`).
     pub fn as_str(self) -> &'static str {
@@ -28,6 +31,7 @@ impl View {
             View::Layout => "layout",
             View::PhaseSpace => "phase-space",
             View::Plots => "plots",
+            View::Fit => "fit",
         }
     }
 
@@ -37,6 +41,7 @@ impl View {
             View::Layout => "Layout",
             View::PhaseSpace => "Phase space",
             View::Plots => "Plots",
+            View::Fit => "Fit",
         }
     }
 
@@ -281,6 +286,8 @@ pub struct State {
     pub config_path: String,
     /// The path in the export field (without extension).
     pub export_path: String,
+    /// The path in the rays field (a rays CSV to fit the design to).
+    pub rays_path: String,
     /// The highlighted virtual camera.
     pub selected_camera: Option<u32>,
 }
@@ -297,6 +304,7 @@ impl Default for State {
             plots: PlotSettings::default(),
             config_path: "camera.toml".into(),
             export_path: "eca-view".into(),
+            rays_path: "rays.csv".into(),
             selected_camera: None,
         }
     }

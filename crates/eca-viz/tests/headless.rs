@@ -284,3 +284,114 @@ fn views_shade_each_pixel_about_once() {
         );
     }
 }
+
+/// Pixels of the lower right part of `img` (the plots of the fit view,
+/// right of the side panel, below the fitted values) that have one of the
+/// sub-views' colours.
+fn series_pixels(img: &image::RgbaImage) -> usize {
+    let (w, h) = img.dimensions();
+    let palette: Vec<[u8; 3]> = (0..10)
+        .map(|i| {
+            let c = camera_color(i);
+            [c.r(), c.g(), c.b()]
+        })
+        .collect();
+    let mut n = 0;
+    for y in h / 4..h {
+        for x in w * 7 / 20..w {
+            let p = rgb(img.get_pixel(x, y));
+            if palette.iter().any(|&c| close(p, c)) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn the_fit_screenshot_draws_measured_and_fitted_properties() {
+    use eca_cli::validation::rays;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (truth, _) = eca_cli::config::load_preset("lytro-f01").expect("preset");
+    let opts = rays::SimulateOptions {
+        displacements: rays::linspace(0.0, 10.0, 6),
+        ..Default::default()
+    };
+    let r = rays::simulate(&truth.validate().expect("valid"), &opts).expect("rays");
+    let mut bytes = Vec::new();
+    {
+        let mut out = eca_cli::csvout::CsvOut::new(Box::new(&mut bytes));
+        rays::write_csv(&mut out, &r).expect("CSV");
+        out.finish().expect("CSV");
+    }
+    let csv = dir.path().join("rays.csv");
+    std::fs::write(&csv, bytes).expect("write");
+
+    let out = dir.path().join("fit.png");
+    let csv_arg = csv.to_str().expect("utf-8 path");
+    let run = screenshot_cli(
+        &[
+            "--preset",
+            "lytro-f01",
+            "--rays",
+            csv_arg,
+            "--size",
+            "1000x700",
+        ],
+        &out,
+    );
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        !String::from_utf8_lossy(&run.stderr).contains("cannot fit"),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (1000, 700));
+    let with_fit = series_pixels(&img);
+
+    // The same view without a rays file: no sub-view colours.
+    let empty = dir.path().join("empty.png");
+    let run = screenshot_cli(
+        &[
+            "--preset",
+            "lytro-f01",
+            "--view",
+            "fit",
+            "--size",
+            "1000x700",
+        ],
+        &empty,
+    );
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let without = series_pixels(&image::open(&empty).expect("a PNG").to_rgba8());
+    assert!(
+        with_fit > 500 && without < 20,
+        "sub-view coloured pixels: {with_fit} with the fit, {without} without"
+    );
+
+    // A bad file: still a picture, and the error on stderr.
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "not a rays file\n").expect("write");
+    let run = screenshot_cli(
+        &[
+            "--preset",
+            "lytro-f01",
+            "--rays",
+            bad.to_str().expect("utf-8"),
+            "--size",
+            "400x300",
+        ],
+        &dir.path().join("bad.png"),
+    );
+    assert!(run.status.success());
+    assert!(String::from_utf8_lossy(&run.stderr).contains("cannot fit"));
+}

@@ -646,3 +646,124 @@ fn the_six_plots_fit_in_the_view() {
         }
     }
 }
+
+/// A rays CSV simulated from `lytro-f01` (ΔZ = 0 to 10 mm in 6 steps, no
+/// noise), as `eca simulate-rays --preset lytro-f01 --displacements 0:10:6`.
+fn lytro_rays_csv(dir: &std::path::Path) -> std::path::PathBuf {
+    use eca_cli::validation::rays;
+    let (truth, _) = eca_cli::config::load_preset("lytro-f01").expect("preset");
+    let camera = truth.validate().expect("valid camera");
+    let opts = rays::SimulateOptions {
+        displacements: rays::linspace(0.0, 10.0, 6),
+        ..Default::default()
+    };
+    let r = rays::simulate(&camera, &opts).expect("simulated rays");
+    let mut bytes = Vec::new();
+    {
+        let mut out = eca_cli::csvout::CsvOut::new(Box::new(&mut bytes));
+        rays::write_csv(&mut out, &r).expect("CSV");
+        out.finish().expect("CSV");
+    }
+    let path = dir.join("rays.csv");
+    std::fs::write(&path, bytes).expect("write");
+    path
+}
+
+/// `lytro-f01` with its main lens' focal length moved off the truth: the
+/// fit's starting point.
+fn lytro_start() -> State {
+    let (mut spec, _) = eca_cli::config::load_preset("lytro-f01").expect("preset");
+    spec.set("main_lens.focal_length", 23.0).expect("key");
+    State::for_spec(spec, "")
+}
+
+#[test]
+fn the_fit_view_fits_a_rays_file_from_the_path_field() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = lytro_rays_csv(dir.path());
+    let state = State {
+        rays_path: String::new(),
+        ..lytro_start()
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 2000.0))
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "rays").click();
+    h.run();
+    h.get_by_role_and_label(Role::TextInput, "rays")
+        .type_text(&path.display().to_string());
+    h.run();
+    assert_eq!(h.state().state.rays_path, path.display().to_string());
+    h.get_by_label("run fit").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.state.view, View::Fit);
+    let fit = app.fit.as_ref().expect("a fit ran");
+    assert!(fit.result.is_ok(), "{:?}", fit.result.as_ref().err());
+    let f = fit.value("main_lens.focal_length").expect("fitted f_H");
+    assert!((f - 25.21).abs() < 1e-6, "f_H = {f}");
+    // The lines of `eca fit`, one per parameter, and the four panels.
+    let data = fit.result.as_ref().expect("ok");
+    assert_eq!(data.panels.len(), 4);
+    let lines = eca_viz::views::fit::estimate_lines(&data.report);
+    for (line, key) in lines.iter().zip([
+        "main_lens.focal_length = ",
+        "main_lens.principal_plane_separation = ",
+        "main_lens.position = ",
+        "mla.shift = ",
+    ]) {
+        assert!(line.starts_with(key), "{line}");
+        assert!(h.query_by_label(line).is_some(), "{line} is not shown");
+    }
+    // The fit stays cached: later frames do not run it again.
+    let before = h.state().fit.as_ref().map(|f| f.path.clone());
+    h.run();
+    assert_eq!(h.state().fit.as_ref().map(|f| f.path.clone()), before);
+}
+
+#[test]
+fn a_malformed_or_unfittable_rays_file_shows_its_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let junk = dir.path().join("junk.csv");
+    std::fs::write(&junk, "dz_mm,subview\n1,x\n").expect("write");
+    let mut h = logic_harness(lytro_start());
+    h.run();
+    // Dropped on the window, like a config.
+    h.input_mut().dropped_files.push(dropped(&junk));
+    h.run();
+    let app = h.state();
+    assert_eq!(app.state.view, View::Fit);
+    assert_eq!(app.state.rays_path, junk.display().to_string());
+    let err = app
+        .fit
+        .as_ref()
+        .and_then(|f| f.result.as_ref().err())
+        .cloned()
+        .expect("an error");
+    assert!(!err.contains('\n'), "one line: {err}");
+    assert!(
+        h.query_by_label(&format!("cannot fit: {err}")).is_some(),
+        "{err}"
+    );
+    assert!(app.model().is_some(), "the design is kept");
+
+    // Good rays, but a design that is not afocal (bishop-focused).
+    let good = lytro_rays_csv(dir.path());
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.state_mut().load_rays(&good);
+    h.run();
+    let err = h
+        .state()
+        .fit
+        .as_ref()
+        .and_then(|f| f.result.as_ref().err())
+        .cloned()
+        .expect("an error");
+    assert!(err.contains("afocal"), "{err}");
+    assert!(
+        h.query_by_label_contains("cannot fit: fit: the camera is")
+            .is_some()
+    );
+}

@@ -1,7 +1,8 @@
-//! The three views. Each is a function of the derived model and its own
+//! The four views. Each is a function of the derived model and its own
 //! view settings; it returns what the user did (pan, zoom, selection) by
 //! writing the settings it was given.
 
+pub mod fit;
 pub mod layout;
 pub mod phase_space;
 pub mod plots;
