@@ -699,3 +699,69 @@ fn help_and_version_succeed() {
     assert!(o.status.success());
     assert!(stdout(&o).starts_with("eca "));
 }
+
+#[test]
+fn physical_camera_array() {
+    // Every row equals the core's `VirtualCamera::physical` (issue 7,
+    // item 6), cell for cell.
+    let t = parse_csv(&ok(&[
+        "physical",
+        "--preset",
+        "bishop-focused",
+        "--focal-length",
+        "10",
+    ]));
+    assert_eq!(
+        t.0.join(","),
+        "camera,center_x_mm,center_z_mm,aperture_mm,f_number,sensor_distance_mm,pixel_pitch_mm,realisable"
+    );
+    let eca = eca_core::Eca::new(&eca_core::CameraSpec::table_i_focused().validate().unwrap());
+    assert_eq!(t.1.len(), eca.len());
+    for i in [0usize, 136, 272] {
+        let p = eca.camera(i).unwrap().physical(10.0).unwrap();
+        let row = &t.1[i];
+        let f = |k: usize| row[k].parse::<f64>().unwrap();
+        assert_eq!(f(1), p.centre.0);
+        assert_eq!(f(2), p.centre.1);
+        assert_eq!(f(3), p.aperture);
+        assert_eq!(f(4), p.f_number);
+        assert_eq!(f(5), p.sensor_distance.to_f64());
+        assert_eq!(f(6), p.pixel_pitch.to_f64());
+        assert_eq!(row[7], "true");
+    }
+    // Centres at infinity (H_z = f_H) have no physical camera: empty cells.
+    let inf = parse_csv(&ok(&[
+        "physical",
+        "--preset",
+        "bishop-focused",
+        "--focal-length",
+        "10",
+        "--set",
+        "main_lens.position=80",
+        "--columns",
+        "camera,sensor_distance_mm",
+    ]));
+    assert!(inf.1.iter().all(|r| r[1].is_empty()));
+    fails(
+        &[
+            "physical",
+            "--preset",
+            "bishop-focused",
+            "--focal-length",
+            "0",
+        ],
+        2,
+        &["--focal-length", "nonzero"],
+    );
+    fails(
+        &[
+            "physical",
+            "--preset",
+            "bishop-focused",
+            "--focal-length",
+            "inf",
+        ],
+        2,
+        &["--focal-length"],
+    );
+}

@@ -47,6 +47,11 @@ pub enum Command {
     /// displacement, from the first-order model (paper Sec. VI), with
     /// optional noise and tilt.
     SimulateRays(SimulateRaysArgs),
+    /// The equivalent physical camera array (paper Sec. VII-A): for a chosen
+    /// focal length, the sensor distance and pixel pitch of a real camera at
+    /// each virtual camera's centre, with its aperture, that samples the same
+    /// rays.
+    Physical(PhysicalArgs),
     /// Fit the main lens (f_H, L_H, H_z at ΔZ = 0) and the MLA shift t_p to
     /// ray data, measured or simulated: the paper's global weighted
     /// least-squares fit (Sec. VI, eq. 11).
@@ -104,6 +109,23 @@ pub struct PlanesArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub source: CameraSource,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca physical`.
+#[derive(Debug, Args)]
+pub struct PhysicalArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// Focal length of the physical cameras (mm, finite, nonzero).
+    #[arg(long, value_name = "MM")]
+    pub focal_length: String,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -71,5 +71,5 @@ pub mod spec;
 
 pub use eca::{Eca, EcaKind, Method, PlaneReport};
 pub use homogeneous::{ExtReal, HPoint, Nature, PlaneZ, Position};
-pub use properties::{DepthOfField, DofStatus, VirtualCamera};
+pub use properties::{DepthOfField, DofStatus, PhysicalCamera, VirtualCamera};
 pub use spec::{Camera, CameraSpec, SpecError};

@@ -250,9 +250,168 @@ pub struct VirtualCamera {
     pub depth_of_field: DepthOfField,
 }
 
+/// A real camera that samples the same rays as a virtual camera (paper
+/// Sec. VII-A): the ECA fixes each camera's centre, aperture and object-side
+/// pixel footprint, not its focal length. Given a focal length `f`, a thin
+/// lens of that focal length at the camera centre, with the aperture of the
+/// virtual camera, images the virtual-sensor plane onto a sensor at
+/// `sensor_distance` behind it, whose pixels are `pixel_pitch` apart.
+///
+/// With `D = z_sensor − z_centre` (the virtual-sensor plane's signed distance
+/// from the centre): `s = f D / (D − f)` and pitch `−s d / D` for a virtual
+/// pixel pitch `d` (`s = f` and `−f d` for a slope pitch when the virtual
+/// sensor is at infinity). The camera is realisable when `s > 0` (finite):
+/// with `0 < D ≤ f` the sensor would have to be virtual or at infinity.
+///
+/// ```
+/// use eca_core::{CameraSpec, Eca};
+/// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+/// let phys = eca.camera(0).unwrap().physical(10.0).expect("a finite centre");
+/// assert!(phys.realisable);
+/// # Ok::<(), eca_core::SpecError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PhysicalCamera {
+    /// The chosen focal length (mm).
+    pub focal_length: f64,
+    /// Lens (camera centre) x and z (mm).
+    pub centre: (f64, f64),
+    /// Aperture (lens) diameter: the virtual camera's aperture width (mm).
+    pub aperture: f64,
+    /// f-number `f / aperture`.
+    pub f_number: f64,
+    /// Sensor distance behind the lens (mm); infinite when `D = f`,
+    /// negative (not realisable) when `0 < D < f`.
+    pub sensor_distance: ExtReal,
+    /// Signed pixel pitch on that sensor (mm per +1 virtual pixel index);
+    /// infinite when the sensor distance is.
+    pub pixel_pitch: ExtReal,
+    /// Whether the camera can be built (`sensor_distance` finite and > 0).
+    pub realisable: bool,
+}
+
+impl VirtualCamera {
+    /// The equivalent physical camera of focal length `focal_length` (mm,
+    /// finite and nonzero), or `None` for a camera whose centre is at
+    /// infinity (it has no lens position) or an invalid focal length.
+    pub fn physical(&self, focal_length: f64) -> Option<PhysicalCamera> {
+        let f = focal_length;
+        if !f.is_finite() || f == 0.0 {
+            return None;
+        }
+        let Position::Finite { x, z } = self.centre else {
+            return None;
+        };
+        let d = self.sensor.pixel_pitch;
+        let (s, pitch) = match self.sensor.plane {
+            PlaneZ::Infinity => (ExtReal::Finite(f), ExtReal::Finite(-f * d)),
+            PlaneZ::Finite(zs) => {
+                let dist = zs - z;
+                let den = dist - f;
+                if den == 0.0 {
+                    (
+                        ExtReal::infinity_toward(f * dist),
+                        ExtReal::infinity_toward(-d * dist),
+                    )
+                } else {
+                    // −s d / D = −f d / (D − f).
+                    (
+                        ExtReal::Finite(f * dist / den),
+                        ExtReal::Finite(-f * d / den),
+                    )
+                }
+            }
+        };
+        let aperture = self.aperture_pitch.abs();
+        Some(PhysicalCamera {
+            focal_length: f,
+            centre: (x, z),
+            aperture,
+            f_number: f / aperture,
+            sensor_distance: s,
+            pixel_pitch: pitch,
+            realisable: matches!(s, ExtReal::Finite(v) if v > 0.0),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn physical_camera_images_its_sensor_onto_the_virtual_pixels() {
+        use crate::homogeneous::HPoint;
+        use crate::optics::Lens;
+        use crate::spec::CameraSpec;
+        let mut afocal = CameraSpec::table_i_afocal();
+        afocal.main_lens.as_mut().unwrap().position = 90.0;
+        for spec in [CameraSpec::table_i_focused(), afocal] {
+            let eca = crate::Eca::new(&spec.validate().unwrap());
+            for i in [0, eca.len() / 2, eca.len() - 1] {
+                let cam = eca.camera(i).unwrap();
+                let PlaneZ::Finite(zs) = cam.sensor.plane else {
+                    panic!("finite sensor plane expected");
+                };
+                for f in [2.0, 10.0, 50.0] {
+                    let p = cam.physical(f).unwrap();
+                    let (ExtReal::Finite(s), ExtReal::Finite(pitch)) =
+                        (p.sensor_distance, p.pixel_pitch)
+                    else {
+                        panic!("finite sensor expected");
+                    };
+                    // Pixel k of the physical sensor, through the lens at the
+                    // centre, lands on virtual pixel k.
+                    let (xc, zc) = p.centre;
+                    let lens = Lens {
+                        axis_x: xc,
+                        ..Lens::thin(f, zc)
+                    }
+                    .matrix();
+                    for k in [0.0, 1.0, 7.0] {
+                        // The physical pixel of the virtual point x_v.
+                        let x_v = cam.sensor.centre + k * cam.sensor.pixel_pitch;
+                        let x_p = xc - s * (x_v - xc) / (zs - zc);
+                        let img = lens.apply(HPoint::from_cartesian(x_p, zc - s));
+                        let (xi, zi) = img.to_cartesian().unwrap();
+                        assert!((zi - zs).abs() <= 1e-9 * zs.abs().max(1.0), "{zi} vs {zs}");
+                        assert!(
+                            (xi - x_v).abs() <= 1e-9 * x_v.abs().max(1.0),
+                            "{xi} vs {x_v}"
+                        );
+                        // Neighbouring physical pixels are `pitch` apart.
+                        let x_v1 = x_v + cam.sensor.pixel_pitch;
+                        let x_p1 = xc - s * (x_v1 - xc) / (zs - zc);
+                        assert!(((x_p1 - x_p) - pitch).abs() <= 1e-9 * pitch.abs());
+                    }
+                    assert_eq!(p.realisable, s > 0.0);
+                    assert_eq!(p.f_number, f / cam.aperture_pitch.abs());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn physical_camera_edge_cases() {
+        use crate::spec::CameraSpec;
+        let eca = crate::Eca::new(&CameraSpec::table_i_focused().validate().unwrap());
+        let cam = eca.camera(0).unwrap();
+        assert!(cam.physical(0.0).is_none());
+        assert!(cam.physical(f64::NAN).is_none());
+        // D = f: the sensor is at infinity, not realisable, never NaN.
+        let Position::Finite { z, .. } = cam.centre else {
+            panic!()
+        };
+        let PlaneZ::Finite(zs) = cam.sensor.plane else {
+            panic!()
+        };
+        let p = cam.physical(zs - z).unwrap();
+        assert!(p.sensor_distance.is_infinite() && !p.realisable);
+        // A camera at infinity (H_z = f_H) has no physical lens position.
+        let at_inf = eca.with_main_lens_position(80.0).unwrap();
+        assert!(at_inf.camera(0).unwrap().physical(10.0).is_none());
+    }
 
     fn inp(zc: Option<f64>, a: f64, zs: Option<f64>, p: f64) -> DofInput {
         DofInput {

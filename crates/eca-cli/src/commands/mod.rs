@@ -10,6 +10,7 @@ mod cameras;
 mod fit;
 mod map;
 mod phase_space;
+mod physical;
 mod planes;
 mod presets;
 mod simulate_rays;
@@ -30,6 +31,7 @@ pub use axis::AxisColumn;
 pub use cameras::CameraColumn;
 pub use map::MapColumn;
 pub use phase_space::CellColumn;
+pub use physical::PhysicalColumn;
 pub use planes::PlaneColumn;
 pub use presets::PresetColumn;
 pub use sweep::{SummaryColumn, Vary};
@@ -46,6 +48,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Presets(a) => presets::run(a),
         Command::Validate(a) => validate::run(a),
         Command::SimulateRays(a) => simulate_rays::run(a),
+        Command::Physical(a) => physical::run(a),
         Command::Fit(a) => fit::run(a),
     }
 }
