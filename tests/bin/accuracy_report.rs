@@ -321,6 +321,8 @@ struct Errs {
     ulp: Vec<f64>,
     class_mismatch: usize,
     compared: usize,
+    /// The largest relative error and where it occurred.
+    worst: Option<(f64, String)>,
 }
 
 type Eval = Box<dyn Fn(&Eca, &Option<PlainTerms<f64>>, &Option<PlainTerms<f32>>, usize) -> [V; 8]>;
@@ -328,8 +330,6 @@ type Eval = Box<dyn Fn(&Eca, &Option<PlainTerms<f64>>, &Option<PlainTerms<f32>>,
 struct MethodDef {
     name: &'static str,
     eval: Eval,
-    /// Repetitions per timing pass (the exact method runs once).
-    timed: bool,
 }
 
 fn methods() -> Vec<MethodDef> {
@@ -337,7 +337,6 @@ fn methods() -> Vec<MethodDef> {
         MethodDef {
             name: "closed form f64 (default)",
             eval: Box::new(|e, _, _, i| e.camera(i).map_or([V::Absent; 8], |c| of_core(&c))),
-            timed: true,
         },
         MethodDef {
             name: "matrix path f64",
@@ -345,7 +344,6 @@ fn methods() -> Vec<MethodDef> {
                 e.camera_with(i, Method::Matrix)
                     .map_or([V::Absent; 8], |c| of_core(&c))
             }),
-            timed: true,
         },
         MethodDef {
             name: "plain closed form f64 (bare loop)",
@@ -354,7 +352,6 @@ fn methods() -> Vec<MethodDef> {
                     .and_then(|t| t.camera(e, i))
                     .map_or([V::Absent; 8], |c| of_plain(&c))
             }),
-            timed: true,
         },
         MethodDef {
             name: "plain closed form f32",
@@ -363,7 +360,6 @@ fn methods() -> Vec<MethodDef> {
                     .and_then(|t| t.camera(e, i))
                     .map_or([V::Absent; 8], |c| of_plain(&c))
             }),
-            timed: true,
         },
     ];
     for n in [16u32, 256, 4096] {
@@ -376,7 +372,6 @@ fn methods() -> Vec<MethodDef> {
             eval: Box::new(move |e, _, _, i| {
                 raytrace::camera(e, i, n).map_or([V::Absent; 8], |c| of_traced(&c))
             }),
-            timed: true,
         });
     }
     m
@@ -415,6 +410,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eca: Eca,
         p64: Option<PlainTerms<f64>>,
         p32: Option<PlainTerms<f32>>,
+        name: String,
         cams: Vec<usize>,
         exact: Vec<([V; 8], [f64; 8])>,
     }
@@ -432,6 +428,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p64: PlainTerms::new(&eca),
             p32: PlainTerms::new(&eca),
             eca,
+            name: c.name.clone(),
             cams,
             exact: ex,
         });
@@ -447,7 +444,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for m in &methods {
         // Errors.
         let mut errs: Vec<Errs> = (0..8).map(|_| Errs::default()).collect();
-        for (b, c) in built.iter().zip(&set) {
+        for b in &built {
             for (k, &i) in b.cams.iter().enumerate() {
                 let got = (m.eval)(&b.eca, &b.p64, &b.p32, i);
                 let (want, floor) = &b.exact[k];
@@ -468,33 +465,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                             };
                             e.rel.push(r);
                             e.ulp.push(ulps(g, w) as f64);
+                            if r > 0.0 && e.worst.as_ref().is_none_or(|(x, _)| r > *x) {
+                                e.worst = Some((r, format!("{}, camera {i}", b.name)));
+                            }
                         }
                         (V::Inf, V::Inf) => e.compared += 1,
                         _ => {
                             e.compared += 1;
                             e.class_mismatch += 1;
-                            let _ = &c.name;
                         }
                     }
                 }
             }
         }
         // Time per camera: repeat the whole set until min_time has passed.
-        let per_camera = if m.timed {
-            let start = Instant::now();
-            let mut n = 0usize;
-            while start.elapsed().as_millis() < u128::from(args.min_time_ms) {
-                for b in &built {
-                    for &i in &b.cams {
-                        black_box((m.eval)(black_box(&b.eca), &b.p64, &b.p32, i));
-                        n += 1;
-                    }
+        let start = Instant::now();
+        let mut n = 0usize;
+        while start.elapsed().as_millis() < u128::from(args.min_time_ms) {
+            for b in &built {
+                for &i in &b.cams {
+                    black_box((m.eval)(black_box(&b.eca), &b.p64, &b.p32, i));
+                    n += 1;
                 }
             }
-            start.elapsed().as_secs_f64() / n as f64
-        } else {
-            exact_time
-        };
+        }
+        let per_camera = start.elapsed().as_secs_f64() / n as f64;
         rows.push((m.name, per_camera, errs));
     }
 
@@ -513,9 +508,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "| method | time per camera | median rel. error (worst property) | max rel. error (worst property) | max ulps (worst property) | classification mismatches |"
     )?;
     writeln!(md, "|---|---|---|---|---|---|")?;
-    let mut csv = String::from(
-        "method,property,time_per_camera_s,compared,class_mismatches,median_rel,max_rel,median_ulps,max_ulps\n",
-    );
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    csv.write_record([
+        "method",
+        "property",
+        "time_per_camera_s",
+        "compared",
+        "class_mismatches",
+        "median_rel",
+        "max_rel",
+        "median_ulps",
+        "max_ulps",
+        "worst_case",
+    ])?;
     let mut points = Vec::new();
     for (name, t, errs) in &mut rows {
         let mut worst_med: f64 = 0.0;
@@ -533,11 +538,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 worst_ulp = worst_ulp.max(mxu);
             }
             mism += e.class_mismatch;
-            writeln!(
-                csv,
-                "{name},{},{t:e},{},{},{},{},{},{}",
-                PROPS[p], e.compared, e.class_mismatch, med, mx, medu, mxu
-            )?;
+            let cell = |x: f64| {
+                if x.is_nan() {
+                    String::new()
+                } else {
+                    format!("{x:e}")
+                }
+            };
+            csv.write_record([
+                name.to_string(),
+                PROPS[p].to_string(),
+                format!("{t:e}"),
+                e.compared.to_string(),
+                e.class_mismatch.to_string(),
+                cell(med),
+                cell(mx),
+                cell(medu),
+                cell(mxu),
+                e.worst
+                    .as_ref()
+                    .map_or_else(String::new, |(_, w)| w.clone()),
+            ])?;
         }
         points.push((*name, *t, worst_med, worst_max));
         writeln!(
@@ -585,7 +606,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     print!("{md}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("accuracy.md"), &md)?;
-    std::fs::write(args.out.join("accuracy.csv"), &csv)?;
+    std::fs::write(args.out.join("accuracy.csv"), csv.into_inner()?)?;
     plot(&points, exact_time, &args.out.join("accuracy.png"))?;
     eprintln!("wrote {}", args.out.display());
     Ok(())

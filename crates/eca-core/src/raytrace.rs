@@ -34,6 +34,7 @@
 //! # Ok::<(), eca_core::SpecError>(())
 //! ```
 
+use crate::closed_form::angle_between;
 use crate::eca::{Eca, Layout};
 use crate::float::Float;
 use crate::homogeneous::HPoint;
@@ -115,9 +116,23 @@ fn sample(lo: f64, hi: f64, k: u32, n: u32) -> f64 {
     lo + (hi - lo) * ((k as f64 + 0.5) / n as f64)
 }
 
-/// The angle between two lines of slopes `s0`, `s1`.
-fn angle(s0: f64, s1: f64) -> f64 {
-    (s1 - s0).abs_().atan2_(s0.mul_add_(s1, 1.0))
+/// The estimate from the traced centre and sensor point and the slopes of
+/// the middle and the two outermost chief rays.
+fn estimate(
+    centre: HPoint,
+    sensor: HPoint,
+    s_mid: f64,
+    s0: f64,
+    s1: f64,
+    n: u32,
+) -> RayTracedCamera {
+    RayTracedCamera {
+        centre,
+        sensor,
+        view_direction: s_mid.atan_(),
+        angle_of_view: angle_between(s1 - s0, s0, s1),
+        rays: n,
+    }
 }
 
 /// Camera `index` of `eca` estimated from `rays` traced rays (at least 2;
@@ -145,13 +160,7 @@ pub fn camera(eca: &Eca, index: usize, rays: u32) -> Option<RayTracedCamera> {
             let s_mid = slope(line(mid, lens)).unwrap_or(0.0);
             let s0 = slope(chief(sample(lo, hi, 0, n))).unwrap_or(0.0);
             let s1 = slope(chief(sample(lo, hi, n - 1, n))).unwrap_or(0.0);
-            Some(RayTracedCamera {
-                centre,
-                sensor,
-                view_direction: s_mid.atan_(),
-                angle_of_view: angle(s0, s1),
-                rays: n,
-            })
+            Some(estimate(centre, sensor, s_mid, s0, s1, n))
         }
         Layout::PixelOffset { j, m, t_lo, t_hi } => {
             // Every element (t, m t + j) sends its chief rays with the same
@@ -174,13 +183,7 @@ pub fn camera(eca: &Eca, index: usize, rays: u32) -> Option<RayTracedCamera> {
             let s_mid = slope(chief(x_mid)).unwrap_or(0.0);
             let s0 = slope(chief(sample(lo, hi, 0, n))).unwrap_or(0.0);
             let s1 = slope(chief(sample(lo, hi, n - 1, n))).unwrap_or(0.0);
-            Some(RayTracedCamera {
-                centre,
-                sensor,
-                view_direction: s_mid.atan_(),
-                angle_of_view: angle(s0, s1),
-                rays: n,
-            })
+            Some(estimate(centre, sensor, s_mid, s0, s1, n))
         }
     }
 }

@@ -248,12 +248,17 @@ impl Stepper {
     fn eca(&self, vary: &Vary, i: u64) -> Result<Eca> {
         let v = vary.value(i);
         match self {
-            Stepper::Position(eca) => eca
-                .with_main_lens_position(v)
-                .map_err(|e| step_error(vary, i, v, &e)),
+            Stepper::Position(eca) => position_step(eca, vary, i),
             Stepper::Spec(l) => Ok(Eca::new(&spec_step(&l.spec, vary, i, v)?)),
         }
     }
+}
+
+/// The ECA of step `i` of a main-lens position sweep over `base`.
+fn position_step(base: &Eca, vary: &Vary, i: u64) -> Result<Eca> {
+    let v = vary.value(i);
+    base.with_main_lens_position(v)
+        .map_err(|e| step_error(vary, i, v, &e))
 }
 
 fn spec_step(base: &CameraSpec, vary: &Vary, i: u64, v: f64) -> Result<Camera> {
@@ -349,9 +354,7 @@ fn position_rows(
             .into_par_iter()
             .map(|k| {
                 let v = vary.value(k);
-                let eca = base
-                    .with_main_lens_position(v)
-                    .map_err(|e| step_error(vary, k, v, &e))?;
+                let eca = position_step(base, vary, k)?;
                 let mut buf = Vec::with_capacity(per_step as usize * 96);
                 {
                     let mut frag = CsvOut::fragment(Box::new(&mut buf), &names, k * per_step);

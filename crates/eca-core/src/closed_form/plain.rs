@@ -94,7 +94,6 @@ pub struct PlainCamera<F> {
 /// Configuration terms in `F`, computed once per ECA.
 #[derive(Clone, Copy, Debug)]
 pub struct PlainTerms<F> {
-    f: F,
     b: F,
     fp: F,
     ds: F,
@@ -104,7 +103,6 @@ pub struct PlainTerms<F> {
     c_p: F,
     g: F,
     e: F,
-    w_q: F,
     z_p: Option<F>,
     z_q: Option<F>,
     front_focal: F,
@@ -115,6 +113,8 @@ pub struct PlainTerms<F> {
     inv_bf: F,
     fo: F,
     inv_fpf: F,
+    /// Depth-of-field limits, common to all cameras of the ECA.
+    dof: (Option<F>, Option<F>),
 }
 
 impl<F: Real> PlainTerms<F> {
@@ -135,21 +135,33 @@ impl<F: Real> PlainTerms<F> {
         let n_p = h * (h + l) - f * l;
         let z_p = (g != F::ZERO).then(|| n_p / g);
         let z_q = (w_q != F::ZERO).then(|| (e * n_p - b * fp * (h + l + f)) / w_q);
+        let (ds, dp) = (x(c.pixel_pitch()), x(c.mla_pitch()));
+        let front_focal = h + l + f;
+        // Aperture and pixel widths: |D_p| and |D_s| on P_W and Q_W
+        // (micro-lens-centred cameras), or the pixel-offset aperture
+        // |f d_s / f_p| on the front focal plane and |D_p| (afocal Q_W).
+        let dof = match eca.kind() {
+            crate::EcaKind::AfocalQw => Self::dof(
+                Some(front_focal),
+                (f * ds / fp).abs_(),
+                z_p,
+                (dp * f / g).abs_(),
+            ),
+            _ => Self::dof(z_p, (dp * f / g).abs_(), z_q, (fp * ds * f / w_q).abs_()),
+        };
         Some(PlainTerms {
-            f,
             b,
             fp,
-            ds: x(c.pixel_pitch()),
-            dp: x(c.mla_pitch()),
+            ds,
+            dp,
             tp: x(c.shift()),
             c_s: x((c.pixels() as f64 - 1.0) * 0.5),
             c_p: x((c.lenses() as f64 - 1.0) * 0.5),
             g,
             e,
-            w_q,
             z_p,
             z_q,
-            front_focal: h + l + f,
+            front_focal,
             kp: if z_p.is_some() { -f / g } else { -F::ONE / f },
             kq: if z_q.is_some() {
                 f / w_q
@@ -159,6 +171,7 @@ impl<F: Real> PlainTerms<F> {
             inv_bf: F::ONE / (b * f),
             fo: f / fp,
             inv_fpf: -F::ONE / (fp * f),
+            dof,
         })
     }
 
@@ -194,8 +207,6 @@ impl<F: Real> PlainTerms<F> {
                 let (_, s_lo) = at(x(v_lo as f64) - self.c_s - half);
                 let (_, s_hi) = at(x(v_hi as f64) - self.c_s + half);
                 let (q_mid, s_mid) = at((x(v_lo as f64) + x(v_hi as f64)) * half - self.c_s);
-                let d_p = (self.dp * self.f / self.g).abs_();
-                let d_s = (self.fp * self.ds * self.f / self.w_q).abs_();
                 PlainCamera {
                     centre_x: self.kp * x_t,
                     centre_z: self.z_p,
@@ -203,7 +214,7 @@ impl<F: Real> PlainTerms<F> {
                     sensor_centre: q_mid,
                     view_direction: s_mid.atan_(),
                     angle_of_view: (s_hi - s_lo).abs_().atan2_(F::ONE + s_lo * s_hi),
-                    dof: Self::dof(self.z_p, d_p, self.z_q, d_s),
+                    dof: self.dof,
                 }
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
@@ -216,8 +227,6 @@ impl<F: Real> PlainTerms<F> {
                 let (_, s_lo) = at(x(t_lo as f64) - half);
                 let (_, s_hi) = at(x(t_hi as f64) + half);
                 let (p_mid, s_mid) = at((x(t_lo as f64) + x(t_hi as f64)) * half);
-                let a = (self.f * self.ds / self.fp).abs_();
-                let p = (self.dp * self.f / self.g).abs_();
                 PlainCamera {
                     centre_x: self.fo * o,
                     centre_z: Some(self.front_focal),
@@ -225,7 +234,7 @@ impl<F: Real> PlainTerms<F> {
                     sensor_centre: p_mid,
                     view_direction: s_mid.atan_(),
                     angle_of_view: (s_hi - s_lo).abs_().atan2_(F::ONE + s_lo * s_hi),
-                    dof: Self::dof(Some(self.front_focal), a, self.z_p, p),
+                    dof: self.dof,
                 }
             }
         })
