@@ -176,6 +176,9 @@ pub struct Field {
     zc_lo: f64,
     /// Rounding residual of the coincidence plane's z.
     zstar_lo: f64,
+    /// Test every camera for every point (cameras of a general design,
+    /// which need not be affine in their index).
+    exhaustive: bool,
 }
 
 /// Projection of a point onto the sensor plane through a camera centre of
@@ -242,7 +245,87 @@ impl Field {
                 .terms
                 .as_ref()
                 .map_or(0.0, |t| t.coincidence_residual(eca.kind())),
+            exhaustive: false,
         }
+    }
+
+    /// The field model of an explicit list of cameras that share one centre
+    /// plane and one virtual-sensor plane (the cameras of a general design,
+    /// [`crate::design::DesignEca`]), with their common depth of field
+    /// `dof`. Every camera is tested for every point (O(N) per query); the
+    /// theoretical quantities use the affine family through the first and
+    /// the last camera. `None` when the list is empty or the cameras lie on
+    /// different planes.
+    ///
+    /// ```
+    /// use eca_core::design::{DesignEca, DesignSpec};
+    /// use eca_core::field::{Field, ObjectPoint, Quantities};
+    /// let spec = DesignSpec::from_camera(&eca_core::CameraSpec::table_i_focused());
+    /// let eca = DesignEca::new(&spec.validate()?);
+    /// let cams: Vec<_> = eca.cameras().iter().map(|c| c.camera).collect();
+    /// let field = Field::from_cameras(&cams, cams[0].depth_of_field).unwrap();
+    /// let p = field.query(ObjectPoint::Finite { x: 0.0, z: 700.0 }, Quantities::ALL);
+    /// assert!(p.cameras_seeing >= 2);
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn from_cameras(cameras: &[crate::properties::VirtualCamera], dof: DepthOfField) -> Option<Field> {
+        let first = cameras.first()?;
+        let last = cameras.last()?;
+        let centre_z = first.centre.plane();
+        let sensor_z = first.sensor.plane;
+        let same = |a: PlaneZ, b: PlaneZ| match (a, b) {
+            (PlaneZ::Infinity, PlaneZ::Infinity) => true,
+            (PlaneZ::Finite(x), PlaneZ::Finite(y)) => {
+                (x - y).abs_() <= 1e-9 * (1.0 + x.abs_().max(y.abs_()))
+            }
+            _ => false,
+        };
+        if !cameras
+            .iter()
+            .all(|c| same(c.centre.plane(), centre_z) && same(c.sensor.plane, sensor_z))
+        {
+            return None;
+        }
+        let n = cameras.len();
+        let steps = (n.max(2) - 1) as f64;
+        let c0 = first.centre.on_plane();
+        let dc = if n > 1 { (last.centre.on_plane() - c0) / steps } else { 0.0 };
+        let de = if n > 1 { (last.sensor.min - first.sensor.min) / steps } else { 0.0 };
+        let family = Family {
+            c0,
+            dc,
+            l0: first.sensor.min,
+            h0: first.sensor.max,
+            de,
+            pixel: (first.sensor.max - first.sensor.min) / first.sensor.pixels.max(1) as f64,
+        };
+        let cams = cameras
+            .iter()
+            .enumerate()
+            .map(|(i, cam)| CamGeom {
+                c: cam.centre.on_plane(),
+                lo: cam.sensor.min,
+                hi: cam.sensor.max,
+                tau: i as f64,
+                pixel: (cam.sensor.max - cam.sensor.min) / cam.sensor.pixels.max(1) as f64,
+                pixels: cam.sensor.pixels,
+                s_centre: cam.sensor.centre,
+                pitch: cam.sensor.pixel_pitch,
+            })
+            .collect();
+        Some(Field {
+            centre_z,
+            sensor_z,
+            cams,
+            family,
+            jitter: 0.0,
+            dof,
+            kind: EcaKind::Focused,
+            coincidence_z: None,
+            zc_lo: 0.0,
+            zstar_lo: 0.0,
+            exhaustive: true,
+        })
     }
 
     /// `z - z_c` with the centre plane's rounding residual taken into
@@ -338,6 +421,9 @@ impl Field {
         let n = self.cams.len();
         if n == 0 {
             return (1, 0);
+        }
+        if self.exhaustive {
+            return (0, n - 1);
         }
         let f = &self.family;
         // Camera τ sees the point iff l0 + τ de - J ≤ a + b (c0 + τ dc) ≤ h0 + τ de + J,
@@ -487,6 +573,7 @@ impl Field {
         // Centres are exactly affine in τ: the distance is a whole number of
         // spacings (focused) or the difference of exact offsets (afocal).
         let d = match self.kind {
+            _ if self.exhaustive => (cb.c - ca.c).abs_(),
             EcaKind::AfocalQw => (cb.c - ca.c).abs_(),
             _ => ((cb.tau - ca.tau) * self.family.dc).abs_(),
         };

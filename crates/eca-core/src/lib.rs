@@ -58,9 +58,11 @@
 extern crate alloc;
 
 pub mod closed_form;
+pub mod design;
 pub mod eca;
 pub mod field;
 pub mod float;
+pub mod grid;
 pub mod homogeneous;
 pub mod numeric;
 pub mod optics;

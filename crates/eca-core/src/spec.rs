@@ -20,7 +20,6 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
 
-use crate::numeric::tol;
 
 /// Smallest length a description may hold (mm): 1 fm. Below it products of
 /// lengths underflow toward subnormals.
@@ -53,6 +52,14 @@ pub struct SensorSpec {
     pub pixel_pitch: f64,
     /// Number of pixels `n_s` along x.
     pub pixels: i64,
+    /// Pixel pitch along y (mm), for a two-dimensional sensor (default: the
+    /// x pitch).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub pixel_pitch_y: Option<f64>,
+    /// Number of pixels along y; with `mla.lenses_y` it makes the camera
+    /// two-dimensional (a rectangular grid of virtual cameras).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub pixels_y: Option<i64>,
 }
 
 /// Micro-lens array description (`[mla]`), the directional multiplexing
@@ -72,6 +79,15 @@ pub struct MlaSpec {
     /// Transversal shift `t_p` of the array relative to the sensor (mm).
     #[cfg_attr(feature = "serde", serde(default))]
     pub shift: f64,
+    /// Micro-lens pitch along y (mm; default: the x pitch).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub pitch_y: Option<f64>,
+    /// Number of micro-lenses along y (two-dimensional arrays).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub lenses_y: Option<i64>,
+    /// Shift of the array along y (mm).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub shift_y: f64,
 }
 
 /// Main lens description (`[main_lens]`), a thick lens.
@@ -90,6 +106,10 @@ pub struct MainLensSpec {
     /// `H_z`: z of the back principal plane, i.e. its distance from the MLA
     /// (mm).
     pub position: f64,
+    /// z of the main lens' exit pupil (mm from the MLA), for the pupil-aware
+    /// pairing and the vignetting; default the back principal plane.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    pub exit_pupil_position: Option<f64>,
 }
 
 /// ECA construction options (`[eca]`, optional).
@@ -100,6 +120,15 @@ pub struct EcaSpec {
     /// Which ECA an afocal camera gets (default `qw`).
     #[cfg_attr(feature = "serde", serde(default))]
     pub afocal_centre: AfocalCentre,
+    /// The pairing rule (default the paper's `straight-behind`). Any other
+    /// rule, or vignetting, is computed by the general path
+    /// ([`crate::design`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pairing: crate::design::Pairing,
+    /// Crop each element by the main-lens aperture (at the exit pupil) and
+    /// drop the elements no ray gets through (general path).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub vignetting: bool,
 }
 
 /// A micro-lens light-field camera as written in a config file
@@ -224,6 +253,12 @@ pub const NUMERIC_KEYS: &[&str] = &[
     "main_lens.diameter",
     "main_lens.principal_plane_separation",
     "main_lens.position",
+    "sensor.pixel_pitch_y",
+    "sensor.pixels_y",
+    "mla.pitch_y",
+    "mla.lenses_y",
+    "mla.shift_y",
+    "main_lens.exit_pupil_position",
 ];
 
 const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
@@ -309,6 +344,8 @@ impl CameraSpec {
             sensor: SensorSpec {
                 pixel_pitch: 0.009,
                 pixels: 4095,
+                pixel_pitch_y: None,
+                pixels_y: None,
             },
             mla: MlaSpec {
                 pitch: 0.135,
@@ -316,12 +353,16 @@ impl CameraSpec {
                 lenses: 273,
                 sensor_distance: 0.42,
                 shift: 0.0,
+                pitch_y: None,
+                lenses_y: None,
+                shift_y: 0.0,
             },
             main_lens: Some(MainLensSpec {
                 focal_length: 80.0,
                 diameter: 40.0,
                 principal_plane_separation: 0.0,
                 position: 100.0,
+                exit_pupil_position: None,
             }),
             eca: EcaSpec::default(),
         }
@@ -354,6 +395,12 @@ impl CameraSpec {
             "main_lens.diameter" => ml.map(|m| m.diameter),
             "main_lens.principal_plane_separation" => ml.map(|m| m.principal_plane_separation),
             "main_lens.position" => ml.map(|m| m.position),
+            "sensor.pixel_pitch_y" => self.sensor.pixel_pitch_y,
+            "sensor.pixels_y" => self.sensor.pixels_y.map(|v| v as f64),
+            "mla.pitch_y" => self.mla.pitch_y,
+            "mla.lenses_y" => self.mla.lenses_y.map(|v| v as f64),
+            "mla.shift_y" => Some(self.mla.shift_y),
+            "main_lens.exit_pupil_position" => ml.and_then(|m| m.exit_pupil_position),
             _ => return Err(unknown(key)),
         })
     }
@@ -394,6 +441,11 @@ impl CameraSpec {
             "mla.lenses" => self.mla.lenses = as_count("mla.lenses")?,
             "mla.sensor_distance" => self.mla.sensor_distance = value,
             "mla.shift" => self.mla.shift = value,
+            "sensor.pixel_pitch_y" => self.sensor.pixel_pitch_y = Some(value),
+            "sensor.pixels_y" => self.sensor.pixels_y = Some(as_count("sensor.pixels_y")?),
+            "mla.pitch_y" => self.mla.pitch_y = Some(value),
+            "mla.lenses_y" => self.mla.lenses_y = Some(as_count("mla.lenses_y")?),
+            "mla.shift_y" => self.mla.shift_y = value,
             _ => {
                 if let Some(m) = self.main_lens.as_mut() {
                     match key_static {
@@ -402,6 +454,7 @@ impl CameraSpec {
                         "main_lens.principal_plane_separation" => {
                             m.principal_plane_separation = value
                         }
+                        "main_lens.exit_pupil_position" => m.exit_pupil_position = Some(value),
                         _ => m.position = value,
                     }
                 }
@@ -418,8 +471,9 @@ impl CameraSpec {
     /// `mla.pitch ≥ sensor.pixel_pitch` (every lens covers a pixel centre);
     /// the main lens in front of the MLA (`main_lens.position > 0`, so neither
     /// the MLA nor the sensor is at the main lens); at least one pixel behind
-    /// a micro-lens; and, for the Q_W-centred afocal ECA, an integer number of
-    /// pixels per micro-lens pitch (within [`tol::PITCH_RATIO`]).
+    /// a micro-lens. A Q_W-centred afocal camera with a non-integer number of
+    /// pixels per micro-lens is accepted: it has no exact ECA, which
+    /// [`crate::Eca::existence`] reports (the P_W-centred cameras are built).
     pub fn validate(&self) -> Result<Camera, SpecError> {
         let pixel_pitch = length("sensor.pixel_pitch", self.sensor.pixel_pitch)?;
         let pixels = count("sensor.pixels", self.sensor.pixels)?;
@@ -445,11 +499,16 @@ impl CameraSpec {
                                   (the MLA is at z = 0 and the sensor behind it)",
                     }
                 })?;
+                let exit_pupil_position = match m.exit_pupil_position {
+                    Some(z) => Some(signed_length("main_lens.exit_pupil_position", z)?),
+                    None => None,
+                };
                 Some(MainLens {
                     focal_length,
                     diameter,
                     principal_plane_separation: separation,
                     position,
+                    exit_pupil_position,
                 })
             }
         };
@@ -463,6 +522,48 @@ impl CameraSpec {
                 ),
             });
         }
+        let y = match (self.sensor.pixels_y, self.mla.lenses_y) {
+            (None, None) => {
+                for (k, v) in [
+                    ("sensor.pixel_pitch_y", self.sensor.pixel_pitch_y),
+                    ("mla.pitch_y", self.mla.pitch_y),
+                ] {
+                    if let Some(v) = v {
+                        return Err(SpecError::Inconsistent {
+                            parameter: k,
+                            value: v,
+                            reason: "a y extent needs both sensor.pixels_y and mla.lenses_y"
+                                .into(),
+                        });
+                    }
+                }
+                None
+            }
+            (Some(py), Some(ly)) => Some(YSection {
+                pixel_pitch: length(
+                    "sensor.pixel_pitch_y",
+                    self.sensor.pixel_pitch_y.unwrap_or(pixel_pitch),
+                )?,
+                pixels: count("sensor.pixels_y", py)?,
+                pitch: length("mla.pitch_y", self.mla.pitch_y.unwrap_or(pitch))?,
+                lenses: count("mla.lenses_y", ly)?,
+                shift: signed_length("mla.shift_y", self.mla.shift_y)?,
+            }),
+            (Some(py), None) => {
+                return Err(SpecError::Inconsistent {
+                    parameter: "sensor.pixels_y",
+                    value: py as f64,
+                    reason: "a two-dimensional sensor needs mla.lenses_y too".into(),
+                });
+            }
+            (None, Some(ly)) => {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.lenses_y",
+                    value: ly as f64,
+                    reason: "a two-dimensional lens array needs sensor.pixels_y too".into(),
+                });
+            }
+        };
         let camera = Camera {
             pixel_pitch,
             pixels,
@@ -473,7 +574,30 @@ impl CameraSpec {
             shift,
             main,
             afocal_centre: self.eca.afocal_centre,
+            y,
+            pairing: self.eca.pairing,
+            vignetting: self.eca.vignetting,
         };
+        if let Some(ys) = camera.y_camera() {
+            if ys.paired_lens_range().is_none() {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.shift_y",
+                    value: ys.shift,
+                    reason: "no pixel centre lies behind any micro-lens along y".into(),
+                });
+            }
+            if ys.pitch < ys.pixel_pitch {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.pitch_y",
+                    value: ys.pitch,
+                    reason: "a micro-lens must be at least one pixel wide along y".into(),
+                });
+            }
+        }
+        if camera.pairing != crate::design::Pairing::StraightBehind || camera.vignetting {
+            // The general path must accept it too (a pupil for the rule).
+            crate::design::DesignSpec::from_camera(self).validate()?;
+        }
         if camera.paired_lens_range().is_none() {
             return Err(SpecError::Inconsistent {
                 parameter: "mla.shift",
@@ -482,21 +606,6 @@ impl CameraSpec {
                          overlap the sensor"
                     .into(),
             });
-        }
-        if camera.is_afocal() && camera.afocal_centre == AfocalCentre::Qw {
-            let ratio = pitch / pixel_pitch;
-            let m = (ratio + 0.5) as u64 as f64;
-            if (ratio - m).abs() > tol::PITCH_RATIO * m {
-                return Err(SpecError::Inconsistent {
-                    parameter: "mla.pitch",
-                    value: pitch,
-                    reason: alloc::format!(
-                        "the Q_W-centred afocal ECA needs an integer number of pixels per \
-                         micro-lens, but mla.pitch / sensor.pixel_pitch = {ratio}; \
-                         use eca.afocal_centre = \"pw\" or an integer ratio"
-                    ),
-                });
-            }
         }
         for key in &self.assumed {
             if !NUMERIC_KEYS.contains(&key.as_str()) {
@@ -525,6 +634,8 @@ pub struct MainLens {
     pub principal_plane_separation: f64,
     /// `H_z` (mm).
     pub position: f64,
+    /// z of the exit pupil (mm), when given.
+    pub exit_pupil_position: Option<f64>,
 }
 
 impl MainLens {
@@ -555,6 +666,19 @@ pub struct Camera {
     shift: f64,
     main: Option<MainLens>,
     afocal_centre: AfocalCentre,
+    y: Option<YSection>,
+    pairing: crate::design::Pairing,
+    vignetting: bool,
+}
+
+/// The y extent of a two-dimensional micro-lens camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct YSection {
+    pixel_pitch: f64,
+    pixels: u32,
+    pitch: f64,
+    lenses: u32,
+    shift: f64,
 }
 
 impl Camera {
@@ -602,6 +726,45 @@ impl Camera {
     #[inline]
     pub fn afocal_centre(&self) -> AfocalCentre {
         self.afocal_centre
+    }
+
+    /// The pairing rule asked for (the [`crate::Eca`] itself always uses
+    /// the paper's straight-behind rule; see [`Camera::needs_general_path`]).
+    #[inline]
+    pub fn pairing(&self) -> crate::design::Pairing {
+        self.pairing
+    }
+    /// Whether vignetting was asked for.
+    #[inline]
+    pub fn vignetting(&self) -> bool {
+        self.vignetting
+    }
+    /// Whether the options ask for more than the paper's model (another
+    /// pairing rule or vignetting): the ECA must then come from the general
+    /// path, [`crate::design::DesignEca`] of
+    /// [`crate::design::DesignSpec::from_camera`].
+    #[inline]
+    pub fn needs_general_path(&self) -> bool {
+        self.pairing != crate::design::Pairing::StraightBehind || self.vignetting
+    }
+    /// Whether the camera declares a y extent (a two-dimensional grid).
+    #[inline]
+    pub fn is_two_dimensional(&self) -> bool {
+        self.y.is_some()
+    }
+    /// The y section as a camera of its own (same optics, the y pixel and
+    /// lens grids), or `None` for a one-dimensional camera. Its ECA gives the
+    /// vertical coordinates of the two-dimensional grid.
+    pub fn y_camera(&self) -> Option<Camera> {
+        let y = self.y?;
+        let mut c = self.clone();
+        c.pixel_pitch = y.pixel_pitch;
+        c.pixels = y.pixels;
+        c.pitch = y.pitch;
+        c.lenses = y.lenses;
+        c.shift = y.shift;
+        c.y = None;
+        Some(c)
     }
 
     /// Whether the camera is afocal: `b == f_p` exactly (the exact weight
@@ -664,6 +827,8 @@ impl Camera {
             sensor: SensorSpec {
                 pixel_pitch: self.pixel_pitch,
                 pixels: self.pixels as i64,
+                pixel_pitch_y: self.y.map(|y| y.pixel_pitch),
+                pixels_y: self.y.map(|y| y.pixels as i64),
             },
             mla: MlaSpec {
                 pitch: self.pitch,
@@ -671,15 +836,21 @@ impl Camera {
                 lenses: self.lenses as i64,
                 sensor_distance: self.b,
                 shift: self.shift,
+                pitch_y: self.y.map(|y| y.pitch),
+                lenses_y: self.y.map(|y| y.lenses as i64),
+                shift_y: self.y.map_or(0.0, |y| y.shift),
             },
             main_lens: self.main.map(|m| MainLensSpec {
                 focal_length: m.focal_length,
                 diameter: m.diameter,
                 principal_plane_separation: m.principal_plane_separation,
                 position: m.position,
+                exit_pupil_position: m.exit_pupil_position,
             }),
             eca: EcaSpec {
                 afocal_centre: self.afocal_centre,
+                pairing: self.pairing,
+                vignetting: self.vignetting,
             },
         }
     }

@@ -36,7 +36,7 @@ fn plane_of(p: HPoint) -> PlaneZ {
 }
 
 #[inline]
-fn position(p: HPoint) -> Position {
+pub(crate) fn position(p: HPoint) -> Position {
     match p.to_cartesian() {
         Some((x, z)) => Position::Finite { x, z },
         None => Position::AtInfinity { slope: on_plane(p) },
@@ -46,7 +46,7 @@ fn position(p: HPoint) -> Position {
 /// Slope `dx/dz` of the line through two homogeneous points (either may be
 /// at infinity): the direction is `c.w · s.xz - s.w · c.xz`.
 #[inline]
-fn line_slope(c: HPoint, s: HPoint) -> f64 {
+pub(crate) fn line_slope(c: HPoint, s: HPoint) -> f64 {
     let dx = c.w * s.x - s.w * c.x;
     let dz = c.w * s.z - s.w * c.z;
     if dz == 0.0 {
@@ -163,7 +163,7 @@ pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
     }
 }
 
-fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthOfField {
+pub(crate) fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthOfField {
     let a = aperture.abs_();
     let p = pixel.abs_();
     depth_of_field(DofInput {

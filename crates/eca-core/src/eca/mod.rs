@@ -98,14 +98,27 @@ pub struct SensorSide {
     pub(crate) kind: EcaKind,
     pub(crate) lens_range: (u32, u32),
     pub(crate) afocal: Option<Arc<AfocalGrid>>,
+    /// Pixels per lens of a Q_W-centred afocal camera that has no exact
+    /// ECA (a non-integer ratio): the P_W-centred cameras are built instead.
+    pub(crate) no_qw: Option<f64>,
 }
 
 impl SensorSide {
     /// Pairs pixels with lenses and groups the elements into cameras.
     pub fn new(camera: &Camera) -> SensorSide {
+        let ratio = camera.mla_pitch() / camera.pixel_pitch();
+        let integral = {
+            let m = (ratio + 0.5) as u64 as f64;
+            (ratio - m).abs() <= crate::numeric::tol::PITCH_RATIO * m
+        };
+        let mut no_qw = None;
         let kind = if camera.is_afocal() {
             match camera.afocal_centre() {
-                AfocalCentre::Qw => EcaKind::AfocalQw,
+                AfocalCentre::Qw if integral => EcaKind::AfocalQw,
+                AfocalCentre::Qw => {
+                    no_qw = Some(ratio);
+                    EcaKind::AfocalPw
+                }
                 AfocalCentre::Pw => EcaKind::AfocalPw,
             }
         } else {
@@ -119,6 +132,7 @@ impl SensorSide {
             kind,
             lens_range,
             afocal,
+            no_qw,
         }
     }
 
@@ -349,8 +363,51 @@ impl Eca {
             kind: self.sensor.kind,
             lens_range: self.sensor.lens_range,
             afocal: self.sensor.afocal.clone(),
+            no_qw: self.sensor.no_qw,
         };
         Ok(Eca::from_sensor_side(sensor))
+    }
+
+    /// Whether an exact ECA exists (paper Sec. VII-A). A Q_W-centred afocal
+    /// camera with a non-integer number of pixels per micro-lens has none:
+    /// the pixels at one offset behind different lenses image to different
+    /// apertures on Q_W. Its P_W-centred cameras (exact, one per micro-lens)
+    /// are built instead and this says so.
+    ///
+    /// ```
+    /// let mut spec = eca_core::CameraSpec::table_i_afocal();
+    /// spec.mla.pitch = 0.1377; // 15.3 pixels per lens
+    /// let eca = eca_core::Eca::new(&spec.validate()?);
+    /// assert!(!eca.existence().exact);
+    /// assert_eq!(eca.kind(), eca_core::EcaKind::AfocalPw);
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn existence(&self) -> crate::design::Existence {
+        let c = &self.sensor.camera;
+        let paired: u64 = (self.sensor.lens_range.0..=self.sensor.lens_range.1)
+            .filter_map(|t| pairing::pixel_range_of_lens(c, t))
+            .map(|(a, b)| (b - a + 1) as u64)
+            .sum();
+        let unpaired_pixels = (c.pixels() as u64).saturating_sub(paired) as u32;
+        match self.sensor.no_qw {
+            None => crate::design::Existence {
+                exact: true,
+                conflicting_pixels: 0,
+                unpaired_pixels,
+                reason: alloc::string::String::new(),
+            },
+            Some(ratio) => crate::design::Existence {
+                exact: false,
+                conflicting_pixels: 0,
+                unpaired_pixels,
+                reason: alloc::format!(
+                    "no exact Q_W-centred ECA: mla.pitch / sensor.pixel_pitch = {ratio} pixels \
+                     per micro-lens is not an integer, so pixels at one offset behind \
+                     different micro-lenses do not share an aperture on Q_W; the P_W-centred \
+                     cameras (one per micro-lens, exact) are reported instead"
+                ),
+            },
+        }
     }
 
     /// The camera description.

@@ -1,0 +1,997 @@
+//! The general camera description ([`DesignSpec`], config sections
+//! `[sensor]`, `[[relay]]`, `[dmu]`, `[[main]]`, `[eca]`) and its validation
+//! into an always-valid [`Design`].
+//!
+//! Coordinates follow DESIGN.md §2: the DMU plane is `z = 0`, the sensor at
+//! `z = -sensor.distance`, relay optics between them, main optics at
+//! `z ≥ 0`, object space beyond.
+
+use alloc::string::String;
+use alloc::vec::Vec;
+
+use crate::optics::Lens;
+use crate::spec::{CameraSpec, MAX_COUNT, MAX_LENGTH, MIN_LENGTH, SpecError, closest_key};
+
+/// How pixels are paired with DMU elements (DESIGN.md §3 "Pairing").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum Pairing {
+    /// The paper's rule: the pixel (as imaged by the relay, unfolded by the
+    /// element's mirrors) projected along z onto the DMU plane lies in the
+    /// element's cell `[c - p/2, c + p/2)`.
+    #[default]
+    StraightBehind,
+    /// By micro-image centres: the pixel belongs to the element whose
+    /// micro-image centre (the projection of the pupil centre through the
+    /// element centre) is nearest, i.e. the chief ray from the pixel through
+    /// the pupil centre crosses the DMU plane in the element's cell.
+    MicroImageCentre,
+    /// The paper's KaleidoCamera rule (Sec. IV-C): the pixel pairs with every
+    /// element whose chief ray (pixel → element centre) passes through the
+    /// pupil aperture. A pixel may get none (under-filled micro-images) or
+    /// several (over-filled: no exact ECA; the ray nearest the pupil centre
+    /// is kept).
+    PupilProjection,
+    /// Time-multiplexed (programmable aperture): every pixel pairs with every
+    /// element, one exposure per element.
+    All,
+}
+
+impl Pairing {
+    /// The config name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Pairing::StraightBehind => "straight-behind",
+            Pairing::MicroImageCentre => "micro-image-centre",
+            Pairing::PupilProjection => "pupil-projection",
+            Pairing::All => "all",
+        }
+    }
+}
+
+/// What the directional multiplexing unit is made of.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum DmuKind {
+    /// A regular array of lenses (`pitch`, `count`, `focal_length`,
+    /// optional `aperture` ≤ pitch, `shift`).
+    #[default]
+    LensArray,
+    /// A regular array of pinholes or open cells (`pitch`, `count`,
+    /// `aperture` ≤ pitch, `shift`); no refraction.
+    PinholeArray,
+    /// Explicit apertures (an aperture mask, e.g. a programmable aperture):
+    /// `centres` (ascending) and one `aperture` width; no refraction.
+    Apertures,
+    /// A pickup lens (`focal_length`, `aperture`, offset `shift`) at the
+    /// entrance of a mirror light pipe of width `pitch`: the mirrors make
+    /// `count` (odd) virtual copies of the lens and of everything behind it,
+    /// at `k·pitch`, mirrored for odd `k` (paper Fig. 3d).
+    LightPipe,
+}
+
+impl DmuKind {
+    /// The config name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DmuKind::LensArray => "lens-array",
+            DmuKind::PinholeArray => "pinhole-array",
+            DmuKind::Apertures => "apertures",
+            DmuKind::LightPipe => "light-pipe",
+        }
+    }
+}
+
+/// The sensor (`[sensor]`).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DesignSensorSpec {
+    /// Pixel pitch along x (mm).
+    pub pixel_pitch: f64,
+    /// Pixels along x.
+    pub pixels: i64,
+    /// Distance from the sensor to the DMU plane (mm): the sensor is at
+    /// `z = -distance`.
+    pub distance: f64,
+    /// Pixel pitch along y (mm), for a two-dimensional sensor.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pixel_pitch_y: Option<f64>,
+    /// Pixels along y, for a two-dimensional sensor.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pixels_y: Option<i64>,
+}
+
+/// One lens of the relay or the main optics (`[[relay]]`, `[[main]]`).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct OpticSpec {
+    /// A label for drawings and reports (e.g. "field lens").
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub name: String,
+    /// Focal length (mm), nonzero; negative for a diverging lens.
+    pub focal_length: f64,
+    /// z of the sensor-side principal plane (mm).
+    pub position: f64,
+    /// Signed distance to the object-side principal plane (mm); 0 for a thin
+    /// lens.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub principal_plane_separation: f64,
+    /// Clear aperture (mm); absent = unlimited (no vignetting by this lens).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub diameter: Option<f64>,
+}
+
+/// The directional multiplexing unit (`[dmu]`), at `z = 0`.
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DmuSpec {
+    /// What the DMU is made of.
+    pub kind: DmuKind,
+    /// Element spacing (mm); the light pipe's width.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pitch: Option<f64>,
+    /// Number of elements; the light pipe's number of copies (odd).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub count: Option<i64>,
+    /// Aperture width of each element (mm); default the pitch.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub aperture: Option<f64>,
+    /// Focal length of each lens (mm): lens arrays and the pickup lens.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub focal_length: Option<f64>,
+    /// Transversal shift of the array (mm); the pickup lens' offset in the
+    /// pipe.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub shift: f64,
+    /// Aperture centres (mm, ascending) of an `apertures` DMU.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub centres: Vec<f64>,
+    /// Element spacing along y (default: `pitch`).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pitch_y: Option<f64>,
+    /// Number of elements along y (two-dimensional arrays).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub count_y: Option<i64>,
+    /// Shift along y (mm).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub shift_y: f64,
+    /// Aperture centres along y of an `apertures` DMU (default: `centres`).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub centres_y: Vec<f64>,
+}
+
+/// ECA construction options of a design (`[eca]`).
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DesignEcaSpec {
+    /// The pairing rule.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pairing: Pairing,
+    /// Crop each two-aperture element by the stops (lens diameters and the
+    /// pupil) and drop elements that no ray gets through.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub vignetting: bool,
+    /// z of the pupil centre used by the pupil-aware rules and the f-number
+    /// check, in the space between the DMU and the main optics (an exit
+    /// pupil). Default: the first main optic's principal plane, else the last
+    /// relay optic's.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pupil_position: Option<f64>,
+    /// Pupil diameter (mm). Default: that optic's diameter.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub pupil_diameter: Option<f64>,
+}
+
+/// A general light-field camera description (paper Sec. IV-A, Figs. 3–4):
+/// sensor, optional relay optics, a DMU, optional main optics.
+///
+/// ```
+/// use eca_core::design::{DesignSpec, DesignEca};
+/// let spec = DesignSpec::from_camera(&eca_core::CameraSpec::table_i_focused());
+/// let eca = DesignEca::new(&spec.validate()?);
+/// assert_eq!(eca.cameras().len(), 273);
+/// # Ok::<(), eca_core::SpecError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DesignSpec {
+    /// Short identifier (preset name).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub name: String,
+    /// One-line description.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub description: String,
+    /// Where the values come from.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub source: String,
+    /// Keys whose values are assumed, not published.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub assumed: Vec<String>,
+    /// The sensor.
+    pub sensor: DesignSensorSpec,
+    /// Relay optics between the sensor and the DMU, in z order.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub relay: Vec<OpticSpec>,
+    /// The directional multiplexing unit.
+    pub dmu: DmuSpec,
+    /// Main optics after the DMU, in z order.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub main: Vec<OpticSpec>,
+    /// Construction options.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub eca: DesignEcaSpec,
+}
+
+/// A validated optic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Optic {
+    /// Its imaging matrix parameters.
+    pub lens: Lens,
+    /// Clear aperture, if limited.
+    pub diameter: Option<f64>,
+}
+
+/// A validated DMU element, in unfolded coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DmuElement {
+    /// Centre x on the DMU plane (mm).
+    pub centre: f64,
+    /// Aperture width (mm).
+    pub aperture: f64,
+    /// Pairing cell width (mm): the pitch of regular arrays, the aperture of
+    /// explicit ones.
+    pub cell: f64,
+    /// Focal length, `None` for a pinhole or an open aperture.
+    pub focal_length: Option<f64>,
+    /// Mirror map applied to everything behind the element (sensor side):
+    /// `x ↦ offset + sign·x` (`sign = ±1`); identity `(1, 0)` without
+    /// mirrors.
+    pub mirror: (f64, f64),
+    /// Copy number of a light pipe (0 for the real element), the element's
+    /// index otherwise.
+    pub label: i64,
+}
+
+/// Where the pupil of the pupil-aware rules is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pupil {
+    /// z of the pupil centre (mm).
+    pub z: f64,
+    /// Diameter, if known.
+    pub diameter: Option<f64>,
+}
+
+/// One meridional section (x or y) of a validated design.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Section {
+    /// Pixel pitch (mm).
+    pub pixel_pitch: f64,
+    /// Pixel count.
+    pub pixels: u32,
+    /// The DMU elements, ascending by centre.
+    pub elements: Vec<DmuElement>,
+}
+
+/// A validated general design. Only [`DesignSpec::validate`] makes one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    pub(crate) name: String,
+    pub(crate) sensor_z: f64,
+    pub(crate) x: Section,
+    pub(crate) y: Option<Section>,
+    pub(crate) relay: Vec<Optic>,
+    pub(crate) main: Vec<Optic>,
+    pub(crate) kind: DmuKind,
+    pub(crate) pairing: Pairing,
+    pub(crate) vignetting: bool,
+    pub(crate) pupil: Option<Pupil>,
+    pub(crate) regular: Option<(f64, f64)>,
+}
+
+impl Design {
+    /// The preset or config name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// z of the sensor (mm).
+    pub fn sensor_z(&self) -> f64 {
+        self.sensor_z
+    }
+    /// The x section.
+    pub fn x(&self) -> &Section {
+        &self.x
+    }
+    /// The y section, for a two-dimensional design.
+    pub fn y(&self) -> Option<&Section> {
+        self.y.as_ref()
+    }
+    /// The relay optics.
+    pub fn relay(&self) -> &[Optic] {
+        &self.relay
+    }
+    /// The main optics.
+    pub fn main(&self) -> &[Optic] {
+        &self.main
+    }
+    /// The DMU kind.
+    pub fn dmu_kind(&self) -> DmuKind {
+        self.kind
+    }
+    /// The pairing rule.
+    pub fn pairing(&self) -> Pairing {
+        self.pairing
+    }
+    /// Whether vignetting crops the elements.
+    pub fn vignetting(&self) -> bool {
+        self.vignetting
+    }
+    /// The pupil of the pupil-aware rules, if one is defined.
+    pub fn pupil(&self) -> Option<Pupil> {
+        self.pupil
+    }
+    /// z of the object-side principal plane of the last optic (0, the DMU
+    /// plane, without main optics): the reference for real/virtual images.
+    pub fn exit_z(&self) -> f64 {
+        self.main.last().map_or(0.0, |o| o.lens.exit_plane_z())
+    }
+
+    /// The y section as a one-dimensional design (same optics), for the
+    /// vertical cameras of a two-dimensional grid.
+    pub fn y_design(&self) -> Option<Design> {
+        let y = self.y.clone()?;
+        let mut d = self.clone();
+        d.x = y;
+        d.y = None;
+        d.regular = d.regular.map(|_| {
+            let e = &d.x.elements;
+            let pitch = if e.len() > 1 {
+                e[1].centre - e[0].centre
+            } else {
+                e[0].cell
+            };
+            (e[0].centre, pitch)
+        });
+        Some(d)
+    }
+}
+
+const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
+const SIGNED_LENGTH: &str = "a finite signed length in [-1e9, 1e9] mm";
+const FOCAL: &str = "a finite nonzero length with |f| in [1e-12, 1e9] mm";
+const COUNT: &str = "an integer in [1, 1073741824]";
+
+fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+    if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed: LENGTH,
+        })
+    }
+}
+
+fn signed(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+    if value.is_finite() && (-MAX_LENGTH..=MAX_LENGTH).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed: SIGNED_LENGTH,
+        })
+    }
+}
+
+fn focal(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+    if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value.abs_()) {
+        Ok(value)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value,
+            allowed: FOCAL,
+        })
+    }
+}
+
+fn count(parameter: &'static str, value: i64) -> Result<u32, SpecError> {
+    if (1..=MAX_COUNT).contains(&value) {
+        Ok(value as u32)
+    } else {
+        Err(SpecError::OutOfRange {
+            parameter,
+            value: value as f64,
+            allowed: COUNT,
+        })
+    }
+}
+
+fn required<T: Copy>(parameter: &'static str, v: Option<T>, kind: DmuKind) -> Result<T, SpecError> {
+    v.ok_or_else(|| SpecError::Inconsistent {
+        parameter,
+        value: f64::NAN,
+        reason: alloc::format!("a `{}` DMU needs {parameter}", kind.as_str()),
+    })
+}
+
+fn inconsistent(parameter: &'static str, value: f64, reason: String) -> SpecError {
+    SpecError::Inconsistent {
+        parameter,
+        value,
+        reason,
+    }
+}
+
+/// Every scalar key of a design that [`DesignSpec::set`] and
+/// [`DesignSpec::get`] accept; optics are addressed as `relay.N.key` and
+/// `main.N.key` (N from 0).
+pub const DESIGN_KEYS: &[&str] = &[
+    "sensor.pixel_pitch",
+    "sensor.pixels",
+    "sensor.distance",
+    "sensor.pixel_pitch_y",
+    "sensor.pixels_y",
+    "dmu.pitch",
+    "dmu.count",
+    "dmu.aperture",
+    "dmu.focal_length",
+    "dmu.shift",
+    "dmu.pitch_y",
+    "dmu.count_y",
+    "dmu.shift_y",
+    "eca.pupil_position",
+    "eca.pupil_diameter",
+];
+
+const OPTIC_KEYS: &[&str] = &[
+    "focal_length",
+    "position",
+    "principal_plane_separation",
+    "diameter",
+];
+
+impl DesignSpec {
+    /// The general description of a micro-lens camera (DESIGN.md §5): a
+    /// lens-array DMU, no relay, the main lens as the only main optic. With
+    /// `main_lens.exit_pupil_position` the pupil is there, with the main
+    /// lens' diameter; `eca.pairing` and `eca.vignetting` carry over.
+    pub fn from_camera(c: &CameraSpec) -> DesignSpec {
+        let main: Vec<OpticSpec> = c
+            .main_lens
+            .iter()
+            .map(|m| OpticSpec {
+                name: "main lens".into(),
+                focal_length: m.focal_length,
+                position: m.position,
+                principal_plane_separation: m.principal_plane_separation,
+                diameter: Some(m.diameter),
+            })
+            .collect();
+        let (pupil_position, pupil_diameter) = match &c.main_lens {
+            Some(m) => (m.exit_pupil_position, m.exit_pupil_position.map(|_| m.diameter)),
+            None => (None, None),
+        };
+        DesignSpec {
+            name: c.name.clone(),
+            description: c.description.clone(),
+            source: c.source.clone(),
+            assumed: Vec::new(),
+            sensor: DesignSensorSpec {
+                pixel_pitch: c.sensor.pixel_pitch,
+                pixels: c.sensor.pixels,
+                distance: c.mla.sensor_distance,
+                pixel_pitch_y: c.sensor.pixel_pitch_y,
+                pixels_y: c.sensor.pixels_y,
+            },
+            relay: Vec::new(),
+            dmu: DmuSpec {
+                kind: DmuKind::LensArray,
+                pitch: Some(c.mla.pitch),
+                count: Some(c.mla.lenses),
+                aperture: None,
+                focal_length: Some(c.mla.focal_length),
+                shift: c.mla.shift,
+                centres: Vec::new(),
+                pitch_y: c.mla.pitch_y,
+                count_y: c.mla.lenses_y,
+                shift_y: c.mla.shift_y,
+                centres_y: Vec::new(),
+            },
+            main,
+            eca: DesignEcaSpec {
+                pairing: c.eca.pairing,
+                vignetting: c.eca.vignetting,
+                pupil_position,
+                pupil_diameter,
+            },
+        }
+    }
+
+    /// Reads a numeric parameter (see [`DESIGN_KEYS`], `relay.N.key`,
+    /// `main.N.key`); `None` when it is unset.
+    pub fn get(&self, key: &str) -> Result<Option<f64>, SpecError> {
+        if let Some((list, i, k)) = optic_key(key) {
+            let optics = if list == "relay" { &self.relay } else { &self.main };
+            let o = optics.get(i).ok_or_else(|| no_optic(key, list, optics.len()))?;
+            return Ok(match k {
+                "focal_length" => Some(o.focal_length),
+                "position" => Some(o.position),
+                "principal_plane_separation" => Some(o.principal_plane_separation),
+                _ => o.diameter,
+            });
+        }
+        let d = &self.dmu;
+        Ok(match key {
+            "sensor.pixel_pitch" => Some(self.sensor.pixel_pitch),
+            "sensor.pixels" => Some(self.sensor.pixels as f64),
+            "sensor.distance" => Some(self.sensor.distance),
+            "sensor.pixel_pitch_y" => self.sensor.pixel_pitch_y,
+            "sensor.pixels_y" => self.sensor.pixels_y.map(|v| v as f64),
+            "dmu.pitch" => d.pitch,
+            "dmu.count" => d.count.map(|v| v as f64),
+            "dmu.aperture" => d.aperture,
+            "dmu.focal_length" => d.focal_length,
+            "dmu.shift" => Some(d.shift),
+            "dmu.pitch_y" => d.pitch_y,
+            "dmu.count_y" => d.count_y.map(|v| v as f64),
+            "dmu.shift_y" => Some(d.shift_y),
+            "eca.pupil_position" => self.eca.pupil_position,
+            "eca.pupil_diameter" => self.eca.pupil_diameter,
+            _ => return Err(unknown_design_key(key)),
+        })
+    }
+
+    /// Sets a numeric parameter (see [`DesignSpec::get`]). Not validated
+    /// here; call [`DesignSpec::validate`].
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), SpecError> {
+        let as_count = |parameter: &'static str| -> Result<i64, SpecError> {
+            if value.is_finite() && value == (value as i64) as f64 {
+                Ok(value as i64)
+            } else {
+                Err(SpecError::OutOfRange {
+                    parameter,
+                    value,
+                    allowed: COUNT,
+                })
+            }
+        };
+        if let Some((list, i, k)) = optic_key(key) {
+            let optics = if list == "relay" {
+                &mut self.relay
+            } else {
+                &mut self.main
+            };
+            let n = optics.len();
+            let o = optics.get_mut(i).ok_or_else(|| no_optic(key, list, n))?;
+            match k {
+                "focal_length" => o.focal_length = value,
+                "position" => o.position = value,
+                "principal_plane_separation" => o.principal_plane_separation = value,
+                _ => o.diameter = Some(value),
+            }
+            return Ok(());
+        }
+        let d = &mut self.dmu;
+        match key {
+            "sensor.pixel_pitch" => self.sensor.pixel_pitch = value,
+            "sensor.pixels" => self.sensor.pixels = as_count("sensor.pixels")?,
+            "sensor.distance" => self.sensor.distance = value,
+            "sensor.pixel_pitch_y" => self.sensor.pixel_pitch_y = Some(value),
+            "sensor.pixels_y" => self.sensor.pixels_y = Some(as_count("sensor.pixels_y")?),
+            "dmu.pitch" => d.pitch = Some(value),
+            "dmu.count" => d.count = Some(as_count("dmu.count")?),
+            "dmu.aperture" => d.aperture = Some(value),
+            "dmu.focal_length" => d.focal_length = Some(value),
+            "dmu.shift" => d.shift = value,
+            "dmu.pitch_y" => d.pitch_y = Some(value),
+            "dmu.count_y" => d.count_y = Some(as_count("dmu.count_y")?),
+            "dmu.shift_y" => d.shift_y = value,
+            "eca.pupil_position" => self.eca.pupil_position = Some(value),
+            "eca.pupil_diameter" => self.eca.pupil_diameter = Some(value),
+            _ => return Err(unknown_design_key(key)),
+        }
+        Ok(())
+    }
+
+    /// Checks every value and combination and returns the always-valid
+    /// [`Design`].
+    ///
+    /// Rules: lengths finite in `[1e-12, 1e9]` mm, positions and shifts in
+    /// `[-1e9, 1e9]` mm, focal lengths nonzero; relay optics strictly
+    /// between the sensor and the DMU plane and main optics at `z ≥ 0`, each
+    /// in z order without overlapping; DMU keys as its kind needs them
+    /// (apertures no wider than the pitch, ascending centres, an odd number
+    /// of light-pipe copies, a pickup lens inside the pipe); a y extent only
+    /// with both `sensor.pixels_y` and a y count; a pupil wherever the pairing
+    /// rule needs one.
+    pub fn validate(&self) -> Result<Design, SpecError> {
+        let s = &self.sensor;
+        let pixel_pitch = length("sensor.pixel_pitch", s.pixel_pitch)?;
+        let pixels = count("sensor.pixels", s.pixels)?;
+        let distance = length("sensor.distance", s.distance)?;
+        let sensor_z = -distance;
+        let relay = optics(&self.relay, "relay", sensor_z, false)?;
+        let main = optics(&self.main, "main", 0.0, true)?;
+        if let Some(last) = relay.last() {
+            if last.lens.exit_plane_z() > 0.0 {
+                return Err(inconsistent(
+                    "relay.position",
+                    last.lens.exit_plane_z(),
+                    "relay optics must lie between the sensor and the DMU plane (z <= 0)".into(),
+                ));
+            }
+        }
+        let d = &self.dmu;
+        let kind = d.kind;
+        let x_elements = elements(d, kind, Axis::X)?;
+        let regular = match kind {
+            DmuKind::LensArray | DmuKind::PinholeArray => {
+                Some((x_elements[0].centre, d.pitch.unwrap_or(1.0)))
+            }
+            _ => None,
+        };
+        let x = Section {
+            pixel_pitch,
+            pixels,
+            elements: x_elements,
+        };
+        let y = match (s.pixels_y, d.count_y.or(if d.centres_y.is_empty() {
+            None
+        } else {
+            Some(d.centres_y.len() as i64)
+        })) {
+            (None, None) => {
+                if s.pixel_pitch_y.is_some() {
+                    return Err(inconsistent(
+                        "sensor.pixel_pitch_y",
+                        s.pixel_pitch_y.unwrap_or(0.0),
+                        "a y pitch needs sensor.pixels_y too".into(),
+                    ));
+                }
+                None
+            }
+            (Some(py), Some(_)) => Some(Section {
+                pixel_pitch: length(
+                    "sensor.pixel_pitch_y",
+                    s.pixel_pitch_y.unwrap_or(pixel_pitch),
+                )?,
+                pixels: count("sensor.pixels_y", py)?,
+                elements: elements(d, kind, Axis::Y)?,
+            }),
+            (Some(py), None) => {
+                return Err(inconsistent(
+                    "sensor.pixels_y",
+                    py as f64,
+                    alloc::format!(
+                        "a two-dimensional sensor needs a two-dimensional DMU ({})",
+                        if kind == DmuKind::Apertures {
+                            "dmu.centres_y"
+                        } else {
+                            "dmu.count_y"
+                        }
+                    ),
+                ));
+            }
+            (None, Some(n)) => {
+                return Err(inconsistent(
+                    "dmu.count_y",
+                    n as f64,
+                    "a two-dimensional DMU needs sensor.pixels_y".into(),
+                ));
+            }
+        };
+        let pupil = match (self.eca.pupil_position, main.first(), relay.last()) {
+            (Some(z), ..) => Some(Pupil {
+                z: signed("eca.pupil_position", z)?,
+                diameter: match self.eca.pupil_diameter {
+                    Some(v) => Some(length("eca.pupil_diameter", v)?),
+                    None => main.first().and_then(|o| o.diameter),
+                },
+            }),
+            (None, Some(o), _) | (None, None, Some(o)) => Some(Pupil {
+                z: o.lens.principal_plane_z,
+                diameter: match self.eca.pupil_diameter {
+                    Some(v) => Some(length("eca.pupil_diameter", v)?),
+                    None => o.diameter,
+                },
+            }),
+            (None, None, None) => None,
+        };
+        let pairing = self.eca.pairing;
+        match pairing {
+            Pairing::MicroImageCentre if pupil.is_none() => {
+                return Err(inconsistent(
+                    "eca.pairing",
+                    f64::NAN,
+                    "\"micro-image-centre\" needs a pupil: set eca.pupil_position (or \
+                     main_lens.exit_pupil_position), or add main or relay optics"
+                        .into(),
+                ));
+            }
+            Pairing::PupilProjection if pupil.and_then(|p| p.diameter).is_none() => {
+                return Err(inconsistent(
+                    "eca.pairing",
+                    f64::NAN,
+                    "\"pupil-projection\" needs a pupil with a diameter: set \
+                     eca.pupil_position and eca.pupil_diameter, or give the first main \
+                     optic a diameter"
+                        .into(),
+                ));
+            }
+            _ => {}
+        }
+        if let Some(p) = pupil {
+            if p.z == 0.0 && pairing == Pairing::MicroImageCentre {
+                return Err(inconsistent(
+                    "eca.pupil_position",
+                    0.0,
+                    "the pupil of the micro-image-centre rule must not lie on the DMU plane"
+                        .into(),
+                ));
+            }
+        }
+        for key in &self.assumed {
+            if !is_design_key(key) && !is_descriptive_key(key) {
+                return Err(unknown_design_key(key));
+            }
+        }
+        Ok(Design {
+            name: self.name.clone(),
+            sensor_z,
+            x,
+            y,
+            relay,
+            main,
+            kind,
+            pairing,
+            vignetting: self.eca.vignetting,
+            pupil,
+            regular,
+        })
+    }
+}
+
+/// Keys an `assumed` list may name besides the numeric ones (choices and
+/// whole sections).
+fn is_descriptive_key(key: &str) -> bool {
+    matches!(key, "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing")
+        || key.starts_with("relay.")
+        || key.starts_with("main.")
+}
+
+fn is_design_key(key: &str) -> bool {
+    DESIGN_KEYS.contains(&key) || optic_key(key).is_some()
+}
+
+fn optic_key(key: &str) -> Option<(&str, usize, &str)> {
+    let mut parts = key.splitn(3, '.');
+    let list = parts.next()?;
+    if list != "relay" && list != "main" {
+        return None;
+    }
+    let i: usize = parts.next()?.parse().ok()?;
+    let k = parts.next()?;
+    OPTIC_KEYS.contains(&k).then_some((list, i, k))
+}
+
+fn no_optic(key: &str, list: &str, n: usize) -> SpecError {
+    SpecError::UnknownKey {
+        key: alloc::format!("{key} (there are {n} {list} optics, numbered from 0)"),
+        suggestion: None,
+    }
+}
+
+fn unknown_design_key(key: &str) -> SpecError {
+    SpecError::UnknownKey {
+        key: key.into(),
+        suggestion: closest_key(key, DESIGN_KEYS),
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Axis {
+    X,
+    Y,
+}
+
+fn optics(
+    list: &[OpticSpec],
+    section: &'static str,
+    after: f64,
+    inclusive: bool,
+) -> Result<Vec<Optic>, SpecError> {
+    let (pf, pp, ps, pd) = if section == "relay" {
+        (
+            "relay.focal_length",
+            "relay.position",
+            "relay.principal_plane_separation",
+            "relay.diameter",
+        )
+    } else {
+        (
+            "main.focal_length",
+            "main.position",
+            "main.principal_plane_separation",
+            "main.diameter",
+        )
+    };
+    let mut out = Vec::with_capacity(list.len());
+    let mut prev = after;
+    for (i, o) in list.iter().enumerate() {
+        let f = focal(pf, o.focal_length)?;
+        let z = signed(pp, o.position)?;
+        let sep = signed(ps, o.principal_plane_separation)?;
+        let diameter = match o.diameter {
+            Some(v) => Some(length(pd, v)?),
+            None => None,
+        };
+        let ok = if i == 0 && inclusive { z >= prev } else { z > prev };
+        if !ok || z + sep < z.min(prev) {
+            return Err(inconsistent(
+                pp,
+                z,
+                alloc::format!(
+                    "{section} optic {i} must come after z = {prev} (optics in z order, \
+                     {})",
+                    if section == "relay" {
+                        "strictly between the sensor and the DMU"
+                    } else {
+                        "at or after the DMU plane z = 0"
+                    }
+                ),
+            ));
+        }
+        prev = z + sep.max(0.0);
+        out.push(Optic {
+            lens: Lens::thick(f, z, sep),
+            diameter,
+        });
+    }
+    Ok(out)
+}
+
+fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, SpecError> {
+    let y = axis == Axis::Y;
+    let (k_pitch, k_count, k_shift) = if y {
+        ("dmu.pitch_y", "dmu.count_y", "dmu.shift_y")
+    } else {
+        ("dmu.pitch", "dmu.count", "dmu.shift")
+    };
+    let shift = signed(k_shift, if y { d.shift_y } else { d.shift })?;
+    let focal_length = match (kind, d.focal_length) {
+        (DmuKind::LensArray | DmuKind::LightPipe, f) => {
+            Some(focal("dmu.focal_length", required("dmu.focal_length", f, kind)?)?)
+        }
+        (_, Some(f)) => {
+            return Err(inconsistent(
+                "dmu.focal_length",
+                f,
+                alloc::format!(
+                    "a `{}` DMU does not refract; remove dmu.focal_length or use kind = \
+                     \"lens-array\"",
+                    kind.as_str()
+                ),
+            ));
+        }
+        (_, None) => None,
+    };
+    let mut out = Vec::new();
+    match kind {
+        DmuKind::Apertures => {
+            let centres = if y && !d.centres_y.is_empty() {
+                &d.centres_y
+            } else {
+                &d.centres
+            };
+            let key = if y { "dmu.centres_y" } else { "dmu.centres" };
+            if centres.is_empty() || centres.len() > MAX_COUNT as usize {
+                return Err(inconsistent(
+                    key,
+                    centres.len() as f64,
+                    "an `apertures` DMU needs a non-empty list of aperture centres".into(),
+                ));
+            }
+            let a = length("dmu.aperture", required("dmu.aperture", d.aperture, kind)?)?;
+            for (i, &c) in centres.iter().enumerate() {
+                let c = signed(key, c)?;
+                if i > 0 && c < centres[i - 1] + a {
+                    return Err(inconsistent(
+                        key,
+                        c,
+                        alloc::format!(
+                            "aperture centres must ascend by at least the aperture width \
+                             dmu.aperture = {a} (apertures may not overlap)"
+                        ),
+                    ));
+                }
+                out.push(DmuElement {
+                    centre: c,
+                    aperture: a,
+                    cell: a,
+                    focal_length: None,
+                    mirror: (1.0, 0.0),
+                    label: i as i64,
+                });
+            }
+        }
+        DmuKind::LensArray | DmuKind::PinholeArray | DmuKind::LightPipe => {
+            let pitch_v = if y { d.pitch_y.or(d.pitch) } else { d.pitch };
+            let pitch = length(k_pitch, required(k_pitch, pitch_v, kind)?)?;
+            let n_v = if y { d.count_y } else { d.count };
+            let n = count(k_count, required(k_count, n_v, kind)?)?;
+            let a = match (kind, d.aperture) {
+                (DmuKind::PinholeArray, a) => {
+                    length("dmu.aperture", required("dmu.aperture", a, kind)?)?
+                }
+                (_, Some(a)) => length("dmu.aperture", a)?,
+                (_, None) => pitch,
+            };
+            if a > pitch {
+                return Err(inconsistent(
+                    "dmu.aperture",
+                    a,
+                    alloc::format!("an element's aperture must fit its pitch ({k_pitch} = {pitch})"),
+                ));
+            }
+            if kind == DmuKind::LightPipe {
+                if n % 2 == 0 {
+                    return Err(inconsistent(
+                        k_count,
+                        n as f64,
+                        "a light pipe makes an odd number of copies (the lens and k \
+                         reflections on each side)"
+                            .into(),
+                    ));
+                }
+                if shift.abs_() + 0.5 * a > 0.5 * pitch {
+                    return Err(inconsistent(
+                        k_shift,
+                        shift,
+                        alloc::format!(
+                            "the pickup lens must lie inside the pipe: |shift| + aperture/2 \
+                             <= pitch/2 = {}",
+                            0.5 * pitch
+                        ),
+                    ));
+                }
+                let half = (n / 2) as i64;
+                for k in -half..=half {
+                    let sign = if k.rem_euclid(2) == 0 { 1.0 } else { -1.0 };
+                    let offset = k as f64 * pitch;
+                    out.push(DmuElement {
+                        centre: offset + sign * shift,
+                        aperture: a,
+                        cell: pitch,
+                        focal_length,
+                        mirror: (sign, offset),
+                        label: k,
+                    });
+                }
+            } else {
+                let c = (n as f64 - 1.0) * 0.5;
+                for t in 0..n {
+                    out.push(DmuElement {
+                        centre: pitch.mul_add_(t as f64 - c, shift),
+                        aperture: a,
+                        cell: pitch,
+                        focal_length,
+                        mirror: (1.0, 0.0),
+                        label: t as i64,
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+use crate::float::Float;
