@@ -268,7 +268,10 @@ impl Field {
     /// assert!(p.cameras_seeing >= 2);
     /// # Ok::<(), eca_core::SpecError>(())
     /// ```
-    pub fn from_cameras(cameras: &[crate::properties::VirtualCamera], dof: DepthOfField) -> Option<Field> {
+    pub fn from_cameras(
+        cameras: &[crate::properties::VirtualCamera],
+        dof: DepthOfField,
+    ) -> Option<Field> {
         let first = cameras.first()?;
         let last = cameras.last()?;
         let centre_z = first.centre.plane();
@@ -289,8 +292,16 @@ impl Field {
         let n = cameras.len();
         let steps = (n.max(2) - 1) as f64;
         let c0 = first.centre.on_plane();
-        let dc = if n > 1 { (last.centre.on_plane() - c0) / steps } else { 0.0 };
-        let de = if n > 1 { (last.sensor.min - first.sensor.min) / steps } else { 0.0 };
+        let dc = if n > 1 {
+            (last.centre.on_plane() - c0) / steps
+        } else {
+            0.0
+        };
+        let de = if n > 1 {
+            (last.sensor.min - first.sensor.min) / steps
+        } else {
+            0.0
+        };
         let family = Family {
             c0,
             dc,

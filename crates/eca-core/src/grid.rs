@@ -52,7 +52,9 @@ pub struct GridCamera {
 fn same_plane(a: Position, b: Position) -> bool {
     match (a.plane(), b.plane()) {
         (PlaneZ::Infinity, PlaneZ::Infinity) => true,
-        (PlaneZ::Finite(x), PlaneZ::Finite(y)) => (x - y).abs_() <= 1e-9 * (1.0 + x.abs_().max(y.abs_())),
+        (PlaneZ::Finite(x), PlaneZ::Finite(y)) => {
+            (x - y).abs_() <= 1e-9 * (1.0 + x.abs_().max(y.abs_()))
+        }
         _ => false,
     }
 }
@@ -65,14 +67,16 @@ pub fn grid<'a>(
     ys: &'a [VirtualCamera],
 ) -> impl Iterator<Item = GridCamera> + 'a {
     ys.iter().flat_map(move |cy| {
-        xs.iter().filter(move |cx| same_plane(cx.centre, cy.centre)).map(move |cx| GridCamera {
-            ix: cx.index,
-            iy: cy.index,
-            centre: (cx.centre.on_plane(), cy.centre.on_plane()),
-            centre_z: cx.centre.plane(),
-            view_direction: (cx.view_direction, cy.view_direction),
-            angle_of_view: (cx.angle_of_view, cy.angle_of_view),
-            pixels: (cx.sensor.pixels, cy.sensor.pixels),
-        })
+        xs.iter()
+            .filter(move |cx| same_plane(cx.centre, cy.centre))
+            .map(move |cx| GridCamera {
+                ix: cx.index,
+                iy: cy.index,
+                centre: (cx.centre.on_plane(), cy.centre.on_plane()),
+                centre_z: cx.centre.plane(),
+                view_direction: (cx.view_direction, cy.view_direction),
+                angle_of_view: (cx.angle_of_view, cy.angle_of_view),
+                pixels: (cx.sensor.pixels, cy.sensor.pixels),
+            })
     })
 }

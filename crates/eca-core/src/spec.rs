@@ -20,7 +20,6 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
 
-
 /// Smallest length a description may hold (mm): 1 fm. Below it products of
 /// lengths underflow toward subnormals.
 pub const MIN_LENGTH: f64 = 1e-12;
@@ -54,11 +53,17 @@ pub struct SensorSpec {
     pub pixels: i64,
     /// Pixel pitch along y (mm), for a two-dimensional sensor (default: the
     /// x pitch).
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub pixel_pitch_y: Option<f64>,
     /// Number of pixels along y; with `mla.lenses_y` it makes the camera
     /// two-dimensional (a rectangular grid of virtual cameras).
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub pixels_y: Option<i64>,
 }
 
@@ -80,10 +85,16 @@ pub struct MlaSpec {
     #[cfg_attr(feature = "serde", serde(default))]
     pub shift: f64,
     /// Micro-lens pitch along y (mm; default: the x pitch).
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub pitch_y: Option<f64>,
     /// Number of micro-lenses along y (two-dimensional arrays).
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub lenses_y: Option<i64>,
     /// Shift of the array along y (mm).
     #[cfg_attr(feature = "serde", serde(default))]
@@ -108,7 +119,10 @@ pub struct MainLensSpec {
     pub position: f64,
     /// z of the main lens' exit pupil (mm from the MLA), for the pupil-aware
     /// pairing and the vignetting; default the back principal plane.
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "Option::is_none"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub exit_pupil_position: Option<f64>,
 }
 
@@ -532,8 +546,7 @@ impl CameraSpec {
                         return Err(SpecError::Inconsistent {
                             parameter: k,
                             value: v,
-                            reason: "a y extent needs both sensor.pixels_y and mla.lenses_y"
-                                .into(),
+                            reason: "a y extent needs both sensor.pixels_y and mla.lenses_y".into(),
                         });
                     }
                 }

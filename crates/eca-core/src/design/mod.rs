@@ -37,8 +37,8 @@
 mod spec;
 
 pub use spec::{
-    DESIGN_KEYS, Design, DesignEcaSpec, DesignSensorSpec, DesignSpec, DmuElement, DmuKind,
-    DmuSpec, OpticSpec, Optic, Pairing, Pupil, Section,
+    DESIGN_KEYS, Design, DesignEcaSpec, DesignSensorSpec, DesignSpec, DmuElement, DmuKind, DmuSpec,
+    Optic, OpticSpec, Pairing, Pupil, Section,
 };
 
 use alloc::string::String;
@@ -250,44 +250,60 @@ impl DesignEca {
         }
     }
 
-    /// The f-number matching check (Sec. IV-C) at the central element; `None`
-    /// without a pupil diameter, or when the pupil or the sensor image is
-    /// degenerate.
+    /// The f-number matching check (Sec. IV-C) at the central element: the
+    /// pupil projected through the element centre onto the sensor (its
+    /// micro-image) against the spacing of neighbouring micro-image centres,
+    /// both in the sensor's own coordinates (mirror copies folded back).
+    /// `None` without a pupil diameter, for a pupil that is not on the object
+    /// side of the DMU (`z > 0`), or for a degenerate sensor image.
     pub fn matching(&self) -> Option<Matching> {
         let d = &self.design;
         let pupil = d.pupil?;
         let dia = pupil.diameter?;
+        if pupil.z <= 0.0 {
+            return None;
+        }
         let els = &d.x.elements;
         let mid = els.len() / 2;
-        let e = &els[mid];
-        // Sensor plane in DMU space (after the relay), and the micro-images
-        // there: the pupil projected through element centres.
+        // Sensor plane in DMU space (after the relay); micro-images there.
         let relay: Vec<Transform> = d.relay.iter().map(|o| o.lens.matrix()).collect();
         let s0 = through(&relay, HPoint::from_cartesian(0.0, d.sensor_z));
         let s1 = through(&relay, HPoint::from_cartesian(1.0, d.sensor_z));
         let zs = s0.to_cartesian()?.1;
-        let mag = on_plane(s1) - on_plane(s0);
-        let proj = |px: f64, c: f64| -> Option<f64> {
-            cross_x(
+        let mag = (on_plane(s1) - on_plane(s0)).abs_();
+        // Projection of pupil point `px` through element `e`'s centre onto the
+        // sensor image, folded back into the real sensor's coordinates.
+        let proj = |px: f64, e: &DmuElement| -> Option<f64> {
+            let x = cross_x(
                 HPoint::from_cartesian(px, pupil.z),
-                HPoint::from_cartesian(c, 0.0),
+                HPoint::from_cartesian(e.centre, 0.0),
                 zs,
-            )
+            )?;
+            let (sign, offset) = e.mirror;
+            Some((x - offset) * sign)
         };
-        let w = (proj(0.5 * dia, e.centre)? - proj(-0.5 * dia, e.centre)?).abs_();
+        let e = &els[mid];
+        let w = (proj(0.5 * dia, e)? - proj(-0.5 * dia, e)?).abs_();
         let pitch = if els.len() > 1 {
-            let n = if mid + 1 < els.len() { mid + 1 } else { mid - 1 };
-            (proj(0.0, els[n].centre)? - proj(0.0, e.centre)?).abs_()
+            let n = if mid + 1 < els.len() {
+                mid + 1
+            } else {
+                mid - 1
+            };
+            (proj(0.0, &els[n])? - proj(0.0, e)?).abs_()
         } else {
-            (proj(0.0, e.centre + 0.5 * e.cell)? - proj(0.0, e.centre - 0.5 * e.cell)?).abs_()
+            let mut a = *e;
+            a.centre -= 0.5 * e.cell;
+            let mut b = *e;
+            b.centre += 0.5 * e.cell;
+            (proj(0.0, &b)? - proj(0.0, &a)?).abs_()
         };
         if mag == 0.0 || pitch == 0.0 {
             return None;
         }
-        let m = mag.abs_();
         Some(Matching {
-            micro_image: w / m,
-            micro_image_pitch: pitch / m,
+            micro_image: w / mag,
+            micro_image_pitch: pitch / mag,
             ratio: w / pitch,
         })
     }
@@ -373,9 +389,7 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             // from the crossing point; test it and its neighbours.
             (Some((c0, pitch)), Pairing::StraightBehind | Pairing::MicroImageCentre, false) => {
                 let x = match d.pairing {
-                    Pairing::StraightBehind => {
-                        (p_relay.w != 0.0).then(|| p_relay.x / p_relay.w)
-                    }
+                    Pairing::StraightBehind => (p_relay.w != 0.0).then(|| p_relay.x / p_relay.w),
                     _ => cross_x(
                         p_relay,
                         HPoint::from_cartesian(0.0, d.pupil.map_or(0.0, |p| p.z)),
@@ -418,7 +432,10 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             let (fraction, effective) = if d.vignetting {
                 vignette(d, &relay, &main, e, p_relay)
             } else {
-                (1.0, (e.centre - 0.5 * e.aperture, e.centre + 0.5 * e.aperture))
+                (
+                    1.0,
+                    (e.centre - 0.5 * e.aperture, e.centre + 0.5 * e.aperture),
+                )
             };
             if fraction > 0.0 {
                 any = true;
@@ -526,7 +543,11 @@ fn vignette(
             }
             let z0 = o.lens.exit_plane_z();
             let iv = if ok {
-                pass_interval(cross_x(pts[0], pts[1], z0), cross_x(pts[0], pts[2], z0), 0.5 * r)
+                pass_interval(
+                    cross_x(pts[0], pts[1], z0),
+                    cross_x(pts[0], pts[2], z0),
+                    0.5 * r,
+                )
             } else {
                 None
             };
@@ -545,7 +566,11 @@ fn vignette(
         let at_optic = d.main.iter().any(|o| o.lens.principal_plane_z == z)
             || d.relay.iter().any(|o| o.lens.principal_plane_z == z);
         if !at_optic && z > 0.0 {
-            let iv = pass_interval(cross_x(pts[0], pts[1], z), cross_x(pts[0], pts[2], z), 0.5 * r);
+            let iv = pass_interval(
+                cross_x(pts[0], pts[1], z),
+                cross_x(pts[0], pts[2], z),
+                0.5 * r,
+            );
             clip(iv, &mut t);
         }
     }

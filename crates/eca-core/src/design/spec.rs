@@ -477,7 +477,10 @@ impl DesignSpec {
             })
             .collect();
         let (pupil_position, pupil_diameter) = match &c.main_lens {
-            Some(m) => (m.exit_pupil_position, m.exit_pupil_position.map(|_| m.diameter)),
+            Some(m) => (
+                m.exit_pupil_position,
+                m.exit_pupil_position.map(|_| m.diameter),
+            ),
             None => (None, None),
         };
         DesignSpec {
@@ -520,8 +523,14 @@ impl DesignSpec {
     /// `main.N.key`); `None` when it is unset.
     pub fn get(&self, key: &str) -> Result<Option<f64>, SpecError> {
         if let Some((list, i, k)) = optic_key(key) {
-            let optics = if list == "relay" { &self.relay } else { &self.main };
-            let o = optics.get(i).ok_or_else(|| no_optic(key, list, optics.len()))?;
+            let optics = if list == "relay" {
+                &self.relay
+            } else {
+                &self.main
+            };
+            let o = optics
+                .get(i)
+                .ok_or_else(|| no_optic(key, list, optics.len()))?;
             return Ok(match k {
                 "focal_length" => Some(o.focal_length),
                 "position" => Some(o.position),
@@ -644,11 +653,14 @@ impl DesignSpec {
             pixels,
             elements: x_elements,
         };
-        let y = match (s.pixels_y, d.count_y.or(if d.centres_y.is_empty() {
-            None
-        } else {
-            Some(d.centres_y.len() as i64)
-        })) {
+        let y = match (
+            s.pixels_y,
+            d.count_y.or(if d.centres_y.is_empty() {
+                None
+            } else {
+                Some(d.centres_y.len() as i64)
+            }),
+        ) {
             (None, None) => {
                 if s.pixel_pitch_y.is_some() {
                     return Err(inconsistent(
@@ -734,8 +746,7 @@ impl DesignSpec {
                 return Err(inconsistent(
                     "eca.pupil_position",
                     0.0,
-                    "the pupil of the micro-image-centre rule must not lie on the DMU plane"
-                        .into(),
+                    "the pupil of the micro-image-centre rule must not lie on the DMU plane".into(),
                 ));
             }
         }
@@ -763,8 +774,10 @@ impl DesignSpec {
 /// Keys an `assumed` list may name besides the numeric ones (choices and
 /// whole sections).
 fn is_descriptive_key(key: &str) -> bool {
-    matches!(key, "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing")
-        || key.starts_with("relay.")
+    matches!(
+        key,
+        "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing"
+    ) || key.starts_with("relay.")
         || key.starts_with("main.")
 }
 
@@ -834,7 +847,11 @@ fn optics(
             Some(v) => Some(length(pd, v)?),
             None => None,
         };
-        let ok = if i == 0 && inclusive { z >= prev } else { z > prev };
+        let ok = if i == 0 && inclusive {
+            z >= prev
+        } else {
+            z > prev
+        };
         if !ok || z + sep < z.min(prev) {
             return Err(inconsistent(
                 pp,
@@ -868,9 +885,10 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
     };
     let shift = signed(k_shift, if y { d.shift_y } else { d.shift })?;
     let focal_length = match (kind, d.focal_length) {
-        (DmuKind::LensArray | DmuKind::LightPipe, f) => {
-            Some(focal("dmu.focal_length", required("dmu.focal_length", f, kind)?)?)
-        }
+        (DmuKind::LensArray | DmuKind::LightPipe, f) => Some(focal(
+            "dmu.focal_length",
+            required("dmu.focal_length", f, kind)?,
+        )?),
         (_, Some(f)) => {
             return Err(inconsistent(
                 "dmu.focal_length",
@@ -939,7 +957,9 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                 return Err(inconsistent(
                     "dmu.aperture",
                     a,
-                    alloc::format!("an element's aperture must fit its pitch ({k_pitch} = {pitch})"),
+                    alloc::format!(
+                        "an element's aperture must fit its pitch ({k_pitch} = {pitch})"
+                    ),
                 ));
             }
             if kind == DmuKind::LightPipe {

@@ -1,5 +1,6 @@
 use super::*;
 use crate::Eca;
+use crate::homogeneous::PlaneZ;
 use crate::spec::{AfocalCentre, CameraSpec};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -26,7 +27,10 @@ fn micro_lens_cameras_are_one_instance() {
             assert!(close(a.view_direction, b.view_direction, 1e-11));
             assert!(close(a.angle_of_view, b.angle_of_view, 1e-11));
             assert!(close(a.centre.on_plane(), b.centre.on_plane(), 1e-11));
-            assert_eq!(a.centre.plane().is_at_infinity(), b.centre.plane().is_at_infinity());
+            assert_eq!(
+                a.centre.plane().is_at_infinity(),
+                b.centre.plane().is_at_infinity()
+            );
             assert!(close(a.sensor.min, b.sensor.min, 1e-10));
             assert!(close(a.sensor.max, b.sensor.max, 1e-10));
         }
@@ -38,7 +42,11 @@ fn micro_image_centre_pairing_shifts_outer_blocks() {
     let mut spec = CameraSpec::table_i_focused();
     spec.eca.pairing = Pairing::MicroImageCentre;
     let d = DesignEca::new(&DesignSpec::from_camera(&spec).validate().unwrap());
-    let straight = DesignEca::new(&DesignSpec::from_camera(&CameraSpec::table_i_focused()).validate().unwrap());
+    let straight = DesignEca::new(
+        &DesignSpec::from_camera(&CameraSpec::table_i_focused())
+            .validate()
+            .unwrap(),
+    );
     // Central lens: the same block; outer lenses: the micro-images sit
     // further out (projection from the pupil at H_z = 100 through b = 0.42).
     let mid = d.cameras().len() / 2;
@@ -78,7 +86,11 @@ fn vignetting_crops_outer_elements() {
     spec.eca.vignetting = true;
     spec.main_lens.as_mut().unwrap().diameter = 10.0;
     let d = DesignEca::new(&DesignSpec::from_camera(&spec).validate().unwrap());
-    let full = DesignEca::new(&DesignSpec::from_camera(&CameraSpec::table_i_focused()).validate().unwrap());
+    let full = DesignEca::new(
+        &DesignSpec::from_camera(&CameraSpec::table_i_focused())
+            .validate()
+            .unwrap(),
+    );
     assert!(d.elements().len() < full.elements().len());
     let mid = &d.cameras()[d.cameras().len() / 2];
     assert!(mid.fraction_max > 0.99 && mid.fraction_min < 1.0);
@@ -135,3 +147,62 @@ fn validation_names_parameters() {
 }
 
 use crate::spec::SpecError;
+
+#[cfg(feature = "serde")]
+fn preset(name: &str) -> DesignSpec {
+    let path = alloc::format!(
+        "{}/../../assets/presets/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// The Fig. 3 presets build the ECAs their geometry implies.
+#[cfg(feature = "serde")]
+#[test]
+fn fig3_presets_build() {
+    let build = |name: &str| {
+        let d = preset(name)
+            .validate()
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let x = DesignEca::new(&d);
+        let y = DesignEca::new_y(&d).unwrap();
+        assert!(x.existence().exact && y.existence().exact, "{name}");
+        (x, y)
+    };
+    // Camera array: one camera per lens, its own 1000-pixel block, the
+    // virtual sensor at the lens' conjugate b f / (b - f) = 402 mm.
+    let (x, y) = build("camera-array");
+    assert_eq!((x.cameras().len(), y.cameras().len()), (4, 4));
+    for c in x.cameras() {
+        assert_eq!(c.paired, 1000);
+        assert!(close(c.camera.sensor.plane.to_f64(), 402.0, 1e-12));
+        assert_eq!(c.camera.centre.plane(), PlaneZ::Finite(0.0));
+    }
+    // Programmable aperture: every sub-aperture sees the whole sensor.
+    let (x, _) = build("programmable-aperture");
+    assert_eq!(x.cameras().len(), 5);
+    for (c, xc) in x.cameras().iter().zip([-12.0, -6.0, 0.0, 6.0, 12.0]) {
+        assert_eq!(c.paired, 3008);
+        assert_eq!(c.camera.centre.on_plane(), xc);
+    }
+    // External lens array: disjoint pixel blocks, one per array lens.
+    let (x, _) = build("external-lens-array");
+    assert_eq!(x.cameras().len(), 5);
+    let total: u32 = x.cameras().iter().map(|c| c.paired).sum();
+    assert_eq!(total + x.existence().unpaired_pixels, 3000);
+    // KaleidoCamera: three copies, mirrored blocks of 500 pixels, centres on
+    // the main lens (z = 200) at -k W, micro-images exactly matched.
+    let (x, y) = build("kaleidocamera");
+    assert_eq!((x.cameras().len(), y.cameras().len()), (3, 3));
+    let m = x.matching().unwrap();
+    assert!(close(m.ratio, 1.0, 1e-12), "{m:?}");
+    for c in x.cameras() {
+        assert_eq!(c.paired, 500);
+        let (cx, cz) = c.camera.centre.cartesian().unwrap();
+        assert!(close(cz, 200.0, 1e-12));
+        assert!(close(cx, -10.0 * c.label as f64, 1e-12));
+        assert!(close(c.camera.sensor.plane.to_f64(), 600.0, 1e-12));
+    }
+}
