@@ -9,6 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
+use eca_core::design::{DESIGN_KEYS, DesignSpec};
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
 
@@ -40,7 +41,15 @@ pub const PRESETS: &[Preset] = &[
     preset!("lytro-f01"),
     preset!("ng-handheld-2005"),
     preset!("lumsdaine-focused-2009"),
+    preset!("camera-array"),
+    preset!("programmable-aperture"),
+    preset!("external-lens-array"),
+    preset!("kaleidocamera"),
 ];
+
+/// Commands that accept general designs (configs with a `[dmu]` section).
+pub const DESIGN_COMMANDS: &str =
+    "cameras, elements, matching, grid, axis, map, phase-space, physical";
 
 /// Names of the presets, in listing order.
 pub fn preset_names() -> Vec<&'static str> {
@@ -167,7 +176,7 @@ pub fn load(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Res
 }
 
 /// Non-numeric keys `--set` accepts besides [`NUMERIC_KEYS`].
-pub const TEXT_SET_KEYS: &[&str] = &["eca.afocal_centre"];
+pub const TEXT_SET_KEYS: &[&str] = &["eca.afocal_centre", "eca.pairing", "eca.vignetting"];
 
 /// Every key `--set` accepts.
 pub fn set_keys() -> Vec<&'static str> {
@@ -193,6 +202,14 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
                 )));
             }
         };
+        return Ok((key.to_owned(), value.to_owned()));
+    }
+    if key == "eca.pairing" {
+        spec.eca.pairing = parse_pairing(value).ok_or_else(|| bad_pairing(arg, value))?;
+        return Ok((key.to_owned(), value.to_owned()));
+    }
+    if key == "eca.vignetting" {
+        spec.eca.vignetting = parse_bool(arg, key, value)?;
         return Ok((key.to_owned(), value.to_owned()));
     }
     if !NUMERIC_KEYS.contains(&key) {
@@ -279,6 +296,12 @@ pub enum Kind {
     KeyList,
     /// One of a few words.
     Choice(&'static [&'static str]),
+    /// `true` or `false`.
+    Bool,
+    /// A list of tables (`[[relay]]`).
+    SectionList,
+    /// A list of numbers.
+    NumberList,
 }
 
 impl Kind {
@@ -290,6 +313,9 @@ impl Kind {
             Kind::Text => "a string".into(),
             Kind::KeyList => "a list of parameter keys such as [\"mla.focal_length\"]".into(),
             Kind::Choice(c) => format!("one of {}", c.join(", ")),
+            Kind::Bool => "true or false".into(),
+            Kind::SectionList => "a list of tables ([[section]] entries)".into(),
+            Kind::NumberList => "a list of numbers such as [-6.0, 0.0, 6.0]".into(),
         }
     }
 }
@@ -323,19 +349,83 @@ pub const SCHEMA: &[Field] = &[
     field("sensor", Kind::Section, true),
     field("sensor.pixel_pitch", Kind::Number, true),
     field("sensor.pixels", Kind::Integer, true),
+    field("sensor.pixel_pitch_y", Kind::Number, false),
+    field("sensor.pixels_y", Kind::Integer, false),
     field("mla", Kind::Section, true),
     field("mla.pitch", Kind::Number, true),
     field("mla.focal_length", Kind::Number, true),
     field("mla.lenses", Kind::Integer, true),
     field("mla.sensor_distance", Kind::Number, true),
     field("mla.shift", Kind::Number, false),
+    field("mla.pitch_y", Kind::Number, false),
+    field("mla.lenses_y", Kind::Integer, false),
+    field("mla.shift_y", Kind::Number, false),
     field("main_lens", Kind::Section, false),
     field("main_lens.focal_length", Kind::Number, true),
     field("main_lens.diameter", Kind::Number, true),
     field("main_lens.principal_plane_separation", Kind::Number, false),
     field("main_lens.position", Kind::Number, true),
+    field("main_lens.exit_pupil_position", Kind::Number, false),
     field("eca", Kind::Section, false),
     field("eca.afocal_centre", Kind::Choice(&["qw", "pw"]), false),
+    field("eca.pairing", Kind::Choice(PAIRINGS), false),
+    field("eca.vignetting", Kind::Bool, false),
+];
+
+/// The pairing rules, as written in configs.
+pub const PAIRINGS: &[&str] = &[
+    "straight-behind",
+    "micro-image-centre",
+    "pupil-projection",
+    "all",
+];
+
+/// The format of a general design (a config with `[dmu]`): sensor, optional
+/// `[[relay]]` and `[[main]]` lists of optics, the DMU, options.
+pub const DESIGN_SCHEMA: &[Field] = &[
+    field("name", Kind::Text, false),
+    field("description", Kind::Text, false),
+    field("source", Kind::Text, false),
+    field("assumed", Kind::KeyList, false),
+    field("sensor", Kind::Section, true),
+    field("sensor.pixel_pitch", Kind::Number, true),
+    field("sensor.pixels", Kind::Integer, true),
+    field("sensor.distance", Kind::Number, true),
+    field("sensor.pixel_pitch_y", Kind::Number, false),
+    field("sensor.pixels_y", Kind::Integer, false),
+    field("relay", Kind::SectionList, false),
+    field("relay.name", Kind::Text, false),
+    field("relay.focal_length", Kind::Number, true),
+    field("relay.position", Kind::Number, true),
+    field("relay.principal_plane_separation", Kind::Number, false),
+    field("relay.diameter", Kind::Number, false),
+    field("dmu", Kind::Section, true),
+    field(
+        "dmu.kind",
+        Kind::Choice(&["lens-array", "pinhole-array", "apertures", "light-pipe"]),
+        true,
+    ),
+    field("dmu.pitch", Kind::Number, false),
+    field("dmu.count", Kind::Integer, false),
+    field("dmu.aperture", Kind::Number, false),
+    field("dmu.focal_length", Kind::Number, false),
+    field("dmu.shift", Kind::Number, false),
+    field("dmu.centres", Kind::NumberList, false),
+    field("dmu.pitch_y", Kind::Number, false),
+    field("dmu.count_y", Kind::Integer, false),
+    field("dmu.shift_y", Kind::Number, false),
+    field("dmu.centres_y", Kind::NumberList, false),
+    field("main", Kind::SectionList, false),
+    field("main.name", Kind::Text, false),
+    field("main.focal_length", Kind::Number, true),
+    field("main.position", Kind::Number, true),
+    field("main.principal_plane_separation", Kind::Number, false),
+    field("main.diameter", Kind::Number, false),
+    field("eca", Kind::Section, false),
+    field("eca.pairing", Kind::Choice(PAIRINGS), false),
+    field("eca.vignetting", Kind::Bool, false),
+    field("eca.pupil_position", Kind::Number, false),
+    field("eca.pupil_diameter", Kind::Number, false),
 ];
 
 fn kind_of(path: &str) -> Kind {
@@ -419,30 +509,35 @@ impl Node {
 /// Checks a config tree against [`SCHEMA`]: unknown keys (with the closest
 /// valid one), wrong types, missing required keys, unknown `assumed` keys.
 pub fn check(root: &Node) -> Result<()> {
+    check_with(root, SCHEMA)
+}
+
+/// Checks a config tree against `schema` ([`SCHEMA`] or [`DESIGN_SCHEMA`]).
+pub fn check_with(root: &Node, schema: &'static [Field]) -> Result<()> {
     let Node::Table(top) = root else {
         return Err(CliError::input(format!(
             "the config is {}; allowed: a table of keys (DESIGN.md §5)",
             root.show()
         )));
     };
-    check_table(top, "")?;
+    check_table(top, "", schema)?;
     Ok(())
 }
 
-fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
+fn check_table(entries: &[(String, Node)], prefix: &str, schema: &'static [Field]) -> Result<()> {
     for (key, value) in entries {
         let path = if prefix.is_empty() {
             key.clone()
         } else {
             format!("{prefix}.{key}")
         };
-        let Some(f) = SCHEMA.iter().find(|f| f.path == path) else {
-            return Err(unknown_key(&path, key, prefix));
+        let Some(f) = schema.iter().find(|f| f.path == path) else {
+            return Err(unknown_key(&path, key, prefix, schema));
         };
-        check_value(f, value)?;
+        check_value(f, value, schema)?;
     }
     // Required keys of this table (of present sections only).
-    for f in SCHEMA
+    for f in schema
         .iter()
         .filter(|f| f.required && parent(f.path) == prefix)
     {
@@ -464,8 +559,8 @@ fn check_table(entries: &[(String, Node)], prefix: &str) -> Result<()> {
 /// The error for an unknown key `leaf` in section `prefix`: suggests the
 /// closest key of the same section, else the same key in another section,
 /// else lists the keys allowed there.
-fn unknown_key(path: &str, leaf: &str, prefix: &str) -> CliError {
-    let siblings: Vec<&'static str> = SCHEMA
+fn unknown_key(path: &str, leaf: &str, prefix: &str, schema: &'static [Field]) -> CliError {
+    let siblings: Vec<&'static str> = schema
         .iter()
         .filter(|f| parent(f.path) == prefix)
         .map(|f| f.path)
@@ -478,7 +573,7 @@ fn unknown_key(path: &str, leaf: &str, prefix: &str) -> CliError {
             .copied()
             .unwrap_or(s);
         format!(" (did you mean `{full}`?)")
-    } else if let Some(f) = SCHEMA.iter().find(|f| self::leaf(f.path) == leaf) {
+    } else if let Some(f) = schema.iter().find(|f| self::leaf(f.path) == leaf) {
         format!(" (did you mean `{}`?)", f.path)
     } else {
         format!("; allowed here: {}", siblings.join(", "))
@@ -486,10 +581,30 @@ fn unknown_key(path: &str, leaf: &str, prefix: &str) -> CliError {
     CliError::input(format!("unknown parameter `{path}`{hint}"))
 }
 
-fn check_value(f: &Field, value: &Node) -> Result<()> {
+fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> {
+    let design = std::ptr::eq(schema, DESIGN_SCHEMA);
     let ok = match (f.kind, value) {
         (_, Node::Null) => !f.required,
-        (Kind::Section, Node::Table(t)) => return check_table(t, f.path),
+        (Kind::Section, Node::Table(t)) => return check_table(t, f.path, schema),
+        (Kind::SectionList, Node::Array(items)) => {
+            for item in items {
+                match item {
+                    Node::Table(t) => check_table(t, f.path, schema)?,
+                    other => {
+                        return Err(CliError::input(format!(
+                            "{} entry {} is not allowed; allowed: a table of keys",
+                            f.path,
+                            other.show()
+                        )));
+                    }
+                }
+            }
+            true
+        }
+        (Kind::NumberList, Node::Array(items)) => items
+            .iter()
+            .all(|i| matches!(i, Node::Int(_) | Node::Float(_))),
+        (Kind::Bool, Node::Bool(_)) => true,
         (Kind::Number, Node::Int(_) | Node::Float(_)) => true,
         (Kind::Integer, Node::Int(_)) => true,
         (Kind::Text, Node::Str(_)) => true,
@@ -503,10 +618,22 @@ fn check_value(f: &Field, value: &Node) -> Result<()> {
                         f.kind.describe()
                     )));
                 };
-                if !NUMERIC_KEYS.contains(&k.as_str()) {
-                    let hint = match closest_key(k, NUMERIC_KEYS) {
+                let known = if design {
+                    DESIGN_KEYS.contains(&k.as_str())
+                        || matches!(
+                            k.as_str(),
+                            "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing"
+                        )
+                        || k.starts_with("relay.")
+                        || k.starts_with("main.")
+                } else {
+                    NUMERIC_KEYS.contains(&k.as_str())
+                };
+                if !known {
+                    let keys = if design { DESIGN_KEYS } else { NUMERIC_KEYS };
+                    let hint = match closest_key(k, keys) {
                         Some(s) => format!(" (did you mean `{s}`?)"),
-                        None => format!("; allowed: {}", NUMERIC_KEYS.join(", ")),
+                        None => format!("; allowed: {}", keys.join(", ")),
                     };
                     return Err(CliError::input(format!(
                         "assumed: unknown parameter `{k}`{hint}"
@@ -561,6 +688,9 @@ pub fn parse_toml(text: &str) -> Result<CameraSpec> {
             .unwrap_or_default();
         CliError::input(format!("invalid TOML{at}: {}", e.message()))
     })?;
+    if table.contains_key("dmu") {
+        return Err(not_micro_lens());
+    }
     let value = toml::Value::Table(table);
     check(&Node::from_toml(&value))?;
     value
@@ -572,9 +702,274 @@ pub fn parse_toml(text: &str) -> Result<CameraSpec> {
 pub fn parse_json(text: &str) -> Result<CameraSpec> {
     let value: serde_json::Value =
         serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))?;
+    if value.get("dmu").is_some() {
+        return Err(not_micro_lens());
+    }
     check(&Node::from_json(&value))?;
     serde_json::from_value::<CameraSpec>(value)
         .map_err(|e| CliError::input(format!("invalid config: {e}")))
+}
+
+fn not_micro_lens() -> CliError {
+    CliError::input(format!(
+        "this is a general design (a [dmu] section), and this command supports micro-lens \
+         cameras ([mla]) only; commands for general designs: {DESIGN_COMMANDS}"
+    ))
+}
+
+/// A camera description of either format.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Description {
+    /// A micro-lens camera (DESIGN.md §5, `[mla]`).
+    MicroLens(CameraSpec),
+    /// A general design (`[dmu]`, [`DESIGN_SCHEMA`]).
+    Design(DesignSpec),
+}
+
+impl Description {
+    /// The `name` field.
+    pub fn name(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.name,
+            Description::Design(d) => &d.name,
+        }
+    }
+    /// The `description` field.
+    pub fn description(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.description,
+            Description::Design(d) => &d.description,
+        }
+    }
+    /// The `source` field.
+    pub fn source(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.source,
+            Description::Design(d) => &d.source,
+        }
+    }
+    /// The `assumed` keys.
+    pub fn assumed(&self) -> &[String] {
+        match self {
+            Description::MicroLens(s) => &s.assumed,
+            Description::Design(d) => &d.assumed,
+        }
+    }
+    /// The general form: a micro-lens camera through
+    /// [`DesignSpec::from_camera`].
+    pub fn to_design(&self) -> DesignSpec {
+        match self {
+            Description::MicroLens(s) => DesignSpec::from_camera(s),
+            Description::Design(d) => d.clone(),
+        }
+    }
+}
+
+/// Parses a TOML config of either format.
+pub fn parse_toml_any(text: &str) -> Result<Description> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" at line {l}, column {c}")
+            })
+            .unwrap_or_default();
+        CliError::input(format!("invalid TOML{at}: {}", e.message()))
+    })?;
+    if !table.contains_key("dmu") {
+        return parse_toml(text).map(Description::MicroLens);
+    }
+    let value = toml::Value::Table(table);
+    check_with(&Node::from_toml(&value), DESIGN_SCHEMA)?;
+    value
+        .try_into::<DesignSpec>()
+        .map(Description::Design)
+        .map_err(|e| CliError::input(format!("invalid config: {}", e.message())))
+}
+
+/// Parses a JSON config of either format.
+pub fn parse_json_any(text: &str) -> Result<Description> {
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))?;
+    if value.get("dmu").is_none() {
+        return parse_json(text).map(Description::MicroLens);
+    }
+    check_with(&Node::from_json(&value), DESIGN_SCHEMA)?;
+    serde_json::from_value::<DesignSpec>(value)
+        .map(Description::Design)
+        .map_err(|e| CliError::input(format!("invalid config: {e}")))
+}
+
+/// Parses an embedded preset of either format.
+pub fn load_preset_any(name: &str) -> Result<(Description, Origin)> {
+    let p = find_preset(name)?;
+    let origin = Origin::Preset(p.name);
+    let d = parse_toml_any(p.text).map_err(|e| e.context(&origin))?;
+    Ok((d, origin))
+}
+
+/// Reads a config file of either format (TOML or JSON by extension).
+pub fn load_file_any(path: &Path) -> Result<(Description, Origin)> {
+    let origin = Origin::File(path.to_path_buf());
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let json = match ext.as_deref() {
+        Some("toml") => false,
+        Some("json") => true,
+        _ => {
+            return Err(CliError::input(format!(
+                "--config {}: unknown config format; allowed: a file ending in .toml or .json",
+                path.display()
+            )));
+        }
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::input(format!(
+            "--config {}: cannot read the file ({e}); allowed: a readable TOML or JSON file",
+            path.display()
+        ))
+    })?;
+    let d = if json {
+        parse_json_any(&text)
+    } else {
+        parse_toml_any(&text)
+    }
+    .map_err(|e| e.context(&origin))?;
+    Ok((d, origin))
+}
+
+/// A loaded description of either format, with its overrides.
+#[derive(Clone, Debug)]
+pub struct LoadedAny {
+    /// The description, with overrides applied.
+    pub desc: Description,
+    /// Where it came from.
+    pub origin: Origin,
+    /// The `--set` overrides applied, as `(key, value text)`.
+    pub overrides: Vec<(String, String)>,
+}
+
+/// Loads a description of either format and applies the overrides.
+pub fn load_any(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Result<LoadedAny> {
+    let (mut desc, origin) = match (preset, config) {
+        (Some(name), None) => load_preset_any(name)?,
+        (None, Some(path)) => load_file_any(path)?,
+        _ => {
+            // The same messages as the micro-lens loader.
+            let l = load(preset, config, sets)?;
+            return Ok(LoadedAny {
+                desc: Description::MicroLens(l.spec),
+                origin: l.origin,
+                overrides: l.overrides,
+            });
+        }
+    };
+    let mut overrides = Vec::new();
+    for s in sets {
+        let kv = match &mut desc {
+            Description::MicroLens(spec) => apply_set(spec, s)?,
+            Description::Design(d) => apply_set_design(d, s)?,
+        };
+        overrides.push(kv);
+    }
+    Ok(LoadedAny {
+        desc,
+        origin,
+        overrides,
+    })
+}
+
+/// Parses a pairing rule name.
+pub fn parse_pairing(value: &str) -> Option<eca_core::design::Pairing> {
+    use eca_core::design::Pairing as P;
+    Some(match value {
+        "straight-behind" => P::StraightBehind,
+        "micro-image-centre" => P::MicroImageCentre,
+        "pupil-projection" => P::PupilProjection,
+        "all" => P::All,
+        _ => return None,
+    })
+}
+
+fn parse_bool(arg: &str, key: &str, value: &str) -> Result<bool> {
+    match value {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        _ => Err(CliError::input(format!(
+            "--set {arg}: {key} = `{value}` is not allowed; allowed: true, false"
+        ))),
+    }
+}
+
+fn bad_pairing(arg: &str, value: &str) -> CliError {
+    CliError::input(format!(
+        "--set {arg}: eca.pairing = `{value}` is not allowed; allowed: {}",
+        PAIRINGS.join(", ")
+    ))
+}
+
+/// Applies one `--set key=value` to a general design (numeric keys of
+/// [`DESIGN_KEYS`], `relay.N.key`, `main.N.key`, `eca.pairing`,
+/// `eca.vignetting`).
+pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
+    let Some((key, value)) = arg.split_once('=') else {
+        return Err(CliError::input(format!(
+            "--set {arg}: expected section.key=value (e.g. main.0.position=120)"
+        )));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    match key {
+        "eca.pairing" => {
+            d.eca.pairing = parse_pairing(value).ok_or_else(|| bad_pairing(arg, value))?;
+        }
+        "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
+        _ => {
+            let v: f64 = value.parse().map_err(|_| {
+                CliError::input(format!("--set {arg}: {key} = `{value}` is not a number"))
+            })?;
+            d.set(key, v)
+                .map_err(|e| CliError::input(format!("--set {arg}: {}", spec_error_message(&e))))?;
+        }
+    }
+    Ok((key.to_owned(), value.to_owned()))
+}
+
+/// A validated description of either format.
+#[derive(Clone, Debug)]
+pub enum Validated {
+    /// A micro-lens camera that the paper's model covers.
+    MicroLens(eca_core::Camera),
+    /// A general design (or a micro-lens camera with another pairing rule or
+    /// vignetting, in its general form).
+    Design(eca_core::design::Design),
+}
+
+/// Validates a loaded description, naming its origin (or the `--set`).
+pub fn validate_any(loaded: &LoadedAny) -> Result<Validated> {
+    let wrap = |e: SpecError| {
+        let param = e.parameter().to_owned();
+        let msg = spec_error_message(&e);
+        match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
+            Some((k, v)) => CliError::input(format!("--set {k}={v}: {msg}")),
+            None => CliError::input(format!("{}: {msg}", loaded.origin)),
+        }
+    };
+    match &loaded.desc {
+        Description::MicroLens(spec) => {
+            let camera = spec.validate().map_err(wrap)?;
+            if camera.needs_general_path() {
+                Ok(Validated::Design(
+                    DesignSpec::from_camera(spec).validate().map_err(wrap)?,
+                ))
+            } else {
+                Ok(Validated::MicroLens(camera))
+            }
+        }
+        Description::Design(d) => Ok(Validated::Design(d.validate().map_err(wrap)?)),
+    }
 }
 
 #[cfg(test)]
@@ -584,12 +979,18 @@ mod tests {
     #[test]
     fn presets_parse_and_validate() {
         for p in PRESETS {
-            let (spec, _) = load_preset(p.name).unwrap();
-            assert_eq!(spec.name, p.name, "preset name field");
-            assert!(!spec.source.is_empty(), "{} cites a source", p.name);
-            spec.validate()
-                .unwrap_or_else(|e| panic!("{}: {e}", p.name));
+            let (desc, origin) = load_preset_any(p.name).unwrap();
+            assert_eq!(desc.name(), p.name, "preset name field");
+            assert!(!desc.source().is_empty(), "{} cites a source", p.name);
+            let loaded = LoadedAny {
+                desc,
+                origin,
+                overrides: Vec::new(),
+            };
+            validate_any(&loaded).unwrap_or_else(|e| panic!("{}: {e}", p.name));
         }
+        let e = load_preset("kaleidocamera").unwrap_err();
+        assert!(e.message().contains("general design"), "{e}");
     }
 
     #[test]
@@ -624,6 +1025,11 @@ mod tests {
     fn schema_matches_the_core_format() {
         let mut spec = CameraSpec::table_i_focused();
         spec.assumed = vec!["mla.focal_length".into()];
+        spec.sensor.pixels_y = Some(10);
+        spec.sensor.pixel_pitch_y = Some(0.009);
+        spec.mla.lenses_y = Some(1);
+        spec.mla.pitch_y = Some(0.135);
+        spec.main_lens.as_mut().unwrap().exit_pupil_position = Some(90.0);
         let value = toml::Value::try_from(&spec).unwrap();
         check(&Node::from_toml(&value)).unwrap();
         let mut seen = Vec::new();

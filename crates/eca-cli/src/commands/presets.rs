@@ -3,7 +3,7 @@
 use super::write_table;
 use crate::args::PresetsArgs;
 use crate::columns::{self, Column};
-use crate::config::{PRESETS, load_preset};
+use crate::config::{PRESETS, load_preset_any};
 use crate::error::Result;
 
 /// The columns of the preset list. `assumed` lists the keys whose values
@@ -39,7 +39,7 @@ pub(super) fn run(args: PresetsArgs) -> Result<()> {
     let cols = columns::select::<PresetColumn>(args.columns.columns.as_deref(), "presets", &[])?;
     let mut specs = Vec::new();
     for p in PRESETS {
-        specs.push(load_preset(p.name)?.0);
+        specs.push(load_preset_any(p.name)?.0);
     }
     write_table(&args.output, |out, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
@@ -48,9 +48,9 @@ pub(super) fn run(args: PresetsArgs) -> Result<()> {
             for &c in &cols {
                 match c {
                     PresetColumn::Name => out.str(p.name)?,
-                    PresetColumn::Description => out.str(&spec.description)?,
-                    PresetColumn::Source => out.str(&spec.source)?,
-                    PresetColumn::Assumed => out.str(&spec.assumed.join(";"))?,
+                    PresetColumn::Description => out.str(spec.description())?,
+                    PresetColumn::Source => out.str(spec.source())?,
+                    PresetColumn::Assumed => out.str(&spec.assumed().join(";"))?,
                 }
             }
             out.end_row()?;
