@@ -56,6 +56,16 @@ pub enum Command {
     /// ray data, measured or simulated: the paper's global weighted
     /// least-squares fit (Sec. VI, eq. 11).
     Fit(FitArgs),
+    /// One row per two-aperture element (pixel, DMU element): the images of
+    /// both apertures and, with vignetting, the element's effective aperture.
+    Elements(CamerasArgs),
+    /// The f-number matching check (paper Sec. IV-C), whether an exact ECA
+    /// exists, and how the chosen pairing rule and vignetting change the ECA
+    /// against the paper's straight-behind rule.
+    Matching(CamerasArgs),
+    /// The full two-dimensional grid of virtual cameras (configs with a y
+    /// extent): centres and view directions in x and y.
+    Grid(CamerasArgs),
 }
 
 /// Which camera to use: a preset or a config file, with overrides.

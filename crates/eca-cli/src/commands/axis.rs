@@ -4,9 +4,9 @@
 use std::path::Path;
 
 use eca_core::ExtReal;
-use eca_core::field::{Field, ObjectPoint, PointProperties, Quantities};
+use eca_core::field::{ObjectPoint, PointProperties, Quantities};
 
-use super::{Progress, load_eca, write_table};
+use super::{Progress, load_model, write_table};
 use crate::args::AxisArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -199,8 +199,8 @@ pub(super) fn run(args: AxisArgs) -> Result<()> {
         }
     }
     let zs = depths(&args)?;
-    let (_, _, eca) = load_eca(&args.source)?;
-    let field = Field::new(&eca);
+    let (_, model) = load_model(&args.source)?;
+    let field = model.field()?;
     let want = quantities(&cols);
     let x = args.x.unwrap_or(0.0);
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {

@@ -3,7 +3,7 @@
 use eca_core::properties::VirtualCamera;
 use eca_core::{DepthOfField, Eca, PlaneZ, Position};
 
-use super::{Progress, load_eca, write_table};
+use super::{Model, Progress, load_model, write_table};
 use crate::args::CamerasArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -203,9 +203,76 @@ pub(super) fn names(cols: &[CameraColumn]) -> Vec<&'static str> {
     cols.iter().map(|c| c.name()).collect()
 }
 
+/// Columns only general designs have (DMU element, pixels paired,
+/// vignetting); written after the [`CameraColumn`]s by default.
+pub const DESIGN_COLUMNS: &[&str] = &[
+    "element",
+    "label",
+    "paired_pixels",
+    "aperture_fraction_min",
+    "aperture_fraction_max",
+    "effective_aperture_mm",
+];
+
+fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()> {
+    // Columns of both kinds, in the order asked for.
+    enum Col {
+        Cam(CameraColumn),
+        Extra(usize),
+    }
+    let cols: Vec<Col> = match args.columns.columns.as_deref() {
+        None => CameraColumn::ALL
+            .iter()
+            .map(|&c| Col::Cam(c))
+            .chain((0..DESIGN_COLUMNS.len()).map(Col::Extra))
+            .collect(),
+        Some(spec) => {
+            let cams = columns::select::<CameraColumn>(Some(spec), "cameras", DESIGN_COLUMNS)?;
+            let mut out = Vec::new();
+            let mut ci = cams.into_iter();
+            for name in spec.split(',').map(str::trim) {
+                match DESIGN_COLUMNS.iter().position(|n| *n == name) {
+                    Some(k) => out.push(Col::Extra(k)),
+                    None => out.extend(ci.next().map(Col::Cam)),
+                }
+            }
+            out
+        }
+    };
+    write_table(&args.output, |out, _| {
+        let names: Vec<&str> = cols
+            .iter()
+            .map(|c| match c {
+                Col::Cam(c) => c.name(),
+                Col::Extra(k) => DESIGN_COLUMNS[*k],
+            })
+            .collect();
+        out.header(&names)?;
+        for (i, dc) in d.cameras().iter().enumerate() {
+            for c in &cols {
+                match c {
+                    Col::Cam(c) => cell(out, *c, i, Some(&dc.camera), &dc.camera.depth_of_field)?,
+                    Col::Extra(0) => out.u64(u64::from(dc.element))?,
+                    Col::Extra(1) => out.i64(dc.label)?,
+                    Col::Extra(2) => out.u64(u64::from(dc.paired))?,
+                    Col::Extra(3) => out.f64(dc.fraction_min)?,
+                    Col::Extra(4) => out.f64(dc.fraction_max)?,
+                    Col::Extra(_) => out.f64(dc.effective_aperture)?,
+                }
+            }
+            out.end_row()?;
+        }
+        Ok(())
+    })
+}
+
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
+    let (_, model) = load_model(&args.source)?;
+    let eca = match model {
+        Model::Lens(eca) => eca,
+        Model::Design(d) => return design_rows(&args, &d),
+    };
     let cols = columns::select::<CameraColumn>(args.columns.columns.as_deref(), "cameras", &[])?;
-    let (_, _, eca) = load_eca(&args.source)?;
     write_table(&args.output, |out, to_terminal| {
         out.header(&names(&cols))?;
         let progress = Progress::new(eca.len() as u64, 1 << 20, to_terminal, "cameras");

@@ -2,10 +2,10 @@
 //! "baseline map of the whole object space" — as CSV or a PNG heat map.
 
 use eca_core::ExtReal;
-use eca_core::field::{Field, PointProperties};
+use eca_core::field::PointProperties;
 
 use super::axis::{AxisColumn, quantities, write_point};
-use super::{Progress, load_eca, write_table};
+use super::{Progress, load_model, write_table};
 use crate::args::{MapArgs, MapFormat};
 use crate::columns::{self, Column};
 use crate::csvout::{CsvOut, Sink};
@@ -94,8 +94,8 @@ fn run_csv(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
             MapColumn::X => None,
         })
         .collect();
-    let (_, _, eca) = load_eca(&args.source)?;
-    let field = Field::new(&eca);
+    let (_, model) = load_model(&args.source)?;
+    let field = model.field()?;
     let want = quantities(&props);
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
@@ -162,8 +162,8 @@ fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
             "--columns applies to CSV maps; a PNG map shows one --quantity",
         ));
     }
-    let (_, _, eca) = load_eca(&args.source)?;
-    let field = Field::new(&eca);
+    let (_, model) = load_model(&args.source)?;
+    let field = model.field()?;
     let want = quantities(&[quantity]);
     let mut values: Vec<Option<ExtReal>> = Vec::with_capacity(nx * nz);
     field.map(xr, zr, nx, nz, want, |_, _, _, _, p| {

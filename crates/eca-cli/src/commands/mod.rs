@@ -7,8 +7,11 @@
 
 mod axis;
 mod cameras;
+mod elements;
 mod fit;
+mod grid;
 mod map;
+mod matching;
 mod phase_space;
 mod physical;
 mod planes;
@@ -50,7 +53,85 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::SimulateRays(a) => simulate_rays::run(a),
         Command::Physical(a) => physical::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Elements(a) => elements::run(a),
+        Command::Matching(a) => matching::run(a),
+        Command::Grid(a) => grid::run(a),
     }
+}
+
+/// The ECA of a command's camera: the micro-lens ECA of the paper's model,
+/// or the general path's (general designs, and micro-lens cameras with
+/// another pairing rule or vignetting).
+pub(crate) enum Model {
+    /// A micro-lens camera under the paper's rule.
+    Lens(Eca),
+    /// A general design (x section).
+    Design(eca_core::design::DesignEca),
+}
+
+impl Model {
+    /// Whether an exact ECA exists.
+    fn existence(&self) -> eca_core::design::Existence {
+        match self {
+            Model::Lens(e) => e.existence(),
+            Model::Design(d) => d.existence().clone(),
+        }
+    }
+
+    /// Prints a warning on stderr when no exact ECA exists.
+    fn warn(&self) {
+        let ex = self.existence();
+        if !ex.exact {
+            eprintln!("warning: {}", ex.reason);
+        }
+    }
+
+    /// The field model.
+    fn field(&self) -> Result<eca_core::field::Field> {
+        match self {
+            Model::Lens(e) => Ok(eca_core::field::Field::new(e)),
+            Model::Design(d) => {
+                let cams: Vec<eca_core::VirtualCamera> =
+                    d.cameras().iter().map(|c| c.camera).collect();
+                let dof = cams.first().map(|c| c.depth_of_field).ok_or_else(|| {
+                    crate::error::CliError::input(
+                        "the design has no camera: no pixel is paired with a DMU element",
+                    )
+                })?;
+                eca_core::field::Field::from_cameras(&cams, dof).ok_or_else(|| {
+                    crate::error::CliError::input(
+                        "the design's cameras lie on different planes, which the field \
+                         properties do not support",
+                    )
+                })
+            }
+        }
+    }
+
+    /// Every camera (materialised).
+    fn cameras(&self) -> Vec<eca_core::VirtualCamera> {
+        match self {
+            Model::Lens(e) => e.cameras().collect(),
+            Model::Design(d) => d.cameras().iter().map(|c| c.camera).collect(),
+        }
+    }
+}
+
+/// Loads, validates and builds the ECA of a camera of either format,
+/// warning on stderr when no exact ECA exists.
+fn load_model(source: &CameraSource) -> Result<(config::Validated, Model)> {
+    let loaded = config::load_any(
+        source.preset.as_deref(),
+        source.config.as_deref(),
+        &source.sets,
+    )?;
+    let v = config::validate_any(&loaded)?;
+    let m = match &v {
+        config::Validated::MicroLens(c) => Model::Lens(Eca::new(c)),
+        config::Validated::Design(d) => Model::Design(eca_core::design::DesignEca::new(d)),
+    };
+    m.warn();
+    Ok((v, m))
 }
 
 /// Loads the camera description of a command, with its overrides.

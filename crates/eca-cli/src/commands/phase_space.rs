@@ -1,9 +1,9 @@
 //! `eca phase-space`: the phase-space cells of every two-aperture element at
 //! an evaluation plane (paper Sec. V-B, Fig. 7).
 
-use eca_core::phase_space::cell;
+use eca_core::phase_space::{Cell, cell};
 
-use super::{Progress, load_eca, write_table};
+use super::{Model, Progress, load_model, write_table};
 use crate::args::{NamedPlane, PhaseSpaceArgs};
 use crate::columns::{self, Column};
 use crate::error::{CliError, Result};
@@ -63,7 +63,14 @@ impl Column for CellColumn {
 
 pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
     let cols = columns::select::<CellColumn>(args.columns.columns.as_deref(), "phase-space", &[])?;
-    let (_, _, eca) = load_eca(&args.source)?;
+    let (_, model) = load_model(&args.source)?;
+    let (p_w, q_w) = match &model {
+        Model::Lens(eca) => (eca.planes().p_w.z, eca.planes().q_w.z),
+        Model::Design(d) => match d.cameras().first() {
+            Some(c) => (c.camera.centre.plane(), c.camera.sensor.plane),
+            None => (eca_core::PlaneZ::Infinity, eca_core::PlaneZ::Infinity),
+        },
+    };
     let z = match (args.plane_z, args.plane) {
         (Some(z), None) => {
             if !z.is_finite() {
@@ -75,10 +82,10 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
         }
         (None, Some(p)) => {
             let (name, info) = match p {
-                NamedPlane::Pw => ("pw", eca.planes().p_w),
-                NamedPlane::Qw => ("qw", eca.planes().q_w),
+                NamedPlane::Pw => ("pw", p_w),
+                NamedPlane::Qw => ("qw", q_w),
             };
-            info.z.finite().ok_or_else(|| {
+            info.finite().ok_or_else(|| {
                 CliError::input(format!(
                     "--plane {name}: the plane is at infinity for this camera (the main lens \
                      images it to infinity), so it cannot be an evaluation plane; allowed: a \
@@ -99,32 +106,67 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
     write_table(&args.output, |out, to_terminal| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
-        let progress = Progress::new(eca.len() as u64, 1 << 16, to_terminal, "cells");
-        for i in 0..eca.len() {
-            for (k, (t, v)) in eca.camera_elements(i).enumerate() {
-                let c = if need_cells {
-                    cell(&eca.element_of(t, v), z)
-                } else {
-                    None
-                };
-                for &col in &cols {
-                    let corner = |n: usize| c.map(|c| c.corners[n]);
-                    match col {
-                        CellColumn::Camera => out.u64(i as u64)?,
-                        CellColumn::Element => out.u64(k as u64)?,
-                        CellColumn::U0 => out.opt_f64(corner(0).map(|r| r.0))?,
-                        CellColumn::S0 => out.opt_f64(corner(0).map(|r| r.1))?,
-                        CellColumn::U1 => out.opt_f64(corner(1).map(|r| r.0))?,
-                        CellColumn::S1 => out.opt_f64(corner(1).map(|r| r.1))?,
-                        CellColumn::U2 => out.opt_f64(corner(2).map(|r| r.0))?,
-                        CellColumn::S2 => out.opt_f64(corner(2).map(|r| r.1))?,
-                        CellColumn::U3 => out.opt_f64(corner(3).map(|r| r.0))?,
-                        CellColumn::S3 => out.opt_f64(corner(3).map(|r| r.1))?,
-                    }
-                }
-                out.end_row()?;
+        // (camera, element-in-camera, geometry) in order, from either model.
+        let rows: Box<dyn Iterator<Item = (usize, usize, Option<Cell>)> + '_> = match &model {
+            Model::Lens(eca) => Box::new((0..eca.len()).flat_map(move |i| {
+                eca.camera_elements(i).enumerate().map(move |(k, (t, v))| {
+                    (
+                        i,
+                        k,
+                        if need_cells {
+                            cell(&eca.element_of(t, v), z)
+                        } else {
+                            None
+                        },
+                    )
+                })
+            })),
+            Model::Design(d) => {
+                Box::new(d.cameras().iter().enumerate().flat_map(move |(i, cam)| {
+                    d.elements()[cam.elements.0..cam.elements.1]
+                        .iter()
+                        .enumerate()
+                        .map(move |(k, e)| {
+                            (
+                                i,
+                                k,
+                                if need_cells {
+                                    cell(&d.element_geometry(e), z)
+                                } else {
+                                    None
+                                },
+                            )
+                        })
+                }))
             }
-            progress.inc(1);
+        };
+        let n_cams = match &model {
+            Model::Lens(eca) => eca.len(),
+            Model::Design(d) => d.cameras().len(),
+        };
+        let progress = Progress::new(n_cams as u64, 1 << 16, to_terminal, "cells");
+        let mut last = usize::MAX;
+        for (i, k, c) in rows {
+            if i != last {
+                progress.inc(1);
+                last = i;
+            }
+            for &col in &cols {
+                let corner = |n: usize| c.map(|c| c.corners[n]);
+                match col {
+                    CellColumn::Camera => out.u64(i as u64)?,
+                    CellColumn::Element => out.u64(k as u64)?,
+                    CellColumn::U0 => out.opt_f64(corner(0).map(|r| r.0))?,
+                    CellColumn::S0 => out.opt_f64(corner(0).map(|r| r.1))?,
+                    CellColumn::U1 => out.opt_f64(corner(1).map(|r| r.0))?,
+                    CellColumn::S1 => out.opt_f64(corner(1).map(|r| r.1))?,
+                    CellColumn::U2 => out.opt_f64(corner(2).map(|r| r.0))?,
+                    CellColumn::S2 => out.opt_f64(corner(2).map(|r| r.1))?,
+                    CellColumn::U3 => out.opt_f64(corner(3).map(|r| r.0))?,
+                    CellColumn::S3 => out.opt_f64(corner(3).map(|r| r.1))?,
+                }
+            }
+            out.end_row()?;
         }
         progress.finish();
         Ok(())

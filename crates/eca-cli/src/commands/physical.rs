@@ -8,7 +8,7 @@
 //! `pixel_pitch_mm` apart ([`eca_core::PhysicalCamera`]). Cameras whose
 //! centre is at infinity have no such camera: their row has empty cells.
 
-use super::{load_eca, write_table};
+use super::{load_model, write_table};
 use crate::args::PhysicalArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -77,11 +77,12 @@ fn focal_length(text: &str) -> Result<f64> {
 pub(super) fn run(args: PhysicalArgs) -> Result<()> {
     let f = focal_length(&args.focal_length)?;
     let cols = columns::select::<PhysicalColumn>(args.columns.columns.as_deref(), "physical", &[])?;
-    let (_, _, eca) = load_eca(&args.source)?;
+    let (_, model) = load_model(&args.source)?;
+    let cameras = model.cameras();
     write_table(&args.output, |out: &mut CsvOut<'_>, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
-        for (i, cam) in eca.cameras().enumerate() {
+        for (i, cam) in cameras.iter().enumerate() {
             let p = cam.physical(f);
             for &c in &cols {
                 match (c, &p) {

@@ -342,6 +342,23 @@ impl Design {
         self.main.last().map_or(0.0, |o| o.lens.exit_plane_z())
     }
 
+    /// The same design with another pairing rule and vignetting choice (for
+    /// comparisons against the paper's straight-behind rule). A pupil-aware
+    /// rule needs the pupil this design has; `None` when it has none.
+    pub fn with_options(&self, pairing: Pairing, vignetting: bool) -> Option<Design> {
+        let needs_pupil = matches!(
+            pairing,
+            Pairing::MicroImageCentre | Pairing::PupilProjection
+        );
+        if needs_pupil && self.pupil.and_then(|p| p.diameter).is_none() {
+            return None;
+        }
+        let mut d = self.clone();
+        d.pairing = pairing;
+        d.vignetting = vignetting;
+        Some(d)
+    }
+
     /// The y section as a one-dimensional design (same optics), for the
     /// vertical cameras of a two-dimensional grid.
     pub fn y_design(&self) -> Option<Design> {

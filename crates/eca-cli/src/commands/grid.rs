@@ -1,0 +1,118 @@
+//! `eca grid`: the two-dimensional grid of virtual cameras.
+
+use eca_core::design::DesignEca;
+use eca_core::grid::grid;
+use eca_core::{Eca, VirtualCamera};
+
+use super::{Model, load_model, write_table};
+use crate::args::CamerasArgs;
+use crate::columns::{self, Column};
+use crate::config::Validated;
+use crate::error::{CliError, Result};
+
+/// The columns of the grid table: one row per camera `(camera_x,
+/// camera_y)`, row by row. On a centre plane at infinity (`center_z_mm =
+/// inf`) the centre columns hold the direction slopes `dx/dz`, `dy/dz`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum GridColumn {
+    CameraX,
+    CameraY,
+    CenterX,
+    CenterY,
+    CenterZ,
+    ViewDirectionX,
+    ViewDirectionY,
+    AngleOfViewX,
+    AngleOfViewY,
+    PixelsX,
+    PixelsY,
+}
+
+impl Column for GridColumn {
+    const ALL: &'static [GridColumn] = &[
+        GridColumn::CameraX,
+        GridColumn::CameraY,
+        GridColumn::CenterX,
+        GridColumn::CenterY,
+        GridColumn::CenterZ,
+        GridColumn::ViewDirectionX,
+        GridColumn::ViewDirectionY,
+        GridColumn::AngleOfViewX,
+        GridColumn::AngleOfViewY,
+        GridColumn::PixelsX,
+        GridColumn::PixelsY,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            GridColumn::CameraX => "camera_x",
+            GridColumn::CameraY => "camera_y",
+            GridColumn::CenterX => "center_x_mm",
+            GridColumn::CenterY => "center_y_mm",
+            GridColumn::CenterZ => "center_z_mm",
+            GridColumn::ViewDirectionX => "view_direction_x_deg",
+            GridColumn::ViewDirectionY => "view_direction_y_deg",
+            GridColumn::AngleOfViewX => "angle_of_view_x_deg",
+            GridColumn::AngleOfViewY => "angle_of_view_y_deg",
+            GridColumn::PixelsX => "pixels_x",
+            GridColumn::PixelsY => "pixels_y",
+        }
+    }
+}
+
+fn no_y() -> CliError {
+    CliError::input(
+        "this camera has no y extent; allowed: a config with sensor.pixels_y and mla.lenses_y \
+         (micro-lens cameras) or dmu.count_y / dmu.centres_y (general designs)",
+    )
+}
+
+pub(super) fn run(args: CamerasArgs) -> Result<()> {
+    let cols = columns::select::<GridColumn>(args.columns.columns.as_deref(), "grid", &[])?;
+    let (validated, model) = load_model(&args.source)?;
+    let (xs, ys): (Vec<VirtualCamera>, Vec<VirtualCamera>) = match (&validated, &model) {
+        (Validated::MicroLens(c), Model::Lens(ex)) => {
+            let cy = c.y_camera().ok_or_else(no_y)?;
+            (ex.cameras().collect(), Eca::new(&cy).cameras().collect())
+        }
+        (Validated::Design(d), Model::Design(dx)) => {
+            let dy = DesignEca::new_y(d).ok_or_else(no_y)?;
+            if !dy.existence().exact {
+                eprintln!("warning (y section): {}", dy.existence().reason);
+            }
+            (
+                dx.cameras().iter().map(|c| c.camera).collect(),
+                dy.cameras().iter().map(|c| c.camera).collect(),
+            )
+        }
+        _ => {
+            return Err(CliError::failure(
+                "internal error: model and description differ",
+            ));
+        }
+    };
+    write_table(&args.output, |out, _| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        for g in grid(&xs, &ys) {
+            for &c in &cols {
+                match c {
+                    GridColumn::CameraX => out.u64(u64::from(g.ix))?,
+                    GridColumn::CameraY => out.u64(u64::from(g.iy))?,
+                    GridColumn::CenterX => out.f64(g.centre.0)?,
+                    GridColumn::CenterY => out.f64(g.centre.1)?,
+                    GridColumn::CenterZ => out.f64(g.centre_z.to_f64())?,
+                    GridColumn::ViewDirectionX => out.f64(g.view_direction.0.to_degrees())?,
+                    GridColumn::ViewDirectionY => out.f64(g.view_direction.1.to_degrees())?,
+                    GridColumn::AngleOfViewX => out.f64(g.angle_of_view.0.to_degrees())?,
+                    GridColumn::AngleOfViewY => out.f64(g.angle_of_view.1.to_degrees())?,
+                    GridColumn::PixelsX => out.u64(u64::from(g.pixels.0))?,
+                    GridColumn::PixelsY => out.u64(u64::from(g.pixels.1))?,
+                }
+            }
+            out.end_row()?;
+        }
+        Ok(())
+    })
+}
