@@ -1044,6 +1044,7 @@ fn dyadic(
         diameter: 40.0,
         principal_plane_separation: 0.0,
         position: h,
+        exit_pupil_position: None,
     });
     s
 }

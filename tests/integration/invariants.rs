@@ -157,6 +157,7 @@ fn spec_strategy() -> impl Strategy<Value = CameraSpec> {
                     diameter: f * 0.5,
                     principal_plane_separation: lh * f,
                     position: h,
+                    exit_pupil_position: None,
                 });
                 if matches!(mode, Mode::AfocalPw) {
                     s.eca.afocal_centre = AfocalCentre::Pw;

@@ -2,6 +2,7 @@
 
 mod cli;
 mod cli_field;
+mod designs;
 pub(crate) use eca_tests::exact;
 mod exact_vs_core;
 mod field_exact;

@@ -70,7 +70,189 @@ fn plane(p: &PlaneInfo) -> String {
     }
 }
 
+fn write_report(
+    args: &ValidateArgs,
+    origin: &crate::config::Origin,
+    lines: &[(String, String)],
+    warnings: &[String],
+) -> Result<()> {
+    let mut sink = Sink::open(args.output.output.as_deref())?;
+    {
+        let mut w = BufWriter::new(sink.writer());
+        let io = |e: std::io::Error| CliError::io("writing the output", &e);
+        writeln!(w, "valid: {origin}").map_err(io)?;
+        let width = lines.iter().map(|(k, _)| k.len()).max().unwrap_or(0) + 1;
+        for (k, v) in lines {
+            writeln!(w, "  {:<width$} {v}", format!("{k}:")).map_err(io)?;
+        }
+        if warnings.is_empty() {
+            writeln!(w, "warnings: none").map_err(io)?;
+        } else {
+            writeln!(w, "warnings: {}", warnings.len()).map_err(io)?;
+            for x in warnings {
+                writeln!(w, "  - {x}").map_err(io)?;
+            }
+        }
+        w.flush().map_err(io)?;
+    }
+    sink.commit()
+}
+
+/// The summary of a general design (or a micro-lens camera on the general
+/// path).
+fn run_design(
+    args: &ValidateArgs,
+    loaded: &crate::config::LoadedAny,
+    design: &eca_core::design::Design,
+) -> Result<()> {
+    let d = &loaded.desc;
+    let eca = eca_core::design::DesignEca::new(design);
+    let mut lines: Vec<(String, String)> = Vec::new();
+    let mut warnings: Vec<String> = Vec::new();
+    let mut add = |k: &str, v: String| lines.push((k.to_owned(), v));
+    for (k, v) in [
+        ("name", d.name()),
+        ("description", d.description()),
+        ("source", d.source()),
+    ] {
+        if !v.is_empty() {
+            add(k, v.to_owned());
+        }
+    }
+    let x = design.x();
+    add(
+        "sensor",
+        format!(
+            "{} pixels, pitch {} mm, at z = {} mm{}",
+            x.pixels,
+            human(x.pixel_pitch),
+            human(design.sensor_z()),
+            design
+                .y()
+                .map_or(String::new(), |y| format!("; {} pixels along y", y.pixels))
+        ),
+    );
+    for (name, optics) in [("relay", design.relay()), ("main optics", design.main())] {
+        if optics.is_empty() {
+            add(name, "none".into());
+        } else {
+            let list: Vec<String> = optics
+                .iter()
+                .map(|o| {
+                    format!(
+                        "f = {} mm at z = {} mm{}",
+                        human(o.lens.focal_length),
+                        human(o.lens.principal_plane_z),
+                        o.diameter
+                            .map_or(String::new(), |dia| format!(", diameter {} mm", human(dia)))
+                    )
+                })
+                .collect();
+            add(name, list.join("; "));
+        }
+    }
+    add(
+        "DMU",
+        format!(
+            "{}, {} elements, aperture {} mm",
+            design.dmu_kind().as_str(),
+            x.elements.len(),
+            human(x.elements[0].aperture)
+        ),
+    );
+    add(
+        "pairing",
+        format!(
+            "{}{}",
+            design.pairing().as_str(),
+            if design.vignetting() {
+                ", vignetting"
+            } else {
+                ""
+            }
+        ),
+    );
+    let ex = eca.existence();
+    add(
+        "ECA",
+        format!(
+            "{} virtual cameras, {} two-aperture elements, {} of {} pixels unpaired, {}",
+            eca.cameras().len(),
+            eca.elements().len(),
+            ex.unpaired_pixels,
+            x.pixels,
+            if ex.exact { "exact" } else { "NOT exact" }
+        ),
+    );
+    if !ex.exact {
+        warnings.push(ex.reason.clone());
+    }
+    if ex.unpaired_pixels > 0 {
+        warnings.push(format!(
+            "{} of {} pixels are paired with no DMU element and are not used",
+            ex.unpaired_pixels, x.pixels
+        ));
+    }
+    if let Some(m) = eca.matching() {
+        add(
+            "f-number matching",
+            format!(
+                "micro-image {} mm over pitch {} mm = {} ({})",
+                human(m.micro_image),
+                human(m.micro_image_pitch),
+                human(m.ratio),
+                m.status()
+            ),
+        );
+    }
+    if let Some(c) = eca.cameras().first() {
+        let pl = |p: eca_core::PlaneZ| match p.finite() {
+            Some(z) => format!("z = {} mm", human(z)),
+            None => "at infinity".into(),
+        };
+        add(
+            "camera centres",
+            format!(
+                "{}, {}",
+                pl(c.camera.centre.plane()),
+                c.camera.centre_nature.as_str()
+            ),
+        );
+        add(
+            "virtual sensors",
+            format!(
+                "{}, {}",
+                pl(c.camera.sensor.plane),
+                c.camera.sensor.nature.as_str()
+            ),
+        );
+        let dof = c.camera.depth_of_field;
+        add(
+            "depth of field (camera 0)",
+            format!(
+                "{}: near z = {} mm, far z = {} mm, total {} mm",
+                dof.status.as_str(),
+                ext(dof.near),
+                ext(dof.far),
+                ext(dof.total)
+            ),
+        );
+    }
+    if !d.assumed().is_empty() {
+        add("assumed values", d.assumed().join(", "));
+    }
+    write_report(args, &loaded.origin, &lines, &warnings)
+}
+
 pub(super) fn run(args: ValidateArgs) -> Result<()> {
+    let any = crate::config::load_any(
+        args.source.preset.as_deref(),
+        args.source.config.as_deref(),
+        &args.source.sets,
+    )?;
+    if let crate::config::Validated::Design(d) = crate::config::validate_any(&any)? {
+        return run_design(&args, &any, &d);
+    }
     let (loaded, camera, eca) = load_eca(&args.source)?;
     let spec = &loaded.spec;
     let report = eca.planes();
@@ -257,26 +439,11 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
         }
     }
 
-    let mut sink = Sink::open(args.output.output.as_deref())?;
-    {
-        let mut w = BufWriter::new(sink.writer());
-        let io = |e: std::io::Error| CliError::io("writing the output", &e);
-        writeln!(w, "valid: {}", loaded.origin).map_err(io)?;
-        let width = lines.iter().map(|(k, _)| k.len()).max().unwrap_or(0) + 1;
-        for (k, v) in &lines {
-            writeln!(w, "  {:<width$} {v}", format!("{k}:")).map_err(io)?;
-        }
-        if warnings.is_empty() {
-            writeln!(w, "warnings: none").map_err(io)?;
-        } else {
-            writeln!(w, "warnings: {}", warnings.len()).map_err(io)?;
-            for x in &warnings {
-                writeln!(w, "  - {x}").map_err(io)?;
-            }
-        }
-        w.flush().map_err(io)?;
+    let ex = eca.existence();
+    if !ex.exact {
+        warnings.push(ex.reason);
     }
-    sink.commit()
+    write_report(&args, &loaded.origin, &lines, &warnings)
 }
 
 #[cfg(test)]

@@ -490,7 +490,8 @@ impl DesignSpec {
                 focal_length: m.focal_length,
                 position: m.position,
                 principal_plane_separation: m.principal_plane_separation,
-                diameter: Some(m.diameter),
+                // With an exit pupil given, the pupil is the stop.
+                diameter: m.exit_pupil_position.is_none().then_some(m.diameter),
             })
             .collect();
         let (pupil_position, pupil_diameter) = match &c.main_lens {
