@@ -66,6 +66,28 @@ pub enum Command {
     /// The full two-dimensional grid of virtual cameras (configs with a y
     /// extent): centres and view directions in x and y.
     Grid(CamerasArgs),
+    /// A comparison of designs (paper Sec. V in spirit): number of cameras,
+    /// baseline, angle of view, depth of field, and the field properties on
+    /// the axis at a common distance in front of each camera.
+    Compare(CompareArgs),
+}
+
+/// Arguments of `eca compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Presets to compare, comma-separated (default: every preset).
+    #[arg(long, value_name = "A,B,...")]
+    pub presets: Option<String>,
+    /// Object distance (mm) in front of each camera's last optic (its
+    /// object-side principal plane; the DMU plane without main optics).
+    #[arg(long, value_name = "MM", default_value = "1000")]
+    pub distance: f64,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
 }
 
 /// Which camera to use: a preset or a config file, with overrides.

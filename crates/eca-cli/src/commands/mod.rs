@@ -7,6 +7,7 @@
 
 mod axis;
 mod cameras;
+mod compare;
 mod elements;
 mod fit;
 mod grid;
@@ -56,6 +57,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Elements(a) => elements::run(a),
         Command::Matching(a) => matching::run(a),
         Command::Grid(a) => grid::run(a),
+        Command::Compare(a) => compare::run(a),
     }
 }
 
