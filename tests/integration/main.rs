@@ -1,6 +1,7 @@
 //! The integration suite: one binary, topical modules.
 
 mod cli;
+mod cli_designs;
 mod cli_field;
 mod designs;
 pub(crate) use eca_tests::exact;

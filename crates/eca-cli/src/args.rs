@@ -80,7 +80,12 @@ pub struct CompareArgs {
     pub presets: Option<String>,
     /// Object distance (mm) in front of each camera's last optic (its
     /// object-side principal plane; the DMU plane without main optics).
-    #[arg(long, value_name = "MM", default_value = "1000")]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value = "1000",
+        allow_negative_numbers = true
+    )]
     pub distance: f64,
     #[command(flatten)]
     #[allow(missing_docs)]
