@@ -225,3 +225,54 @@ fn compare_covers_every_preset() {
     assert_eq!(t[k][col(&t, "baseline_mm")], "20.0");
     fails(&["compare", "--distance", "-1"], 2, &["--distance"]);
 }
+
+/// docs/designs.md shows what `eca compare` computes (4 significant digits).
+#[test]
+fn designs_doc_table_is_current() {
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/designs.md"))
+        .unwrap();
+    let t = rows(&ok(&["compare"]));
+    let fmt = |x: &str| -> String {
+        match x.parse::<f64>() {
+            Ok(v) if v.is_finite() && v == v.trunc() && v.abs() < 1e6 => format!("{}", v as i64),
+            Ok(v) if v.is_finite() => {
+                let s = format!("{:.*e}", 3, v);
+                let back: f64 = s.parse().unwrap();
+                format!("{back}")
+            }
+            _ => x.to_owned(),
+        }
+    };
+    for r in &t[1..] {
+        let line = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} |", r[0])) && l.matches('|').count() > 10)
+            .unwrap_or_else(|| panic!("{} not in docs/designs.md", r[0]));
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        for name in ["cameras_x", "baseline_mm", "cameras_seeing"] {
+            let want = fmt(&r[col(&t, name)]);
+            let k = [
+                "preset",
+                "design",
+                "cameras_x",
+                "cameras_y",
+                "baseline_mm",
+                "angle_of_view_deg",
+                "view_spread_deg",
+                "dof_mm",
+                "point_z_mm",
+                "cameras_seeing",
+            ]
+            .iter()
+            .position(|c| *c == name)
+            .unwrap();
+            let got: f64 = cells[k].parse().unwrap();
+            let want: f64 = want.parse().unwrap();
+            assert!(
+                (got - want).abs() <= 1e-3 * want.abs().max(1.0),
+                "{} {name}: doc {got}, eca {want}",
+                r[0]
+            );
+        }
+    }
+}
