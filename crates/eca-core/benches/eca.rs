@@ -272,8 +272,57 @@ fn bench_phase_space(c: &mut Criterion) {
     g.finish();
 }
 
+/// The general path (issue 7): building the ECA of a micro-lens camera as a
+/// general design (pairing every pixel, all cameras) against the micro-lens
+/// path, and with the extra rules.
+fn bench_design(c: &mut Criterion) {
+    use eca_core::design::{DesignEca, DesignSpec, Pairing};
+    let mut g = c.benchmark_group("design");
+    g.sampling_mode(SamplingMode::Flat);
+    let base = CameraSpec::table_i_focused();
+    g.bench_function("table_i_micro_lens_path", |b| {
+        let camera = base.validate().unwrap();
+        b.iter(|| {
+            let eca = Eca::new(black_box(&camera));
+            let mut n = 0usize;
+            for cam in eca.cameras() {
+                n += cam.sensor.pixels as usize;
+            }
+            black_box(n)
+        })
+    });
+    for (name, pairing, vignetting) in [
+        (
+            "table_i_general_straight_behind",
+            Pairing::StraightBehind,
+            false,
+        ),
+        (
+            "table_i_general_micro_image_centre",
+            Pairing::MicroImageCentre,
+            false,
+        ),
+        (
+            "table_i_general_pupil_projection",
+            Pairing::PupilProjection,
+            false,
+        ),
+        ("table_i_general_vignetting", Pairing::StraightBehind, true),
+    ] {
+        let mut s = base.clone();
+        s.eca.pairing = pairing;
+        s.eca.vignetting = vignetting;
+        let design = DesignSpec::from_camera(&s).validate().unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(DesignEca::new(black_box(&design))))
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
+    bench_design,
     bench_eca,
     bench_field,
     bench_phase_space,

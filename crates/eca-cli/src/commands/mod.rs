@@ -64,6 +64,7 @@ pub fn run(cli: Cli) -> Result<()> {
 /// The ECA of a command's camera: the micro-lens ECA of the paper's model,
 /// or the general path's (general designs, and micro-lens cameras with
 /// another pairing rule or vignetting).
+#[allow(clippy::large_enum_variant)] // one per command run
 pub(crate) enum Model {
     /// A micro-lens camera under the paper's rule.
     Lens(Eca),

@@ -406,6 +406,37 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
                     }
                 }
             }
+            // Regular arrays under the pupil rule: the chief ray's height on
+            // the pupil plane is affine in the element index, so the
+            // candidates are a contiguous index range.
+            (Some((c0, pitch)), Pairing::PupilProjection, false) => {
+                let pu = d.pupil.unwrap_or(Pupil {
+                    z: 0.0,
+                    diameter: None,
+                });
+                let r = 0.5 * pu.diameter.unwrap_or(0.0);
+                let h0 = cross_x(p_relay, HPoint::from_cartesian(c0, 0.0), pu.z);
+                let h1 = cross_x(p_relay, HPoint::from_cartesian(c0 + pitch, 0.0), pu.z);
+                match (h0, h1) {
+                    (Some(h0), Some(h1)) if h1 != h0 => {
+                        let ka = (-r - h0) / (h1 - h0);
+                        let kb = (r - h0) / (h1 - h0);
+                        let (lo, hi) = if ka <= kb { (ka, kb) } else { (kb, ka) };
+                        let lo = (lo.floor_() - 1.0).max(0.0);
+                        let hi = (hi.floor_() + 2.0).min(n_e as f64 - 1.0);
+                        let mut i = lo;
+                        while i <= hi {
+                            consider(i as usize, &mut cands);
+                            i += 1.0;
+                        }
+                    }
+                    _ => {
+                        for i in 0..n_e {
+                            consider(i, &mut cands);
+                        }
+                    }
+                }
+            }
             _ => {
                 for i in 0..n_e {
                     consider(i, &mut cands);
