@@ -159,7 +159,17 @@ fn design_errors_name_the_parameter() {
             "main_lens.position=80:90:2",
         ],
         2,
-        &["general design", "cameras"],
+        &["main_lens.position", "main.0.position"],
+    );
+    fails(
+        &["sweep", "--preset", "kaleidocamera", "--vary", "main.1.position=90:100:2"],
+        2,
+        &["step 0", "main.position"],
+    );
+    fails(
+        &["simulate-rays", "--preset", "kaleidocamera", "--displacements", "0:1:2"],
+        2,
+        &["general design"],
     );
     fails(
         &[
@@ -275,4 +285,49 @@ fn designs_doc_table_is_current() {
             );
         }
     }
+}
+
+/// Sweeps of design keys, and of micro-lens cameras on the general path,
+/// step by step equal to `eca cameras` at each value.
+#[test]
+fn design_sweeps_are_the_per_step_tables() {
+    let t = rows(&ok(&[
+        "sweep",
+        "--preset",
+        "kaleidocamera",
+        "--vary",
+        "main.1.position=190:210:3",
+    ]));
+    assert_eq!(t[0][0], "main.1.position");
+    assert_eq!(t.len() - 1, 9);
+    for (step, v) in ["190", "200", "210"].iter().enumerate() {
+        let c = rows(&ok(&[
+            "cameras",
+            "--preset",
+            "kaleidocamera",
+            "--set",
+            &format!("main.1.position={v}"),
+        ]));
+        for i in 0..3 {
+            assert_eq!(
+                t[1 + 3 * step + i][1..],
+                c[1 + i][..t[0].len() - 1],
+                "step {step} camera {i}"
+            );
+        }
+    }
+    let s = rows(&ok(&[
+        "sweep",
+        "--preset",
+        "bishop-focused",
+        "--set",
+        "eca.pairing=micro-image-centre",
+        "--vary",
+        "main_lens.position=90:110:3",
+        "--summary",
+        "--columns",
+        "cameras,pw_z_mm",
+    ]));
+    assert_eq!(s[0], ["main_lens.position", "cameras", "pw_z_mm"]);
+    assert_eq!(s.len() - 1, 3);
 }

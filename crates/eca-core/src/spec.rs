@@ -198,6 +198,14 @@ pub enum SpecError {
         /// What is wrong and what is allowed, in words.
         reason: String,
     },
+    /// A key that does not exist in a general design (its suggestion is
+    /// built from the design's own optics, `main.1.position`).
+    UnknownDesignKey {
+        /// The key as given.
+        key: String,
+        /// The closest valid key, if one is close.
+        suggestion: Option<String>,
+    },
     /// A key that does not exist.
     UnknownKey {
         /// The key as given.
@@ -214,7 +222,7 @@ impl SpecError {
             SpecError::OutOfRange { parameter, .. } | SpecError::Inconsistent { parameter, .. } => {
                 parameter
             }
-            SpecError::UnknownKey { key, .. } => key,
+            SpecError::UnknownKey { key, .. } | SpecError::UnknownDesignKey { key, .. } => key,
         }
     }
 }
@@ -238,6 +246,18 @@ impl fmt::Display for SpecError {
                 value,
                 reason,
             } => write!(f, "{parameter} = {value:?} is inconsistent: {reason}"),
+            SpecError::UnknownDesignKey { key, suggestion } => {
+                write!(f, "unknown parameter `{key}`")?;
+                match suggestion {
+                    Some(s) => write!(f, " (did you mean `{s}`?)"),
+                    None => write!(
+                        f,
+                        "; valid parameters: {}, relay.N.KEY and main.N.KEY (N from 0; KEY one \
+                         of focal_length, position, principal_plane_separation, diameter)",
+                        crate::design::DESIGN_KEYS.join(", ")
+                    ),
+                }
+            }
             SpecError::UnknownKey { key, suggestion } => {
                 write!(f, "unknown parameter `{key}`")?;
                 match suggestion {

@@ -153,7 +153,7 @@ pub(super) fn write_rows(
 }
 
 #[inline]
-fn cell(
+pub(super) fn cell(
     out: &mut CsvOut<'_>,
     c: CameraColumn,
     index: usize,

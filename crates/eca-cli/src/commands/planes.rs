@@ -3,7 +3,7 @@
 
 use eca_core::eca::PlaneInfo;
 
-use super::{load_eca, write_table};
+use super::{Model, load_model, write_table};
 use crate::args::PlanesArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -61,7 +61,11 @@ enum Row {
 
 pub(super) fn run(args: PlanesArgs) -> Result<()> {
     let cols = columns::select::<PlaneColumn>(args.columns.columns.as_deref(), "planes", &[])?;
-    let (_, _, eca) = load_eca(&args.source)?;
+    let (_, model) = load_model(&args.source)?;
+    let eca = match model {
+        Model::Lens(eca) => eca,
+        Model::Design(d) => return design_planes(&args, &cols, &d),
+    };
     let report = eca.planes();
     let rows = [
         Row::Image("pw", report.p_w),
@@ -95,5 +99,57 @@ pub(super) fn run(args: PlanesArgs) -> Result<()> {
             out.end_row()?;
         }
         Ok(())
+    })
+}
+
+/// The planes of a general design: the camera-centre plane (`pw`), the
+/// virtual-sensor plane (`qw`) and the main optics' front focal plane (the
+/// image of the DMU side's plane at infinity); Table II does not apply.
+fn design_planes(
+    args: &PlanesArgs,
+    cols: &[PlaneColumn],
+    d: &eca_core::design::DesignEca,
+) -> Result<()> {
+    use eca_core::homogeneous::HPoint;
+    let first = d.cameras().first().map(|c| c.camera);
+    let main = d.design().main();
+    let front = if main.is_empty() {
+        None
+    } else {
+        let p = main
+            .iter()
+            .fold(HPoint::direction(0.0, 1.0), |p, o| o.lens.matrix().apply(p));
+        p.to_cartesian().map(|(_, z)| z)
+    };
+    write_table(&args.output, |out: &mut CsvOut<'_>, _| {
+        let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+        out.header(&names)?;
+        let rows = [
+            ("pw", first.map(|c| (c.centre.plane(), c.centre_nature))),
+            ("qw", first.map(|c| (c.sensor.plane, c.sensor.nature))),
+        ];
+        for (name, plane) in rows {
+            for &c in cols {
+                match c {
+                    PlaneColumn::Plane => out.str(name)?,
+                    PlaneColumn::Z => out.opt_f64(plane.map(|p| p.0.to_f64()))?,
+                    PlaneColumn::Nature => match plane {
+                        Some(p) => out.str(p.1.as_str())?,
+                        None => out.empty()?,
+                    },
+                    _ => out.empty()?,
+                }
+            }
+            out.end_row()?;
+        }
+        for &c in cols {
+            match c {
+                PlaneColumn::Plane => out.str("front_focal")?,
+                PlaneColumn::Z => out.opt_f64(front)?,
+                PlaneColumn::TableII if front.is_some() => out.str("F")?,
+                _ => out.empty()?,
+            }
+        }
+        out.end_row()
     })
 }

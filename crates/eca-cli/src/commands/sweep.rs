@@ -279,7 +279,160 @@ fn step_error(vary: &Vary, i: u64, v: f64, e: &eca_core::SpecError) -> CliError 
     ))
 }
 
+/// A sweep through the general path: a general design, or a micro-lens
+/// camera whose pairing rule or vignetting needs it. Every step sets the key,
+/// validates and rebuilds the design's ECA (sequentially).
+enum DesignBase {
+    MicroLens(CameraSpec),
+    Design(eca_core::design::DesignSpec),
+}
+
+impl DesignBase {
+    fn step(
+        &self,
+        key: &str,
+        v: f64,
+    ) -> std::result::Result<eca_core::design::DesignEca, eca_core::SpecError> {
+        let design = match self {
+            DesignBase::MicroLens(s) => {
+                let mut s = s.clone();
+                s.set(key, v)?;
+                s.validate()?;
+                eca_core::design::DesignSpec::from_camera(&s).validate()?
+            }
+            DesignBase::Design(d) => {
+                let mut d = d.clone();
+                d.set(key, v)?;
+                d.validate()?
+            }
+        };
+        Ok(eca_core::design::DesignEca::new(&design))
+    }
+}
+
+fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
+    let text = &args.vary;
+    let (key, _) = text.split_once('=').ok_or_else(|| {
+        CliError::input(format!(
+            "--vary {text}: expected KEY=START:STOP:N (e.g. main.1.position=190:210:11)"
+        ))
+    })?;
+    // One string per process, for the column list (which takes static names).
+    let key: &'static str = Box::leak(key.trim().to_owned().into_boxed_str());
+    // Check the key on the description; parse the range with the micro-lens
+    // parser's rules (through a placeholder key).
+    let known = match &base {
+        DesignBase::MicroLens(s) => s.get(key).map(|_| ()),
+        DesignBase::Design(d) => d.get(key).map(|_| ()),
+    };
+    known.map_err(|e| {
+        CliError::input(format!("--vary {text}: {}", config::spec_error_message(&e)))
+    })?;
+    let range = text.split_once('=').map_or("", |(_, r)| r);
+    let vary = Vary::parse(&format!("mla.pitch={range}"), args.log)
+        .map_err(|e| CliError::input(e.message().replacen("mla.pitch", key, 1)))?;
+    let count = key.ends_with("pixels")
+        || key.ends_with("count")
+        || key.ends_with("lenses")
+        || key.ends_with("pixels_y")
+        || key.ends_with("count_y")
+        || key.ends_with("lenses_y");
+    let mut ecas = Vec::with_capacity(vary.steps.min(1 << 16) as usize);
+    for i in 0..vary.steps {
+        let v = vary.value(i);
+        let eca = base.step(key, v).map_err(|e| {
+            CliError::input(format!(
+                "--vary {text}: step {i} ({key} = {}): {}",
+                config::show_f64(v),
+                config::spec_error_message(&e)
+            ))
+        })?;
+        if i == 0 && !eca.existence().exact {
+            eprintln!("warning (step 0): {}", eca.existence().reason);
+        }
+        ecas.push((v, eca));
+    }
+    let lead = |out: &mut CsvOut<'_>, v: f64| if count { out.i64(v as i64) } else { out.f64(v) };
+    let extra = [key];
+    if args.summary {
+        let cols =
+            columns::select::<SummaryColumn>(args.columns.columns.as_deref(), "sweep", &extra)?;
+        write_table(&args.output, |out, _| {
+            let mut names = vec![key];
+            names.extend(cols.iter().map(|c| c.name()));
+            out.header(&names)?;
+            for (v, eca) in &ecas {
+                lead(out, *v)?;
+                let cams = eca.cameras();
+                let fold = |f: fn(&eca_core::VirtualCamera) -> f64| {
+                    cams.iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+                            (a.min(f(&c.camera)), b.max(f(&c.camera)))
+                        })
+                };
+                let vd = fold(|c| c.view_direction);
+                let aov = fold(|c| c.angle_of_view);
+                let deg = |x: f64| x.is_finite().then(|| x.to_degrees());
+                let central = cams.get(cams.len() / 2).map(|c| c.camera);
+                use SummaryColumn as S;
+                for &c in &cols {
+                    match (c, central) {
+                        (S::Cameras, _) => out.u64(cams.len() as u64)?,
+                        (S::ViewDirectionMin, _) => out.opt_f64(deg(vd.0))?,
+                        (S::ViewDirectionMax, _) => out.opt_f64(deg(vd.1))?,
+                        (S::AngleOfViewMin, _) => out.opt_f64(deg(aov.0))?,
+                        (S::AngleOfViewMax, _) => out.opt_f64(deg(aov.1))?,
+                        (S::DofNear, Some(k)) => out.ext(k.depth_of_field.near)?,
+                        (S::DofFar, Some(k)) => out.ext(k.depth_of_field.far)?,
+                        (S::Dof, Some(k)) => out.ext(k.depth_of_field.total)?,
+                        (S::DofStatus, Some(k)) => out.str(k.depth_of_field.status.as_str())?,
+                        (S::PwZ, Some(k)) => out.f64(k.centre.plane().to_f64())?,
+                        (S::PwNature, Some(k)) => out.str(k.centre_nature.as_str())?,
+                        (S::QwZ, Some(k)) => out.f64(k.sensor.plane.to_f64())?,
+                        (S::QwNature, Some(k)) => out.str(k.sensor.nature.as_str())?,
+                        // Table II does not apply to a general design.
+                        _ => out.empty()?,
+                    }
+                }
+                out.end_row()?;
+            }
+            Ok(())
+        })
+    } else {
+        let cols =
+            columns::select::<CameraColumn>(args.columns.columns.as_deref(), "sweep", &extra)?;
+        write_table(&args.output, |out, _| {
+            let mut names = vec![key];
+            names.extend(cameras::names(&cols));
+            out.header(&names)?;
+            for (v, eca) in &ecas {
+                for (i, c) in eca.cameras().iter().enumerate() {
+                    lead(out, *v)?;
+                    for &col in &cols {
+                        cameras::cell(out, col, i, Some(&c.camera), &c.camera.depth_of_field)?;
+                    }
+                    out.end_row()?;
+                }
+            }
+            Ok(())
+        })
+    }
+}
+
 pub(super) fn run(args: SweepArgs) -> Result<()> {
+    let any = config::load_any(
+        args.source.preset.as_deref(),
+        args.source.config.as_deref(),
+        &args.source.sets,
+    )?;
+    match any.desc {
+        config::Description::Design(d) => return run_design(&args, DesignBase::Design(d)),
+        config::Description::MicroLens(s) => {
+            if s.eca.pairing != eca_core::design::Pairing::StraightBehind || s.eca.vignetting {
+                return run_design(&args, DesignBase::MicroLens(s));
+            }
+        }
+    }
     let vary = Vary::parse(&args.vary, args.log)?;
     let extra = [vary.key];
     let loaded = load(&args.source)?;

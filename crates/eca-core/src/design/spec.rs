@@ -573,7 +573,7 @@ impl DesignSpec {
             "dmu.shift_y" => Some(d.shift_y),
             "eca.pupil_position" => self.eca.pupil_position,
             "eca.pupil_diameter" => self.eca.pupil_diameter,
-            _ => return Err(unknown_design_key(key)),
+            _ => return Err(self.unknown(key)),
         })
     }
 
@@ -624,9 +624,27 @@ impl DesignSpec {
             "dmu.shift_y" => d.shift_y = value,
             "eca.pupil_position" => self.eca.pupil_position = Some(value),
             "eca.pupil_diameter" => self.eca.pupil_diameter = Some(value),
-            _ => return Err(unknown_design_key(key)),
+            _ => return Err(self.unknown(key)),
         }
         Ok(())
+    }
+
+    /// The error for an unknown key, suggesting the closest key of this
+    /// design (its optics included).
+    fn unknown(&self, key: &str) -> SpecError {
+        let mut keys: Vec<String> = DESIGN_KEYS.iter().map(|k| String::from(*k)).collect();
+        for (list, n) in [("relay", self.relay.len()), ("main", self.main.len())] {
+            for i in 0..n {
+                for k in OPTIC_KEYS {
+                    keys.push(alloc::format!("{list}.{i}.{k}"));
+                }
+            }
+        }
+        let refs: Vec<&str> = keys.iter().map(String::as_str).collect();
+        SpecError::UnknownDesignKey {
+            key: key.into(),
+            suggestion: closest_key(key, &refs).map(String::from),
+        }
     }
 
     /// Checks every value and combination and returns the always-valid

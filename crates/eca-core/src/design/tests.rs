@@ -139,10 +139,14 @@ fn validation_names_parameters() {
     assert!(s.set("main.3.position", 1.0).is_err());
     assert_eq!(
         s.set("dmu.pich", 1.0).unwrap_err(),
-        SpecError::UnknownKey {
+        SpecError::UnknownDesignKey {
             key: "dmu.pich".into(),
-            suggestion: Some("dmu.pitch")
+            suggestion: Some("dmu.pitch".into())
         }
+    );
+    assert_eq!(
+        s.get("main.0.postion").unwrap_err().to_string(),
+        "unknown parameter `main.0.postion` (did you mean `main.0.position`?)"
     );
 }
 
