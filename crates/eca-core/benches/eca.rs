@@ -281,7 +281,7 @@ fn bench_design(c: &mut Criterion) {
     g.sampling_mode(SamplingMode::Flat);
     let base = CameraSpec::table_i_focused();
     g.bench_function("table_i_micro_lens_path", |b| {
-        let camera = base.validate().unwrap();
+        let camera = base.validate().expect("Table I is valid");
         b.iter(|| {
             let eca = Eca::new(black_box(&camera));
             let mut n = 0usize;
@@ -312,7 +312,7 @@ fn bench_design(c: &mut Criterion) {
         let mut s = base.clone();
         s.eca.pairing = pairing;
         s.eca.vignetting = vignetting;
-        let design = DesignSpec::from_camera(&s).validate().unwrap();
+        let design = DesignSpec::from_camera(&s).validate().expect("valid design");
         g.bench_function(name, |b| {
             b.iter(|| black_box(DesignEca::new(black_box(&design))))
         });
