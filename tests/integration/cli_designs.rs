@@ -162,12 +162,24 @@ fn design_errors_name_the_parameter() {
         &["main_lens.position", "main.0.position"],
     );
     fails(
-        &["sweep", "--preset", "kaleidocamera", "--vary", "main.1.position=90:100:2"],
+        &[
+            "sweep",
+            "--preset",
+            "kaleidocamera",
+            "--vary",
+            "main.1.position=90:100:2",
+        ],
         2,
         &["step 0", "main.position"],
     );
     fails(
-        &["simulate-rays", "--preset", "kaleidocamera", "--displacements", "0:1:2"],
+        &[
+            "simulate-rays",
+            "--preset",
+            "kaleidocamera",
+            "--displacements",
+            "0:1:2",
+        ],
         2,
         &["general design"],
     );

@@ -349,3 +349,75 @@ fn two_dimensional_grids() {
         assert_eq!(a, b);
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 64,
+        failure_persistence: None,
+        .. proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// Random micro-lens cameras (four decades of scale, both sides of every
+    /// singular position, integer and non-integer pixels per lens): the
+    /// general path pairs exactly like the micro-lens ECA (straight-behind is
+    /// decided exactly on the inputs in both) and agrees on every property.
+    #[test]
+    fn general_path_is_the_micro_lens_eca_on_random_cameras(
+        kind in proptest::prop_oneof![
+            proptest::strategy::Just(eca_tests::stress_set::Kind::Keplerian),
+            proptest::strategy::Just(eca_tests::stress_set::Kind::Galilean),
+            proptest::strategy::Just(eca_tests::stress_set::Kind::AfocalPw)
+        ],
+        scale in -2.0f64..2.0,
+        pixel in 0.3f64..3.0,
+        ratio in 1.0f64..40.0,
+        m in 2i64..30,
+        lenses in 3i64..60,
+        fp in 0.3f64..3.0,
+        b_over_fp in 1.01f64..3.0,
+        f_main in 0.3f64..3.0,
+        gamma in proptest::prop_oneof![0.2f64..0.95, 1.05f64..5.0],
+        l_h in -0.5f64..0.5,
+        shift in -0.5f64..0.5,
+    ) {
+        let spec = eca_tests::stress_set::random_spec(
+            kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift,
+        );
+        proptest::prop_assume!(spec.validate().is_ok());
+        let core = Eca::new(&spec.validate().unwrap());
+        let d = DesignEca::new(&DesignSpec::from_camera(&spec).validate().unwrap());
+        proptest::prop_assert_eq!(d.cameras().len(), core.len());
+        proptest::prop_assert!(d.existence().exact);
+        for (a, b) in d.cameras().iter().zip(core.cameras()) {
+            let a = a.camera;
+            proptest::prop_assert_eq!(a.sensor.first_element, b.sensor.first_element);
+            proptest::prop_assert_eq!(a.sensor.pixels, b.sensor.pixels);
+            proptest::prop_assert!(rel(a.view_direction, b.view_direction) < 1e-9);
+            proptest::prop_assert!(rel(a.angle_of_view, b.angle_of_view) < 1e-9);
+            proptest::prop_assert!(rel(a.centre.on_plane(), b.centre.on_plane()) < 1e-9,
+                "centre {} vs {}", a.centre.on_plane(), b.centre.on_plane());
+        }
+    }
+}
+
+/// A pixel centre exactly on a lens edge goes to the lens on its right, in
+/// the general path as in the micro-lens ECA (dyadic values: the tie is
+/// exact in binary).
+#[test]
+fn exact_ties_follow_the_half_open_rule() {
+    let mut s = CameraSpec::table_i_focused();
+    s.sensor.pixel_pitch = 0.25;
+    s.sensor.pixels = 16;
+    s.mla.pitch = 1.0;
+    s.mla.lenses = 4;
+    s.mla.shift = 0.125; // lens edges at -1.875, -0.875, ...: pixel centres
+    let core = Eca::new(&s.validate().unwrap());
+    let d = DesignEca::new(&DesignSpec::from_camera(&s).validate().unwrap());
+    for (a, b) in d.cameras().iter().zip(core.cameras()) {
+        assert_eq!(a.pixels.0, b.sensor.first_element);
+        assert_eq!(a.camera.sensor.pixels, b.sensor.pixels);
+    }
+    // Pixel 1 (x = -1.625)... pixel 0 at -1.875 is on the first lens' lower
+    // edge: it belongs to lens 0.
+    assert_eq!(d.cameras()[0].pixels.0, 0);
+}

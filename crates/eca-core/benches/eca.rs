@@ -312,7 +312,9 @@ fn bench_design(c: &mut Criterion) {
         let mut s = base.clone();
         s.eca.pairing = pairing;
         s.eca.vignetting = vignetting;
-        let design = DesignSpec::from_camera(&s).validate().expect("valid design");
+        let design = DesignSpec::from_camera(&s)
+            .validate()
+            .expect("valid design");
         g.bench_function(name, |b| {
             b.iter(|| black_box(DesignEca::new(black_box(&design))))
         });

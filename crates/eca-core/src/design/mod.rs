@@ -340,6 +340,9 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
     let mut conflicting = 0u32;
     let mut unpaired = 0u32;
     let mut cands: Vec<Candidate> = Vec::new();
+    // Without relay optics a pixel's position on the DMU plane is the exact
+    // product d_s·(v − c): straight-behind is then decided exactly.
+    let exact_pixels = d.relay.is_empty();
     for v in 0..sec.pixels {
         let x_v = pixel_x(sec, v as f64);
         let p_relay = through(&relay, HPoint::from_cartesian(x_v, d.sensor_z));
@@ -349,6 +352,9 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             let p = mirror_matrix(e).apply(p_relay);
             let hit = match d.pairing {
                 Pairing::All => Some(0.0),
+                Pairing::StraightBehind if exact_pixels => {
+                    straight_behind_exact(sec, v, e).then(|| ((p.x / p.w) - e.centre).abs_())
+                }
                 Pairing::StraightBehind => {
                     let x = if p.w == 0.0 { None } else { Some(p.x / p.w) };
                     x.filter(|x| {
@@ -521,6 +527,33 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             unpaired_pixels: unpaired,
             reason,
         },
+    }
+}
+
+/// Straight-behind, decided exactly on the binary inputs: the mirrored pixel
+/// relative to the element centre, `sign·(x_v − L)` with `x_v = d_s·(v − c)`
+/// and `L = p·q + r`, lies in `[−cell/2, cell/2)` (half-open toward +x in
+/// the unfolded frame).
+fn straight_behind_exact(sec: &Section, v: u32, e: &DmuElement) -> bool {
+    use crate::numeric::{TermList, push_prod};
+    use core::cmp::Ordering;
+    let a = v as f64 - (sec.pixels as f64 - 1.0) * 0.5;
+    let (p, q, r) = e.local_centre;
+    let sign_of = |half: f64| {
+        let mut t = TermList::new();
+        push_prod(&mut t, sec.pixel_pitch, a);
+        push_prod(&mut t, -p, q);
+        t.push(-r);
+        t.push(half);
+        t.sign()
+    };
+    // d = x_v − L; s·d ∈ [−h, h) with h = cell/2.
+    let h = 0.5 * e.cell;
+    if e.mirror.0 > 0.0 {
+        sign_of(h) != Ordering::Less && sign_of(-h) == Ordering::Less
+    } else {
+        // −d ∈ [−h, h) ⇔ d ∈ (−h, h].
+        sign_of(h) == Ordering::Greater && sign_of(-h) != Ordering::Greater
     }
 }
 

@@ -257,6 +257,10 @@ pub struct DmuElement {
     /// Copy number of a light pipe (0 for the real element), the element's
     /// index otherwise.
     pub label: i64,
+    /// The element centre in the frame of the real sensor, exactly
+    /// `p·q + r` for `(p, q, r)`: the pairing decides on it exactly (a
+    /// mirrored pixel `x'` relative to the centre is `sign·(x − p·q − r)`).
+    pub local_centre: (f64, f64, f64),
 }
 
 /// Where the pupil of the pupil-aware rules is.
@@ -653,7 +657,7 @@ impl DesignSpec {
     /// Rules: lengths finite in `[1e-12, 1e9]` mm, positions and shifts in
     /// `[-1e9, 1e9]` mm, focal lengths nonzero; relay optics strictly
     /// between the sensor and the DMU plane and main optics at `z ≥ 0`, each
-    /// in z order without overlapping; DMU keys as its kind needs them
+    /// in z order of their sensor-side principal planes; DMU keys as its kind needs them
     /// (apertures no wider than the pitch, ascending centres, an odd number
     /// of light-pipe copies, a pickup lens inside the pipe); a y extent only
     /// with both `sensor.pixels_y` and a y count; a pupil wherever the pairing
@@ -667,10 +671,10 @@ impl DesignSpec {
         let relay = optics(&self.relay, "relay", sensor_z, false)?;
         let main = optics(&self.main, "main", 0.0, true)?;
         if let Some(last) = relay.last() {
-            if last.lens.exit_plane_z() > 0.0 {
+            if last.lens.principal_plane_z > 0.0 {
                 return Err(inconsistent(
                     "relay.position",
-                    last.lens.exit_plane_z(),
+                    last.lens.principal_plane_z,
                     "relay optics must lie between the sensor and the DMU plane (z <= 0)".into(),
                 ));
             }
@@ -888,7 +892,9 @@ fn optics(
         } else {
             z > prev
         };
-        if !ok || z + sep < z.min(prev) {
+        // Sensor-side principal planes in z order; a thick lens' output
+        // plane may lie anywhere (crossed principal planes, L_H < 0).
+        if !ok {
             return Err(inconsistent(
                 pp,
                 z,
@@ -903,7 +909,7 @@ fn optics(
                 ),
             ));
         }
-        prev = z + sep.max(0.0);
+        prev = z;
         out.push(Optic {
             lens: Lens::thick(f, z, sep),
             diameter,
@@ -974,6 +980,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                     focal_length: None,
                     mirror: (1.0, 0.0),
                     label: i as i64,
+                    local_centre: (0.0, 0.0, c),
                 });
             }
         }
@@ -1030,6 +1037,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                         focal_length,
                         mirror: (sign, offset),
                         label: k,
+                        local_centre: (0.0, 0.0, shift),
                     });
                 }
             } else {
@@ -1042,6 +1050,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                         focal_length,
                         mirror: (1.0, 0.0),
                         label: t as i64,
+                        local_centre: (pitch, t as f64 - c, shift),
                     });
                 }
             }
