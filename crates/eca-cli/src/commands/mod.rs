@@ -129,6 +129,19 @@ fn load_model(source: &CameraSource) -> Result<(config::Validated, Model)> {
         &source.sets,
     )?;
     let v = config::validate_any(&loaded)?;
+    if let (config::Description::MicroLens(spec), config::Validated::Design(_)) = (&loaded.desc, &v)
+    {
+        let afocal = spec.mla.sensor_distance == spec.mla.focal_length;
+        if afocal && spec.eca.afocal_centre == eca_core::spec::AfocalCentre::Qw {
+            eprintln!(
+                "warning: with eca.pairing = \"{}\"{} the general path builds the P_W-centred \
+                 cameras (one per micro-lens); the Q_W-centred afocal ECA is built under the \
+                 paper's straight-behind rule without vignetting only",
+                spec.eca.pairing.as_str(),
+                if spec.eca.vignetting { " and vignetting" } else { "" }
+            );
+        }
+    }
     let m = match &v {
         config::Validated::MicroLens(c) => Model::Lens(Eca::new(c)),
         config::Validated::Design(d) => Model::Design(eca_core::design::DesignEca::new(d)),
