@@ -8,10 +8,13 @@ use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use eca_cli::config::Description;
 use eca_core::CameraSpec;
+use eca_core::design::DesignSpec;
 use eca_core::spec::{AfocalCentre, MainLensSpec};
 use egui::{Color32, RichText, SliderClamping};
 
+use crate::design_model::DesignModel;
 use crate::model::{
     AxisCurves, AxisKey, CellSet, Model, SweepCurves, SweepKey, evaluation_plane, sample_indices,
 };
@@ -22,11 +25,16 @@ use crate::views;
 /// error, and the per-view products with the keys they were computed for.
 #[derive(Default)]
 pub struct Derived {
-    /// The model of the last valid design (kept while the design is invalid).
+    /// The model of the last valid micro-lens camera (kept while the
+    /// design is invalid); `None` while a general design is shown.
     pub model: Option<Model>,
+    /// The model of the last valid general design, or of a micro-lens
+    /// camera that needs the general path (`eca.pairing`, `eca.vignetting`);
+    /// `None` while a micro-lens camera is shown by [`Self::model`].
+    pub general: Option<DesignModel>,
     /// Why the current design is invalid, if it is.
     pub error: Option<String>,
-    attempted: Option<CameraSpec>,
+    attempted: Option<(CameraSpec, Option<DesignSpec>)>,
     generation: u64,
     /// Phase-space cells and the key `(generation, z_e bits)` they are for.
     pub cells: Option<((u64, u64), CellSet)>,
@@ -48,13 +56,38 @@ pub struct Derived {
 }
 
 impl Derived {
-    /// Brings the model up to date with `state.spec` (only when it changed).
+    /// Brings the model up to date with `state.spec` / `state.design` (only
+    /// when they changed). A general design, or a micro-lens camera whose
+    /// ECA needs the general path, builds a [`DesignModel`].
     pub fn update_model(&mut self, state: &State) {
-        if self.attempted.as_ref() == Some(&state.spec) {
+        let key = (state.spec.clone(), state.design.clone());
+        if self.attempted.as_ref() == Some(&key) {
             return;
         }
-        self.attempted = Some(state.spec.clone());
+        self.attempted = Some(key);
         self.generation += 1;
+        let general = match &state.design {
+            Some(d) => Some((d.clone(), false)),
+            None => match state.spec.validate() {
+                Ok(c) if c.needs_general_path() => {
+                    Some((DesignSpec::from_camera(&state.spec), true))
+                }
+                _ => None,
+            },
+        };
+        if let Some((d, from_micro_lens)) = general {
+            match DesignModel::build(&d, from_micro_lens, self.generation) {
+                Ok(m) => {
+                    self.general = Some(m);
+                    self.model = None;
+                    self.error = None;
+                    self.rebuilds += 1;
+                    self.design += 1;
+                }
+                Err(e) => self.error = Some(e),
+            }
+            return;
+        }
         match Model::build(&state.spec, self.model.as_ref(), self.generation) {
             Ok(m) => {
                 let moved_only = self
@@ -65,6 +98,7 @@ impl Derived {
                     self.design += 1;
                 }
                 self.model = Some(m);
+                self.general = None;
                 self.error = None;
                 self.rebuilds += 1;
             }
@@ -74,6 +108,43 @@ impl Derived {
 
     /// Computes what `state.view` shows, and nothing else.
     pub fn update_view(&mut self, state: &State) {
+        if let Some(g) = &self.general {
+            match state.view {
+                View::PhaseSpace => {
+                    let z = g.evaluation_plane(state.phase.plane, state.phase.z);
+                    if let Ok(z) = z {
+                        let key = (g.generation, z.to_bits());
+                        if self.cells.as_ref().map(|c| c.0) != Some(key) {
+                            self.cells = Some((key, g.cells(z)));
+                            self.cells_serial += 1;
+                        }
+                    }
+                    self.z_e = Some(z);
+                }
+                View::Plots => {
+                    let zf = g
+                        .design
+                        .main()
+                        .last()
+                        .map_or(0.0, |o| o.lens.exit_plane_z());
+                    let key = AxisKey {
+                        generation: g.generation,
+                        from: zf + state.plots.axis_from,
+                        to: zf + state.plots.axis_to,
+                        samples: state.plots.axis_samples,
+                    };
+                    if self.axis.as_ref().map(|a| a.0) != Some(key) {
+                        let curves = match &g.field {
+                            Some(f) => AxisCurves::from_field(f, &key),
+                            None => AxisCurves::default(),
+                        };
+                        self.axis = Some((key, curves));
+                    }
+                }
+                View::Layout | View::Fit => {}
+            }
+            return;
+        }
         let Some(model) = &self.model else { return };
         match state.view {
             View::Layout | View::Fit => {}
@@ -243,9 +314,41 @@ impl ExplorerApp {
         if self.derived.error.is_some() {
             if let Some(m) = self.model() {
                 s.spec = m.spec.clone();
+                s.design = None;
+            } else if let Some(g) = self.general() {
+                if g.from_micro_lens {
+                    s.design = None;
+                } else {
+                    s.design = Some(g.spec.clone());
+                }
             }
         }
         s
+    }
+
+    /// The current general-design model (a design, or a micro-lens camera
+    /// that needs the general path), if that is what is shown.
+    pub fn general(&self) -> Option<&DesignModel> {
+        self.derived.general.as_ref()
+    }
+
+    /// The virtual cameras of whatever is shown (micro-lens or design):
+    /// their number and camera `i`.
+    pub fn camera_count(&self) -> usize {
+        match (self.general(), self.model()) {
+            (Some(g), _) => g.len(),
+            (None, Some(m)) => m.len(),
+            (None, None) => 0,
+        }
+    }
+
+    /// Virtual camera `i` of whatever is shown.
+    pub fn camera(&self, i: usize) -> Option<eca_core::VirtualCamera> {
+        match (self.general(), self.model()) {
+            (Some(g), _) => g.camera(i),
+            (None, Some(m)) => m.camera(i),
+            (None, None) => None,
+        }
     }
 
     /// The current model, if any design was ever valid.
@@ -255,9 +358,9 @@ impl ExplorerApp {
 
     /// Loads a preset by name (resetting the view settings).
     pub fn load_preset(&mut self, name: &str) {
-        match eca_cli::config::load_preset(name) {
-            Ok((spec, _)) => {
-                self.set_design(spec, name);
+        match eca_cli::config::load_preset_any(name) {
+            Ok((d, _)) => {
+                self.set_description(d, name);
                 self.status = Some((true, format!("loaded preset {name}")));
             }
             Err(e) => self.status = Some((false, e.message().to_owned())),
@@ -266,9 +369,9 @@ impl ExplorerApp {
 
     /// Loads a TOML or JSON config file.
     pub fn load_file(&mut self, path: &Path) {
-        match eca_cli::config::load_file(path) {
-            Ok((spec, _)) => {
-                self.set_design(spec, "");
+        match eca_cli::config::load_file_any(path) {
+            Ok((d, _)) => {
+                self.set_description(d, "");
                 self.state.config_path = path.display().to_string();
                 self.status = Some((true, format!("loaded {}", path.display())));
             }
@@ -281,6 +384,15 @@ impl ExplorerApp {
     /// kept until the next fit.
     pub fn load_rays(&mut self, path: &Path) {
         self.state.rays_path = path.display().to_string();
+        if self.state.is_design() {
+            self.status = Some((
+                false,
+                "the fit to ray data is for micro-lens cameras, not general designs".into(),
+            ));
+            self.fit = None;
+            self.state.view = View::Fit;
+            return;
+        }
         let outcome = views::fit::run(&self.state.spec, path);
         self.status = Some(match &outcome.result {
             Ok(_) => (true, format!("fitted {}", path.display())),
@@ -290,9 +402,24 @@ impl ExplorerApp {
         self.state.view = View::Fit;
     }
 
+    /// Shows a description of either format (a preset's or a file's).
+    pub fn set_description(&mut self, d: Description, preset: &str) {
+        match d {
+            Description::MicroLens(spec) => self.set_design(spec, preset),
+            Description::Design(d) => {
+                self.state.design = Some(d);
+                self.state.preset = preset.into();
+                self.state.animation.playing = false;
+                self.state.reset_for_spec();
+                self.derived.update_model(&self.state);
+            }
+        }
+    }
+
     fn set_design(&mut self, spec: CameraSpec, preset: &str) {
         self.reference = spec.clone();
         self.state.spec = spec;
+        self.state.design = None;
         self.state.preset = preset.into();
         self.state.reset_for_spec();
         self.derived.update_model(&self.state);
@@ -301,13 +428,16 @@ impl ExplorerApp {
     /// Saves the current design as TOML (or JSON for a `.json` path),
     /// through a temporary file so that no partial file is left behind.
     pub fn save_file(&mut self, path: &Path) {
-        let text = if path
+        let json = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-        {
-            serde_json::to_string_pretty(&self.state.spec).map_err(|e| e.to_string())
-        } else {
-            toml::to_string(&self.state.spec).map_err(|e| e.to_string())
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let text = match (&self.state.design, json) {
+            (Some(d), true) => serde_json::to_string_pretty(d).map_err(|e| e.to_string()),
+            (Some(d), false) => toml::to_string(d).map_err(|e| e.to_string()),
+            (None, true) => {
+                serde_json::to_string_pretty(&self.state.spec).map_err(|e| e.to_string())
+            }
+            (None, false) => toml::to_string(&self.state.spec).map_err(|e| e.to_string()),
         };
         let result = text.and_then(|t| write_atomic(path, t.as_bytes()));
         self.status = Some(match result {
@@ -329,6 +459,10 @@ impl ExplorerApp {
     /// Advances the main-lens animation by `dt` seconds.
     pub fn step_animation(&mut self, dt: f64) {
         if !self.state.animation.playing {
+            return;
+        }
+        if self.state.is_design() {
+            self.state.animation.playing = false;
             return;
         }
         let Some(m) = self.state.spec.main_lens.as_mut() else {
@@ -431,7 +565,27 @@ impl ExplorerApp {
                 }
             }
             ui.separator();
-            if let Some(m) = self.model() {
+            if let Some(g) = self.general() {
+                ui.add(
+                    egui::Label::new(format!(
+                        "{} · {} DMU · {} pairing{} · {} cameras",
+                        if g.from_micro_lens {
+                            "micro-lens camera (general path)"
+                        } else {
+                            "general design"
+                        },
+                        g.design.dmu_kind().as_str(),
+                        g.design.pairing().as_str(),
+                        if g.design.vignetting() {
+                            ", vignetting"
+                        } else {
+                            ""
+                        },
+                        g.len()
+                    ))
+                    .truncate(),
+                );
+            } else if let Some(m) = self.model() {
                 let pl = m.planes;
                 // Truncated, so that a narrow window does not widen the view.
                 ui.add(
@@ -453,8 +607,25 @@ impl ExplorerApp {
                 format!("invalid design: {e} — showing the last valid one"),
             );
         }
+        if let Some(g) = self.derived.general.as_ref() {
+            if let Some(w) = g.existence_warning() {
+                ui.colored_label(Color32::from_rgb(190, 40, 0), format!("⚠ {w}"));
+            }
+            if let (Some(t), Some(m)) = (g.matching_text(), g.matching()) {
+                let c = if m.status() == "matched" {
+                    Color32::from_rgb(30, 130, 30)
+                } else {
+                    Color32::from_rgb(170, 100, 0)
+                };
+                ui.colored_label(c, t);
+            }
+        }
         self.derived.update_view(&self.state);
         self.view_rect = Some(ui.available_rect_before_wrap());
+        if self.derived.general.is_some() {
+            self.central_design(ui);
+            return;
+        }
         let Some(model) = self.derived.model.as_ref() else {
             ui.label("no valid design yet");
             return;
@@ -475,7 +646,7 @@ impl ExplorerApp {
                 if let Some(((_, zbits), cells)) = &self.derived.cells {
                     self.phase_readout = views::phase_space::ui(
                         ui,
-                        model,
+                        &views::phase_space::PhaseInfo::of_model(model),
                         cells,
                         self.derived.cells_serial,
                         f64::from_bits(*zbits),
@@ -500,6 +671,179 @@ impl ExplorerApp {
             }
             View::Fit => views::fit::ui(ui, self.fit.as_ref(), &self.state.spec),
         }
+    }
+
+    /// The central view of a general design.
+    fn central_design(&mut self, ui: &mut egui::Ui) {
+        let Some(g) = self.derived.general.as_ref() else {
+            return;
+        };
+        match self.state.view {
+            View::Layout => {
+                self.layout_readout = views::design_layout::ui(
+                    ui,
+                    g,
+                    &mut self.state.layout,
+                    &mut self.state.selected_camera,
+                );
+            }
+            View::PhaseSpace => {
+                if let Some(Err(e)) = &self.derived.z_e {
+                    ui.colored_label(Color32::from_rgb(200, 30, 30), e);
+                }
+                if let Some(((_, zbits), cells)) = &self.derived.cells {
+                    self.phase_readout = views::phase_space::ui(
+                        ui,
+                        &views::phase_space::PhaseInfo::of_design(g),
+                        cells,
+                        self.derived.cells_serial,
+                        f64::from_bits(*zbits),
+                        &mut self.state.phase,
+                        &mut self.state.selected_camera,
+                        &mut self.derived.instances,
+                        self.gpu_ready,
+                    );
+                }
+            }
+            View::Plots => {
+                ui.label(
+                    RichText::new(
+                        "Properties against the main-lens position (Figs. 8–10) are not \
+                         available for general designs: a design has no single main-lens \
+                         position to sweep. Shown: the field along the optical axis \
+                         (Figs. 11–12).",
+                    )
+                    .color(Color32::from_rgb(120, 70, 0)),
+                );
+                let refit = self.plots_fitted != Some(self.plot_fit_key());
+                views::plots::axis_only_ui(ui, self.derived.axis.as_ref().map(|a| &a.1), refit);
+                self.plots_fitted = Some(self.plot_fit_key());
+            }
+            View::Fit => {
+                ui.label(
+                    "The fit to ray data (paper Sec. VI) is not available for general \
+                     designs: it fits the main lens of a micro-lens camera.",
+                );
+            }
+        }
+    }
+
+    /// The physical camera array (paper Sec. VII-A): for a chosen focal
+    /// length, the sensor distance and pixel pitch of the physical camera
+    /// equivalent to the selected virtual camera (or to a sample of all).
+    fn physical_controls(&mut self, ui: &mut egui::Ui) {
+        egui::CollapsingHeader::new("Physical camera array")
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.label(
+                    RichText::new(
+                        "each virtual camera as a real camera of this focal length \
+                         (paper Sec. VII-A)",
+                    )
+                    .small(),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut self.state.physical_focal_length)
+                        .prefix("focal length ")
+                        .suffix(" mm")
+                        .speed(0.5),
+                );
+                let f = self.state.physical_focal_length;
+                let n = self.camera_count();
+                let rows: Vec<usize> = match self.state.selected_camera {
+                    Some(i) if (i as usize) < n => vec![i as usize],
+                    _ => sample_indices(n, 9, None),
+                };
+                if self.state.selected_camera.is_none() && n > rows.len() {
+                    ui.label(
+                        RichText::new(format!(
+                            "{} of {n} cameras; select one in the layout",
+                            rows.len()
+                        ))
+                        .small(),
+                    );
+                }
+                egui::Grid::new("physical-cameras")
+                    .striped(true)
+                    .show(ui, |ui| {
+                        ui.label("camera");
+                        ui.label("sensor distance");
+                        ui.label("pixel pitch");
+                        ui.label("f-number");
+                        ui.end_row();
+                        for i in rows {
+                            let Some(c) = self.camera(i) else { continue };
+                            ui.label(format!("{i}"));
+                            let (d, p, n) = physical_text(&c, f);
+                            ui.label(d);
+                            ui.label(p);
+                            ui.label(n);
+                            ui.end_row();
+                        }
+                    });
+            });
+    }
+
+    /// A read-only summary of a general design's parts.
+    fn design_summary(&mut self, ui: &mut egui::Ui) {
+        let Some(d) = self.state.design.clone() else {
+            return;
+        };
+        egui::CollapsingHeader::new("Design")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.label(format!(
+                    "sensor: {} pixels of {}, at z = {}",
+                    d.sensor.pixels,
+                    views::fmt_len(d.sensor.pixel_pitch),
+                    views::fmt_len(-d.sensor.distance)
+                ));
+                for (list, optics) in [("relay", &d.relay), ("main", &d.main)] {
+                    for (i, o) in optics.iter().enumerate() {
+                        let name = if o.name.is_empty() {
+                            format!("{list} {i}")
+                        } else {
+                            o.name.clone()
+                        };
+                        ui.label(format!(
+                            "{name}: f = {}, at z = {}, diameter {}",
+                            views::fmt_len(o.focal_length),
+                            views::fmt_len(o.position),
+                            o.diameter.map_or("unlimited".into(), views::fmt_len)
+                        ));
+                    }
+                }
+                let m = &d.dmu;
+                let mut t = format!("DMU: {}", m.kind.as_str());
+                if let Some(n) = m.count {
+                    t.push_str(&format!(", {n} elements"));
+                }
+                if let Some(p) = m.pitch {
+                    t.push_str(&format!(", pitch {}", views::fmt_len(p)));
+                }
+                if let Some(a) = m.aperture {
+                    t.push_str(&format!(", aperture {}", views::fmt_len(a)));
+                }
+                if let Some(f) = m.focal_length {
+                    t.push_str(&format!(", f = {}", views::fmt_len(f)));
+                }
+                ui.label(t);
+                ui.label(format!(
+                    "ECA: {} pairing{}",
+                    d.eca.pairing.as_str(),
+                    if d.eca.vignetting { ", vignetting" } else { "" }
+                ));
+                if let Some(s) = Some(&d.source).filter(|s| !s.is_empty()) {
+                    ui.label(RichText::new(format!("source: {s}")).small());
+                }
+                ui.label(
+                    RichText::new(
+                        "edit a design's values in its TOML file (load / save below) or \
+                         with --set on the command line",
+                    )
+                    .small(),
+                );
+            });
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -527,12 +871,17 @@ impl ExplorerApp {
         if let Some(name) = pick {
             self.load_preset(name);
         }
-        if !self.state.spec.description.is_empty() {
-            ui.label(RichText::new(&self.state.spec.description).small());
+        if !self.state.description_text().is_empty() {
+            ui.label(RichText::new(self.state.description_text()).small());
         }
-        self.parameters(ui);
-        self.animation_controls(ui);
+        if self.state.is_design() {
+            self.design_summary(ui);
+        } else {
+            self.parameters(ui);
+            self.animation_controls(ui);
+        }
         self.phase_controls(ui);
+        self.physical_controls(ui);
         egui::CollapsingHeader::new("Plots")
             .default_open(false)
             .show(ui, |ui| {
@@ -621,6 +970,7 @@ impl ExplorerApp {
                             diameter: 40.0,
                             principal_plane_separation: 0.0,
                             position: 100.0,
+                            exit_pupil_position: None,
                         }))
                     } else {
                         None
@@ -631,6 +981,7 @@ impl ExplorerApp {
                     diameter: 40.0,
                     principal_plane_separation: 0.0,
                     position: 100.0,
+                    exit_pupil_position: None,
                 });
                 if let Some(m) = s.main_lens.as_mut() {
                     length(ui, "focal length f_H", &mut m.focal_length, rm.focal_length);
@@ -699,16 +1050,34 @@ impl ExplorerApp {
         egui::CollapsingHeader::new("Evaluation plane (phase space)")
             .default_open(true)
             .show(ui, |ui| {
-                let Some(model) = self.derived.model.as_ref() else {
+                let (pw, qw, extra) = if let Some(g) = self.derived.general.as_ref() {
+                    (
+                        g.centre_plane(),
+                        g.sensor_plane(),
+                        [Some(0.0), Some(g.design.sensor_z())],
+                    )
+                } else if let Some(model) = self.derived.model.as_ref() {
+                    (
+                        model.planes.p_w.z.finite(),
+                        model.planes.q_w.z.finite(),
+                        [
+                            Some(model.front_principal_plane()),
+                            Some(-model.spec.mla.sensor_distance),
+                        ],
+                    )
+                } else {
                     return;
                 };
-                let pw = model.planes.p_w.z.finite();
-                let qw = model.planes.q_w.z.finite();
+                let (p_name, q_name) = if self.derived.general.is_some() {
+                    ("DMU image", "pixel image")
+                } else {
+                    ("P_W", "Q_W")
+                };
                 let ph = &mut self.state.phase;
                 ui.horizontal(|ui| {
                     ui.label("plane");
-                    ui.radio_value(&mut ph.plane, PlaneChoice::Pw, "P_W");
-                    ui.radio_value(&mut ph.plane, PlaneChoice::Qw, "Q_W");
+                    ui.radio_value(&mut ph.plane, PlaneChoice::Pw, p_name);
+                    ui.radio_value(&mut ph.plane, PlaneChoice::Qw, q_name);
                     ui.radio_value(&mut ph.plane, PlaneChoice::Custom, "custom");
                 });
                 // The slider shows the plane in use; moving it snaps to P_W / Q_W.
@@ -717,16 +1086,11 @@ impl ExplorerApp {
                     PlaneChoice::Qw => qw.unwrap_or(ph.z),
                     PlaneChoice::Custom => ph.z,
                 };
-                let pts: Vec<f64> = [
-                    pw,
-                    qw,
-                    Some(model.front_principal_plane()),
-                    Some(-model.spec.mla.sensor_distance),
-                ]
-                .into_iter()
-                .flatten()
-                .filter(|v| v.is_finite())
-                .collect();
+                let pts: Vec<f64> = [pw, qw, extra[0], extra[1]]
+                    .into_iter()
+                    .flatten()
+                    .filter(|v| v.is_finite())
+                    .collect();
                 let lo = pts.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = pts.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                 let pad = (hi - lo).abs().max(1.0) * 0.5;
@@ -863,6 +1227,30 @@ impl ExplorerApp {
             }
         });
         self.status = Some((true, "taking a screenshot…".into()));
+    }
+}
+
+/// The physical camera of focal length `f` equivalent to `c`, as three
+/// texts: sensor distance, pixel pitch, f-number ("at infinity" and "not
+/// realisable" said as such).
+pub fn physical_text(c: &eca_core::VirtualCamera, f: f64) -> (String, String, String) {
+    let ext = |v: eca_core::ExtReal| match v {
+        eca_core::ExtReal::Finite(x) => views::fmt_len(x),
+        _ => "at infinity".into(),
+    };
+    match c.physical(f) {
+        None => (
+            "none: centre at infinity or bad focal length".into(),
+            String::new(),
+            String::new(),
+        ),
+        Some(p) => {
+            let mut d = ext(p.sensor_distance);
+            if !p.realisable {
+                d = format!("{d} (not realisable)");
+            }
+            (d, ext(p.pixel_pitch), views::fmt_num(p.f_number))
+        }
     }
 }
 

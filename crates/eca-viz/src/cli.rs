@@ -82,14 +82,15 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 /// overrides), the view, the selection, the animation.
 pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     let source = match (&args.preset, &args.config) {
-        (Some(p), _) => Some(eca_cli::config::load_preset(p).map(|(s, _)| (s, p.clone()))),
-        (None, Some(f)) => Some(eca_cli::config::load_file(f).map(|(s, _)| (s, String::new()))),
+        (Some(p), _) => Some(eca_cli::config::load_preset_any(p).map(|(d, _)| (d, p.clone()))),
+        (None, Some(f)) => Some(eca_cli::config::load_file_any(f).map(|(d, _)| (d, String::new()))),
         (None, None) => None,
     };
     if let Some(r) = source {
-        let (spec, preset) = r.map_err(|e| e.message().to_owned())?;
+        let (desc, preset) = r.map_err(|e| e.message().to_owned())?;
         let keep = base.clone();
-        base = State::for_spec(spec, &preset);
+        base = State::for_description(desc, &preset);
+        base.physical_focal_length = keep.physical_focal_length;
         base.view = keep.view;
         base.config_path = keep.config_path;
         base.export_path = keep.export_path;
@@ -98,7 +99,11 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
         }
     }
     for s in &args.sets {
-        eca_cli::config::apply_set(&mut base.spec, s).map_err(|e| e.message().to_owned())?;
+        match base.design.as_mut() {
+            Some(d) => eca_cli::config::apply_set_design(d, s).map(|_| ()),
+            None => eca_cli::config::apply_set(&mut base.spec, s).map(|_| ()),
+        }
+        .map_err(|e| e.message().to_owned())?;
     }
     if !args.sets.is_empty() {
         base.layout.needs_fit = true;
@@ -289,6 +294,27 @@ mod tests {
         .unwrap();
         assert_eq!(s.view, View::Plots);
         assert_eq!(View::parse("fit"), Some(View::Fit));
+    }
+
+    #[test]
+    fn design_presets_and_their_overrides_build_the_state() {
+        let s = apply(
+            &args(&["--preset", "kaleidocamera", "--set", "main.1.position=220"]),
+            State::default(),
+        )
+        .unwrap();
+        let d = s.design.as_ref().expect("a design");
+        assert_eq!(d.main[1].position, 220.0);
+        assert_eq!(s.preset, "kaleidocamera");
+        // A micro-lens preset after a design clears it.
+        let s = apply(&args(&["--preset", "bishop-focused"]), s).unwrap();
+        assert!(s.design.is_none());
+        let e = apply(
+            &args(&["--preset", "camera-array", "--set", "mla.pitch=1"]),
+            State::default(),
+        )
+        .unwrap_err();
+        assert!(e.contains("mla.pitch"), "{e}");
     }
 
     #[test]

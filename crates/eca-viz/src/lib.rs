@@ -11,6 +11,8 @@
 //! * [`state`] — what the user chose (serde, persisted);
 //! * [`model`] — what is derived from it (the ECA, its field, cells,
 //!   curves), recomputed only when the state it depends on changes;
+//!   [`design_model`] the same for general designs (paper Sec. IV-A,
+//!   Fig. 3) and micro-lens cameras that need the general path;
 //! * [`gpu`] — GPU resources, built once per renderer.
 //!
 //! Views ([`views`]) draw the derived model; [`app`] ties them together;
@@ -19,6 +21,7 @@
 pub mod app;
 pub mod browser;
 pub mod cli;
+pub mod design_model;
 pub mod export;
 pub mod gpu;
 pub mod headless;

@@ -201,7 +201,10 @@ pub struct CellSet {
     pub camera_stride: usize,
 }
 
-fn outline_of(first: &TwoApertureElement, last: &TwoApertureElement) -> TwoApertureElement {
+pub(crate) fn outline_of(
+    first: &TwoApertureElement,
+    last: &TwoApertureElement,
+) -> TwoApertureElement {
     TwoApertureElement {
         lens: first.lens,
         pixel: first.pixel,
@@ -212,7 +215,7 @@ fn outline_of(first: &TwoApertureElement, last: &TwoApertureElement) -> TwoApert
     }
 }
 
-fn finite_corners(c: &Cell) -> bool {
+pub(crate) fn finite_corners(c: &Cell) -> bool {
     c.corners
         .iter()
         .all(|(u, s)| u.is_finite() && s.is_finite())
@@ -497,10 +500,16 @@ fn ext(v: Option<ExtReal>) -> Option<f64> {
 impl AxisCurves {
     /// Samples the axis `z ∈ [from, to]` of `model`.
     pub fn compute(model: &Model, key: &AxisKey) -> AxisCurves {
+        match &model.field {
+            Some(field) => AxisCurves::from_field(field, key),
+            None => AxisCurves::default(),
+        }
+    }
+
+    /// Samples the axis `z ∈ [from, to]` of any field model (a general
+    /// design's too).
+    pub fn from_field(field: &Field, key: &AxisKey) -> AxisCurves {
         let mut out = AxisCurves::default();
-        let Some(field) = &model.field else {
-            return out;
-        };
         let (lo, hi) = (key.from.min(key.to), key.from.max(key.to));
         if !(lo.is_finite() && hi.is_finite() && hi > lo) {
             return out;

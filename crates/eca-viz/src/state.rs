@@ -4,6 +4,7 @@
 //! runs by eframe.
 
 use eca_core::CameraSpec;
+use eca_core::design::DesignSpec;
 use serde::{Deserialize, Serialize};
 
 /// Which view the central panel shows.
@@ -290,6 +291,14 @@ pub struct State {
     pub rays_path: String,
     /// The highlighted virtual camera.
     pub selected_camera: Option<u32>,
+    /// A general design (paper Sec. IV-A, Fig. 3: relay, DMU, main optics).
+    /// When present it is the current description and `spec` is only the
+    /// last micro-lens camera (kept for switching back); absent in states
+    /// saved by older builds, which hold a micro-lens camera.
+    pub design: Option<DesignSpec>,
+    /// Focal length of the physical camera array panel (paper Sec. VII-A),
+    /// mm.
+    pub physical_focal_length: f64,
 }
 
 impl Default for State {
@@ -306,6 +315,8 @@ impl Default for State {
             export_path: "eca-view".into(),
             rays_path: "rays.csv".into(),
             selected_camera: None,
+            design: None,
+            physical_focal_length: 50.0,
         }
     }
 }
@@ -323,17 +334,58 @@ impl State {
         s
     }
 
+    /// A state for the general design `design` loaded from `preset` (empty
+    /// for a file).
+    pub fn for_design(design: DesignSpec, preset: &str) -> State {
+        let mut s = State {
+            design: Some(design),
+            preset: preset.into(),
+            ..State::default()
+        };
+        s.reset_for_spec();
+        s
+    }
+
+    /// A state for a description of either format.
+    pub fn for_description(d: eca_cli::config::Description, preset: &str) -> State {
+        match d {
+            eca_cli::config::Description::MicroLens(spec) => State::for_spec(spec, preset),
+            eca_cli::config::Description::Design(d) => State::for_design(d, preset),
+        }
+    }
+
+    /// Whether the current description is a general design.
+    pub fn is_design(&self) -> bool {
+        self.design.is_some()
+    }
+
+    /// The description's one-line text.
+    pub fn description_text(&self) -> &str {
+        match &self.design {
+            Some(d) => &d.description,
+            None => &self.spec.description,
+        }
+    }
+
     /// Resets the settings that depend on the camera's scale (animation
     /// range, plot range, layout fit) after a new design was loaded.
     pub fn reset_for_spec(&mut self) {
-        let f = self
+        let f = match &self.design {
+            Some(d) => d.main.first().map(|m| m.focal_length.abs()).unwrap_or(80.0),
+            None => self
+                .spec
+                .main_lens
+                .as_ref()
+                .map(|m| m.focal_length)
+                .unwrap_or(80.0),
+        };
+        self.animation = Animation::for_focal_length(f);
+        if let Some(m) = self
             .spec
             .main_lens
             .as_ref()
-            .map(|m| m.focal_length)
-            .unwrap_or(80.0);
-        self.animation = Animation::for_focal_length(f);
-        if let Some(m) = &self.spec.main_lens {
+            .filter(|_| self.design.is_none())
+        {
             // Keep the current position inside the range.
             if m.position.is_finite() {
                 self.animation.from = self.animation.from.min(m.position);
@@ -397,5 +449,29 @@ mod tests {
         let partial: State = toml::from_str("view = \"Plots\"").unwrap();
         assert_eq!(partial.view, View::Plots);
         assert_eq!(partial.spec, CameraSpec::table_i_focused());
+        assert!(partial.design.is_none());
+    }
+
+    #[test]
+    fn a_design_state_round_trips_and_old_states_still_load() {
+        for name in [
+            "camera-array",
+            "programmable-aperture",
+            "external-lens-array",
+            "kaleidocamera",
+        ] {
+            let (d, _) = eca_cli::config::load_preset_any(name).unwrap();
+            let s = State::for_description(d, name);
+            assert!(s.is_design(), "{name}");
+            let text = serde_json::to_string(&s).unwrap();
+            let back: State = serde_json::from_str(&text).unwrap();
+            assert_eq!(back, s, "{name}");
+        }
+        // A state persisted before designs existed (no `design` key).
+        let mut old = serde_json::to_value(State::default()).unwrap();
+        old.as_object_mut().unwrap().remove("design");
+        old.as_object_mut().unwrap().remove("physical_focal_length");
+        let back: State = serde_json::from_value(old).unwrap();
+        assert_eq!(back, State::default());
     }
 }

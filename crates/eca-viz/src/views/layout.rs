@@ -78,7 +78,7 @@ impl Xform {
         (z0, z1, x0, x1)
     }
 
-    fn pos(&self, z: f64, x: f64) -> Pos2 {
+    pub(crate) fn pos(&self, z: f64, x: f64) -> Pos2 {
         let (a, b) = self.screen(z, x);
         to_pos(a, b)
     }
@@ -163,7 +163,7 @@ pub fn zoom_about(s: &mut LayoutSettings, rect: Rect, p: Pos2, fz: f64, fx: f64)
 
 /// A line in screen space: a point and a direction.
 #[derive(Clone, Copy, Debug)]
-struct SLine {
+pub(crate) struct SLine {
     p: (f64, f64),
     d: (f64, f64),
 }
@@ -214,7 +214,7 @@ fn line_through(t: &Xform, a: Pt, b: Pt) -> Option<SLine> {
 }
 
 /// Clips the infinite line to `r` (expanded); returns the visible segment.
-fn clip_line(l: SLine, r: Rect) -> Option<[Pos2; 2]> {
+pub(crate) fn clip_line(l: SLine, r: Rect) -> Option<[Pos2; 2]> {
     let (x0, x1, y0, y1) = (
         r.left() as f64 - 2.0,
         r.right() as f64 + 2.0,
@@ -280,7 +280,7 @@ fn clip_polygon(poly: &[(f64, f64)], r: Rect) -> Vec<Pos2> {
 }
 
 /// The two edges of a camera's field of view as screen lines.
-fn fov_lines(t: &Xform, c: &VirtualCamera) -> Option<[SLine; 2]> {
+pub(crate) fn fov_lines(t: &Xform, c: &VirtualCamera) -> Option<[SLine; 2]> {
     let centre = centre_pt(c);
     let a = line_through(t, centre, sensor_pt(c, c.sensor.min))?;
     let b = line_through(t, centre, sensor_pt(c, c.sensor.max))?;
@@ -289,7 +289,7 @@ fn fov_lines(t: &Xform, c: &VirtualCamera) -> Option<[SLine; 2]> {
 
 /// The field of view of a camera as polygons (the two nappes, or a band for
 /// a camera at infinity), clipped to the view.
-fn fov_polygons(t: &Xform, c: &VirtualCamera) -> Vec<Vec<Pos2>> {
+pub(crate) fn fov_polygons(t: &Xform, c: &VirtualCamera) -> Vec<Vec<Pos2>> {
     let Some([a, b]) = fov_lines(t, c) else {
         return Vec::new();
     };
@@ -364,7 +364,7 @@ pub fn camera_at(model: &Model, t: &Xform, p: Pos2, radius: f32) -> Option<u32> 
 
 /// Distance from `p` to the line through `a` along `d` (screen points, in
 /// `f64` so that far-off lines do not overflow).
-fn line_distance(p: (f64, f64), a: (f64, f64), d: (f64, f64)) -> f64 {
+pub(crate) fn line_distance(p: (f64, f64), a: (f64, f64), d: (f64, f64)) -> f64 {
     let len = d.0.hypot(d.1);
     if !(len > 0.0 && len.is_finite()) {
         return (p.0 - a.0).hypot(p.1 - a.1);
@@ -433,7 +433,7 @@ pub fn ui(
 }
 
 /// Height of one read-out line (points).
-const READOUT_LINE: f32 = 15.0;
+pub(crate) const READOUT_LINE: f32 = 15.0;
 
 fn plane_label(name: &str, nature: Nature, front_focal: bool) -> String {
     let n = match nature {
@@ -890,7 +890,7 @@ fn nice(target: f64) -> f64 {
 }
 
 /// The scale bars at the bottom right, `lift` points above the bottom.
-fn scale_bar(painter: &egui::Painter, t: &Xform, lift: f32) {
+pub(crate) fn scale_bar(painter: &egui::Painter, t: &Xform, lift: f32) {
     let r = t.rect;
     let col = Color32::from_gray(20);
     let font = FontId::proportional(11.0);
@@ -952,7 +952,7 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
     lines
 }
 
-fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
+pub(crate) fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
     let r = t.rect;
     let font = FontId::monospace(12.0);
     let col = Color32::from_gray(10);

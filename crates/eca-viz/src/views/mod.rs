@@ -2,6 +2,7 @@
 //! view settings; it returns what the user did (pan, zoom, selection) by
 //! writing the settings it was given.
 
+pub mod design_layout;
 pub mod fit;
 pub mod layout;
 pub mod phase_space;

@@ -14,6 +14,7 @@ use eframe::egui_wgpu;
 use egui::{Align2, Color32, FontId, Rect, Sense, Stroke, pos2, vec2};
 
 use super::{PW_COLOR, QW_COLOR, camera_color, fmt_len, fmt_len_at, fmt_num, fmt_num_at};
+use crate::design_model::DesignModel;
 use crate::gpu::{CellInstance, CellsCallback, Transform};
 use crate::model::{CellRec, CellSet, Model};
 use crate::state::PhaseSettings;
@@ -117,12 +118,53 @@ pub struct InstanceCache {
     pub serial: u64,
 }
 
+/// What the phase-space title says about the model: its two named planes
+/// and its size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhaseInfo {
+    /// The first named plane (P_W, or a design's DMU image plane) and its
+    /// name.
+    pub p: (Option<f64>, &'static str),
+    /// The second named plane (Q_W, or a design's pixel image plane).
+    pub q: (Option<f64>, &'static str),
+    /// The kind of ECA (or of DMU).
+    pub kind: String,
+    /// Number of cameras.
+    pub cameras: usize,
+    /// Number of two-aperture elements.
+    pub elements: usize,
+}
+
+impl PhaseInfo {
+    /// For a micro-lens model.
+    pub fn of_model(model: &Model) -> PhaseInfo {
+        PhaseInfo {
+            p: (model.planes.p_w.z.finite(), "P_W"),
+            q: (model.planes.q_w.z.finite(), "Q_W"),
+            kind: model.eca.kind().as_str().to_owned(),
+            cameras: model.len(),
+            elements: model.spec.sensor.pixels.max(0) as usize,
+        }
+    }
+
+    /// For a general design.
+    pub fn of_design(model: &DesignModel) -> PhaseInfo {
+        PhaseInfo {
+            p: (model.centre_plane(), "DMU image"),
+            q: (model.sensor_plane(), "pixel image"),
+            kind: format!("{} design", model.design.dmu_kind().as_str()),
+            cameras: model.len(),
+            elements: model.eca.elements().len(),
+        }
+    }
+}
+
 /// Draws the phase space and handles pan (drag), zoom (wheel) and click;
 /// returns the read-out line under the pointer, if it is over the cells.
 #[allow(clippy::too_many_arguments)]
 pub fn ui(
     ui: &mut egui::Ui,
-    model: &Model,
+    model: &PhaseInfo,
     cells: &CellSet,
     cells_key: u64,
     z_e: f64,
@@ -263,22 +305,22 @@ pub fn ui(
     );
 
     // Which plane, and what is drawn.
-    let pl = &model.planes;
     let at = |z: Option<f64>| z.is_some_and(|z| (z - z_e).abs() <= 1e-9 * z.abs().max(1.0));
-    let plane_name = if at(pl.p_w.z.finite()) {
-        " = P_W"
-    } else if at(pl.q_w.z.finite()) {
-        " = Q_W"
+    let (on_p, on_q) = (at(model.p.0), at(model.q.0));
+    let plane_name = if on_p {
+        format!(" = {}", model.p.1)
+    } else if on_q {
+        format!(" = {}", model.q.1)
     } else {
-        ""
+        String::new()
     };
     let title = format!(
         "evaluation plane z = {}{plane_name}  ·  {} ECA, {} cameras, {} cells{}",
         fmt_len(z_e),
-        model.eca.kind().as_str(),
-        model.len(),
+        model.kind,
+        model.cameras,
         if cells.per_camera {
-            model.spec.sensor.pixels as usize
+            model.elements
         } else {
             cells.cells.len()
         },
@@ -288,9 +330,9 @@ pub fn ui(
             ""
         },
     );
-    let color = if plane_name == " = P_W" {
+    let color = if on_p {
         PW_COLOR
-    } else if plane_name == " = Q_W" {
+    } else if on_q {
         QW_COLOR
     } else {
         Color32::from_gray(20)

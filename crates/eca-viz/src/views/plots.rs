@@ -359,6 +359,81 @@ pub fn ui(ui: &mut egui::Ui, inp: &PlotInputs<'_>) {
     });
 }
 
+/// The plots of a general design: the field along the optical axis only
+/// (baseline and accuracies, Figs. 11–12); the sweeps against a main-lens
+/// position have no meaning there. `axis` is `None` (or empty) when the
+/// design's cameras give no field model, which is said.
+pub fn axis_only_ui(ui: &mut egui::Ui, axis: Option<&AxisCurves>, refit: bool) {
+    let empty = AxisCurves::default();
+    let ax = axis.unwrap_or(&empty);
+    if ax.baseline.is_empty() {
+        ui.label("no field model for these cameras: baseline and accuracies are not available");
+        return;
+    }
+    let avail = ui.available_size();
+    let gap = 6.0;
+    let sp = ui.spacing().item_spacing.x;
+    let w = ((avail.x - gap - 3.0 * sp) / 2.0).max(120.0);
+    let h = ((avail.y - 2.0 * 22.0 - gap) / 2.0).max(80.0);
+    let simple =
+        |ui: &mut egui::Ui, id: &str, title: &str, add: &dyn Fn(&mut egui_plot::PlotUi<'_>)| {
+            ui.vertical(|ui| {
+                title_label(ui, title, w);
+                plot(id, refit)
+                    .width(w)
+                    .height(h)
+                    .legend(legend())
+                    .x_axis_label("z on the optical axis (mm)")
+                    .show(ui, |p| add(p));
+            });
+        };
+    ui.horizontal(|ui| {
+        simple(
+            ui,
+            "baseline",
+            "Baseline on the axis (mm) — Fig. 11",
+            &|p| {
+                add_curve(p, "real", &ax.baseline, Color32::BLACK, 1.5, Some);
+                add_curve(
+                    p,
+                    "theoretical",
+                    &ax.baseline_theory,
+                    FOCAL_COLOR,
+                    1.5,
+                    Some,
+                );
+            },
+        );
+        ui.add_space(gap);
+        simple(ui, "seeing", "Cameras seeing each depth", &|p| {
+            let pts: Vec<[f64; 2]> = ax.seeing.iter().map(|&(z, n)| [z, n as f64]).collect();
+            p.line(Line::new("cameras", PlotPoints::from(pts)).color(QW_COLOR));
+        });
+    });
+    ui.add_space(gap);
+    ui.horizontal(|ui| {
+        simple(
+            ui,
+            "trans",
+            "Transversal accuracy, log10 (mm) — Fig. 12 top",
+            &|p| {
+                add_curve(p, "real", &ax.trans, Color32::BLACK, 1.5, log10);
+                add_curve(p, "theoretical", &ax.trans_theory, FOCAL_COLOR, 1.5, log10);
+            },
+        );
+        ui.add_space(gap);
+        simple(
+            ui,
+            "long",
+            "Longitudinal accuracy, log10 (mm) — Fig. 12 bottom",
+            &|p| {
+                add_curve(p, "real", &ax.long, Color32::BLACK, 1.5, log10);
+                add_curve(p, "theoretical", &ax.long_theory, FOCAL_COLOR, 1.5, log10);
+            },
+        );
+    });
+}
+
 /// A plot along the axis with the vertical markers of Figs. 11–12.
 #[allow(clippy::too_many_arguments)]
 fn axis_plot(
