@@ -609,7 +609,7 @@ impl ExplorerApp {
         }
         if let Some(g) = self.derived.general.as_ref() {
             if let Some(w) = g.existence_warning() {
-                ui.colored_label(Color32::from_rgb(190, 40, 0), format!("⚠ {w}"));
+                ui.colored_label(Color32::from_rgb(190, 40, 0), format!("warning: {w}"));
             }
             if let (Some(t), Some(m)) = (g.matching_text(), g.matching()) {
                 let c = if m.status() == "matched" {

@@ -395,3 +395,123 @@ fn the_fit_screenshot_draws_measured_and_fitted_properties() {
     assert!(run.status.success());
     assert!(String::from_utf8_lossy(&run.stderr).contains("cannot fit"));
 }
+
+/// The four general designs of the paper's Fig. 3.
+const FIG_3: [&str; 4] = [
+    "camera-array",
+    "programmable-aperture",
+    "external-lens-array",
+    "kaleidocamera",
+];
+
+fn design_state(preset: &str, view: View) -> State {
+    let (d, _) = eca_cli::config::load_preset_any(preset).expect("preset");
+    let mut s = State::for_description(d, preset);
+    s.view = view;
+    s
+}
+
+/// Pixels of `rect` that differ clearly from its most common colour (the
+/// background).
+fn drawn_pixels(img: &image::RgbaImage, rect: egui::Rect) -> usize {
+    let (w, h) = img.dimensions();
+    let xs = (rect.left().max(0.0) as u32)..(rect.right().min(w as f32) as u32);
+    let ys = (rect.top().max(0.0) as u32)..(rect.bottom().min(h as f32) as u32);
+    let mut counts = std::collections::HashMap::new();
+    for y in ys.clone() {
+        for x in xs.clone() {
+            *counts.entry(rgb(img.get_pixel(x, y))).or_insert(0usize) += 1;
+        }
+    }
+    let bg = counts
+        .iter()
+        .max_by_key(|(_, n)| **n)
+        .map(|(c, _)| *c)
+        .unwrap_or([0, 0, 0]);
+    counts
+        .iter()
+        .filter(|(c, _)| c.iter().zip(bg).any(|(a, b)| a.abs_diff(b) > 24))
+        .map(|(_, n)| n)
+        .sum()
+}
+
+#[test]
+fn the_fig_3_designs_render_their_layout() {
+    let mut hl = Headless::new(900, 600).expect("a software adapter (see HEADLESS.md)");
+    for name in FIG_3 {
+        let mut app = ExplorerApp::new(design_state(name, View::Layout), Some(&hl.render_state));
+        let img = hl.screenshot(&mut app, 4).expect("rendered");
+        assert_eq!(img.dimensions(), (900, 600));
+        assert!(
+            app.derived.error.is_none(),
+            "{name}: {:?}",
+            app.derived.error
+        );
+        let g = app.general().expect("a design model");
+        assert!(!g.is_empty(), "{name}: cameras");
+        let rect = app.view_rect().expect("drawn");
+        let area = (rect.width() * rect.height()) as usize;
+        let drawn = drawn_pixels(&img, rect);
+        assert!(
+            drawn > area / 100,
+            "{name}: only {drawn} of {area} view pixels are drawn"
+        );
+        // The sensor: dark pixels along it, at z = sensor_z.
+        let t = layout::Xform::new(rect, &app.state.layout);
+        let zs = g.design.sensor_z();
+        let half = 0.5 * g.design.x().pixel_pitch * g.design.x().pixels as f64;
+        let dark = [-0.6, -0.3, 0.3, 0.6]
+            .iter()
+            .filter(|&&f| {
+                let (sx, sy) = t.screen(zs, f * half);
+                let p = rgb(img.get_pixel(sx.round() as u32, sy.round() as u32));
+                p.iter().all(|&c| c < 110)
+            })
+            .count();
+        assert!(dark >= 2, "{name}: the sensor is not drawn at z = {zs}");
+    }
+}
+
+#[test]
+fn the_screenshot_command_renders_a_design() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("kaleido.png");
+    let r = screenshot_cli(
+        &[
+            "--preset",
+            "kaleidocamera",
+            "--view",
+            "layout",
+            "--size",
+            "900x600",
+        ],
+        &out,
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (900, 600));
+    let full = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(900.0, 600.0));
+    assert!(drawn_pixels(&img, full) > 5000);
+    // The other views of a design render too (a note where a quantity has
+    // no meaning for it).
+    for view in ["phase-space", "plots", "fit"] {
+        let out = dir.path().join(format!("{view}.png"));
+        let r = screenshot_cli(
+            &[
+                "--preset",
+                "camera-array",
+                "--view",
+                view,
+                "--size",
+                "900x600",
+            ],
+            &out,
+        );
+        assert!(
+            r.status.success(),
+            "{view}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        assert!(out.exists(), "{view}");
+    }
+}

@@ -767,3 +767,162 @@ fn a_malformed_or_unfittable_rays_file_shows_its_error() {
             .is_some()
     );
 }
+
+#[test]
+fn kaleidocamera_from_the_preset_menu_has_three_cameras() {
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.get_by_role_and_label(Role::ComboBox, "preset").click();
+    h.run();
+    h.get_by_label("kaleidocamera").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.state.preset, "kaleidocamera");
+    assert!(app.state.design.is_some(), "the state holds the design");
+    assert!(app.derived.error.is_none(), "{:?}", app.derived.error);
+    assert_eq!(app.general().map(|g| g.len()), Some(3));
+    assert_eq!(app.camera_count(), 3);
+    // The design's summary replaces the micro-lens sliders.
+    assert!(h.query_by_label("lens pitch d_p").is_none());
+    // Every view of the design draws without panicking.
+    for view in [View::PhaseSpace, View::Plots, View::Fit, View::Layout] {
+        h.state_mut().state.view = view;
+        h.run();
+    }
+    assert!(h.state().derived.cells.is_some(), "phase-space cells");
+}
+
+#[test]
+fn kaleidocamera_from_a_saved_state_has_three_cameras() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let state = State::for_description(d, "kaleidocamera");
+    // Through the persisted form (RON, as eframe stores it) and back.
+    let text = serde_json::to_string(&state).expect("serialises");
+    let back: State = serde_json::from_str(&text).expect("deserialises");
+    let mut h = logic_harness(back);
+    h.run();
+    assert_eq!(h.state().general().map(|g| g.len()), Some(3));
+    // The fixed views say what has no meaning for a design.
+    h.state_mut().state.view = View::Plots;
+    h.run();
+    assert!(
+        h.query_by_label_contains("not available for general designs")
+            .is_some()
+    );
+}
+
+/// Opens the physical-camera panel and sets its focal length.
+fn physical_panel(h: &mut Harness<'_, ExplorerApp>, f: f64) {
+    h.get_by_label("Physical camera array").click();
+    h.run();
+    h.state_mut().state.physical_focal_length = f;
+    h.run();
+}
+
+#[test]
+fn the_physical_camera_panel_shows_a_sensor_distance() {
+    let mut state = State::for_spec(eca_core::CameraSpec::table_i_focused(), "bishop-focused");
+    state.selected_camera = Some(136);
+    let mut h = tall_harness(state);
+    h.run();
+    let cam = h.state().camera(136).expect("camera 136");
+    // A realisable focal length: shorter than the lens-to-sensor distance.
+    let f = [1.0, 2.0, 5.0, 10.0, 20.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| p.realisable))
+        .expect("a realisable focal length");
+    physical_panel(&mut h, f);
+    let (d, pitch, _) = eca_viz::app::physical_text(&cam, f);
+    assert!(d.ends_with("mm") || d.ends_with("µm"), "{d}");
+    assert!(!d.contains("not realisable"), "{d}");
+    assert!(h.query_by_label(&d).is_some(), "sensor distance {d} shown");
+    assert!(
+        h.query_by_label(&pitch).is_some(),
+        "pixel pitch {pitch} shown"
+    );
+    // Longer than that distance, the camera cannot be built: said as such.
+    let bad = [30.0, 40.0, 60.0, 100.0, 400.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| !p.realisable))
+        .expect("an unrealisable focal length");
+    h.state_mut().state.physical_focal_length = bad;
+    h.run();
+    assert!(
+        h.query_by_label_contains("not realisable").is_some(),
+        "f = {bad}"
+    );
+}
+
+#[test]
+fn the_physical_camera_panel_works_for_a_design() {
+    let (d, _) = eca_cli::config::load_preset_any("camera-array").expect("preset");
+    let mut state = State::for_description(d, "camera-array");
+    state.selected_camera = Some(0);
+    let mut h = tall_harness(state);
+    h.run();
+    let cam = h.state().camera(0).expect("camera 0");
+    let f = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| p.realisable))
+        .expect("a realisable focal length");
+    physical_panel(&mut h, f);
+    let (d, _, _) = eca_viz::app::physical_text(&cam, f);
+    assert!(h.query_by_label(&d).is_some(), "sensor distance {d} shown");
+}
+
+#[test]
+fn an_over_filled_pairing_set_on_the_command_line_warns() {
+    use clap::Parser as _;
+    let args = eca_viz::cli::Args::parse_from([
+        "eca-viz",
+        "--preset",
+        "bishop-focused",
+        "--set",
+        "eca.pairing=pupil-projection",
+    ]);
+    let state = eca_viz::cli::apply(&args, State::default()).expect("valid arguments");
+    assert!(state.design.is_none(), "still a micro-lens camera");
+    let mut h = logic_harness(state);
+    h.run();
+    let app = h.state();
+    let g = app.general().expect("the general path");
+    assert!(g.from_micro_lens);
+    assert!(!g.eca.existence().exact, "pupil projection over-fills");
+    assert!(app.model().is_none());
+    let reason = g.eca.existence().reason.clone();
+    assert!(!reason.is_empty());
+    assert!(
+        h.query_by_label_contains("no exact ECA").is_some(),
+        "the warning is shown"
+    );
+    assert!(h.query_by_label_contains(&reason).is_some());
+    // The default straight-behind pairing is exact: no warning.
+    let mut h = logic_harness(State::default());
+    h.run();
+    assert!(h.query_by_label_contains("no exact ECA").is_none());
+    assert!(h.state().general().is_none());
+}
+
+#[test]
+fn a_design_file_loads_by_drop_and_saves_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (d, _) = eca_cli::config::load_preset_any("programmable-aperture").expect("preset");
+    let eca_cli::config::Description::Design(spec) = d else {
+        panic!("a design preset")
+    };
+    let path = dir.path().join("pa.toml");
+    std::fs::write(&path, toml::to_string(&spec).expect("TOML")).expect("write");
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.input_mut().dropped_files.push(dropped(&path));
+    h.run();
+    let app = h.state();
+    assert!(app.derived.error.is_none(), "{:?}", app.derived.error);
+    assert_eq!(app.state.design.as_ref(), Some(&spec));
+    assert!(app.general().is_some_and(|g| !g.is_empty()));
+    // Saved as a design, it loads back the same.
+    let out = dir.path().join("saved.json");
+    h.state_mut().save_file(&out);
+    let (back, _) = eca_cli::config::load_file_any(&out).expect("loads");
+    assert_eq!(back, eca_cli::config::Description::Design(spec));
+}

@@ -576,7 +576,7 @@ pub fn draw(
         painter.text(
             r.left_top() + vec2(6.0, 22.0),
             Align2::LEFT_TOP,
-            format!("⚠ {w}"),
+            format!("warning: {w}"),
             font.clone(),
             Color32::from_rgb(190, 40, 0),
         );
