@@ -902,7 +902,9 @@ impl ExplorerApp {
                 ui.add(egui::Slider::new(&mut p.max_curves, 2..=300).text("camera curves"));
             });
         self.files(ui);
-        self.fit_controls(ui);
+        if !self.state.is_design() {
+            self.fit_controls(ui);
+        }
         ui.separator();
         if let Some(e) = &self.derived.error {
             ui.colored_label(Color32::from_rgb(200, 30, 30), format!("invalid: {e}"));
@@ -1348,6 +1350,44 @@ mod tests {
             snap_plane(299.5, Some(100.0), Some(300.0), 1.0),
             PlaneChoice::Qw
         );
+    }
+
+    #[test]
+    fn physical_cameras_say_at_infinity_and_not_realisable() {
+        let app = ExplorerApp::new(State::default(), None);
+        let c = app.camera(136).expect("camera 136");
+        let (eca_core::Position::Finite { z, .. }, Some(zs)) = (c.centre, c.sensor.plane.finite())
+        else {
+            panic!("finite centre and sensor")
+        };
+        let d = (zs - z).abs();
+        // f = D: the sensor is at infinity.
+        let (text, pitch, _) = physical_text(&c, d);
+        assert!(text.starts_with("at infinity"), "{text}");
+        assert!(pitch.starts_with("at infinity"), "{pitch}");
+        // f > D: a virtual image, no real sensor.
+        let (text, _, _) = physical_text(&c, 2.0 * d);
+        assert!(text.ends_with("(not realisable)"), "{text}");
+        // f < D: a real sensor behind the lens.
+        let (text, _, _) = physical_text(&c, 0.5 * d);
+        assert!(!text.contains("not") && text.ends_with("mm"), "{text}");
+        assert!(physical_text(&c, 0.0).0.starts_with("none"));
+    }
+
+    #[test]
+    fn a_micro_lens_camera_with_another_pairing_takes_the_general_path() {
+        let mut state = State::default();
+        state.spec.eca.vignetting = true;
+        let app = ExplorerApp::new(state, None);
+        let g = app.general().expect("the general path");
+        assert!(g.from_micro_lens && app.model().is_none());
+        assert!(app.camera_count() > 0);
+        // Back to the paper's rule: the micro-lens model again.
+        let mut app = app;
+        app.state.spec.eca.vignetting = false;
+        app.derived.update_model(&app.state);
+        assert!(app.general().is_none());
+        assert_eq!(app.model().map(|m| m.len()), Some(273));
     }
 
     #[test]

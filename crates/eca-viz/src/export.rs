@@ -35,14 +35,16 @@ fn ext(v: ExtReal) -> String {
 
 /// The per-camera table of the layout view.
 pub fn cameras_csv(app: &ExplorerApp) -> Result<String, String> {
-    let m = app.model().ok_or("no valid design")?;
+    if app.model().is_none() && app.general().is_none() {
+        return Err("no valid design".into());
+    }
     let mut s = String::from(
         "camera,center_x_mm,center_z_mm,center_slope,sensor_z_mm,sensor_center_x_mm,\
          sensor_min_x_mm,sensor_max_x_mm,aperture_pitch_mm,pixel_pitch_mm,pixels,\
          view_direction_deg,angle_of_view_deg,dof_near_z_mm,dof_far_z_mm,dof_mm,dof_status\n",
     );
-    for i in 0..m.len().min(crate::model::MAX_CACHED_CAMERAS) {
-        let Some(c) = m.camera(i) else { continue };
+    for i in 0..app.camera_count().min(crate::model::MAX_CACHED_CAMERAS) {
+        let Some(c) = app.camera(i) else { continue };
         let (cx, cz, cs) = match c.centre {
             Position::Finite { x, z } => (num(x), num(z), String::new()),
             Position::AtInfinity { slope } => (String::new(), "inf".into(), num(slope)),
@@ -187,7 +189,10 @@ pub fn write_view_csv(app: &ExplorerApp, stem: &str) -> Result<Vec<String>, Stri
         View::PhaseSpace => write(format!("{stem}.csv"), cells_csv(app)?)?,
         View::Plots => {
             write(format!("{stem}.csv"), axis_csv(app)?)?;
-            write(format!("{stem}-sweep.csv"), sweep_csv(app)?)?;
+            // A general design has no main-lens sweep.
+            if app.general().is_none() {
+                write(format!("{stem}-sweep.csv"), sweep_csv(app)?)?;
+            }
         }
         View::Fit => write(format!("{stem}.csv"), fit_csv(app)?)?,
     }

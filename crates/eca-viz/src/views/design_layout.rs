@@ -85,6 +85,9 @@ pub fn fit(m: &DesignModel, rect: Rect, s: &mut LayoutSettings) {
         zmax = zmax.max(z).max(z + o.lens.principal_plane_separation);
     }
     let span0 = (zmax - zmin).max(d.sensor_z().abs()).max(1e-6);
+    // Room in object space beyond the last element, for the cameras'
+    // fields of view.
+    zmax += 0.6 * span0;
     let cap = 6.0 * span0;
     for z in [m.centre_plane(), m.sensor_plane()].into_iter().flatten() {
         if (z - zmax).abs() <= cap {
@@ -97,22 +100,26 @@ pub fn fit(m: &DesignModel, rect: Rect, s: &mut LayoutSettings) {
     for o in optics() {
         xhalf = xhalf.max(optic_half(m, o));
     }
-    let xcap = 20.0 * xhalf.max(1e-9);
+    // Camera centres and virtual sensors inside that z range, within reason.
+    let xcap = 3.0 * xhalf.max(1e-9);
+    let inside = |z: f64| z >= zmin && z <= zmax;
     for c in [m.camera(0), m.camera(m.len().saturating_sub(1))]
         .into_iter()
         .flatten()
     {
-        if let Position::Finite { x, .. } = c.centre {
-            xhalf = xhalf.max(x.abs().min(xcap));
+        if let Position::Finite { x, z } = c.centre {
+            if inside(z) {
+                xhalf = xhalf.max(x.abs().min(xcap));
+            }
         }
-        if c.sensor.plane.finite().is_some() {
+        if c.sensor.plane.finite().is_some_and(inside) {
             xhalf = xhalf
                 .max(c.sensor.min.abs().min(xcap))
                 .max(c.sensor.max.abs().min(xcap));
         }
     }
-    let xhalf = xhalf.max(1e-9) * 1.15;
-    let span = (zmax - zmin).max(1e-9) * 1.25;
+    let xhalf = xhalf.max(1e-9) * 1.4;
+    let span = (zmax - zmin).max(1e-9) * 1.3;
     s.centre_z = 0.5 * (zmax + zmin);
     s.centre_x = 0.0;
     s.scale_z = (rect.width() as f64 / span).clamp(SCALE_RANGE.0, SCALE_RANGE.1);
@@ -405,7 +412,7 @@ fn dmu(painter: &egui::Painter, m: &DesignModel, t: &Xform, selected: Option<u32
         }
     }
     let font = FontId::proportional(12.0);
-    let (lo, hi) = dmu_extent(m);
+    let (lo, _) = dmu_extent(m);
     if kind == DmuKind::LightPipe {
         // The pipe's walls: the real cell's edges, from the DMU to the
         // first main optic.
@@ -418,15 +425,15 @@ fn dmu(painter: &egui::Painter, m: &DesignModel, t: &Xform, selected: Option<u32
                 painter.line_segment([t.pos(0.0, x), t.pos(z1, x)], wall);
             }
             painter.text(
-                t.pos(0.5 * z1, e.mirror.1 + w) + vec2(0.0, -3.0),
-                Align2::CENTER_BOTTOM,
+                t.pos(0.5 * z1, e.mirror.1 - w) + vec2(0.0, 3.0),
+                Align2::CENTER_TOP,
                 "light pipe (mirror walls)",
                 font.clone(),
                 Color32::from_gray(80),
             );
         }
         painter.text(
-            t.pos(0.0, lo) + vec2(4.0, 4.0),
+            t.pos(0.0, lo) + vec2(4.0, 20.0),
             Align2::LEFT_TOP,
             "pickup lens (solid) and its mirror copies (dashed)",
             font,
@@ -434,8 +441,8 @@ fn dmu(painter: &egui::Painter, m: &DesignModel, t: &Xform, selected: Option<u32
         );
     } else {
         painter.text(
-            t.pos(0.0, hi) + vec2(4.0, -4.0),
-            Align2::LEFT_BOTTOM,
+            t.pos(0.0, lo) + vec2(4.0, 4.0),
+            Align2::LEFT_TOP,
             format!("DMU: {}", kind.as_str()),
             font,
             DMU_COLOR,
@@ -549,8 +556,9 @@ pub fn draw(
         );
     }
     optics(painter, m, t, "relay", &font);
-    dmu(painter, m, t, sel);
     optics(painter, m, t, "main", &font);
+    // On top of a main optic in the same plane (a programmable aperture).
+    dmu(painter, m, t, sel);
 
     // Virtual sensors and camera centres.
     for (i, c) in m.cameras.iter().enumerate() {
