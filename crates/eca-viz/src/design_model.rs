@@ -15,6 +15,9 @@ use eca_core::{DepthOfField, PlaneZ, Position, VirtualCamera};
 
 use crate::model::{CellRec, CellSet, MAX_CACHED_CAMERAS, MAX_CELLS, finite_corners, outline_of};
 
+/// Most two-aperture elements the explorer builds through the general path.
+pub const MAX_ELEMENTS: usize = 4_000_000;
+
 /// The ECA of one valid general design, with what the views need.
 #[derive(Clone, Debug)]
 pub struct DesignModel {
@@ -50,6 +53,22 @@ impl DesignModel {
         let design = spec
             .validate()
             .map_err(|e| eca_cli::config::spec_error_message(&e))?;
+        // The general path materialises every two-aperture element: keep
+        // the explorer responsive.
+        let x = design.x();
+        let per_pixel = match design.pairing() {
+            eca_core::design::Pairing::All => x.elements.len().max(1),
+            _ => 1,
+        };
+        let work = x.pixels as usize * per_pixel;
+        if work > MAX_ELEMENTS {
+            return Err(format!(
+                "{} pixels × {per_pixel} element(s) = {work} two-aperture elements: the \
+                 explorer takes the general path for at most {MAX_ELEMENTS} (use the \
+                 `eca` command line for larger designs)",
+                x.pixels
+            ));
+        }
         let eca = DesignEca::new(&design);
         let cameras: Vec<VirtualCamera> = eca.cameras().iter().map(|c| c.camera).collect();
         let dof = cameras.get(cameras.len() / 2).map(|c| c.depth_of_field);
@@ -266,6 +285,16 @@ mod tests {
             assert_eq!(cs.outlines.len(), m.len(), "{name}");
         }
         assert_eq!(preset("kaleidocamera").len(), 3);
+    }
+
+    #[test]
+    fn huge_general_designs_are_refused_with_a_message() {
+        let mut c = eca_core::CameraSpec::table_i_focused();
+        c.sensor.pixels = 1 << 26;
+        c.mla.lenses = 1 << 22;
+        let spec = DesignSpec::from_camera(&c);
+        let e = DesignModel::build(&spec, true, 1).unwrap_err();
+        assert!(e.contains("at most"), "{e}");
     }
 
     #[test]

@@ -111,8 +111,8 @@ fn evaluation_plane_slider_snaps_to_q_w() {
 }
 
 fn snapshot(preset: &str, view: View, select: Option<u32>) {
-    let (spec, _) = eca_cli::config::load_preset(preset).expect("preset");
-    let mut state = State::for_spec(spec, preset);
+    let (desc, _) = eca_cli::config::load_preset_any(preset).expect("preset");
+    let mut state = State::for_description(desc, preset);
     state.view = view;
     state.selected_camera = select;
     let mut h = Harness::builder()
@@ -155,6 +155,16 @@ fn snapshot_afocal_phase_space() {
 #[test]
 fn snapshot_afocal_plots() {
     snapshot("bishop-afocal", View::Plots, None);
+}
+
+#[test]
+fn snapshot_kaleidocamera_layout() {
+    snapshot("kaleidocamera", View::Layout, Some(1));
+}
+
+#[test]
+fn snapshot_programmable_aperture_phase_space() {
+    snapshot("programmable-aperture", View::PhaseSpace, None);
 }
 
 /// A harness tall enough that the whole side panel (down to the Files

@@ -270,7 +270,9 @@ pub fn readout_lines(m: &DesignModel, hover: Option<&Hover>, selected: Option<u3
 }
 
 /// A lens symbol: a vertical line at `z` from `-half..half` around `x0`
-/// with outward arrows for a converging lens (inward for a diverging one).
+/// with outward arrows for a converging lens (inward for a diverging one);
+/// dashed for a light pipe's mirror copy.
+#[allow(clippy::too_many_arguments)]
 fn lens_symbol(
     painter: &egui::Painter,
     t: &Xform,
@@ -412,7 +414,7 @@ fn dmu(painter: &egui::Painter, m: &DesignModel, t: &Xform, selected: Option<u32
         }
     }
     let font = FontId::proportional(12.0);
-    let (lo, _) = dmu_extent(m);
+    let (lo, hi) = dmu_extent(m);
     if kind == DmuKind::LightPipe {
         // The pipe's walls: the real cell's edges, from the DMU to the
         // first main optic.
@@ -440,9 +442,20 @@ fn dmu(painter: &egui::Painter, m: &DesignModel, t: &Xform, selected: Option<u32
             DMU_COLOR,
         );
     } else {
+        // Below the DMU when a main optic's label is above it (same plane).
+        let shared = m
+            .design
+            .main()
+            .iter()
+            .any(|o| o.lens.principal_plane_z.abs() <= 1e-9);
+        let (at, align, off) = if shared {
+            (lo, Align2::LEFT_TOP, vec2(4.0, 4.0))
+        } else {
+            (hi, Align2::LEFT_BOTTOM, vec2(4.0, -4.0))
+        };
         painter.text(
-            t.pos(0.0, lo) + vec2(4.0, 4.0),
-            Align2::LEFT_TOP,
+            t.pos(0.0, at) + off,
+            align,
             format!("DMU: {}", kind.as_str()),
             font,
             DMU_COLOR,
@@ -579,15 +592,6 @@ pub fn draw(
                 Stroke::new(1.5, Color32::BLACK),
             );
         }
-    }
-    if let Some(w) = m.existence_warning() {
-        painter.text(
-            r.left_top() + vec2(6.0, 22.0),
-            Align2::LEFT_TOP,
-            format!("warning: {w}"),
-            font.clone(),
-            Color32::from_rgb(190, 40, 0),
-        );
     }
     if m.camera(0)
         .is_some_and(|c| matches!(c.centre, Position::AtInfinity { .. }))
