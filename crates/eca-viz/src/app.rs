@@ -828,11 +828,9 @@ impl ExplorerApp {
                     t.push_str(&format!(", f = {}", views::fmt_len(f)));
                 }
                 ui.label(t);
-                ui.label(format!(
-                    "ECA: {} pairing{}",
-                    d.eca.pairing.as_str(),
-                    if d.eca.vignetting { ", vignetting" } else { "" }
-                ));
+                if let Some(dd) = self.state.design.as_mut() {
+                    pairing_controls(ui, &mut dd.eca.pairing, &mut dd.eca.vignetting);
+                }
                 if let Some(s) = Some(&d.source).filter(|s| !s.is_empty()) {
                     ui.label(RichText::new(format!("source: {s}")).small());
                 }
@@ -960,6 +958,7 @@ impl ExplorerApp {
                 if ui.small_button("make afocal (b = f_p)").clicked() {
                     s.mla.sensor_distance = s.mla.focal_length;
                 }
+                pairing_controls(ui, &mut s.eca.pairing, &mut s.eca.vignetting);
             });
         egui::CollapsingHeader::new("Main lens")
             .default_open(true)
@@ -1230,6 +1229,28 @@ impl ExplorerApp {
         });
         self.status = Some((true, "taking a screenshot…".into()));
     }
+}
+
+/// The pairing rule (a combo box) and the vignetting switch: any rule but
+/// straight-behind, or vignetting, takes a micro-lens camera through the
+/// general path.
+fn pairing_controls(ui: &mut egui::Ui, pairing: &mut eca_core::design::Pairing, vig: &mut bool) {
+    use eca_core::design::Pairing;
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("pairing")
+            .selected_text(pairing.as_str())
+            .show_ui(ui, |ui| {
+                for p in [
+                    Pairing::StraightBehind,
+                    Pairing::MicroImageCentre,
+                    Pairing::PupilProjection,
+                    Pairing::All,
+                ] {
+                    ui.selectable_value(pairing, p, p.as_str());
+                }
+            });
+        ui.checkbox(vig, "vignetting");
+    });
 }
 
 /// The physical camera of focal length `f` equivalent to `c`, as three

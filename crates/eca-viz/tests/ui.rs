@@ -449,21 +449,74 @@ fn plots_refit_their_ranges_when_the_design_changes() {
     assert!(b.max()[1] < 1e3 && b.min()[0] < 1e3, "{b:?}");
 }
 
+/// An in-memory eframe storage (RON, as the window persists its state).
+struct Mem(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Mem {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn a_persisted_design_starts_the_next_run() {
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.get_by_role_and_label(Role::ComboBox, "preset").click();
+    h.run();
+    h.get_by_label("external-lens-array").click();
+    h.run();
+    let mut storage = Mem(Default::default());
+    eframe::App::save(h.state_mut(), &mut storage);
+    let back: State = eframe::get_value(&storage, eframe::APP_KEY).expect("saved");
+    assert_eq!(back, h.state().state);
+    assert!(back.design.is_some());
+    let n = h.state().camera_count();
+    let h2 = logic_harness(back);
+    assert_eq!(h2.state().camera_count(), n);
+    assert!(h2.state().general().is_some());
+    // A state saved before designs existed still loads (no `design` key).
+    let old = "(spec:(name:\"x\",sensor:(pixel_pitch:0.009,pixels:4095),mla:(pitch:0.135,\
+               focal_length:0.35,lenses:273,sensor_distance:0.42),main_lens:Some((focal_length:80.0,\
+               diameter:40.0,position:100.0))),view:Plots)";
+    eframe::Storage::set_string(&mut storage, eframe::APP_KEY, old.to_owned());
+    let back: Option<State> = eframe::get_value(&storage, eframe::APP_KEY);
+    let back = back.expect("an old state loads");
+    assert_eq!(back.view, View::Plots);
+    assert!(back.design.is_none());
+    assert_eq!(back.spec.mla.lenses, 273);
+}
+
+#[test]
+fn the_pairing_rule_picked_in_the_panel_takes_the_general_path() {
+    let mut h = tall_harness(State::default());
+    h.run();
+    assert!(h.state().general().is_none());
+    h.get_by_role_and_label(Role::ComboBox, "pairing").click();
+    h.run();
+    h.get_by_label("pupil-projection").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(
+        app.state.spec.eca.pairing,
+        eca_core::design::Pairing::PupilProjection
+    );
+    assert!(app.general().is_some_and(|g| g.from_micro_lens));
+    assert!(h.query_by_label_contains("no exact ECA").is_some());
+    h.get_by_label("vignetting").click();
+    h.run();
+    assert!(h.state().state.spec.eca.vignetting);
+}
+
 #[test]
 fn the_persisted_design_is_the_last_valid_one() {
-    struct Mem(std::collections::HashMap<String, String>);
-    impl eframe::Storage for Mem {
-        fn get_string(&self, key: &str) -> Option<String> {
-            self.0.get(key).cloned()
-        }
-        fn set_string(&mut self, key: &str, value: String) {
-            self.0.insert(key.to_owned(), value);
-        }
-        fn remove_string(&mut self, key: &str) {
-            self.0.remove(key);
-        }
-        fn flush(&mut self) {}
-    }
     let mut h = logic_harness(State::default());
     h.run();
     h.get_by_label("Phase space").click();
