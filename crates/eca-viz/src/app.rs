@@ -752,7 +752,7 @@ impl ExplorerApp {
                 let n = self.camera_count();
                 let rows: Vec<usize> = match self.state.selected_camera {
                     Some(i) if (i as usize) < n => vec![i as usize],
-                    _ => sample_indices(n, 9, None),
+                    _ => sample_indices(n, 16, None),
                 };
                 if self.state.selected_camera.is_none() && n > rows.len() {
                     ui.label(

@@ -989,3 +989,25 @@ fn a_design_file_loads_by_drop_and_saves_back() {
     let (back, _) = eca_cli::config::load_file_any(&out).expect("loads");
     assert_eq!(back, eca_cli::config::Description::Design(spec));
 }
+
+#[test]
+fn snapshot_physical_camera_panel() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let mut state = State::for_description(d, "kaleidocamera");
+    state.physical_focal_length = 20.0;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 900.0))
+        .wgpu()
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.get_by_label("Physical camera array").click();
+    h.run();
+    // Every camera's row (three of them), with a sensor distance each.
+    let app = h.state();
+    for i in 0..3 {
+        let c = app.camera(i).expect("camera");
+        let (d, _, _) = eca_viz::app::physical_text(&c, 20.0);
+        assert!(h.query_all_by_label(&d).count() >= 1, "camera {i}: {d}");
+    }
+    h.snapshot("kaleidocamera-physical");
+}

@@ -70,7 +70,7 @@ fn pipe_end(m: &DesignModel) -> f64 {
         .first()
         .map(|o| o.lens.principal_plane_z)
         .filter(|z| z.is_finite() && *z > 0.0)
-        .unwrap_or_else(|| 10.0 * m.design.x().elements[0].cell)
+        .unwrap_or_else(|| 10.0 * m.design.x().elements.first().map_or(1.0, |e| e.cell))
 }
 
 /// Fits the view to the design in `rect`.
@@ -574,8 +574,11 @@ pub fn draw(
     dmu(painter, m, t, sel);
 
     // Virtual sensors and camera centres.
-    for (i, c) in m.cameras.iter().enumerate() {
-        draw_camera(painter, t, c, i, (z0, z1, x0, x1));
+    // At most a few thousand (evenly sampled, the selection included).
+    for i in sample_indices(n, 4000, sel.map(|i| i as usize)) {
+        if let Some(c) = m.cameras.get(i) {
+            draw_camera(painter, t, c, i, (z0, z1, x0, x1));
+        }
     }
     if let Some(c) = sel.and_then(|i| m.camera(i as usize)) {
         if let PlaneZ::Finite(z) = c.sensor.plane {
