@@ -214,6 +214,8 @@ pub struct ExplorerApp {
     pending: Arc<Mutex<Vec<(bool, String)>>>,
     /// The design the slider ranges are centred on (last preset or file).
     reference: CameraSpec,
+    /// The general design the slider ranges are centred on.
+    reference_design: Option<DesignSpec>,
     /// Rect of the central view in the last frame (for PNG export).
     view_rect: Option<egui::Rect>,
     /// A screenshot to take of the window, then close (smoke tests).
@@ -254,6 +256,7 @@ impl ExplorerApp {
         };
         let mut app = ExplorerApp {
             reference: state.spec.clone(),
+            reference_design: state.design.clone(),
             state,
             derived: Derived::default(),
             gpu_ready,
@@ -407,6 +410,7 @@ impl ExplorerApp {
         match d {
             Description::MicroLens(spec) => self.set_design(spec, preset),
             Description::Design(d) => {
+                self.reference_design = Some(d.clone());
                 self.state.design = Some(d);
                 self.state.preset = preset.into();
                 self.state.animation.playing = false;
@@ -784,63 +788,96 @@ impl ExplorerApp {
             });
     }
 
-    /// A read-only summary of a general design's parts.
-    fn design_summary(&mut self, ui: &mut egui::Ui) {
-        let Some(d) = self.state.design.clone() else {
+    /// The parameters of a general design: sensor distance, each relay and
+    /// main optic (focal length, position, diameter), the DMU's pitch,
+    /// aperture, focal length and shift, and the ECA rule; slider ranges
+    /// are centred on the loaded design.
+    fn design_parameters(&mut self, ui: &mut egui::Ui) {
+        let Some(r) = self
+            .reference_design
+            .clone()
+            .or_else(|| self.state.design.clone())
+        else {
+            return;
+        };
+        let Some(d) = self.state.design.as_mut() else {
             return;
         };
         egui::CollapsingHeader::new("Design")
             .default_open(true)
             .show(ui, |ui| {
                 ui.label(format!(
-                    "sensor: {} pixels of {}, at z = {}",
+                    "sensor: {} pixels of {}",
                     d.sensor.pixels,
-                    views::fmt_len(d.sensor.pixel_pitch),
-                    views::fmt_len(-d.sensor.distance)
+                    views::fmt_len(d.sensor.pixel_pitch)
                 ));
-                for (list, optics) in [("relay", &d.relay), ("main", &d.main)] {
-                    for (i, o) in optics.iter().enumerate() {
+                length(
+                    ui,
+                    "sensor distance",
+                    &mut d.sensor.distance,
+                    r.sensor.distance,
+                );
+                for (list, optics, refs) in [
+                    ("relay", &mut d.relay, &r.relay),
+                    ("main", &mut d.main, &r.main),
+                ] {
+                    for (i, o) in optics.iter_mut().enumerate() {
                         let name = if o.name.is_empty() {
                             format!("{list} {i}")
                         } else {
                             o.name.clone()
                         };
-                        ui.label(format!(
-                            "{name}: f = {}, at z = {}, diameter {}",
-                            views::fmt_len(o.focal_length),
-                            views::fmt_len(o.position),
-                            o.diameter.map_or("unlimited".into(), views::fmt_len)
-                        ));
+                        let ro = refs.get(i).cloned().unwrap_or_else(|| o.clone());
+                        let f = ro.focal_length.abs().max(1e-9);
+                        let fr = if ro.focal_length < 0.0 {
+                            (-3.0 * f)..=(-f / 3.0)
+                        } else {
+                            (f / 3.0)..=(3.0 * f)
+                        };
+                        signed(ui, &format!("{name} f"), &mut o.focal_length, fr);
+                        let span = ro.position.abs().max(f).max(1.0);
+                        signed(
+                            ui,
+                            &format!("{name} z"),
+                            &mut o.position,
+                            (ro.position - span)..=(ro.position + span),
+                        );
+                        if let (Some(dia), Some(rd)) = (o.diameter.as_mut(), ro.diameter) {
+                            length(ui, &format!("{name} diameter"), dia, rd);
+                        }
                     }
                 }
-                let m = &d.dmu;
+                let m = &mut d.dmu;
+                let rm = &r.dmu;
                 let mut t = format!("DMU: {}", m.kind.as_str());
                 if let Some(n) = m.count {
                     t.push_str(&format!(", {n} elements"));
                 }
-                if let Some(p) = m.pitch {
-                    t.push_str(&format!(", pitch {}", views::fmt_len(p)));
-                }
-                if let Some(a) = m.aperture {
-                    t.push_str(&format!(", aperture {}", views::fmt_len(a)));
-                }
-                if let Some(f) = m.focal_length {
-                    t.push_str(&format!(", f = {}", views::fmt_len(f)));
+                if !m.centres.is_empty() {
+                    t.push_str(&format!(", {} apertures", m.centres.len()));
                 }
                 ui.label(t);
-                if let Some(dd) = self.state.design.as_mut() {
-                    pairing_controls(ui, &mut dd.eca.pairing, &mut dd.eca.vignetting);
+                if let (Some(p), Some(rp)) = (m.pitch.as_mut(), rm.pitch) {
+                    length(ui, "DMU pitch", p, rp);
                 }
-                if let Some(s) = Some(&d.source).filter(|s| !s.is_empty()) {
-                    ui.label(RichText::new(format!("source: {s}")).small());
+                if let (Some(a), Some(ra)) = (m.aperture.as_mut(), rm.aperture) {
+                    length(ui, "DMU aperture", a, ra);
                 }
-                ui.label(
-                    RichText::new(
-                        "edit a design's values in its TOML file (load / save below) or \
-                         with --set on the command line",
-                    )
-                    .small(),
-                );
+                if let (Some(f), Some(rf)) = (m.focal_length.as_mut(), rm.focal_length) {
+                    let fa = rf.abs().max(1e-9);
+                    let range = if rf < 0.0 {
+                        (-3.0 * fa)..=(-fa / 3.0)
+                    } else {
+                        (fa / 3.0)..=(3.0 * fa)
+                    };
+                    signed(ui, "DMU f", f, range);
+                }
+                let span = rm.pitch.or(rm.aperture).unwrap_or(1.0).abs().max(1e-9);
+                signed(ui, "DMU shift", &mut m.shift, -span..=span);
+                pairing_controls(ui, &mut d.eca.pairing, &mut d.eca.vignetting);
+                if !d.source.is_empty() {
+                    ui.label(RichText::new(format!("source: {}", d.source)).small());
+                }
             });
     }
 
@@ -873,7 +910,7 @@ impl ExplorerApp {
             ui.label(RichText::new(self.state.description_text()).small());
         }
         if self.state.is_design() {
-            self.design_summary(ui);
+            self.design_parameters(ui);
         } else {
             self.parameters(ui);
             self.animation_controls(ui);

@@ -1011,3 +1011,49 @@ fn snapshot_physical_camera_panel() {
     }
     h.snapshot("kaleidocamera-physical");
 }
+
+#[test]
+fn design_sliders_edit_the_design_and_never_panic() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let mut h = tall_harness(State::for_description(d, "kaleidocamera"));
+    h.run();
+    let before = h.state().derived.rebuilds;
+    slider(&h, "main lens z").set_value_accesskit(230.0);
+    h.run();
+    let app = h.state();
+    assert_eq!(
+        app.state.design.as_ref().map(|d| d.main[1].position),
+        Some(230.0)
+    );
+    assert_eq!(
+        app.general().map(|g| g.spec.main[1].position),
+        Some(230.0),
+        "the model follows"
+    );
+    assert!(app.derived.rebuilds > before);
+    // An invalid value: its error, and the last valid picture kept.
+    slider(&h, "DMU pitch").set_value_accesskit(-1.0);
+    h.run();
+    let err = h.state().derived.error.clone().expect("an error");
+    assert!(err.contains("dmu.pitch"), "{err}");
+    assert_eq!(h.state().general().map(|g| g.len()), Some(3));
+    // Extreme values in every view.
+    let labels = [
+        "sensor distance",
+        "field lens f",
+        "field lens z",
+        "main lens f",
+        "DMU aperture",
+        "DMU f",
+        "DMU shift",
+    ];
+    for view in [View::Layout, View::PhaseSpace, View::Plots] {
+        h.state_mut().state.view = view;
+        for l in labels {
+            for v in [0.0, -1e9, 1e-12, 1e12] {
+                slider(&h, l).set_value_accesskit(v);
+                h.run();
+            }
+        }
+    }
+}
