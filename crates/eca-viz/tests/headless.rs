@@ -450,8 +450,11 @@ fn the_fig_3_designs_render_their_layout() {
         let g = app.general().expect("a design model");
         assert!(!g.is_empty(), "{name}: cameras");
         let rect = app.view_rect().expect("drawn");
-        let area = (rect.width() * rect.height()) as usize;
-        let drawn = drawn_pixels(&img, rect);
+        // The scene, above the read-out and scale bars at the bottom.
+        let scene =
+            egui::Rect::from_min_max(rect.min, egui::pos2(rect.right(), rect.bottom() - 100.0));
+        let area = (scene.width() * scene.height()) as usize;
+        let drawn = drawn_pixels(&img, scene);
         assert!(
             drawn > area / 100,
             "{name}: only {drawn} of {area} view pixels are drawn"
