@@ -570,9 +570,13 @@ impl ExplorerApp {
             }
             ui.separator();
             if let Some(g) = self.general() {
+                let y = g
+                    .y_cameras
+                    .map(|n| format!(" (x section; {n} along y)"))
+                    .unwrap_or_default();
                 ui.add(
                     egui::Label::new(format!(
-                        "{} · {} DMU · {} pairing{} · {} cameras",
+                        "{} · {} DMU · {} pairing{} · {} cameras{y}",
                         if g.from_micro_lens {
                             "micro-lens camera (general path)"
                         } else {
@@ -713,8 +717,9 @@ impl ExplorerApp {
                 ui.label(
                     RichText::new(
                         "Properties against the main-lens position (Figs. 8–10) are not \
-                         available for general designs: a design has no single main-lens \
-                         position to sweep. Shown: the field along the optical axis \
+                         available for general designs (nor for micro-lens cameras on the \
+                         general path: eca.pairing, eca.vignetting): the sweeps follow the \
+                         paper's micro-lens model. Shown: the field along the optical axis \
                          (Figs. 11–12).",
                     )
                     .color(Color32::from_rgb(120, 70, 0)),

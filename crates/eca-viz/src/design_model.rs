@@ -35,6 +35,9 @@ pub struct DesignModel {
     pub field: Option<Field>,
     /// The depth of field of the central camera, if there is one.
     pub dof: Option<DepthOfField>,
+    /// Cameras of the y section of a two-dimensional design (the views
+    /// show the x section), if it has one.
+    pub y_cameras: Option<usize>,
     /// Whether this is a micro-lens camera taken through the general path
     /// (`eca.pairing` or `eca.vignetting` set).
     pub from_micro_lens: bool,
@@ -76,7 +79,9 @@ impl DesignModel {
             (Some(c), true) => Field::from_cameras(&cameras, c.depth_of_field),
             _ => None,
         };
+        let y_cameras = DesignEca::new_y(&design).map(|e| e.cameras().len());
         Ok(DesignModel {
+            y_cameras,
             spec: spec.clone(),
             design,
             eca,
@@ -284,7 +289,8 @@ mod tests {
             assert_eq!(cs.cells.len(), m.eca.elements().len(), "{name}");
             assert_eq!(cs.outlines.len(), m.len(), "{name}");
         }
-        assert_eq!(preset("kaleidocamera").len(), 3);
+        let k = preset("kaleidocamera");
+        assert_eq!((k.len(), k.y_cameras), (3, Some(3)));
     }
 
     #[test]
