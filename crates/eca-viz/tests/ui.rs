@@ -111,8 +111,8 @@ fn evaluation_plane_slider_snaps_to_q_w() {
 }
 
 fn snapshot(preset: &str, view: View, select: Option<u32>) {
-    let (spec, _) = eca_cli::config::load_preset(preset).expect("preset");
-    let mut state = State::for_spec(spec, preset);
+    let (desc, _) = eca_cli::config::load_preset_any(preset).expect("preset");
+    let mut state = State::for_description(desc, preset);
     state.view = view;
     state.selected_camera = select;
     let mut h = Harness::builder()
@@ -155,6 +155,16 @@ fn snapshot_afocal_phase_space() {
 #[test]
 fn snapshot_afocal_plots() {
     snapshot("bishop-afocal", View::Plots, None);
+}
+
+#[test]
+fn snapshot_kaleidocamera_layout() {
+    snapshot("kaleidocamera", View::Layout, Some(1));
+}
+
+#[test]
+fn snapshot_programmable_aperture_phase_space() {
+    snapshot("programmable-aperture", View::PhaseSpace, None);
 }
 
 /// A harness tall enough that the whole side panel (down to the Files
@@ -439,21 +449,74 @@ fn plots_refit_their_ranges_when_the_design_changes() {
     assert!(b.max()[1] < 1e3 && b.min()[0] < 1e3, "{b:?}");
 }
 
+/// An in-memory eframe storage (RON, as the window persists its state).
+struct Mem(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Mem {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn a_persisted_design_starts_the_next_run() {
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.get_by_role_and_label(Role::ComboBox, "preset").click();
+    h.run();
+    h.get_by_label("external-lens-array").click();
+    h.run();
+    let mut storage = Mem(Default::default());
+    eframe::App::save(h.state_mut(), &mut storage);
+    let back: State = eframe::get_value(&storage, eframe::APP_KEY).expect("saved");
+    assert_eq!(back, h.state().state);
+    assert!(back.design.is_some());
+    let n = h.state().camera_count();
+    let h2 = logic_harness(back);
+    assert_eq!(h2.state().camera_count(), n);
+    assert!(h2.state().general().is_some());
+    // A state saved before designs existed still loads (no `design` key).
+    let old = "(spec:(name:\"x\",sensor:(pixel_pitch:0.009,pixels:4095),mla:(pitch:0.135,\
+               focal_length:0.35,lenses:273,sensor_distance:0.42),main_lens:Some((focal_length:80.0,\
+               diameter:40.0,position:100.0))),view:Plots)";
+    eframe::Storage::set_string(&mut storage, eframe::APP_KEY, old.to_owned());
+    let back: Option<State> = eframe::get_value(&storage, eframe::APP_KEY);
+    let back = back.expect("an old state loads");
+    assert_eq!(back.view, View::Plots);
+    assert!(back.design.is_none());
+    assert_eq!(back.spec.mla.lenses, 273);
+}
+
+#[test]
+fn the_pairing_rule_picked_in_the_panel_takes_the_general_path() {
+    let mut h = tall_harness(State::default());
+    h.run();
+    assert!(h.state().general().is_none());
+    h.get_by_role_and_label(Role::ComboBox, "pairing").click();
+    h.run();
+    h.get_by_label("pupil-projection").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(
+        app.state.spec.eca.pairing,
+        eca_core::design::Pairing::PupilProjection
+    );
+    assert!(app.general().is_some_and(|g| g.from_micro_lens));
+    assert!(h.query_by_label_contains("no exact ECA").is_some());
+    h.get_by_label("vignetting").click();
+    h.run();
+    assert!(h.state().state.spec.eca.vignetting);
+}
+
 #[test]
 fn the_persisted_design_is_the_last_valid_one() {
-    struct Mem(std::collections::HashMap<String, String>);
-    impl eframe::Storage for Mem {
-        fn get_string(&self, key: &str) -> Option<String> {
-            self.0.get(key).cloned()
-        }
-        fn set_string(&mut self, key: &str, value: String) {
-            self.0.insert(key.to_owned(), value);
-        }
-        fn remove_string(&mut self, key: &str) {
-            self.0.remove(key);
-        }
-        fn flush(&mut self) {}
-    }
     let mut h = logic_harness(State::default());
     h.run();
     h.get_by_label("Phase space").click();
@@ -766,4 +829,231 @@ fn a_malformed_or_unfittable_rays_file_shows_its_error() {
         h.query_by_label_contains("cannot fit: fit: the camera is")
             .is_some()
     );
+}
+
+#[test]
+fn kaleidocamera_from_the_preset_menu_has_three_cameras() {
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.get_by_role_and_label(Role::ComboBox, "preset").click();
+    h.run();
+    h.get_by_label("kaleidocamera").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.state.preset, "kaleidocamera");
+    assert!(app.state.design.is_some(), "the state holds the design");
+    assert!(app.derived.error.is_none(), "{:?}", app.derived.error);
+    assert_eq!(app.general().map(|g| g.len()), Some(3));
+    assert_eq!(app.camera_count(), 3);
+    // The design's summary replaces the micro-lens sliders.
+    assert!(h.query_by_label("lens pitch d_p").is_none());
+    // Every view of the design draws without panicking.
+    for view in [View::PhaseSpace, View::Plots, View::Fit, View::Layout] {
+        h.state_mut().state.view = view;
+        h.run();
+    }
+    assert!(h.state().derived.cells.is_some(), "phase-space cells");
+}
+
+#[test]
+fn kaleidocamera_from_a_saved_state_has_three_cameras() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let state = State::for_description(d, "kaleidocamera");
+    // Through the persisted form (RON, as eframe stores it) and back.
+    let text = serde_json::to_string(&state).expect("serialises");
+    let back: State = serde_json::from_str(&text).expect("deserialises");
+    let mut h = logic_harness(back);
+    h.run();
+    assert_eq!(h.state().general().map(|g| g.len()), Some(3));
+    // The fixed views say what has no meaning for a design.
+    h.state_mut().state.view = View::Plots;
+    h.run();
+    assert!(
+        h.query_by_label_contains("not available for general designs")
+            .is_some()
+    );
+}
+
+/// Opens the physical-camera panel and sets its focal length.
+fn physical_panel(h: &mut Harness<'_, ExplorerApp>, f: f64) {
+    h.get_by_label("Physical camera array").click();
+    h.run();
+    h.state_mut().state.physical_focal_length = f;
+    h.run();
+}
+
+#[test]
+fn the_physical_camera_panel_shows_a_sensor_distance() {
+    let mut state = State::for_spec(eca_core::CameraSpec::table_i_focused(), "bishop-focused");
+    state.selected_camera = Some(136);
+    let mut h = tall_harness(state);
+    h.run();
+    let cam = h.state().camera(136).expect("camera 136");
+    // A realisable focal length: shorter than the lens-to-sensor distance.
+    let f = [1.0, 2.0, 5.0, 10.0, 20.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| p.realisable))
+        .expect("a realisable focal length");
+    physical_panel(&mut h, f);
+    let (d, pitch, _) = eca_viz::app::physical_text(&cam, f);
+    assert!(d.ends_with("mm") || d.ends_with("µm"), "{d}");
+    assert!(!d.contains("not realisable"), "{d}");
+    assert!(h.query_by_label(&d).is_some(), "sensor distance {d} shown");
+    assert!(
+        h.query_by_label(&pitch).is_some(),
+        "pixel pitch {pitch} shown"
+    );
+    // Longer than that distance, the camera cannot be built: said as such.
+    let bad = [30.0, 40.0, 60.0, 100.0, 400.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| !p.realisable))
+        .expect("an unrealisable focal length");
+    h.state_mut().state.physical_focal_length = bad;
+    h.run();
+    assert!(
+        h.query_by_label_contains("not realisable").is_some(),
+        "f = {bad}"
+    );
+}
+
+#[test]
+fn the_physical_camera_panel_works_for_a_design() {
+    let (d, _) = eca_cli::config::load_preset_any("camera-array").expect("preset");
+    let mut state = State::for_description(d, "camera-array");
+    state.selected_camera = Some(0);
+    let mut h = tall_harness(state);
+    h.run();
+    let cam = h.state().camera(0).expect("camera 0");
+    let f = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
+        .into_iter()
+        .find(|&f| cam.physical(f).is_some_and(|p| p.realisable))
+        .expect("a realisable focal length");
+    physical_panel(&mut h, f);
+    let (d, _, _) = eca_viz::app::physical_text(&cam, f);
+    assert!(h.query_by_label(&d).is_some(), "sensor distance {d} shown");
+}
+
+#[test]
+fn an_over_filled_pairing_set_on_the_command_line_warns() {
+    use clap::Parser as _;
+    let args = eca_viz::cli::Args::parse_from([
+        "eca-viz",
+        "--preset",
+        "bishop-focused",
+        "--set",
+        "eca.pairing=pupil-projection",
+    ]);
+    let state = eca_viz::cli::apply(&args, State::default()).expect("valid arguments");
+    assert!(state.design.is_none(), "still a micro-lens camera");
+    let mut h = logic_harness(state);
+    h.run();
+    let app = h.state();
+    let g = app.general().expect("the general path");
+    assert!(g.from_micro_lens);
+    assert!(!g.eca.existence().exact, "pupil projection over-fills");
+    assert!(app.model().is_none());
+    let reason = g.eca.existence().reason.clone();
+    assert!(!reason.is_empty());
+    assert!(
+        h.query_by_label_contains("no exact ECA").is_some(),
+        "the warning is shown"
+    );
+    assert!(h.query_by_label_contains(&reason).is_some());
+    // The default straight-behind pairing is exact: no warning.
+    let mut h = logic_harness(State::default());
+    h.run();
+    assert!(h.query_by_label_contains("no exact ECA").is_none());
+    assert!(h.state().general().is_none());
+}
+
+#[test]
+fn a_design_file_loads_by_drop_and_saves_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let (d, _) = eca_cli::config::load_preset_any("programmable-aperture").expect("preset");
+    let eca_cli::config::Description::Design(spec) = d else {
+        panic!("a design preset")
+    };
+    let path = dir.path().join("pa.toml");
+    std::fs::write(&path, toml::to_string(&spec).expect("TOML")).expect("write");
+    let mut h = logic_harness(State::default());
+    h.run();
+    h.input_mut().dropped_files.push(dropped(&path));
+    h.run();
+    let app = h.state();
+    assert!(app.derived.error.is_none(), "{:?}", app.derived.error);
+    assert_eq!(app.state.design.as_ref(), Some(&spec));
+    assert!(app.general().is_some_and(|g| !g.is_empty()));
+    // Saved as a design, it loads back the same.
+    let out = dir.path().join("saved.json");
+    h.state_mut().save_file(&out);
+    let (back, _) = eca_cli::config::load_file_any(&out).expect("loads");
+    assert_eq!(back, eca_cli::config::Description::Design(spec));
+}
+
+#[test]
+fn snapshot_physical_camera_panel() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let mut state = State::for_description(d, "kaleidocamera");
+    state.physical_focal_length = 20.0;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 900.0))
+        .wgpu()
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.get_by_label("Physical camera array").click();
+    h.run();
+    // Every camera's row (three of them), with a sensor distance each.
+    let app = h.state();
+    for i in 0..3 {
+        let c = app.camera(i).expect("camera");
+        let (d, _, _) = eca_viz::app::physical_text(&c, 20.0);
+        assert!(h.query_all_by_label(&d).count() >= 1, "camera {i}: {d}");
+    }
+    h.snapshot("kaleidocamera-physical");
+}
+
+#[test]
+fn design_sliders_edit_the_design_and_never_panic() {
+    let (d, _) = eca_cli::config::load_preset_any("kaleidocamera").expect("preset");
+    let mut h = tall_harness(State::for_description(d, "kaleidocamera"));
+    h.run();
+    let before = h.state().derived.rebuilds;
+    slider(&h, "main lens z").set_value_accesskit(230.0);
+    h.run();
+    let app = h.state();
+    assert_eq!(
+        app.state.design.as_ref().map(|d| d.main[1].position),
+        Some(230.0)
+    );
+    assert_eq!(
+        app.general().map(|g| g.spec.main[1].position),
+        Some(230.0),
+        "the model follows"
+    );
+    assert!(app.derived.rebuilds > before);
+    // An invalid value: its error, and the last valid picture kept.
+    slider(&h, "DMU pitch").set_value_accesskit(-1.0);
+    h.run();
+    let err = h.state().derived.error.clone().expect("an error");
+    assert!(err.contains("dmu.pitch"), "{err}");
+    assert_eq!(h.state().general().map(|g| g.len()), Some(3));
+    // Extreme values in every view.
+    let labels = [
+        "sensor distance",
+        "field lens f",
+        "field lens z",
+        "main lens f",
+        "DMU aperture",
+        "DMU f",
+        "DMU shift",
+    ];
+    for view in [View::Layout, View::PhaseSpace, View::Plots] {
+        h.state_mut().state.view = view;
+        for l in labels {
+            for v in [0.0, -1e9, 1e-12, 1e12] {
+                slider(&h, l).set_value_accesskit(v);
+                h.run();
+            }
+        }
+    }
 }
