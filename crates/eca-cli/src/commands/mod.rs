@@ -120,6 +120,10 @@ impl Model {
     }
 }
 
+/// Most two-aperture elements a command builds through the general path
+/// (about 0.5 GB of element records).
+pub const MAX_DESIGN_ELEMENTS: u64 = 16_000_000;
+
 /// Loads, validates and builds the ECA of a camera of either format,
 /// warning on stderr when no exact ECA exists.
 fn load_model(source: &CameraSource) -> Result<(config::Validated, Model)> {
@@ -138,8 +142,29 @@ fn load_model(source: &CameraSource) -> Result<(config::Validated, Model)> {
                  cameras (one per micro-lens); the Q_W-centred afocal ECA is built under the \
                  paper's straight-behind rule without vignetting only",
                 spec.eca.pairing.as_str(),
-                if spec.eca.vignetting { " and vignetting" } else { "" }
+                if spec.eca.vignetting {
+                    " and vignetting"
+                } else {
+                    ""
+                }
             );
+        }
+    }
+    if let config::Validated::Design(d) = &v {
+        // The general path materialises every two-aperture element.
+        let x = d.x();
+        let per_pixel = match d.pairing() {
+            eca_core::design::Pairing::All => x.elements.len(),
+            _ => 1,
+        };
+        let work = u64::from(x.pixels) * per_pixel as u64;
+        if work > MAX_DESIGN_ELEMENTS {
+            return Err(crate::error::CliError::input(format!(
+                "sensor.pixels = {}: {work} two-aperture elements through the general path; \
+                 allowed: at most {MAX_DESIGN_ELEMENTS} (fewer pixels or elements; micro-lens \
+                 cameras under the paper's rule have no such limit)",
+                x.pixels
+            )));
         }
     }
     let m = match &v {

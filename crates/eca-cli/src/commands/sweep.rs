@@ -337,8 +337,9 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
         || key.ends_with("pixels_y")
         || key.ends_with("count_y")
         || key.ends_with("lenses_y");
-    let mut ecas = Vec::with_capacity(vary.steps.min(1 << 16) as usize);
-    for i in 0..vary.steps {
+    // Each step is built when it is written (the output is committed only
+    // when every step succeeded: a failing step leaves no file).
+    let step = |i: u64| -> Result<(f64, eca_core::design::DesignEca)> {
         let v = vary.value(i);
         let eca = base.step(key, v).map_err(|e| {
             CliError::input(format!(
@@ -350,8 +351,8 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
         if i == 0 && !eca.existence().exact {
             eprintln!("warning (step 0): {}", eca.existence().reason);
         }
-        ecas.push((v, eca));
-    }
+        Ok((v, eca))
+    };
     let lead = |out: &mut CsvOut<'_>, v: f64| if count { out.i64(v as i64) } else { out.f64(v) };
     let extra = [key];
     if args.summary {
@@ -361,8 +362,9 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
             let mut names = vec![key];
             names.extend(cols.iter().map(|c| c.name()));
             out.header(&names)?;
-            for (v, eca) in &ecas {
-                lead(out, *v)?;
+            for i in 0..vary.steps {
+                let (v, eca) = step(i)?;
+                lead(out, v)?;
                 let cams = eca.cameras();
                 let fold = |f: fn(&eca_core::VirtualCamera) -> f64| {
                     cams.iter()
@@ -405,9 +407,10 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
             let mut names = vec![key];
             names.extend(cameras::names(&cols));
             out.header(&names)?;
-            for (v, eca) in &ecas {
+            for s in 0..vary.steps {
+                let (v, eca) = step(s)?;
                 for (i, c) in eca.cameras().iter().enumerate() {
-                    lead(out, *v)?;
+                    lead(out, v)?;
                     for &col in &cols {
                         cameras::cell(out, col, i, Some(&c.camera), &c.camera.depth_of_field)?;
                     }
