@@ -1111,6 +1111,33 @@ mod tests {
     }
 
     #[test]
+    fn designs_parse_from_toml_and_json_and_check_keys() {
+        let (d, _) = load_preset_any("kaleidocamera").unwrap();
+        let Description::Design(spec) = &d else {
+            panic!("kaleidocamera is a design")
+        };
+        let json = serde_json::to_string(spec).unwrap();
+        assert_eq!(parse_json_any(&json).unwrap(), d);
+        let text = find_preset("kaleidocamera").unwrap().text;
+        let e = parse_toml_any(&text.replace("pitch = 10.0", "pich = 10.0")).unwrap_err();
+        assert_eq!(
+            e.message(),
+            "unknown parameter `dmu.pich` (did you mean `dmu.pitch`?)"
+        );
+        let e = parse_toml_any(&text.replace("position = 200.0", "positon = 200.0")).unwrap_err();
+        assert!(e.message().contains("main.positon"), "{e}");
+        let e = parse_toml_any(&text.replace("kind = \"light-pipe\"", "kind = \"mirror\""))
+            .unwrap_err();
+        assert!(e.message().contains("light-pipe"), "{e}");
+        let mut spec = spec.clone();
+        apply_set_design(&mut spec, "main.1.position=210").unwrap();
+        assert_eq!(spec.main[1].position, 210.0);
+        apply_set_design(&mut spec, "eca.pairing=all").unwrap();
+        let e = apply_set_design(&mut spec, "eca.vignetting=maybe").unwrap_err();
+        assert!(e.message().contains("true, false"), "{e}");
+    }
+
+    #[test]
     fn set_overrides() {
         let mut spec = CameraSpec::table_i_focused();
         apply_set(&mut spec, "main_lens.position=120").unwrap();

@@ -81,8 +81,14 @@ impl Model {
         }
     }
 
-    /// Prints a warning on stderr when no exact ECA exists.
+    /// Prints a warning on stderr when no exact ECA exists (O(1) for a
+    /// micro-lens ECA that is exact).
     fn warn(&self) {
+        if let Model::Lens(e) = self {
+            if e.is_exact() {
+                return;
+            }
+        }
         let ex = self.existence();
         if !ex.exact {
             eprintln!("warning: {}", ex.reason);

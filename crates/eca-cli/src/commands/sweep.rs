@@ -440,6 +440,11 @@ pub(super) fn run(args: SweepArgs) -> Result<()> {
     let extra = [vary.key];
     let loaded = load(&args.source)?;
     let stepper = Stepper::new(loaded, &vary)?;
+    if let Stepper::Position(eca) = &stepper {
+        if !eca.is_exact() {
+            eprintln!("warning: {}", eca.existence().reason);
+        }
+    }
     if args.summary {
         let cols =
             columns::select::<SummaryColumn>(args.columns.columns.as_deref(), "sweep", &extra)?;

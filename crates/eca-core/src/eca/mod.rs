@@ -368,6 +368,12 @@ impl Eca {
         Ok(Eca::from_sensor_side(sensor))
     }
 
+    /// Whether an exact ECA exists, in O(1) (see [`Eca::existence`] for the
+    /// report, which counts the unpaired pixels in O(n_p)).
+    pub fn is_exact(&self) -> bool {
+        self.sensor.no_qw.is_none()
+    }
+
     /// Whether an exact ECA exists (paper Sec. VII-A). A Q_W-centred afocal
     /// camera with a non-integer number of pixels per micro-lens has none:
     /// the pixels at one offset behind different lenses image to different
