@@ -23,14 +23,23 @@ fn rel(a: f64, b: f64) -> f64 {
 
 /// The exact element list of the spec's x section: (centre, cell, focal,
 /// mirror sign, mirror offset), independent of the core's construction.
-fn exact_elements(s: &DesignSpec) -> Vec<(Q, Q, Option<Q>, Q, Q)> {
+fn exact_elements(s: &DesignSpec) -> Vec<(Q, Q, Option<Q>, Q, Q, Q)> {
     let d = &s.dmu;
     let f = d.focal_length.map(q);
     match d.kind {
         eca_core::design::DmuKind::Apertures => d
             .centres
             .iter()
-            .map(|&c| (q(c), q(d.aperture.unwrap()), None, Q::one(), Q::zero()))
+            .map(|&c| {
+                (
+                    q(c),
+                    q(d.aperture.unwrap()),
+                    None,
+                    Q::one(),
+                    Q::zero(),
+                    Q::zero(),
+                )
+            })
             .collect(),
         eca_core::design::DmuKind::LightPipe => {
             let w = q(d.pitch.unwrap());
@@ -43,7 +52,14 @@ fn exact_elements(s: &DesignSpec) -> Vec<(Q, Q, Option<Q>, Q, Q)> {
                         -Q::one()
                     };
                     let off = qi(k) * &w;
-                    (&off + &sign * q(d.shift), w.clone(), f.clone(), sign, off)
+                    (
+                        &off + &sign * q(d.shift),
+                        w.clone(),
+                        f.clone(),
+                        sign,
+                        off,
+                        Q::zero(),
+                    )
                 })
                 .collect()
         }
@@ -53,12 +69,16 @@ fn exact_elements(s: &DesignSpec) -> Vec<(Q, Q, Option<Q>, Q, Q)> {
             (0..n)
                 .map(|t| {
                     let k = qi(t) - qr(n - 1, 2);
+                    // A thin prism adds the slope -k·deviation (the core
+                    // rounds that product once; exact here).
+                    let dev = -(&k * q(d.deviation));
                     (
                         &p * k + q(d.shift),
                         p.clone(),
                         f.clone(),
                         Q::one(),
                         Q::zero(),
+                        dev,
                     )
                 })
                 .collect()
@@ -103,20 +123,26 @@ fn check_exact(spec: &DesignSpec, stride: usize) {
     let ds = q(spec.sensor.pixel_pitch);
     let n_s = spec.sensor.pixels;
     let px = |v: &Q| &ds * (v - qr(n_s - 1, 2));
-    let mirror = |e: &(Q, Q, Option<Q>, Q, Q)| {
+    let mirror = |e: &(Q, Q, Option<Q>, Q, Q, Q)| {
         M3::rows([
             [e.3.clone(), Q::zero(), e.4.clone()],
             [Q::zero(), Q::one(), Q::zero()],
             [Q::zero(), Q::zero(), Q::one()],
         ])
     };
-    let lens = |e: &(Q, Q, Option<Q>, Q, Q)| match &e.2 {
-        Some(f) => M3::lens(f, &e.0, &Q::zero(), &Q::zero()),
-        None => M3::rows([
-            [Q::one(), Q::zero(), Q::zero()],
+    // The element's lens, then its thin prism (a shear adding the slope
+    // deviation e.5).
+    let lens = |e: &(Q, Q, Option<Q>, Q, Q, Q)| {
+        let l = match &e.2 {
+            Some(f) => M3::lens(f, &e.0, &Q::zero(), &Q::zero()),
+            None => M3::identity(),
+        };
+        M3::rows([
+            [Q::one(), e.5.clone(), Q::zero()],
             [Q::zero(), Q::one(), Q::zero()],
             [Q::zero(), Q::zero(), Q::one()],
-        ]),
+        ])
+        .mul(&l)
     };
     let pupil = design.pupil();
     // Pairing, pixel by pixel, in exact arithmetic.

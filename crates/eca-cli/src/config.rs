@@ -415,6 +415,7 @@ pub const DESIGN_SCHEMA: &[Field] = &[
     field("dmu.count_y", Kind::Integer, false),
     field("dmu.shift_y", Kind::Number, false),
     field("dmu.centres_y", Kind::NumberList, false),
+    field("dmu.deviation", Kind::Number, false),
     field("main", Kind::SectionList, false),
     field("main.name", Kind::Text, false),
     field("main.focal_length", Kind::Number, true),

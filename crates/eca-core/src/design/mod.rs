@@ -157,14 +157,24 @@ fn mirror_matrix(e: &DmuElement) -> Transform {
     Transform::from_rows([[s, 0.0, o], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
 }
 
+/// The element's map: its lens (if any), then its thin prism (if any), a
+/// shear `x̂' = x̂ + δ ẑ` that adds `δ` to every slope and leaves the DMU
+/// plane `z = 0` in place.
 fn element_matrix(e: &DmuElement) -> Transform {
-    match e.focal_length {
+    let lens = match e.focal_length {
         Some(f) => {
             let mut l = crate::optics::Lens::thin(f, 0.0);
             l.axis_x = e.centre;
             l.matrix()
         }
         None => Transform::IDENTITY,
+    };
+    if e.deviation == 0.0 {
+        lens
+    } else {
+        let prism =
+            Transform::from_rows([[1.0, e.deviation, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+        prism.then_after(lens)
     }
 }
 

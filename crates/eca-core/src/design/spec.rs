@@ -163,6 +163,12 @@ pub struct DmuSpec {
     /// Aperture centres along y of an `apertures` DMU (default: `centres`).
     #[cfg_attr(feature = "serde", serde(default))]
     pub centres_y: Vec<f64>,
+    /// Thin prisms on the elements of a regular array (Georgiev et al.): the
+    /// element `k` steps from the array centre deviates rays by the slope
+    /// `-k · deviation` (toward the axis for `deviation > 0`, so that the
+    /// views converge). Default 0.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub deviation: f64,
 }
 
 /// ECA construction options of a design (`[eca]`).
@@ -257,6 +263,9 @@ pub struct DmuElement {
     /// Copy number of a light pipe (0 for the real element), the element's
     /// index otherwise.
     pub label: i64,
+    /// Slope deviation of a thin prism on the element (0 without one): a ray
+    /// leaving it has its slope `dx/dz` increased by this.
+    pub deviation: f64,
     /// The element centre in the frame of the real sensor, exactly
     /// `p·q + r` for `(p, q, r)`: the pairing decides on it exactly (a
     /// mirrored pixel `x'` relative to the centre is `sign·(x − p·q − r)`).
@@ -469,6 +478,7 @@ pub const DESIGN_KEYS: &[&str] = &[
     "dmu.pitch_y",
     "dmu.count_y",
     "dmu.shift_y",
+    "dmu.deviation",
     "eca.pupil_position",
     "eca.pupil_diameter",
 ];
@@ -530,6 +540,7 @@ impl DesignSpec {
                 count_y: c.mla.lenses_y,
                 shift_y: c.mla.shift_y,
                 centres_y: Vec::new(),
+                deviation: 0.0,
             },
             main,
             eca: DesignEcaSpec {
@@ -575,6 +586,7 @@ impl DesignSpec {
             "dmu.pitch_y" => d.pitch_y,
             "dmu.count_y" => d.count_y.map(|v| v as f64),
             "dmu.shift_y" => Some(d.shift_y),
+            "dmu.deviation" => Some(d.deviation),
             "eca.pupil_position" => self.eca.pupil_position,
             "eca.pupil_diameter" => self.eca.pupil_diameter,
             _ => return Err(self.unknown(key)),
@@ -626,6 +638,7 @@ impl DesignSpec {
             "dmu.pitch_y" => d.pitch_y = Some(value),
             "dmu.count_y" => d.count_y = Some(as_count("dmu.count_y")?),
             "dmu.shift_y" => d.shift_y = value,
+            "dmu.deviation" => d.deviation = value,
             "eca.pupil_position" => self.eca.pupil_position = Some(value),
             "eca.pupil_diameter" => self.eca.pupil_diameter = Some(value),
             _ => return Err(self.unknown(key)),
@@ -944,6 +957,29 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
         }
         (_, None) => None,
     };
+    let deviation = if d.deviation == 0.0 {
+        0.0
+    } else {
+        if !matches!(kind, DmuKind::LensArray | DmuKind::PinholeArray) {
+            return Err(inconsistent(
+                "dmu.deviation",
+                d.deviation,
+                alloc::format!(
+                    "prisms are modelled on regular arrays (lens-array, pinhole-array), not on \
+                     a `{}` DMU",
+                    kind.as_str()
+                ),
+            ));
+        }
+        if !(d.deviation.is_finite() && d.deviation.abs_() <= 10.0) {
+            return Err(SpecError::OutOfRange {
+                parameter: "dmu.deviation",
+                value: d.deviation,
+                allowed: "a finite slope deviation per element in [-10, 10]",
+            });
+        }
+        d.deviation
+    };
     let mut out = Vec::new();
     match kind {
         DmuKind::Apertures => {
@@ -980,6 +1016,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                     focal_length: None,
                     mirror: (1.0, 0.0),
                     label: i as i64,
+                    deviation: 0.0,
                     local_centre: (0.0, 0.0, c),
                 });
             }
@@ -1037,6 +1074,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                         focal_length,
                         mirror: (sign, offset),
                         label: k,
+                        deviation: 0.0,
                         local_centre: (0.0, 0.0, shift),
                     });
                 }
@@ -1050,6 +1088,7 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                         focal_length,
                         mirror: (1.0, 0.0),
                         label: t as i64,
+                        deviation: -(t as f64 - c) * deviation,
                         local_centre: (pitch, t as f64 - c, shift),
                     });
                 }

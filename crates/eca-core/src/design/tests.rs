@@ -130,6 +130,14 @@ fn validation_names_parameters() {
     s.dmu.count = Some(4);
     assert_eq!(s.validate().unwrap_err().parameter(), "dmu.count");
     let mut s = DesignSpec::from_camera(&CameraSpec::table_i_focused());
+    s.dmu.kind = DmuKind::LightPipe;
+    s.dmu.count = Some(3);
+    s.dmu.deviation = 0.1;
+    assert_eq!(s.validate().unwrap_err().parameter(), "dmu.deviation");
+    let mut s = DesignSpec::from_camera(&CameraSpec::table_i_focused());
+    s.dmu.deviation = f64::NAN;
+    assert_eq!(s.validate().unwrap_err().parameter(), "dmu.deviation");
+    let mut s = DesignSpec::from_camera(&CameraSpec::table_i_focused());
     s.main.clear();
     s.eca.pairing = Pairing::MicroImageCentre;
     assert_eq!(s.validate().unwrap_err().parameter(), "eca.pairing");
@@ -208,5 +216,24 @@ fn fig3_presets_build() {
         assert!(close(cz, 200.0, 1e-12));
         assert!(close(cx, -10.0 * c.label as f64, 1e-12));
         assert!(close(c.camera.sensor.plane.to_f64(), 600.0, 1e-12));
+    }
+}
+
+/// A thin prism adds its deviation to every slope leaving the element: the
+/// camera centre stays, the view direction of camera k turns by
+/// atan(tan(vd) − k·deviation).
+#[test]
+fn prisms_turn_the_views() {
+    let mut c = CameraSpec::table_i_focused();
+    c.main_lens = None;
+    let plain = DesignEca::new(&DesignSpec::from_camera(&c).validate().unwrap());
+    let mut s = DesignSpec::from_camera(&c);
+    s.dmu.deviation = 0.01;
+    let tilted = DesignEca::new(&s.validate().unwrap());
+    for (a, b) in plain.cameras().iter().zip(tilted.cameras()) {
+        assert_eq!(a.camera.centre, b.camera.centre);
+        let k = a.element as f64 - 136.0;
+        let want = (a.camera.view_direction.tan() - k * 0.01).atan();
+        assert!((b.camera.view_direction - want).abs() < 1e-12, "{k}");
     }
 }
