@@ -208,6 +208,12 @@ fn pass_interval(h0: Option<f64>, h1: Option<f64>, r: f64) -> Option<(f64, f64)>
 
 impl DesignEca {
     /// Pairs, crops and groups the elements of `design` into virtual cameras.
+    ///
+    /// Every two-aperture element is materialised (32 bytes each): memory
+    /// and time are O(pixels × elements per pixel) — one per pixel for the
+    /// cell and pupil rules, every element for [`Pairing::All`]. Callers
+    /// facing untrusted sizes should bound `x().pixels` first (the `eca`
+    /// command refuses more than 16 M elements).
     pub fn new(design: &Design) -> DesignEca {
         build(design, &design.x)
     }
