@@ -236,6 +236,30 @@ fn design_errors_name_the_parameter() {
         2,
         &["dmu.pich", "dmu.pitch"],
     );
+    // Missing settings and pupil-less rules name the parameter, with no NaN.
+    let p2 = dir.path().join("nof.toml");
+    std::fs::write(&p2, "[sensor]\npixel_pitch = 0.01\npixels = 10\ndistance = 1.0\n[dmu]\nkind = \"lens-array\"\npitch = 0.1\ncount = 3\n").unwrap();
+    let cfg = p2.to_str().unwrap();
+    let e = fails(
+        &["cameras", "--config", cfg],
+        2,
+        &["dmu.focal_length", "missing"],
+    );
+    assert!(!e.contains("NaN"), "{e}");
+    let e = fails(
+        &[
+            "cameras",
+            "--config",
+            cfg,
+            "--set",
+            "dmu.focal_length=0.5",
+            "--set",
+            "eca.pairing=pupil-projection",
+        ],
+        2,
+        &["eca.pairing", "pupil"],
+    );
+    assert!(!e.contains("NaN"), "{e}");
 }
 
 #[test]

@@ -109,7 +109,23 @@ pub fn load_preset(name: &str) -> Result<(CameraSpec, Origin)> {
 
 /// Reads and parses a config file, TOML or JSON by its extension.
 pub fn load_file(path: &Path) -> Result<(CameraSpec, Origin)> {
-    let origin = Origin::File(path.to_path_buf());
+    let (text, format, origin) = read_config(path)?;
+    let spec = match format {
+        Format::Toml => parse_toml(&text),
+        Format::Json => parse_json(&text),
+    }
+    .map_err(|e| e.context(&origin))?;
+    Ok((spec, origin))
+}
+
+#[derive(Clone, Copy)]
+enum Format {
+    Toml,
+    Json,
+}
+
+/// Reads a config file; its format from the extension.
+fn read_config(path: &Path) -> Result<(String, Format, Origin)> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -130,18 +146,7 @@ pub fn load_file(path: &Path) -> Result<(CameraSpec, Origin)> {
             path.display()
         ))
     })?;
-    let spec = match format {
-        Format::Toml => parse_toml(&text),
-        Format::Json => parse_json(&text),
-    }
-    .map_err(|e| e.context(&origin))?;
-    Ok((spec, origin))
-}
-
-#[derive(Clone, Copy)]
-enum Format {
-    Toml,
-    Json,
+    Ok((text, format, Origin::File(path.to_path_buf())))
 }
 
 /// Loads a camera description from a preset or a file and applies the
@@ -677,9 +682,10 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// Parses and checks a TOML config.
-pub fn parse_toml(text: &str) -> Result<CameraSpec> {
-    let table: toml::Table = toml::from_str(text).map_err(|e| {
+/// Parses TOML text into a table, naming the line and column of a syntax
+/// error.
+fn toml_table(text: &str) -> Result<toml::Table> {
+    toml::from_str(text).map_err(|e| {
         let at = e
             .span()
             .map(|s| {
@@ -688,7 +694,15 @@ pub fn parse_toml(text: &str) -> Result<CameraSpec> {
             })
             .unwrap_or_default();
         CliError::input(format!("invalid TOML{at}: {}", e.message()))
-    })?;
+    })
+}
+
+/// Parses and checks a TOML config.
+pub fn parse_toml(text: &str) -> Result<CameraSpec> {
+    micro_lens_toml(toml_table(text)?)
+}
+
+fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
     if table.contains_key("dmu") {
         return Err(not_micro_lens());
     }
@@ -701,8 +715,14 @@ pub fn parse_toml(text: &str) -> Result<CameraSpec> {
 
 /// Parses and checks a JSON config.
 pub fn parse_json(text: &str) -> Result<CameraSpec> {
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))?;
+    micro_lens_json(json_value(text)?)
+}
+
+fn json_value(text: &str) -> Result<serde_json::Value> {
+    serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))
+}
+
+fn micro_lens_json(value: serde_json::Value) -> Result<CameraSpec> {
     if value.get("dmu").is_some() {
         return Err(not_micro_lens());
     }
@@ -768,18 +788,9 @@ impl Description {
 
 /// Parses a TOML config of either format.
 pub fn parse_toml_any(text: &str) -> Result<Description> {
-    let table: toml::Table = toml::from_str(text).map_err(|e| {
-        let at = e
-            .span()
-            .map(|s| {
-                let (l, c) = line_col(text, s.start);
-                format!(" at line {l}, column {c}")
-            })
-            .unwrap_or_default();
-        CliError::input(format!("invalid TOML{at}: {}", e.message()))
-    })?;
+    let table = toml_table(text)?;
     if !table.contains_key("dmu") {
-        return parse_toml(text).map(Description::MicroLens);
+        return micro_lens_toml(table).map(Description::MicroLens);
     }
     let value = toml::Value::Table(table);
     check_with(&Node::from_toml(&value), DESIGN_SCHEMA)?;
@@ -791,10 +802,9 @@ pub fn parse_toml_any(text: &str) -> Result<Description> {
 
 /// Parses a JSON config of either format.
 pub fn parse_json_any(text: &str) -> Result<Description> {
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))?;
+    let value = json_value(text)?;
     if value.get("dmu").is_none() {
-        return parse_json(text).map(Description::MicroLens);
+        return micro_lens_json(value).map(Description::MicroLens);
     }
     check_with(&Node::from_json(&value), DESIGN_SCHEMA)?;
     serde_json::from_value::<DesignSpec>(value)
@@ -812,31 +822,10 @@ pub fn load_preset_any(name: &str) -> Result<(Description, Origin)> {
 
 /// Reads a config file of either format (TOML or JSON by extension).
 pub fn load_file_any(path: &Path) -> Result<(Description, Origin)> {
-    let origin = Origin::File(path.to_path_buf());
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let json = match ext.as_deref() {
-        Some("toml") => false,
-        Some("json") => true,
-        _ => {
-            return Err(CliError::input(format!(
-                "--config {}: unknown config format; allowed: a file ending in .toml or .json",
-                path.display()
-            )));
-        }
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::input(format!(
-            "--config {}: cannot read the file ({e}); allowed: a readable TOML or JSON file",
-            path.display()
-        ))
-    })?;
-    let d = if json {
-        parse_json_any(&text)
-    } else {
-        parse_toml_any(&text)
+    let (text, format, origin) = read_config(path)?;
+    let d = match format {
+        Format::Toml => parse_toml_any(&text),
+        Format::Json => parse_json_any(&text),
     }
     .map_err(|e| e.context(&origin))?;
     Ok((d, origin))

@@ -198,6 +198,14 @@ pub enum SpecError {
         /// What is wrong and what is allowed, in words.
         reason: String,
     },
+    /// A setting that is missing or a choice that does not fit the rest
+    /// (no numeric value to report).
+    Invalid {
+        /// Key of the parameter.
+        parameter: &'static str,
+        /// What is wrong and what is allowed, in words.
+        reason: String,
+    },
     /// A key that does not exist in a general design (its suggestion is
     /// built from the design's own optics, `main.1.position`).
     UnknownDesignKey {
@@ -219,9 +227,9 @@ impl SpecError {
     /// The key of the parameter the error is about.
     pub fn parameter(&self) -> &str {
         match self {
-            SpecError::OutOfRange { parameter, .. } | SpecError::Inconsistent { parameter, .. } => {
-                parameter
-            }
+            SpecError::OutOfRange { parameter, .. }
+            | SpecError::Inconsistent { parameter, .. }
+            | SpecError::Invalid { parameter, .. } => parameter,
             SpecError::UnknownKey { key, .. } | SpecError::UnknownDesignKey { key, .. } => key,
         }
     }
@@ -246,6 +254,7 @@ impl fmt::Display for SpecError {
                 value,
                 reason,
             } => write!(f, "{parameter} = {value:?} is inconsistent: {reason}"),
+            SpecError::Invalid { parameter, reason } => write!(f, "{parameter}: {reason}"),
             SpecError::UnknownDesignKey { key, suggestion } => {
                 write!(f, "unknown parameter `{key}`")?;
                 match suggestion {
@@ -297,9 +306,9 @@ pub const NUMERIC_KEYS: &[&str] = &[
 
 const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
 const SIGNED_LENGTH: &str = "a finite signed length in [-1e9, 1e9] mm";
-const COUNT: &str = "an integer in [1, 1073741824]";
+pub(crate) const COUNT: &str = "an integer in [1, 1073741824]";
 
-fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+pub(crate) fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
     if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value) {
         Ok(value)
     } else {
@@ -311,7 +320,7 @@ fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
     }
 }
 
-fn signed_length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
+pub(crate) fn signed_length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
     if value.is_finite() && (-MAX_LENGTH..=MAX_LENGTH).contains(&value) {
         Ok(value)
     } else {
@@ -323,7 +332,7 @@ fn signed_length(parameter: &'static str, value: f64) -> Result<f64, SpecError> 
     }
 }
 
-fn count(parameter: &'static str, value: i64) -> Result<u32, SpecError> {
+pub(crate) fn count(parameter: &'static str, value: i64) -> Result<u32, SpecError> {
     if (1..=MAX_COUNT).contains(&value) {
         Ok(value as u32)
     } else {

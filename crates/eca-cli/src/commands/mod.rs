@@ -23,7 +23,7 @@ mod validate;
 
 use std::io::IsTerminal;
 
-use eca_core::{Camera, Eca};
+use eca_core::Eca;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{CameraSource, Cli, Command};
@@ -188,14 +188,6 @@ fn load(source: &CameraSource) -> Result<Loaded> {
         source.config.as_deref(),
         &source.sets,
     )
-}
-
-/// Loads and validates the camera of a command and builds its ECA.
-fn load_eca(source: &CameraSource) -> Result<(Loaded, Camera, Eca)> {
-    let loaded = load(source)?;
-    let camera = config::validate(&loaded)?;
-    let eca = Eca::new(&camera);
-    Ok((loaded, camera, eca))
 }
 
 /// Writes a CSV table to the output of a command: opens the sink, lets

@@ -52,6 +52,13 @@ impl Vary {
             };
             return Err(bad(&format!("unknown parameter `{key}`{hint}")));
         };
+        Vary::parse_range(text, key, range, log)
+    }
+
+    /// Parses the `START:STOP:N` part of `text` (`--vary` as given) for a
+    /// key already checked.
+    fn parse_range(text: &str, key: &'static str, range: &str, log: bool) -> Result<Vary> {
+        let bad = |why: &str| CliError::input(format!("--vary {text}: {why}"));
         let parts: Vec<&str> = range.split(':').map(str::trim).collect();
         let [a, b, n] = parts.as_slice() else {
             return Err(bad("expected START:STOP:N after the key (three fields)"));
@@ -312,15 +319,15 @@ impl DesignBase {
 
 fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
     let text = &args.vary;
-    let (key, _) = text.split_once('=').ok_or_else(|| {
+    let (key, range) = text.split_once('=').ok_or_else(|| {
         CliError::input(format!(
             "--vary {text}: expected KEY=START:STOP:N (e.g. main.1.position=190:210:11)"
         ))
     })?;
     // One string per process, for the column list (which takes static names).
     let key: &'static str = Box::leak(key.trim().to_owned().into_boxed_str());
-    // Check the key on the description; parse the range with the micro-lens
-    // parser's rules (through a placeholder key).
+    // Check the key on the description, then parse the range as for any
+    // sweep.
     let known = match &base {
         DesignBase::MicroLens(s) => s.get(key).map(|_| ()),
         DesignBase::Design(d) => d.get(key).map(|_| ()),
@@ -328,9 +335,7 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
     known.map_err(|e| {
         CliError::input(format!("--vary {text}: {}", config::spec_error_message(&e)))
     })?;
-    let range = text.split_once('=').map_or("", |(_, r)| r);
-    let vary = Vary::parse(&format!("mla.pitch={range}"), args.log)
-        .map_err(|e| CliError::input(e.message().replacen("mla.pitch", key, 1)))?;
+    let vary = Vary::parse_range(text, key, range, args.log)?;
     let count = key.ends_with("pixels")
         || key.ends_with("count")
         || key.ends_with("lenses")

@@ -11,7 +11,6 @@ use std::io::{BufWriter, Write};
 use eca_core::eca::PlaneInfo;
 use eca_core::{ExtReal, Nature};
 
-use super::load_eca;
 use crate::args::ValidateArgs;
 use crate::csvout::Sink;
 use crate::error::{CliError, Result};
@@ -250,11 +249,17 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
         args.source.config.as_deref(),
         &args.source.sets,
     )?;
-    if let crate::config::Validated::Design(d) = crate::config::validate_any(&any)? {
-        return run_design(&args, &any, &d);
-    }
-    let (loaded, camera, eca) = load_eca(&args.source)?;
-    let spec = &loaded.spec;
+    let camera = match crate::config::validate_any(&any)? {
+        crate::config::Validated::Design(d) => return run_design(&args, &any, &d),
+        crate::config::Validated::MicroLens(c) => c,
+    };
+    let crate::config::Description::MicroLens(spec) = &any.desc else {
+        return Err(CliError::failure(
+            "internal error: not a micro-lens description",
+        ));
+    };
+    let loaded = &any;
+    let eca = eca_core::Eca::new(&camera);
     let report = eca.planes();
     let dof = eca.depth_of_field();
     let mut lines: Vec<(String, String)> = Vec::new();

@@ -47,7 +47,7 @@ use alloc::vec::Vec;
 use crate::closed_form::angle_between;
 use crate::eca::matrix::{dof_from, line_slope, on_plane, position};
 use crate::float::Float;
-use crate::homogeneous::{HPoint, Nature, PlaneZ};
+use crate::homogeneous::{HPoint, PlaneZ};
 use crate::optics::{Transform, nature_after};
 use crate::properties::{CameraAperture, VirtualCamera, VirtualSensor};
 
@@ -139,6 +139,9 @@ impl Matching {
 #[derive(Clone, Debug)]
 pub struct DesignEca {
     design: Design,
+    /// The relay and main optics' matrices, computed once.
+    relay: Vec<Transform>,
+    main: Vec<Transform>,
     cameras: Vec<DesignCamera>,
     elements: Vec<DesignElement>,
     existence: Existence,
@@ -245,18 +248,18 @@ impl DesignEca {
     pub fn element_geometry(&self, e: &DesignElement) -> crate::eca::TwoApertureElement {
         let d = &self.design;
         let el = &d.x.elements[e.element as usize];
-        let main: Vec<Transform> = d.main.iter().map(|o| o.lens.matrix()).collect();
-        let full = full_chain(d, el);
+        let main = &self.main;
+        let full = full_chain(&self.relay, main, el);
         let x_v = pixel_x(&d.x, e.pixel as f64);
         let ds = d.x.pixel_pitch;
         let z = d.sensor_z;
         crate::eca::TwoApertureElement {
             lens: e.element,
             pixel: e.pixel,
-            dmu_centre: through(&main, HPoint::from_cartesian(el.centre, 0.0)),
+            dmu_centre: through(main, HPoint::from_cartesian(el.centre, 0.0)),
             dmu_edges: [
-                through(&main, HPoint::from_cartesian(e.effective.0, 0.0)),
-                through(&main, HPoint::from_cartesian(e.effective.1, 0.0)),
+                through(main, HPoint::from_cartesian(e.effective.0, 0.0)),
+                through(main, HPoint::from_cartesian(e.effective.1, 0.0)),
             ],
             pixel_centre: through(&full, HPoint::from_cartesian(x_v, z)),
             pixel_edges: [
@@ -282,9 +285,8 @@ impl DesignEca {
         let els = &d.x.elements;
         let mid = els.len() / 2;
         // Sensor plane in DMU space (after the relay); micro-images there.
-        let relay: Vec<Transform> = d.relay.iter().map(|o| o.lens.matrix()).collect();
-        let s0 = through(&relay, HPoint::from_cartesian(0.0, d.sensor_z));
-        let s1 = through(&relay, HPoint::from_cartesian(1.0, d.sensor_z));
+        let s0 = through(&self.relay, HPoint::from_cartesian(0.0, d.sensor_z));
+        let s1 = through(&self.relay, HPoint::from_cartesian(1.0, d.sensor_z));
         let zs = s0.to_cartesian()?.1;
         let mag = (on_plane(s1) - on_plane(s0)).abs_();
         // Projection of pupil point `px` through element `e`'s centre onto the
@@ -330,11 +332,12 @@ fn pixel_x(s: &Section, v: f64) -> f64 {
 }
 
 /// The matrices from the sensor to object space through element `e`.
-fn full_chain(d: &Design, e: &DmuElement) -> Vec<Transform> {
-    let mut ms: Vec<Transform> = d.relay.iter().map(|o| o.lens.matrix()).collect();
+fn full_chain(relay: &[Transform], main: &[Transform], e: &DmuElement) -> Vec<Transform> {
+    let mut ms = Vec::with_capacity(relay.len() + main.len() + 2);
+    ms.extend_from_slice(relay);
     ms.push(mirror_matrix(e));
     ms.push(element_matrix(e));
-    ms.extend(d.main.iter().map(|o| o.lens.matrix()));
+    ms.extend_from_slice(main);
     ms
 }
 
@@ -347,6 +350,7 @@ struct Candidate {
 fn build(design: &Design, sec: &Section) -> DesignEca {
     let d = design;
     let relay: Vec<Transform> = d.relay.iter().map(|o| o.lens.matrix()).collect();
+    let relay_inv: Vec<Option<Transform>> = relay.iter().map(Transform::try_inverse).collect();
     let main: Vec<Transform> = d.main.iter().map(|o| o.lens.matrix()).collect();
     let els = &sec.elements;
     let n_e = els.len();
@@ -483,7 +487,7 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
         for i in chosen {
             let e = &els[i as usize];
             let (fraction, effective) = if d.vignetting {
-                vignette(d, &relay, &main, e, p_relay)
+                vignette(d, &relay_inv, &main, e, p_relay)
             } else {
                 (
                     1.0,
@@ -535,6 +539,8 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
     }
     DesignEca {
         design: d.clone(),
+        relay,
+        main,
         cameras,
         elements,
         existence: Existence {
@@ -577,7 +583,7 @@ fn straight_behind_exact(sec: &Section, v: u32, e: &DmuElement) -> bool {
 /// `p_relay` in DMU space, before the mirror map) get through every stop.
 fn vignette(
     d: &Design,
-    relay: &[Transform],
+    relay_inv: &[Option<Transform>],
     main: &[Transform],
     e: &DmuElement,
     p_relay: HPoint,
@@ -600,39 +606,33 @@ fn vignette(
     };
     // Relay stops: carry the ray back through the mirror and the relay
     // optics after each stop.
-    if relay.iter().len() > 0 {
-        let inv_m = mirror.try_inverse();
-        for (k, o) in d.relay.iter().enumerate().rev() {
-            let Some(r) = o.diameter else { continue };
-            let mut pts = [p, ends[0], ends[1]];
-            let mut ok = inv_m.is_some();
-            if let Some(im) = inv_m {
-                for q in pts.iter_mut() {
-                    *q = im.apply(*q);
-                }
-            }
-            for m in relay[k + 1..].iter().rev() {
-                match m.try_inverse() {
-                    Some(mi) => {
-                        for q in pts.iter_mut() {
-                            *q = mi.apply(*q);
-                        }
+    for (k, o) in d.relay.iter().enumerate().rev() {
+        let Some(r) = o.diameter else { continue };
+        let mut pts = [p, ends[0], ends[1]];
+        let mut ok = true;
+        for mi in
+            core::iter::once(mirror.try_inverse()).chain(relay_inv[k + 1..].iter().rev().copied())
+        {
+            match mi {
+                Some(mi) => {
+                    for q in pts.iter_mut() {
+                        *q = mi.apply(*q);
                     }
-                    None => ok = false,
                 }
+                None => ok = false,
             }
-            let z0 = o.lens.exit_plane_z();
-            let iv = if ok {
-                pass_interval(
-                    cross_x(pts[0], pts[1], z0),
-                    cross_x(pts[0], pts[2], z0),
-                    0.5 * r,
-                )
-            } else {
-                None
-            };
-            clip(iv, &mut t);
         }
+        let z0 = o.lens.exit_plane_z();
+        let iv = if ok {
+            pass_interval(
+                cross_x(pts[0], pts[1], z0),
+                cross_x(pts[0], pts[2], z0),
+                0.5 * r,
+            )
+        } else {
+            None
+        };
+        clip(iv, &mut t);
     }
     // After the element: the pupil, then each main optic.
     let lm = element_matrix(e);
@@ -688,14 +688,10 @@ fn camera(
     range: (usize, usize),
 ) -> DesignCamera {
     let e = &sec.elements[element as usize];
-    let mut full: Vec<Transform> = relay.to_vec();
-    full.push(mirror_matrix(e));
-    full.push(element_matrix(e));
-    full.extend_from_slice(main);
+    let full = full_chain(relay, main, e);
     let v_lo = list.iter().map(|x| x.pixel).min().unwrap_or(0);
     let v_hi = list.iter().map(|x| x.pixel).max().unwrap_or(0);
     let z = d.sensor_z;
-    let ds = sec.pixel_pitch;
     let pix = |v: f64| through(&full, HPoint::from_cartesian(pixel_x(sec, v), z));
     let dmu = |x: f64| through(main, HPoint::from_cartesian(x, 0.0));
     let centre = dmu(e.centre);
@@ -732,7 +728,6 @@ fn camera(
         angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
         depth_of_field: dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch),
     };
-    let _ = ds;
     let fraction_min = list.iter().map(|x| x.fraction).fold(f64::MAX, f64::min);
     let fraction_max = list.iter().map(|x| x.fraction).fold(0.0, f64::max);
     let common_lo = list.iter().map(|x| x.effective.0).fold(f64::MIN, f64::max);
@@ -753,11 +748,6 @@ fn camera(
         effective_aperture,
         elements: range,
     }
-}
-
-/// The nature of a design plane relative to its last optic.
-pub fn plane_nature(design: &Design, plane: PlaneZ) -> Nature {
-    nature_after(plane, design.exit_z())
 }
 
 #[cfg(test)]

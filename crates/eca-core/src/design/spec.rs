@@ -10,7 +10,10 @@ use alloc::string::String;
 use alloc::vec::Vec;
 
 use crate::optics::Lens;
-use crate::spec::{CameraSpec, MAX_COUNT, MAX_LENGTH, MIN_LENGTH, SpecError, closest_key};
+use crate::spec::{
+    COUNT, CameraSpec, MAX_COUNT, MAX_LENGTH, MIN_LENGTH, SpecError, closest_key, count, length,
+    signed_length as signed,
+};
 
 /// How pixels are paired with DMU elements (DESIGN.md §3 "Pairing").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -392,34 +395,7 @@ impl Design {
     }
 }
 
-const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
-const SIGNED_LENGTH: &str = "a finite signed length in [-1e9, 1e9] mm";
 const FOCAL: &str = "a finite nonzero length with |f| in [1e-12, 1e9] mm";
-const COUNT: &str = "an integer in [1, 1073741824]";
-
-fn length(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
-    if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value) {
-        Ok(value)
-    } else {
-        Err(SpecError::OutOfRange {
-            parameter,
-            value,
-            allowed: LENGTH,
-        })
-    }
-}
-
-fn signed(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
-    if value.is_finite() && (-MAX_LENGTH..=MAX_LENGTH).contains(&value) {
-        Ok(value)
-    } else {
-        Err(SpecError::OutOfRange {
-            parameter,
-            value,
-            allowed: SIGNED_LENGTH,
-        })
-    }
-}
 
 fn focal(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
     if value.is_finite() && (MIN_LENGTH..=MAX_LENGTH).contains(&value.abs_()) {
@@ -433,23 +409,10 @@ fn focal(parameter: &'static str, value: f64) -> Result<f64, SpecError> {
     }
 }
 
-fn count(parameter: &'static str, value: i64) -> Result<u32, SpecError> {
-    if (1..=MAX_COUNT).contains(&value) {
-        Ok(value as u32)
-    } else {
-        Err(SpecError::OutOfRange {
-            parameter,
-            value: value as f64,
-            allowed: COUNT,
-        })
-    }
-}
-
 fn required<T: Copy>(parameter: &'static str, v: Option<T>, kind: DmuKind) -> Result<T, SpecError> {
-    v.ok_or_else(|| SpecError::Inconsistent {
+    v.ok_or_else(|| SpecError::Invalid {
         parameter,
-        value: f64::NAN,
-        reason: alloc::format!("a `{}` DMU needs {parameter}", kind.as_str()),
+        reason: alloc::format!("missing; a `{}` DMU needs it", kind.as_str()),
     })
 }
 
@@ -774,23 +737,21 @@ impl DesignSpec {
         let pairing = self.eca.pairing;
         match pairing {
             Pairing::MicroImageCentre if pupil.is_none() => {
-                return Err(inconsistent(
-                    "eca.pairing",
-                    f64::NAN,
-                    "\"micro-image-centre\" needs a pupil: set eca.pupil_position (or \
+                return Err(SpecError::Invalid {
+                    parameter: "eca.pairing",
+                    reason: "\"micro-image-centre\" needs a pupil: set eca.pupil_position (or \
                      main_lens.exit_pupil_position), or add main or relay optics"
                         .into(),
-                ));
+                });
             }
             Pairing::PupilProjection if pupil.and_then(|p| p.diameter).is_none() => {
-                return Err(inconsistent(
-                    "eca.pairing",
-                    f64::NAN,
-                    "\"pupil-projection\" needs a pupil with a diameter: set \
+                return Err(SpecError::Invalid {
+                    parameter: "eca.pairing",
+                    reason: "\"pupil-projection\" needs a pupil with a diameter: set \
                      eca.pupil_position and eca.pupil_diameter, or give the first main \
                      optic a diameter"
                         .into(),
-                ));
+                });
             }
             _ => {}
         }

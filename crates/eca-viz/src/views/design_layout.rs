@@ -15,7 +15,7 @@ use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2
 
 use super::layout::{
     Hover, MAX_FOV, READOUT_LINE, SCALE_RANGE, Xform, camera_summary, clip_line, fov_lines,
-    fov_polygons, line_distance, readout, scale_bar, zoom_about,
+    fov_polygons, line_distance, navigate, readout, scale_bar,
 };
 use super::{MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_len_at, fmt_num};
 use crate::design_model::DesignModel;
@@ -161,25 +161,7 @@ pub fn ui(
 ) -> Vec<String> {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    if s.needs_fit || !(s.scale_z > 0.0 && s.scale_x > 0.0) {
-        fit(m, rect, s);
-    }
-    if response.dragged() {
-        let d = response.drag_delta();
-        s.centre_z -= d.x as f64 / s.scale_z;
-        s.centre_x += d.y as f64 / s.scale_x;
-    }
-    if response.double_clicked() {
-        fit(m, rect, s);
-    }
-    if let Some(hp) = response.hover_pos() {
-        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta, i.zoom_delta()));
-        let fz = (scroll.y as f64 * 0.0025).exp() * zoom as f64;
-        let fx = (scroll.x as f64 * 0.0025).exp();
-        if fz != 1.0 || fx != 1.0 {
-            zoom_about(s, rect, hp, fz, fz * fx);
-        }
-    }
+    navigate(ui, &response, rect, s, |s| fit(m, rect, s));
     let t = Xform::new(rect, s);
     if response.clicked() {
         if let Some(p) = response.interact_pointer_pos() {

@@ -372,6 +372,37 @@ pub(crate) fn line_distance(p: (f64, f64), a: (f64, f64), d: (f64, f64)) -> f64 
     ((p.0 - a.0) * d.1 - (p.1 - a.1) * d.0).abs() / len
 }
 
+/// Pan (drag), fit (double click, a pending refit, or no scale yet) and
+/// zoom (wheel, about the pointer; shift+wheel: x only) of a layout view,
+/// shared by the micro-lens and the general-design layouts.
+pub(crate) fn navigate(
+    ui: &egui::Ui,
+    response: &egui::Response,
+    rect: Rect,
+    s: &mut LayoutSettings,
+    fit: impl Fn(&mut LayoutSettings),
+) {
+    if s.needs_fit || !(s.scale_z > 0.0 && s.scale_x > 0.0) {
+        fit(s);
+    }
+    if response.dragged() {
+        let d = response.drag_delta();
+        s.centre_z -= d.x as f64 / s.scale_z;
+        s.centre_x += d.y as f64 / s.scale_x;
+    }
+    if response.double_clicked() {
+        fit(s);
+    }
+    if let Some(hp) = response.hover_pos() {
+        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta, i.zoom_delta()));
+        let fz = (scroll.y as f64 * 0.0025).exp() * zoom as f64;
+        let fx = (scroll.x as f64 * 0.0025).exp();
+        if fz != 1.0 || fx != 1.0 {
+            zoom_about(s, rect, hp, fz, fz * fx);
+        }
+    }
+}
+
 /// Draws the layout of `model` and handles pan, zoom, hover and click;
 /// returns the lines of the read-out it drew (hover, selection, summary).
 pub fn ui(
@@ -382,26 +413,7 @@ pub fn ui(
 ) -> Vec<String> {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    if s.needs_fit || !(s.scale_z > 0.0 && s.scale_x > 0.0) {
-        fit(model, rect, s);
-    }
-    // Pan and zoom.
-    if response.dragged() {
-        let d = response.drag_delta();
-        s.centre_z -= d.x as f64 / s.scale_z;
-        s.centre_x += d.y as f64 / s.scale_x;
-    }
-    if response.double_clicked() {
-        fit(model, rect, s);
-    }
-    if let Some(hp) = response.hover_pos() {
-        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta, i.zoom_delta()));
-        let fz = (scroll.y as f64 * 0.0025).exp() * zoom as f64;
-        let fx = (scroll.x as f64 * 0.0025).exp();
-        if fz != 1.0 || fx != 1.0 {
-            zoom_about(s, rect, hp, fz, fz * fx);
-        }
-    }
+    navigate(ui, &response, rect, s, |s| fit(model, rect, s));
     let t = Xform::new(rect, s);
     if response.clicked() {
         if let Some(p) = response.interact_pointer_pos() {
