@@ -4,7 +4,7 @@
 Run from the repository root:  python3 docs/errata_check.py   (needs sympy)
 
 Every quantity is derived here from the homogeneous imaging matrices of the
-paper (eq. 5-8) and the definitions of DESIGN.md section 3, then compared
+paper (eq. 5-8) and the definitions of docs/model.md, then compared
 with the printed Appendix formula.  One line per formula:
 
     PASS  the printed form equals the derivation everywhere it is finite;

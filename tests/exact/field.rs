@@ -1,4 +1,4 @@
-//! Exact field properties (DESIGN.md §3: field of view, real and
+//! Exact field properties (docs/model.md: field of view, real and
 //! theoretical baseline, accuracy, depth of field) of an exact ECA
 //! ([`super::reference`]), in rationals.
 //!

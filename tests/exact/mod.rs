@@ -1,4 +1,4 @@
-//! An independent exact-rational reference for the ECA (DESIGN.md §2–3).
+//! An independent exact-rational reference for the ECA (docs/model.md).
 //!
 //! Everything here is built from 3×3 homogeneous matrices over
 //! [`BigRational`](num_rational::BigRational), starting from the exact binary

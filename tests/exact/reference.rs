@@ -1,6 +1,6 @@
 //! The exact ECA of a micro-lens camera, from the imaging matrices alone.
 //!
-//! Conventions (DESIGN.md §2): MLA at `z = 0`, sensor at `z = -b`, main lens
+//! Conventions (docs/model.md, "Conventions"): MLA at `z = 0`, sensor at `z = -b`, main lens
 //! back principal plane at `H_z`, front at `H_z + L_H`. Lens `t` (0-based) at
 //! `x_t = t_p + d_p (t - (n_p-1)/2)`, pixel `v` at `x_v = d_s (v - (n_s-1)/2)`.
 //! Pixel image `L_main · L_t · (x, -b, 1)`, micro-lens image
@@ -14,7 +14,7 @@ use num_traits::{One, Signed, ToPrimitive, Zero};
 use super::geometry::{HP, M3, line_slope};
 use super::rational::{Q, abs, ceil_i64, floor_i64, q, qi, qr};
 
-/// Which ECA (DESIGN.md §3).
+/// Which ECA (docs/model.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     /// One camera per micro-lens, centred on P_W (`b ≠ f_p`).
@@ -459,7 +459,7 @@ impl Eca {
     }
 }
 
-/// The depth of field of a camera (DESIGN.md §3, `properties.rs` docs).
+/// The depth of field of a camera (docs/model.md, `properties.rs` docs).
 pub fn depth_of_field(cam: &Camera) -> Dof {
     let a = abs(&cam.aperture_pitch);
     let p = abs(&cam.pixel_pitch);

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
 
-fn eca_bin() -> &'static Path {
+pub(crate) fn eca_bin() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();
     BIN.get_or_init(|| {
         let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.toml");
@@ -409,7 +409,7 @@ fn presets_list_and_validate() {
     let t = parse_csv(&ok(&["presets"]));
     assert_eq!(t.0, ["name", "description", "source", "assumed"]);
     let names: Vec<&str> = column(&t, "name");
-    assert_eq!(names, eca_cli::config::preset_names());
+    assert_eq!(names, eca_io::config::preset_names());
     assert!(names.len() >= 5);
     for name in names {
         let out = ok(&["validate", "--preset", name]);
@@ -444,7 +444,7 @@ fn toml_and_json_configs_agree() {
 #[test]
 fn bad_input_is_one_line_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let preset = eca_cli::config::find_preset("bishop-focused").unwrap().text;
+    let preset = eca_io::config::find_preset("bishop-focused").unwrap().text;
     let misspelt = dir.path().join("misspelt.toml");
     std::fs::write(&misspelt, preset.replace("pitch = 0.135", "pich = 0.135")).unwrap();
     let wrong_type = dir.path().join("wrong.json");

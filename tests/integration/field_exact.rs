@@ -944,16 +944,16 @@ fn real_baseline_is_whole_spacings_below_theory() {
                 if ef.kind == Kind::Focused {
                     rep.check(frac.is_zero(), &ctx, || "exact: not a whole number".into());
                 }
-                if let Ext::Fin(ebt) = ebt {
-                    if eb > ebt {
-                        rep.notes.push(format!(
-                            "{ctx}: exact real baseline {} above the theoretical {}",
-                            to_f64(eb),
-                            to_f64(ebt)
-                        ));
-                        if !case.shifted() {
-                            rep.fail(&ctx, "exact real baseline above the theoretical");
-                        }
+                if let Ext::Fin(ebt) = ebt
+                    && eb > ebt
+                {
+                    rep.notes.push(format!(
+                        "{ctx}: exact real baseline {} above the theoretical {}",
+                        to_f64(eb),
+                        to_f64(ebt)
+                    ));
+                    if !case.shifted() {
+                        rep.fail(&ctx, "exact real baseline above the theoretical");
                     }
                 }
             }

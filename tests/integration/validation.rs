@@ -4,15 +4,15 @@
 
 use std::path::Path;
 
-use eca_cli::validation::extract::{ExtractOptions, extract};
-use eca_cli::validation::fit::{FitReport, PARAMETERS, fit};
-use eca_cli::validation::rays::{SimulateOptions, linspace, simulate};
 use eca_core::CameraSpec;
+use eca_fit::extract::{ExtractOptions, extract};
+use eca_fit::fit::{FitReport, PARAMETERS, fit};
+use eca_fit::rays::{SimulateOptions, linspace, simulate};
 
 use crate::cli::{eca, fails, ok};
 
 fn lytro() -> CameraSpec {
-    eca_cli::config::load(Some("lytro-f01"), None, &[])
+    eca_io::config::load(Some("lytro-f01"), None, &[])
         .unwrap()
         .spec
 }

@@ -19,13 +19,15 @@
 #![warn(missing_docs)]
 
 pub mod args;
-pub mod columns;
 pub mod commands;
-pub mod config;
 pub mod csvout;
 pub mod error;
 pub mod heatmap;
-pub mod validation;
+pub mod signals;
+
+// The libraries the commands are built on.
+use eca_fit as validation;
+use eca_io::{columns, config};
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -64,7 +66,7 @@ fn report(e: &CliError) -> ExitCode {
         // Nothing sensible is left to do if stderr is gone too.
         let _ = writeln!(std::io::stderr(), "eca: error: {e}");
     }
-    ExitCode::from(e.exit_code())
+    ExitCode::from(error::exit_code(e))
 }
 
 /// clap's errors: help and version go to stdout as clap prints them; a usage

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of eca-core (DESIGN.md §8, measures of done).
+//! Criterion benchmarks of eca-core (docs/benchmarks.md).
 //!
 //! Run with `cargo bench -p eca-core --bench eca`; results and the machine
 //! they were measured on are in `docs/benchmarks.md`.

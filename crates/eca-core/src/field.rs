@@ -1,5 +1,5 @@
 //! Field properties: what several virtual cameras see together (paper
-//! Sec. IV-B and V-D, Figs. 5, 11, 12; definitions of DESIGN.md §3).
+//! Sec. IV-B and V-D, Figs. 5, 11, 12; definitions of docs/model.md).
 //!
 //! For an object point — finite `(x, z)` or a direction at infinity — a
 //! [`Field`] reports which cameras see it, the real (step) and theoretical
@@ -538,12 +538,12 @@ impl Field {
                 Some(TheoryEnds::None) | None => None,
             };
         }
-        if want.accuracy {
-            if let (Some((a, b)), true) = (extreme, count >= 2) {
-                let (t, l) = self.real_accuracy(point, a as usize, b as usize);
-                out.trans_accuracy = Some(t);
-                out.long_accuracy = Some(l);
-            }
+        if want.accuracy
+            && let (Some((a, b)), true) = (extreme, count >= 2)
+        {
+            let (t, l) = self.real_accuracy(point, a as usize, b as usize);
+            out.trans_accuracy = Some(t);
+            out.long_accuracy = Some(l);
         }
         if want.accuracy_theory {
             match theory {

@@ -8,7 +8,7 @@
 //! 2017). This crate builds the ECA from a camera description and computes
 //! its first-order properties.
 //!
-//! ## Conventions (DESIGN.md §2, identical to the paper's)
+//! ## Conventions (docs/model.md, identical to the paper's)
 //!
 //! * 2D meridional plane `(x, z)`, lengths in **millimetres**, angles in
 //!   **radians**, measured from +z and positive toward +x (`tan = dx/dz`).
@@ -64,6 +64,7 @@ pub mod field;
 pub mod float;
 pub mod grid;
 pub mod homogeneous;
+pub mod model;
 pub mod numeric;
 pub mod optics;
 pub mod phase_space;
@@ -71,7 +72,10 @@ pub mod properties;
 pub mod raytrace;
 pub mod spec;
 
+pub use design::{DesignEca, DesignSpec};
 pub use eca::{Eca, EcaKind, Method, PlaneReport};
+pub use field::Field;
 pub use homogeneous::{ExtReal, HPoint, Nature, PlaneZ, Position};
+pub use model::{AnyEca, Description, ElementBudget, Validated};
 pub use properties::{DepthOfField, DofStatus, PhysicalCamera, VirtualCamera};
 pub use spec::{Camera, CameraSpec, SpecError};

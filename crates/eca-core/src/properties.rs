@@ -1,5 +1,5 @@
 //! Per-camera properties of the ECA (paper Sec. III-B and V-D; definitions
-//! of DESIGN.md §3): the virtual camera's centre, virtual sensor, pitches,
+//! of docs/model.md): the virtual camera's centre, virtual sensor, pitches,
 //! view direction, angle of view and depth of field.
 //!
 //! All positions follow one rule: on a finite plane a transversal value is an
@@ -77,7 +77,7 @@ impl DofStatus {
     }
 }
 
-/// Depth of field of a virtual camera (DESIGN.md §3): a point is sharp when
+/// Depth of field of a virtual camera (docs/model.md): a point is sharp when
 /// the shadow of the camera aperture cast from it onto the virtual-sensor
 /// plane is at most one virtual pixel wide (limits included).
 ///
@@ -140,7 +140,7 @@ pub(crate) struct DofInput {
     pub a_minus_p: Ordering,
 }
 
-/// The depth of field from its geometric input (DESIGN.md §3).
+/// The depth of field from its geometric input (docs/model.md).
 ///
 /// With `L = z_c - z_s` and `d = z - z_s`, the shadow condition
 /// `A |d| ≤ p |d - L|` has boundaries `d = pL/(A+p)` (near) and

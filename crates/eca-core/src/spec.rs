@@ -1,5 +1,5 @@
 //! Camera descriptions: the user-facing [`CameraSpec`] (serde, TOML/JSON,
-//! DESIGN.md §5) and the validated [`Camera`] it becomes.
+//! docs/config.md) and the validated [`Camera`] it becomes.
 //!
 //! "Parse, don't validate": a [`Camera`] can only be made by
 //! [`CameraSpec::validate`], which rejects every non-finite, zero or negative
@@ -146,7 +146,7 @@ pub struct EcaSpec {
 }
 
 /// A micro-lens light-field camera as written in a config file
-/// (DESIGN.md §5). Unknown keys are rejected when deserialising.
+/// (docs/config.md). Unknown keys are rejected when deserialising.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -214,6 +214,22 @@ pub enum SpecError {
         /// The closest valid key, if one is close.
         suggestion: Option<String>,
     },
+    /// A size the toolkit refuses up front (a build, a table, a sweep that
+    /// would need more than its documented limit).
+    TooLarge {
+        /// Key of the parameter that sets the size.
+        parameter: &'static str,
+        /// Its value.
+        value: f64,
+        /// The size it leads to.
+        size: u64,
+        /// What is counted, in words (`two-aperture elements …`).
+        what: &'static str,
+        /// The most allowed.
+        limit: u64,
+        /// How to stay within the limit, in words.
+        hint: &'static str,
+    },
     /// A key that does not exist.
     UnknownKey {
         /// The key as given.
@@ -229,15 +245,36 @@ impl SpecError {
         match self {
             SpecError::OutOfRange { parameter, .. }
             | SpecError::Inconsistent { parameter, .. }
-            | SpecError::Invalid { parameter, .. } => parameter,
+            | SpecError::Invalid { parameter, .. }
+            | SpecError::TooLarge { parameter, .. } => parameter,
             SpecError::UnknownKey { key, .. } | SpecError::UnknownDesignKey { key, .. } => key,
         }
     }
 }
 
-/// Values are written with `{:?}`, the shortest round-trip form that also
-/// switches to exponent notation for huge or tiny magnitudes (`1e300`, not
-/// 301 digits).
+/// A number in a message: integers plainly (`100`), others in the shortest
+/// round-trip form, with an exponent when long (`1e300`, `0.135`, `NaN`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        // |v| < 1e15: an integer-valued float prints without a fraction.
+        if v.is_finite()
+            && crate::float::Float::abs_(v) < 1e15
+            && crate::float::Float::floor_(v) == v
+        {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:?}")
+        }
+    }
+}
+
+/// Values are written by [`Num`]: integers plainly, others in the shortest
+/// round-trip form, which switches to exponent notation for huge or tiny
+/// magnitudes (`1e300`, not 301 digits).
 impl fmt::Display for SpecError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -247,14 +284,27 @@ impl fmt::Display for SpecError {
                 allowed,
             } => write!(
                 f,
-                "{parameter} = {value} is out of range: allowed {allowed}"
+                "{parameter} = {} is out of range: allowed {allowed}",
+                Num(*value)
             ),
             SpecError::Inconsistent {
                 parameter,
                 value,
                 reason,
-            } => write!(f, "{parameter} = {value:?} is inconsistent: {reason}"),
+            } => write!(f, "{parameter} = {} is inconsistent: {reason}", Num(*value)),
             SpecError::Invalid { parameter, reason } => write!(f, "{parameter}: {reason}"),
+            SpecError::TooLarge {
+                parameter,
+                value,
+                size,
+                what,
+                limit,
+                hint,
+            } => write!(
+                f,
+                "{parameter} = {}: {size} {what}; allowed: at most {limit} ({hint})",
+                Num(*value)
+            ),
             SpecError::UnknownDesignKey { key, suggestion } => {
                 write!(f, "unknown parameter `{key}`")?;
                 match suggestion {
@@ -694,7 +744,7 @@ impl MainLens {
 /// A validated micro-lens light-field camera. Always valid: only
 /// [`CameraSpec::validate`] makes one.
 ///
-/// Index conventions (DESIGN.md §2): micro-lens `t ∈ 0..n_p` has centre
+/// Index conventions (docs/model.md, "Conventions"): micro-lens `t ∈ 0..n_p` has centre
 /// `x_t = t_p + d_p (t - (n_p - 1)/2)` (paper index `t + 1`); pixel
 /// `v ∈ 0..n_s` has centre `x_v = d_s (v - (n_s - 1)/2)`.
 #[derive(Clone, Debug, PartialEq)]
@@ -898,7 +948,7 @@ impl Camera {
     }
 
     /// The micro-lens behind which pixel `v` lies under the straight-behind
-    /// rule (DESIGN.md §3: `x_v ∈ [x_t - d_p/2, x_t + d_p/2)`), decided on
+    /// rule (docs/model.md: `x_v ∈ [x_t - d_p/2, x_t + d_p/2)`), decided on
     /// the exact values of the inputs; `None` when it lies behind no lens.
     pub fn lens_of_pixel(&self, v: u32) -> Option<u32> {
         crate::eca::pairing::lens_of_pixel(self, v)

@@ -8,10 +8,10 @@ use std::ops::RangeInclusive;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use eca_cli::config::Description;
 use eca_core::CameraSpec;
 use eca_core::design::DesignSpec;
 use eca_core::spec::{AfocalCentre, MainLensSpec};
+use eca_io::config::{Description, Validated};
 use egui::{Color32, RichText, SliderClamping};
 
 use crate::design_model::DesignModel;
@@ -66,12 +66,11 @@ impl Derived {
         }
         self.attempted = Some(key);
         self.generation += 1;
+        // The core's routing rule decides which engine builds the ECA.
         let general = match &state.design {
             Some(d) => Some((d.clone(), false)),
-            None => match state.spec.validate() {
-                Ok(c) if c.needs_general_path() => {
-                    Some((DesignSpec::from_camera(&state.spec), true))
-                }
+            None => match Description::MicroLens(state.spec.clone()).validate() {
+                Ok(Validated::Design(_)) => Some((DesignSpec::from_camera(&state.spec), true)),
                 _ => None,
             },
         };
@@ -361,7 +360,7 @@ impl ExplorerApp {
 
     /// Loads a preset by name (resetting the view settings).
     pub fn load_preset(&mut self, name: &str) {
-        match eca_cli::config::load_preset_any(name) {
+        match eca_io::config::load_preset_any(name) {
             Ok((d, _)) => {
                 self.set_description(d, name);
                 self.status = Some((true, format!("loaded preset {name}")));
@@ -372,7 +371,7 @@ impl ExplorerApp {
 
     /// Loads a TOML or JSON config file.
     pub fn load_file(&mut self, path: &Path) {
-        match eca_cli::config::load_file_any(path) {
+        match eca_io::config::load_file_any(path) {
             Ok((d, _)) => {
                 self.set_description(d, "");
                 self.state.config_path = path.display().to_string();
@@ -502,7 +501,9 @@ impl ExplorerApp {
             let done = a.done.clone();
             ctx.request_screenshot(move |img| {
                 if let Err(e) = crate::export::save_color_image(&img, None, &path) {
-                    eprintln!("eca-viz: cannot save the window screenshot: {e}");
+                    crate::cli::stderr_line(format_args!(
+                        "eca-viz: cannot save the window screenshot: {e}"
+                    ));
                 }
                 done.store(true, std::sync::atomic::Ordering::SeqCst);
             });
@@ -899,7 +900,7 @@ impl ExplorerApp {
         egui::ComboBox::from_label("preset")
             .selected_text(current)
             .show_ui(ui, |ui| {
-                for name in eca_cli::config::preset_names() {
+                for name in eca_io::config::preset_names() {
                     if ui
                         .selectable_label(self.state.preset == name, name)
                         .clicked()

@@ -154,10 +154,10 @@ impl FileBrowser {
             .show(ctx, |ui| {
                 ui.label(egui::RichText::new(self.dir.display().to_string()).monospace());
                 ui.horizontal(|ui| {
-                    if let Some(parent) = self.dir.parent() {
-                        if ui.button("up one folder").clicked() {
-                            go = Some(parent.to_path_buf());
-                        }
+                    if let Some(parent) = self.dir.parent()
+                        && ui.button("up one folder").clicked()
+                    {
+                        go = Some(parent.to_path_buf());
                     }
                     if ui.button("refresh").clicked() {
                         go = Some(self.dir.clone());

@@ -82,8 +82,8 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 /// overrides), the view, the selection, the animation.
 pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     let source = match (&args.preset, &args.config) {
-        (Some(p), _) => Some(eca_cli::config::load_preset_any(p).map(|(d, _)| (d, p.clone()))),
-        (None, Some(f)) => Some(eca_cli::config::load_file_any(f).map(|(d, _)| (d, String::new()))),
+        (Some(p), _) => Some(eca_io::config::load_preset_any(p).map(|(d, _)| (d, p.clone()))),
+        (None, Some(f)) => Some(eca_io::config::load_file_any(f).map(|(d, _)| (d, String::new()))),
         (None, None) => None,
     };
     if let Some(r) = source {
@@ -100,8 +100,8 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     }
     for s in &args.sets {
         match base.design.as_mut() {
-            Some(d) => eca_cli::config::apply_set_design(d, s).map(|_| ()),
-            None => eca_cli::config::apply_set(&mut base.spec, s).map(|_| ()),
+            Some(d) => eca_io::config::apply_set_design(d, s).map(|_| ()),
+            None => eca_io::config::apply_set(&mut base.spec, s).map(|_| ()),
         }
         .map_err(|e| e.message().to_owned())?;
     }
@@ -138,6 +138,13 @@ fn size(args: &Args) -> (u32, u32) {
     args.size.unwrap_or((1280, 800))
 }
 
+/// Writes one line on stderr, ignoring a closed or full stderr (a message
+/// nobody can read never ends the program; `eprintln!` would panic).
+pub fn stderr_line(message: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
+}
+
 /// Renders the screenshot of `args` offscreen.
 pub fn screenshot(args: &Args, path: &std::path::Path) -> anyhow::Result<()> {
     let state = apply(args, State::default()).map_err(anyhow::Error::msg)?;
@@ -147,10 +154,10 @@ pub fn screenshot(args: &Args, path: &std::path::Path) -> anyhow::Result<()> {
     fit_rays(args, &mut app);
     let img = hl.screenshot(&mut app, 4)?;
     if let Some(e) = &app.derived.error {
-        eprintln!("eca-viz: warning: invalid design: {e}");
+        stderr_line(format_args!("eca-viz: warning: invalid design: {e}"));
     }
     if let Some(Err(e)) = app.fit.as_ref().map(|f| &f.result) {
-        eprintln!("eca-viz: warning: cannot fit: {e}");
+        stderr_line(format_args!("eca-viz: warning: cannot fit: {e}"));
     }
     img.save(path)
         .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
@@ -172,7 +179,10 @@ pub fn benchmark(args: &Args, frames: usize) -> anyhow::Result<()> {
     let mut hl = Headless::with_options(w, h, options)?;
     let mut app = ExplorerApp::new(state, Some(&hl.render_state));
     let b = hl.benchmark(&mut app, 10, frames.max(1))?;
-    println!(
+    use std::io::Write;
+    // A closed stdout loses the line, nothing else.
+    let _ = writeln!(
+        std::io::stdout().lock(),
         "view={} size={w}x{h} frames={} mean_ms={:.2} p99_ms={:.2} max_ms={:.2} \
          cpu_mean_ms={:.2} cpu_p99_ms={:.2} gpu_wait_mean_ms={:.2} blank_frame_mean_ms={:.2} triangles={:.0} coverage={:.2} process_cpu_ms={} \
          model_rebuilds={} renderer={} adapter={}",

@@ -15,9 +15,6 @@ use eca_core::{DepthOfField, PlaneZ, Position, VirtualCamera};
 
 use crate::model::{CellRec, CellSet, MAX_CACHED_CAMERAS, MAX_CELLS, finite_corners, outline_of};
 
-/// Most two-aperture elements the explorer builds through the general path.
-pub const MAX_ELEMENTS: usize = 4_000_000;
-
 /// The ECA of one valid general design, with what the views need.
 #[derive(Clone, Debug)]
 pub struct DesignModel {
@@ -53,25 +50,12 @@ impl DesignModel {
         from_micro_lens: bool,
         generation: u64,
     ) -> Result<DesignModel, String> {
-        let design = spec
-            .validate()
-            .map_err(|e| eca_cli::config::spec_error_message(&e))?;
-        // The general path materialises every two-aperture element: keep
-        // the explorer responsive.
-        let x = design.x();
-        let per_pixel = match design.pairing() {
-            eca_core::design::Pairing::All => x.elements.len().max(1),
-            _ => 1,
-        };
-        let work = x.pixels as usize * per_pixel;
-        if work > MAX_ELEMENTS {
-            return Err(format!(
-                "{} pixels × {per_pixel} element(s) = {work} two-aperture elements: the \
-                 explorer takes the general path for at most {MAX_ELEMENTS} (use the \
-                 `eca` command line for larger designs)",
-                x.pixels
-            ));
-        }
+        let design = spec.validate().map_err(|e| e.to_string())?;
+        // The general path materialises every two-aperture element: the
+        // core's budget, the same as the command line's.
+        eca_core::ElementBudget::DEFAULT
+            .check(&design)
+            .map_err(|e| e.to_string())?;
         let eca = DesignEca::new(&design);
         let cameras: Vec<VirtualCamera> = eca.cameras().iter().map(|c| c.camera).collect();
         let dof = cameras.get(cameras.len() / 2).map(|c| c.depth_of_field);
@@ -266,7 +250,7 @@ mod tests {
     use super::*;
 
     fn preset(name: &str) -> DesignModel {
-        let (d, _) = eca_cli::config::load_preset_any(name).unwrap();
+        let (d, _) = eca_io::config::load_preset_any(name).unwrap();
         let spec = d.to_design();
         DesignModel::build(&spec, false, 1).unwrap()
     }

@@ -10,7 +10,7 @@ fn main() -> ExitCode {
     match eca_viz::cli::run(args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("eca-viz: error: {e:#}");
+            eca_viz::cli::stderr_line(format_args!("eca-viz: error: {e:#}"));
             ExitCode::from(1)
         }
     }

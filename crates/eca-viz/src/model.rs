@@ -64,15 +64,13 @@ impl Model {
         previous: Option<&Model>,
         generation: u64,
     ) -> Result<Model, String> {
-        let camera = spec
-            .validate()
-            .map_err(|e| eca_cli::config::spec_error_message(&e))?;
+        let camera = spec.validate().map_err(|e| e.to_string())?;
         let eca = match previous {
             Some(p) if only_position_differs(&p.spec, spec) => {
                 let pos = spec.main_lens.as_ref().map_or(0.0, |m| m.position);
                 p.eca
                     .with_main_lens_position(pos)
-                    .map_err(|e| eca_cli::config::spec_error_message(&e))?
+                    .map_err(|e| e.to_string())?
             }
             _ => Eca::new(&camera),
         };
@@ -421,10 +419,10 @@ impl SweepCurves {
             let (near, far, status) = dof_relative(&eca);
             out.dof_near.push((h, near));
             out.dof_far.push((h, far));
-            if let Some((ph, ps)) = prev {
-                if ps != status {
-                    out.hyperfocal.push(refine_transition(model, ph, h, ps));
-                }
+            if let Some((ph, ps)) = prev
+                && ps != status
+            {
+                out.hyperfocal.push(refine_transition(model, ph, h, ps));
             }
             match (status, infinite_start) {
                 (DofStatus::Infinite, None) => infinite_start = Some(h),

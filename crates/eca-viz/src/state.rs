@@ -347,10 +347,10 @@ impl State {
     }
 
     /// A state for a description of either format.
-    pub fn for_description(d: eca_cli::config::Description, preset: &str) -> State {
+    pub fn for_description(d: eca_io::config::Description, preset: &str) -> State {
         match d {
-            eca_cli::config::Description::MicroLens(spec) => State::for_spec(spec, preset),
-            eca_cli::config::Description::Design(d) => State::for_design(d, preset),
+            eca_io::config::Description::MicroLens(spec) => State::for_spec(spec, preset),
+            eca_io::config::Description::Design(d) => State::for_design(d, preset),
         }
     }
 
@@ -460,7 +460,7 @@ mod tests {
             "external-lens-array",
             "kaleidocamera",
         ] {
-            let (d, _) = eca_cli::config::load_preset_any(name).unwrap();
+            let (d, _) = eca_io::config::load_preset_any(name).unwrap();
             let s = State::for_description(d, name);
             assert!(s.is_design(), "{name}");
             let text = serde_json::to_string(&s).unwrap();

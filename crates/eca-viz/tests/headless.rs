@@ -9,7 +9,7 @@ use eca_viz::views::{camera_color, layout, phase_space};
 use eca_viz::{ExplorerApp, State, View};
 
 fn state(preset: &str, view: View) -> State {
-    let (spec, _) = eca_cli::config::load_preset(preset).expect("preset");
+    let (spec, _) = eca_io::config::load_preset(preset).expect("preset");
     let mut s = State::for_spec(spec, preset);
     s.view = view;
     s
@@ -310,9 +310,9 @@ fn series_pixels(img: &image::RgbaImage) -> usize {
 
 #[test]
 fn the_fit_screenshot_draws_measured_and_fitted_properties() {
-    use eca_cli::validation::rays;
+    use eca_fit::rays;
     let dir = tempfile::tempdir().expect("temp dir");
-    let (truth, _) = eca_cli::config::load_preset("lytro-f01").expect("preset");
+    let (truth, _) = eca_io::config::load_preset("lytro-f01").expect("preset");
     let opts = rays::SimulateOptions {
         displacements: rays::linspace(0.0, 10.0, 6),
         ..Default::default()
@@ -320,7 +320,7 @@ fn the_fit_screenshot_draws_measured_and_fitted_properties() {
     let r = rays::simulate(&truth.validate().expect("valid"), &opts).expect("rays");
     let mut bytes = Vec::new();
     {
-        let mut out = eca_cli::csvout::CsvOut::new(Box::new(&mut bytes));
+        let mut out = eca_io::csv::CsvOut::new(Box::new(&mut bytes));
         rays::write_csv(&mut out, &r).expect("CSV");
         out.finish().expect("CSV");
     }
@@ -405,7 +405,7 @@ const FIG_3: [&str; 4] = [
 ];
 
 fn design_state(preset: &str, view: View) -> State {
-    let (d, _) = eca_cli::config::load_preset_any(preset).expect("preset");
+    let (d, _) = eca_io::config::load_preset_any(preset).expect("preset");
     let mut s = State::for_description(d, preset);
     s.view = view;
     s

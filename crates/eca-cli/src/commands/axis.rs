@@ -1,5 +1,5 @@
 //! `eca axis`: field properties along the optical axis (or a line parallel
-//! to it), one row per depth (DESIGN.md §6; paper Figs. 11–12).
+//! to it), one row per depth (docs/model.md, "CSV output"; paper Figs. 11–12).
 
 use std::path::Path;
 
@@ -191,16 +191,16 @@ fn read_depth_file(path: &Path) -> Result<Vec<Option<f64>>> {
 
 pub(super) fn run(args: AxisArgs) -> Result<()> {
     let cols = columns::select::<AxisColumn>(args.columns.columns.as_deref(), "axis", &[])?;
-    if let Some(x) = args.x {
-        if !x.is_finite() {
-            return Err(CliError::input(format!(
-                "--x = {x} is out of range: allowed a finite transversal position in mm"
-            )));
-        }
+    if let Some(x) = args.x
+        && !x.is_finite()
+    {
+        return Err(CliError::input(format!(
+            "--x = {x} is out of range: allowed a finite transversal position in mm"
+        )));
     }
     let zs = depths(&args)?;
     let (_, model) = load_model(&args.source)?;
-    let field = model.field()?;
+    let field = super::field_of(&model)?;
     let want = quantities(&cols);
     let x = args.x.unwrap_or(0.0);
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {

@@ -1,15 +1,15 @@
-//! `eca cameras`: one row per virtual camera (DESIGN.md §6).
+//! `eca cameras`: one row per virtual camera (docs/model.md, "CSV output").
 
 use eca_core::properties::VirtualCamera;
 use eca_core::{DepthOfField, Eca, PlaneZ, Position};
 
-use super::{Model, Progress, load_model, write_table};
+use super::{AnyEca, Progress, load_model, write_table};
 use crate::args::CamerasArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-/// The columns of the per-camera table, in DESIGN.md §6 order.
+/// The columns of the per-camera table, in the order of docs/model.md, "CSV output".
 ///
 /// Positions on a plane at infinity are slopes `dx/dz`: a centre at
 /// infinity has `center_z_mm = inf`, an empty `center_x_mm` and its
@@ -143,10 +143,10 @@ pub(super) fn write_rows(
             cell(out, c, i, cam.as_ref(), &dof)?;
         }
         out.end_row()?;
-        if let Some(p) = progress {
-            if i % 4096 == 4095 {
-                p.inc(4096);
-            }
+        if let Some(p) = progress
+            && i % 4096 == 4095
+        {
+            p.inc(4096);
         }
     }
     Ok(())
@@ -269,8 +269,8 @@ fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
     let (_, model) = load_model(&args.source)?;
     let eca = match model {
-        Model::Lens(eca) => eca,
-        Model::Design(d) => return design_rows(&args, &d),
+        AnyEca::MicroLens(eca) => eca,
+        AnyEca::Design(d) => return design_rows(&args, &d),
     };
     let cols = columns::select::<CameraColumn>(args.columns.columns.as_deref(), "cameras", &[])?;
     write_table(&args.output, |out, to_terminal| {

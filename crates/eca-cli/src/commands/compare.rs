@@ -4,7 +4,7 @@ use eca_core::design::DesignEca;
 use eca_core::field::{ObjectPoint, Quantities};
 use eca_core::{Eca, ExtReal, VirtualCamera};
 
-use super::{Model, write_table};
+use super::write_table;
 use crate::args::CompareArgs;
 use crate::columns::{self, Column};
 use crate::config::{self, Validated};
@@ -95,27 +95,30 @@ struct Row {
 fn row(name: &str, distance: f64) -> Result<Row> {
     let loaded = config::load_any(Some(name), None, &[])?;
     let v = config::validate_any(&loaded)?;
-    let (model, design, ny, front) = match &v {
+    let model = v
+        .build(eca_core::ElementBudget::DEFAULT)
+        .map_err(|e| CliError::input(format!("preset `{name}`: {e}")))?;
+    let (design, ny, front) = match &v {
         Validated::MicroLens(c) => {
-            let e = Eca::new(c);
+            let kind = model
+                .as_micro_lens()
+                .map_or("general path", |e| e.kind().as_str());
             let ny = c.y_camera().map(|y| Eca::new(&y).len());
             let front = c
                 .main_lens()
                 .map_or(0.0, |m| m.position + m.principal_plane_separation);
-            let kind = format!("micro-lens, {}", e.kind().as_str());
-            (Model::Lens(e), kind, ny, front)
+            (format!("micro-lens, {kind}"), ny, front)
         }
         Validated::Design(d) => {
             let ny = DesignEca::new_y(d).map(|y| y.cameras().len());
             (
-                Model::Design(DesignEca::new(d)),
                 format!("{}, {}", d.dmu_kind().as_str(), d.pairing().as_str()),
                 ny,
                 d.exit_z(),
             )
         }
     };
-    let cams = model.cameras();
+    let cams: Vec<_> = model.cameras().collect();
     let central = *cams
         .get(cams.len() / 2)
         .ok_or_else(|| CliError::input(format!("preset `{name}` has no camera")))?;
@@ -136,7 +139,7 @@ fn row(name: &str, distance: f64) -> Result<Row> {
             (a.min(c.view_direction), b.max(c.view_direction))
         });
     let z = front + distance;
-    let field = model.field()?;
+    let field = super::field_of(&model)?;
     let point = field.query(ObjectPoint::Finite { x: 0.0, z }, Quantities::ALL);
     Ok(Row {
         preset: name.to_owned(),

@@ -3,7 +3,7 @@
 use eca_core::eca::TwoApertureElement;
 use eca_core::homogeneous::HPoint;
 
-use super::{Model, load_model, write_table};
+use super::{AnyEca, load_model, write_table};
 use crate::args::CamerasArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -110,7 +110,7 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
         match &model {
-            Model::Lens(eca) => {
+            AnyEca::MicroLens(eca) => {
                 let c = eca.camera_spec();
                 for i in 0..eca.len() {
                     for (t, v) in eca.camera_elements(i) {
@@ -128,7 +128,7 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
                     }
                 }
             }
-            Model::Design(d) => {
+            AnyEca::Design(d) => {
                 for (i, cam) in d.cameras().iter().enumerate() {
                     for e in &d.elements()[cam.elements.0..cam.elements.1] {
                         let r = Row {

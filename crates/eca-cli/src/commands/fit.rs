@@ -15,7 +15,7 @@ use crate::validation::{extract, fit, plot, rays};
 
 /// A value as the config files write it: shortest round trip, no `-0`.
 fn show(v: f64) -> String {
-    crate::config::show_f64(if v == 0.0 { 0.0 } else { v })
+    eca_core::spec::Num(if v == 0.0 { 0.0 } else { v }).to_string()
 }
 
 pub(super) fn run(args: FitArgs) -> Result<()> {

@@ -4,7 +4,7 @@ use eca_core::design::DesignEca;
 use eca_core::grid::grid;
 use eca_core::{Eca, VirtualCamera};
 
-use super::{Model, load_model, write_table};
+use super::{AnyEca, load_model, write_table};
 use crate::args::CamerasArgs;
 use crate::columns::{self, Column};
 use crate::config::Validated;
@@ -72,14 +72,14 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
     let cols = columns::select::<GridColumn>(args.columns.columns.as_deref(), "grid", &[])?;
     let (validated, model) = load_model(&args.source)?;
     let (xs, ys): (Vec<VirtualCamera>, Vec<VirtualCamera>) = match (&validated, &model) {
-        (Validated::MicroLens(c), Model::Lens(ex)) => {
+        (Validated::MicroLens(c), AnyEca::MicroLens(ex)) => {
             let cy = c.y_camera().ok_or_else(no_y)?;
             (ex.cameras().collect(), Eca::new(&cy).cameras().collect())
         }
-        (Validated::Design(d), Model::Design(dx)) => {
+        (Validated::Design(d), AnyEca::Design(dx)) => {
             let dy = DesignEca::new_y(d).ok_or_else(no_y)?;
             if !dy.existence().exact {
-                eprintln!("warning (y section): {}", dy.existence().reason);
+                crate::error::warn(format_args!("(y section) {}", dy.existence().reason));
             }
             (
                 dx.cameras().iter().map(|c| c.camera).collect(),

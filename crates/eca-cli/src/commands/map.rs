@@ -95,7 +95,7 @@ fn run_csv(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
         })
         .collect();
     let (_, model) = load_model(&args.source)?;
-    let field = model.field()?;
+    let field = super::field_of(&model)?;
     let want = quantities(&props);
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
@@ -163,7 +163,7 @@ fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
         ));
     }
     let (_, model) = load_model(&args.source)?;
-    let field = model.field()?;
+    let field = super::field_of(&model)?;
     let want = quantities(&[quantity]);
     let mut values: Vec<Option<ExtReal>> = Vec::with_capacity(nx * nz);
     field.map(xr, zr, nx, nz, want, |_, _, _, _, p| {

@@ -3,7 +3,7 @@
 
 use eca_core::design::{DesignEca, Pairing};
 
-use super::{Model, load_model, write_table};
+use super::{AnyEca, load_model, write_table};
 use crate::args::CamerasArgs;
 use crate::columns::{self, Column};
 use crate::config::Validated;
@@ -85,11 +85,11 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
         Validated::Design(d) => d.clone(),
         Validated::MicroLens(c) => eca_core::design::DesignSpec::from_camera(&c.to_spec())
             .validate()
-            .map_err(|e| crate::error::CliError::input(crate::config::spec_error_message(&e)))?,
+            .map_err(|e| crate::error::CliError::input(e.to_string()))?,
     };
     let eca = match model {
-        Model::Design(d) => d,
-        Model::Lens(_) => DesignEca::new(&design),
+        AnyEca::Design(d) => d,
+        AnyEca::MicroLens(_) => DesignEca::new(&design),
     };
     let paper = design
         .with_options(Pairing::StraightBehind, false)

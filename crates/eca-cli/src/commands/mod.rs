@@ -23,7 +23,7 @@ mod validate;
 
 use std::io::IsTerminal;
 
-use eca_core::Eca;
+use eca_core::{AnyEca, ElementBudget};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{CameraSource, Cli, Command};
@@ -61,123 +61,39 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// The ECA of a command's camera: the micro-lens ECA of the paper's model,
-/// or the general path's (general designs, and micro-lens cameras with
-/// another pairing rule or vignetting).
-#[allow(clippy::large_enum_variant)] // one per command run
-pub(crate) enum Model {
-    /// A micro-lens camera under the paper's rule.
-    Lens(Eca),
-    /// A general design (x section).
-    Design(eca_core::design::DesignEca),
-}
-
-impl Model {
-    /// Whether an exact ECA exists.
-    fn existence(&self) -> eca_core::design::Existence {
-        match self {
-            Model::Lens(e) => e.existence(),
-            Model::Design(d) => d.existence().clone(),
-        }
-    }
-
-    /// Prints a warning on stderr when no exact ECA exists (O(1) for a
-    /// micro-lens ECA that is exact).
-    fn warn(&self) {
-        if let Model::Lens(e) = self {
-            if e.is_exact() {
-                return;
-            }
-        }
-        let ex = self.existence();
-        if !ex.exact {
-            eprintln!("warning: {}", ex.reason);
-        }
-    }
-
-    /// The field model.
-    fn field(&self) -> Result<eca_core::field::Field> {
-        match self {
-            Model::Lens(e) => Ok(eca_core::field::Field::new(e)),
-            Model::Design(d) => {
-                let cams: Vec<eca_core::VirtualCamera> =
-                    d.cameras().iter().map(|c| c.camera).collect();
-                let dof = cams.first().map(|c| c.depth_of_field).ok_or_else(|| {
-                    crate::error::CliError::input(
-                        "the design has no camera: no pixel is paired with a DMU element",
-                    )
-                })?;
-                eca_core::field::Field::from_cameras(&cams, dof).ok_or_else(|| {
-                    crate::error::CliError::input(
-                        "the design's cameras lie on different planes, which the field \
-                         properties do not support",
-                    )
-                })
-            }
-        }
-    }
-
-    /// Every camera (materialised).
-    fn cameras(&self) -> Vec<eca_core::VirtualCamera> {
-        match self {
-            Model::Lens(e) => e.cameras().collect(),
-            Model::Design(d) => d.cameras().iter().map(|c| c.camera).collect(),
-        }
+/// Prints a warning on stderr when no exact ECA exists (O(1) for a
+/// micro-lens ECA that is exact).
+fn warn_existence(eca: &AnyEca) {
+    if !eca.is_exact() {
+        crate::error::warn(&eca.existence().reason);
     }
 }
 
-/// Most two-aperture elements a command builds through the general path
-/// (about 0.5 GB of element records).
-pub const MAX_DESIGN_ELEMENTS: u64 = 16_000_000;
+/// The field model of an ECA (bad input when a design has none).
+fn field_of(eca: &AnyEca) -> Result<eca_core::field::Field> {
+    eca.field()
+        .map_err(|e| crate::error::CliError::input(e.to_string()))
+}
 
-/// Loads, validates and builds the ECA of a camera of either format,
-/// warning on stderr when no exact ECA exists.
-fn load_model(source: &CameraSource) -> Result<(config::Validated, Model)> {
+/// Loads, validates and builds the ECA of a camera of either format under
+/// the default element budget, warning on stderr about the routing and
+/// when no exact ECA exists.
+fn load_model(source: &CameraSource) -> Result<(config::Validated, AnyEca)> {
     let loaded = config::load_any(
         source.preset.as_deref(),
         source.config.as_deref(),
         &source.sets,
     )?;
     let v = config::validate_any(&loaded)?;
-    if let (config::Description::MicroLens(spec), config::Validated::Design(_)) = (&loaded.desc, &v)
+    if matches!(v, config::Validated::Design(_))
+        && let Some(note) = loaded.desc.routing_note()
     {
-        let afocal = spec.mla.sensor_distance == spec.mla.focal_length;
-        if afocal && spec.eca.afocal_centre == eca_core::spec::AfocalCentre::Qw {
-            eprintln!(
-                "warning: with eca.pairing = \"{}\"{} the general path builds the P_W-centred \
-                 cameras (one per micro-lens); the Q_W-centred afocal ECA is built under the \
-                 paper's straight-behind rule without vignetting only",
-                spec.eca.pairing.as_str(),
-                if spec.eca.vignetting {
-                    " and vignetting"
-                } else {
-                    ""
-                }
-            );
-        }
+        crate::error::warn(note);
     }
-    if let config::Validated::Design(d) = &v {
-        // The general path materialises every two-aperture element.
-        let x = d.x();
-        let per_pixel = match d.pairing() {
-            eca_core::design::Pairing::All => x.elements.len(),
-            _ => 1,
-        };
-        let work = u64::from(x.pixels) * per_pixel as u64;
-        if work > MAX_DESIGN_ELEMENTS {
-            return Err(crate::error::CliError::input(format!(
-                "sensor.pixels = {}: {work} two-aperture elements through the general path; \
-                 allowed: at most {MAX_DESIGN_ELEMENTS} (fewer pixels or elements; micro-lens \
-                 cameras under the paper's rule have no such limit)",
-                x.pixels
-            )));
-        }
-    }
-    let m = match &v {
-        config::Validated::MicroLens(c) => Model::Lens(Eca::new(c)),
-        config::Validated::Design(d) => Model::Design(eca_core::design::DesignEca::new(d)),
-    };
-    m.warn();
+    let m = v
+        .build(ElementBudget::DEFAULT)
+        .map_err(|e| crate::error::CliError::input(e.to_string()))?;
+    warn_existence(&m);
     Ok((v, m))
 }
 

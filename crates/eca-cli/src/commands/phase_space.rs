@@ -3,7 +3,7 @@
 
 use eca_core::phase_space::{Cell, cell};
 
-use super::{Model, Progress, load_model, write_table};
+use super::{AnyEca, Progress, load_model, write_table};
 use crate::args::{NamedPlane, PhaseSpaceArgs};
 use crate::columns::{self, Column};
 use crate::error::{CliError, Result};
@@ -65,8 +65,8 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
     let cols = columns::select::<CellColumn>(args.columns.columns.as_deref(), "phase-space", &[])?;
     let (_, model) = load_model(&args.source)?;
     let (p_w, q_w) = match &model {
-        Model::Lens(eca) => (eca.planes().p_w.z, eca.planes().q_w.z),
-        Model::Design(d) => match d.cameras().first() {
+        AnyEca::MicroLens(eca) => (eca.planes().p_w.z, eca.planes().q_w.z),
+        AnyEca::Design(d) => match d.cameras().first() {
             Some(c) => (c.camera.centre.plane(), c.camera.sensor.plane),
             None => (eca_core::PlaneZ::Infinity, eca_core::PlaneZ::Infinity),
         },
@@ -108,7 +108,7 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
         out.header(&names)?;
         // (camera, element-in-camera, geometry) in order, from either model.
         let rows: Box<dyn Iterator<Item = (usize, usize, Option<Cell>)> + '_> = match &model {
-            Model::Lens(eca) => Box::new((0..eca.len()).flat_map(move |i| {
+            AnyEca::MicroLens(eca) => Box::new((0..eca.len()).flat_map(move |i| {
                 eca.camera_elements(i).enumerate().map(move |(k, (t, v))| {
                     (
                         i,
@@ -121,7 +121,7 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
                     )
                 })
             })),
-            Model::Design(d) => {
+            AnyEca::Design(d) => {
                 Box::new(d.cameras().iter().enumerate().flat_map(move |(i, cam)| {
                     d.elements()[cam.elements.0..cam.elements.1]
                         .iter()
@@ -141,8 +141,8 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
             }
         };
         let n_cams = match &model {
-            Model::Lens(eca) => eca.len(),
-            Model::Design(d) => d.cameras().len(),
+            AnyEca::MicroLens(eca) => eca.len(),
+            AnyEca::Design(d) => d.cameras().len(),
         };
         let progress = Progress::new(n_cams as u64, 1 << 16, to_terminal, "cells");
         let mut last = usize::MAX;

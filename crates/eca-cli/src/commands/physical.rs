@@ -78,7 +78,7 @@ pub(super) fn run(args: PhysicalArgs) -> Result<()> {
     let f = focal_length(&args.focal_length)?;
     let cols = columns::select::<PhysicalColumn>(args.columns.columns.as_deref(), "physical", &[])?;
     let (_, model) = load_model(&args.source)?;
-    let cameras = model.cameras();
+    let cameras: Vec<_> = model.cameras().collect();
     write_table(&args.output, |out: &mut CsvOut<'_>, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;

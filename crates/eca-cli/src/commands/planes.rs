@@ -3,7 +3,7 @@
 
 use eca_core::eca::PlaneInfo;
 
-use super::{Model, load_model, write_table};
+use super::{AnyEca, load_model, write_table};
 use crate::args::PlanesArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
@@ -63,8 +63,8 @@ pub(super) fn run(args: PlanesArgs) -> Result<()> {
     let cols = columns::select::<PlaneColumn>(args.columns.columns.as_deref(), "planes", &[])?;
     let (_, model) = load_model(&args.source)?;
     let eca = match model {
-        Model::Lens(eca) => eca,
-        Model::Design(d) => return design_planes(&args, &cols, &d),
+        AnyEca::MicroLens(eca) => eca,
+        AnyEca::Design(d) => return design_planes(&args, &cols, &d),
     };
     let report = eca.planes();
     let rows = [

@@ -281,8 +281,8 @@ fn step_error(vary: &Vary, i: u64, v: f64, e: &eca_core::SpecError) -> CliError 
         key = vary.key,
         step = i + 1,
         n = vary.steps,
-        v = config::show_f64(v),
-        e = config::spec_error_message(e),
+        v = eca_core::spec::Num(v),
+        e = e,
     ))
 }
 
@@ -332,9 +332,7 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
         DesignBase::MicroLens(s) => s.get(key).map(|_| ()),
         DesignBase::Design(d) => d.get(key).map(|_| ()),
     };
-    known.map_err(|e| {
-        CliError::input(format!("--vary {text}: {}", config::spec_error_message(&e)))
-    })?;
+    known.map_err(|e| CliError::input(format!("--vary {text}: {}", e)))?;
     let vary = Vary::parse_range(text, key, range, args.log)?;
     let count = key.ends_with("pixels")
         || key.ends_with("count")
@@ -349,12 +347,12 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
         let eca = base.step(key, v).map_err(|e| {
             CliError::input(format!(
                 "--vary {text}: step {i} ({key} = {}): {}",
-                config::show_f64(v),
-                config::spec_error_message(&e)
+                eca_core::spec::Num(v),
+                e
             ))
         })?;
         if i == 0 && !eca.existence().exact {
-            eprintln!("warning (step 0): {}", eca.existence().reason);
+            crate::error::warn(format_args!("(step 0) {}", eca.existence().reason));
         }
         Ok((v, eca))
     };
@@ -445,10 +443,10 @@ pub(super) fn run(args: SweepArgs) -> Result<()> {
     let extra = [vary.key];
     let loaded = load(&args.source)?;
     let stepper = Stepper::new(loaded, &vary)?;
-    if let Stepper::Position(eca) = &stepper {
-        if !eca.is_exact() {
-            eprintln!("warning: {}", eca.existence().reason);
-        }
+    if let Stepper::Position(eca) = &stepper
+        && !eca.is_exact()
+    {
+        crate::error::warn(&eca.existence().reason);
     }
     if args.summary {
         let cols =

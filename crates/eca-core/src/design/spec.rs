@@ -2,7 +2,7 @@
 //! `[sensor]`, `[[relay]]`, `[dmu]`, `[[main]]`, `[eca]`) and its validation
 //! into an always-valid [`Design`].
 //!
-//! Coordinates follow DESIGN.md §2: the DMU plane is `z = 0`, the sensor at
+//! Coordinates follow docs/model.md, "Conventions": the DMU plane is `z = 0`, the sensor at
 //! `z = -sensor.distance`, relay optics between them, main optics at
 //! `z ≥ 0`, object space beyond.
 
@@ -15,7 +15,7 @@ use crate::spec::{
     signed_length as signed,
 };
 
-/// How pixels are paired with DMU elements (DESIGN.md §3 "Pairing").
+/// How pixels are paired with DMU elements (docs/model.md, "Pairing").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
@@ -454,7 +454,7 @@ const OPTIC_KEYS: &[&str] = &[
 ];
 
 impl DesignSpec {
-    /// The general description of a micro-lens camera (DESIGN.md §5): a
+    /// The general description of a micro-lens camera (docs/config.md): a
     /// lens-array DMU, no relay, the main lens as the only main optic. With
     /// `main_lens.exit_pupil_position` the pupil is there, with the main
     /// lens' diameter; `eca.pairing` and `eca.vignetting` carry over.
@@ -646,14 +646,14 @@ impl DesignSpec {
         let sensor_z = -distance;
         let relay = optics(&self.relay, "relay", sensor_z, false)?;
         let main = optics(&self.main, "main", 0.0, true)?;
-        if let Some(last) = relay.last() {
-            if last.lens.principal_plane_z > 0.0 {
-                return Err(inconsistent(
-                    "relay.position",
-                    last.lens.principal_plane_z,
-                    "relay optics must lie between the sensor and the DMU plane (z <= 0)".into(),
-                ));
-            }
+        if let Some(last) = relay.last()
+            && last.lens.principal_plane_z > 0.0
+        {
+            return Err(inconsistent(
+                "relay.position",
+                last.lens.principal_plane_z,
+                "relay optics must lie between the sensor and the DMU plane (z <= 0)".into(),
+            ));
         }
         let d = &self.dmu;
         let kind = d.kind;
@@ -755,14 +755,15 @@ impl DesignSpec {
             }
             _ => {}
         }
-        if let Some(p) = pupil {
-            if p.z == 0.0 && pairing == Pairing::MicroImageCentre {
-                return Err(inconsistent(
-                    "eca.pupil_position",
-                    0.0,
-                    "the pupil of the micro-image-centre rule must not lie on the DMU plane".into(),
-                ));
-            }
+        if let Some(p) = pupil
+            && p.z == 0.0
+            && pairing == Pairing::MicroImageCentre
+        {
+            return Err(inconsistent(
+                "eca.pupil_position",
+                0.0,
+                "the pupil of the micro-image-centre rule must not lie on the DMU plane".into(),
+            ));
         }
         for key in &self.assumed {
             if !is_design_key(key) && !is_descriptive_key(key) {

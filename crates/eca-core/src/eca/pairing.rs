@@ -1,4 +1,4 @@
-//! Straight-behind pairing of pixels with micro-lenses (DESIGN.md §3),
+//! Straight-behind pairing of pixels with micro-lenses (docs/model.md),
 //! decided exactly on the binary values of the inputs.
 //!
 //! Pixel `v` belongs to lens `t` when `x_t - d_p/2 ≤ x_v < x_t + d_p/2`. Both

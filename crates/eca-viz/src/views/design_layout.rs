@@ -107,10 +107,10 @@ pub fn fit(m: &DesignModel, rect: Rect, s: &mut LayoutSettings) {
         .into_iter()
         .flatten()
     {
-        if let Position::Finite { x, z } = c.centre {
-            if inside(z) {
-                xhalf = xhalf.max(x.abs().min(xcap));
-            }
+        if let Position::Finite { x, z } = c.centre
+            && inside(z)
+        {
+            xhalf = xhalf.max(x.abs().min(xcap));
         }
         if c.sensor.plane.finite().is_some_and(inside) {
             xhalf = xhalf
@@ -163,10 +163,10 @@ pub fn ui(
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     navigate(ui, &response, rect, s, |s| fit(m, rect, s));
     let t = Xform::new(rect, s);
-    if response.clicked() {
-        if let Some(p) = response.interact_pointer_pos() {
-            *selected = camera_at(m, &t, p, 12.0);
-        }
+    if response.clicked()
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        *selected = camera_at(m, &t, p, 12.0);
     }
     let painter = ui.painter_at(rect);
     draw(&painter, m, &t, s, *selected);
@@ -604,12 +604,12 @@ fn draw_camera(
             && c.sensor.max >= x0
             && c.sensor.min <= x1;
         if visible {
-            let col = if i % 2 == 0 {
+            let col = if i.is_multiple_of(2) {
                 QW_COLOR
             } else {
                 Color32::from_rgb(90, 140, 255)
             };
-            let off = if i % 2 == 0 { -1.5 } else { 1.5 };
+            let off = if i.is_multiple_of(2) { -1.5 } else { 1.5 };
             painter.line_segment(
                 [
                     t.pos(zs, c.sensor.min) + vec2(off, 0.0),
@@ -619,10 +619,13 @@ fn draw_camera(
             );
         }
     }
-    if let Position::Finite { x, z } = c.centre {
-        if z >= z0 && z <= z1 && x >= x0 && x <= x1 {
-            painter.circle_filled(t.pos(z, x), 3.0, PW_COLOR);
-        }
+    if let Position::Finite { x, z } = c.centre
+        && z >= z0
+        && z <= z1
+        && x >= x0
+        && x <= x1
+    {
+        painter.circle_filled(t.pos(z, x), 3.0, PW_COLOR);
     }
 }
 
@@ -633,7 +636,7 @@ mod tests {
     #[test]
     fn fit_shows_the_sensor_and_every_optic() {
         for name in ["camera-array", "kaleidocamera", "external-lens-array"] {
-            let (d, _) = eca_cli::config::load_preset_any(name).unwrap();
+            let (d, _) = eca_io::config::load_preset_any(name).unwrap();
             let m = DesignModel::build(&d.to_design(), false, 1).unwrap();
             let rect = Rect::from_min_size(pos2(0.0, 0.0), vec2(800.0, 500.0));
             let mut s = LayoutSettings::default();

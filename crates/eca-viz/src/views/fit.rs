@@ -1,15 +1,15 @@
 //! The fit view: measured against fitted properties per main-lens
 //! displacement (the paper's Figs. 15 and 16) for a rays CSV, fitted to the
 //! current design the way `eca fit` fits a preset — the same library
-//! functions (`eca_cli::validation`), run once when a file is loaded or the
+//! functions (`eca_fit`), run once when a file is loaded or the
 //! user presses "fit", and cached here.
 
 use std::path::{Path, PathBuf};
 
-use eca_cli::validation::fit::{FitReport, Property};
-use eca_cli::validation::plot::{Panel, plot_data};
-use eca_cli::validation::{extract, fit, rays};
 use eca_core::CameraSpec;
+use eca_fit::fit::{FitReport, Property};
+use eca_fit::plot::{Panel, plot_data};
+use eca_fit::{extract, fit, rays};
 use egui::Color32;
 use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoints, Points};
 
@@ -89,7 +89,7 @@ pub fn estimate_lines(report: &FitReport) -> Vec<String> {
             format!(
                 "{} = {} # ± {:.3e} mm (standard uncertainty)",
                 e.key,
-                eca_cli::config::show_f64(v),
+                eca_core::spec::Num(v),
                 e.uncertainty
             )
         })

@@ -415,10 +415,10 @@ pub fn ui(
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     navigate(ui, &response, rect, s, |s| fit(model, rect, s));
     let t = Xform::new(rect, s);
-    if response.clicked() {
-        if let Some(p) = response.interact_pointer_pos() {
-            *selected = camera_at(model, &t, p, 12.0);
-        }
+    if response.clicked()
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        *selected = camera_at(model, &t, p, 12.0);
     }
     let painter = ui.painter_at(rect);
     draw(&painter, model, &t, s, *selected);
@@ -626,10 +626,10 @@ pub fn draw(
     let pl = &model.planes;
     plane("P_W", pl.p_w.z, pl.p_w.nature, pl.p_w.front_focal, PW_COLOR);
     plane("Q_W", pl.q_w.z, pl.q_w.nature, pl.q_w.front_focal, QW_COLOR);
-    if let Some(zf) = pl.front_focal_plane {
-        if !(pl.q_w.front_focal || pl.p_w.front_focal) {
-            plane("F", PlaneZ::Finite(zf), Nature::Real, true, FOCAL_COLOR);
-        }
+    if let Some(zf) = pl.front_focal_plane
+        && !(pl.q_w.front_focal || pl.p_w.front_focal)
+    {
+        plane("F", PlaneZ::Finite(zf), Nature::Real, true, FOCAL_COLOR);
     }
 
     // Sensor and micro-lens array.
@@ -814,65 +814,66 @@ pub fn draw(
         );
     }
     // Selected camera's virtual pixels.
-    if let Some(c) = selected.and_then(|i| model.camera(i as usize)) {
-        if let PlaneZ::Finite(zs) = c.sensor.plane {
-            painter.line_segment(
-                [t.pos(zs, c.sensor.min), t.pos(zs, c.sensor.max)],
-                Stroke::new(4.0, MARKER_COLOR),
-            );
-            let p = (c.sensor.max - c.sensor.min) / c.sensor.pixels.max(1) as f64;
-            if p * t.scale.1 >= 4.0 {
-                let k0 = ((x0 - c.sensor.min) / p).floor().max(0.0) as u64;
-                let k1 =
-                    (((x1 - c.sensor.min) / p).ceil().max(0.0) as u64).min(c.sensor.pixels as u64);
-                for k in k0..=k1 {
-                    let q = t.pos(zs, c.sensor.min + k as f64 * p);
-                    painter.line_segment(
-                        [q - vec2(6.0, 0.0), q + vec2(6.0, 0.0)],
-                        Stroke::new(1.0, Color32::BLACK),
-                    );
-                }
+    if let Some(c) = selected.and_then(|i| model.camera(i as usize))
+        && let PlaneZ::Finite(zs) = c.sensor.plane
+    {
+        painter.line_segment(
+            [t.pos(zs, c.sensor.min), t.pos(zs, c.sensor.max)],
+            Stroke::new(4.0, MARKER_COLOR),
+        );
+        let p = (c.sensor.max - c.sensor.min) / c.sensor.pixels.max(1) as f64;
+        if p * t.scale.1 >= 4.0 {
+            let k0 = ((x0 - c.sensor.min) / p).floor().max(0.0) as u64;
+            let k1 = (((x1 - c.sensor.min) / p).ceil().max(0.0) as u64).min(c.sensor.pixels as u64);
+            for k in k0..=k1 {
+                let q = t.pos(zs, c.sensor.min + k as f64 * p);
+                painter.line_segment(
+                    [q - vec2(6.0, 0.0), q + vec2(6.0, 0.0)],
+                    Stroke::new(1.0, Color32::BLACK),
+                );
             }
         }
     }
     if dense {
-        if let (Some(a), Some(bc)) = (model.camera(0), model.camera(n - 1)) {
-            if let (Position::Finite { x: xa, z: za }, Position::Finite { x: xb, z: zb }) =
+        if let (Some(a), Some(bc)) = (model.camera(0), model.camera(n - 1))
+            && let (Position::Finite { x: xa, z: za }, Position::Finite { x: xb, z: zb }) =
                 (a.centre, bc.centre)
-            {
-                painter.line_segment([t.pos(za, xa), t.pos(zb, xb)], Stroke::new(4.0, PW_COLOR));
-            }
+        {
+            painter.line_segment([t.pos(za, xa), t.pos(zb, xb)], Stroke::new(4.0, PW_COLOR));
         }
     } else {
         for &i in &all {
             let Some(c) = model.camera(i) else { continue };
-            if let Position::Finite { x, z } = c.centre {
-                if z >= z0 && z <= z1 && x >= x0 && x <= x1 {
-                    painter.circle_filled(t.pos(z, x), 2.5, PW_COLOR);
-                }
+            if let Position::Finite { x, z } = c.centre
+                && z >= z0
+                && z <= z1
+                && x >= x0
+                && x <= x1
+            {
+                painter.circle_filled(t.pos(z, x), 2.5, PW_COLOR);
             }
         }
     }
-    if let Some(c) = selected.and_then(|i| model.camera(i as usize)) {
-        if let Position::Finite { x, z } = c.centre {
-            painter.circle(
-                t.pos(z, x),
-                5.0,
-                MARKER_COLOR,
-                Stroke::new(1.5, Color32::BLACK),
-            );
-        }
+    if let Some(c) = selected.and_then(|i| model.camera(i as usize))
+        && let Position::Finite { x, z } = c.centre
+    {
+        painter.circle(
+            t.pos(z, x),
+            5.0,
+            MARKER_COLOR,
+            Stroke::new(1.5, Color32::BLACK),
+        );
     }
-    if let Some(c) = model.camera(0) {
-        if matches!(c.centre, Position::AtInfinity { .. }) {
-            painter.text(
-                r.center_bottom() - vec2(0.0, 40.0),
-                Align2::CENTER_BOTTOM,
-                "camera centres at infinity: orthographic cameras (parallel fields of view)",
-                font.clone(),
-                PW_COLOR,
-            );
-        }
+    if let Some(c) = model.camera(0)
+        && matches!(c.centre, Position::AtInfinity { .. })
+    {
+        painter.text(
+            r.center_bottom() - vec2(0.0, 40.0),
+            Align2::CENTER_BOTTOM,
+            "camera centres at infinity: orthographic cameras (parallel fields of view)",
+            font.clone(),
+            PW_COLOR,
+        );
     }
 }
 

@@ -88,10 +88,10 @@ pub fn instances(
             base
         };
         col = Color32::from_rgb(col.r(), col.g(), col.b());
-        if let Some(sel) = selected {
-            if sel != c.camera {
-                col = col.gamma_multiply(0.25);
-            }
+        if let Some(sel) = selected
+            && sel != c.camera
+        {
+            col = col.gamma_multiply(0.25);
         }
         let [r, g, b, a] = col.to_normalized_gamma_f32();
         out.push(CellInstance {

@@ -1,5 +1,8 @@
-//! The validation pipeline of the paper (Sec. VI): from the world rays of a
-//! light-field camera's pixels to its main lens.
+//! # eca-fit: the validation pipeline of the paper (Sec. VI)
+//!
+//! From the world rays of a light-field camera's pixels to its main lens.
+//! Used by the `eca simulate-rays` and `eca fit` commands and by the
+//! explorer's fit panel.
 //!
 //! 1. [`rays`]: ray data, measured (read from CSV) or simulated from the
 //!    first-order model ([`rays::simulate`], with optional noise and tilt).
@@ -12,8 +15,8 @@
 //!    paper's Figs. 15 and 16), as data ([`plot::plot_data`]) and as a PNG.
 //!
 //! ```
-//! use eca_cli::validation::{extract, fit, rays};
-//! let truth = eca_cli::config::load(Some("lytro-f01"), None, &[])?.spec;
+//! use eca_fit::{extract, fit, rays};
+//! let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec;
 //! let opts = rays::SimulateOptions { displacements: rays::linspace(0.0, 4.0, 3), ..Default::default() };
 //! let rays = rays::simulate(&truth.validate().unwrap(), &opts)?;
 //! let props = extract::extract(&rays, extract::ExtractOptions { exclude: 1, axis: None })?;
@@ -22,12 +25,19 @@
 //! let report = fit::fit(&start, &props)?;
 //! let h = report.get("main_lens.position").unwrap();
 //! assert!((h.value - 26.4).abs() < 1e-6 * 26.4);
-//! let panels = eca_cli::validation::plot::plot_data(&report, 50);
+//! let panels = eca_fit::plot::plot_data(&report, 50);
 //! assert_eq!(panels.len(), 4);
-//! # Ok::<(), eca_cli::error::CliError>(())
+//! # Ok::<(), eca_fit::Error>(())
 //! ```
+
+#![warn(missing_docs)]
 
 pub mod extract;
 pub mod fit;
 pub mod plot;
 pub mod rays;
+
+/// The error type of the pipeline: the I/O libraries' error (bad data is
+/// [`ErrorKind::Input`], a solver that does not converge
+/// [`ErrorKind::Failure`]).
+pub use eca_io::error::{Error, ErrorKind, Result};

@@ -1,4 +1,4 @@
-//! Camera configurations: embedded presets, TOML/JSON files (DESIGN.md §5)
+//! Camera configurations: embedded presets, TOML/JSON files (docs/config.md)
 //! and `--set section.key=value` overrides.
 //!
 //! A file is first read into a generic tree and checked against the
@@ -13,7 +13,7 @@ use eca_core::design::{DESIGN_KEYS, DesignSpec};
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
 
-use crate::error::{CliError, Result};
+use crate::error::{Error, Result};
 
 /// A preset embedded in the binary.
 #[derive(Clone, Copy, Debug)]
@@ -92,7 +92,7 @@ pub fn find_preset(name: &str) -> Result<&'static Preset> {
         let hint = closest_key(name, &names)
             .map(|s| format!(" (did you mean `{s}`?)"))
             .unwrap_or_default();
-        CliError::input(format!(
+        Error::input(format!(
             "--preset {name}: unknown preset{hint}; available: {}",
             names.join(", ")
         ))
@@ -134,14 +134,14 @@ fn read_config(path: &Path) -> Result<(String, Format, Origin)> {
         Some("toml") => Format::Toml,
         Some("json") => Format::Json,
         _ => {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "--config {}: unknown config format; allowed: a file ending in .toml or .json",
                 path.display()
             )));
         }
     };
     let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::input(format!(
+        Error::input(format!(
             "--config {}: cannot read the file ({e}); allowed: a readable TOML or JSON file",
             path.display()
         ))
@@ -156,12 +156,12 @@ pub fn load(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Res
         (Some(name), None) => load_preset(name)?,
         (None, Some(path)) => load_file(path)?,
         (Some(_), Some(_)) => {
-            return Err(CliError::input(
+            return Err(Error::input(
                 "--preset and --config given together; allowed: one of them",
             ));
         }
         (None, None) => {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "no camera given; allowed: --preset NAME (one of {}) or --config FILE \
                  (.toml or .json)",
                 preset_names().join(", ")
@@ -192,7 +192,7 @@ pub fn set_keys() -> Vec<&'static str> {
 /// value text.
 pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--set {arg}: expected section.key=value (e.g. main_lens.position=120)"
         )));
     };
@@ -202,7 +202,7 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
             "qw" => eca_core::spec::AfocalCentre::Qw,
             "pw" => eca_core::spec::AfocalCentre::Pw,
             _ => {
-                return Err(CliError::input(format!(
+                return Err(Error::input(format!(
                     "--set {arg}: eca.afocal_centre = `{value}` is not allowed; allowed: qw, pw"
                 )));
             }
@@ -223,54 +223,19 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
             Some(s) => format!(" (did you mean `{s}`?)"),
             None => format!("; allowed keys: {}", keys.join(", ")),
         };
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--set {arg}: unknown parameter `{key}`{hint}"
         )));
     }
     let v: f64 = value.parse().map_err(|_| {
-        CliError::input(format!(
+        Error::input(format!(
             "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
             kind_of(key).describe()
         ))
     })?;
     spec.set(key, v)
-        .map_err(|e| CliError::input(format!("--set {arg}: {}", spec_error_message(&e))))?;
+        .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
     Ok((key.to_owned(), value.to_owned()))
-}
-
-/// A number in an error message: integers plainly (`100`), others in
-/// Rust's shortest round-trip form with an exponent when long (`1e300`,
-/// `0.135`).
-pub fn show_f64(v: f64) -> String {
-    if v.is_finite() && v == v.trunc() && v.abs() < 1e15 {
-        format!("{v}")
-    } else {
-        format!("{v:?}")
-    }
-}
-
-/// The message of a core validation error, with numbers written by
-/// [`show_f64`] (the core's `Display` writes every digit of `1e300`).
-pub fn spec_error_message(e: &SpecError) -> String {
-    match e {
-        SpecError::OutOfRange {
-            parameter,
-            value,
-            allowed,
-        } => format!(
-            "{parameter} = {} is out of range: allowed {allowed}",
-            show_f64(*value)
-        ),
-        SpecError::Inconsistent {
-            parameter,
-            value,
-            reason,
-        } => format!(
-            "{parameter} = {} is inconsistent: {reason}",
-            show_f64(*value)
-        ),
-        other => other.to_string(),
-    }
 }
 
 /// Validates a loaded description, naming its origin (or the `--set` that
@@ -278,10 +243,10 @@ pub fn spec_error_message(e: &SpecError) -> String {
 pub fn validate(loaded: &Loaded) -> Result<eca_core::Camera> {
     loaded.spec.validate().map_err(|e| {
         let param = e.parameter().to_owned();
-        let msg = spec_error_message(&e);
+        let msg = e.to_string();
         match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
-            Some((k, v)) => CliError::input(format!("--set {k}={v}: {msg}")),
-            None => CliError::input(format!("{}: {msg}", loaded.origin)),
+            Some((k, v)) => Error::input(format!("--set {k}={v}: {msg}")),
+            None => Error::input(format!("{}: {msg}", loaded.origin)),
         }
     })
 }
@@ -344,7 +309,7 @@ const fn field(path: &'static str, kind: Kind, required: bool) -> Field {
     }
 }
 
-/// The config format (DESIGN.md §5): every key, its type, and whether it is
+/// The config format (docs/config.md): every key, its type, and whether it is
 /// required. `main_lens` and `eca` are optional sections.
 pub const SCHEMA: &[Field] = &[
     field("name", Kind::Text, false),
@@ -521,8 +486,8 @@ pub fn check(root: &Node) -> Result<()> {
 /// Checks a config tree against `schema` ([`SCHEMA`] or [`DESIGN_SCHEMA`]).
 pub fn check_with(root: &Node, schema: &'static [Field]) -> Result<()> {
     let Node::Table(top) = root else {
-        return Err(CliError::input(format!(
-            "the config is {}; allowed: a table of keys (DESIGN.md §5)",
+        return Err(Error::input(format!(
+            "the config is {}; allowed: a table of keys (docs/config.md)",
             root.show()
         )));
     };
@@ -553,7 +518,7 @@ fn check_table(entries: &[(String, Node)], prefix: &str, schema: &'static [Field
                 Kind::Section => format!("section [{}]", f.path),
                 _ => format!("parameter `{}`", f.path),
             };
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "missing {what}; required: {}",
                 f.kind.describe()
             )));
@@ -565,7 +530,7 @@ fn check_table(entries: &[(String, Node)], prefix: &str, schema: &'static [Field
 /// The error for an unknown key `leaf` in section `prefix`: suggests the
 /// closest key of the same section, else the same key in another section,
 /// else lists the keys allowed there.
-fn unknown_key(path: &str, leaf: &str, prefix: &str, schema: &'static [Field]) -> CliError {
+fn unknown_key(path: &str, leaf: &str, prefix: &str, schema: &'static [Field]) -> Error {
     let siblings: Vec<&'static str> = schema
         .iter()
         .filter(|f| parent(f.path) == prefix)
@@ -584,7 +549,7 @@ fn unknown_key(path: &str, leaf: &str, prefix: &str, schema: &'static [Field]) -
     } else {
         format!("; allowed here: {}", siblings.join(", "))
     };
-    CliError::input(format!("unknown parameter `{path}`{hint}"))
+    Error::input(format!("unknown parameter `{path}`{hint}"))
 }
 
 fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> {
@@ -597,7 +562,7 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
                 match item {
                     Node::Table(t) => check_table(t, f.path, schema)?,
                     other => {
-                        return Err(CliError::input(format!(
+                        return Err(Error::input(format!(
                             "{} entry {} is not allowed; allowed: a table of keys",
                             f.path,
                             other.show()
@@ -618,7 +583,7 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
         (Kind::KeyList, Node::Array(items)) => {
             for item in items {
                 let Node::Str(k) = item else {
-                    return Err(CliError::input(format!(
+                    return Err(Error::input(format!(
                         "assumed: entry {} is not allowed; allowed: {}",
                         item.show(),
                         f.kind.describe()
@@ -641,7 +606,7 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
                         Some(s) => format!(" (did you mean `{s}`?)"),
                         None => format!("; allowed: {}", keys.join(", ")),
                     };
-                    return Err(CliError::input(format!(
+                    return Err(Error::input(format!(
                         "assumed: unknown parameter `{k}`{hint}"
                     )));
                 }
@@ -653,7 +618,7 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
     if ok {
         Ok(())
     } else {
-        Err(CliError::input(format!(
+        Err(Error::input(format!(
             "{} = {} is not allowed; allowed: {}",
             f.path,
             value.show(),
@@ -693,7 +658,7 @@ fn toml_table(text: &str) -> Result<toml::Table> {
                 format!(" at line {l}, column {c}")
             })
             .unwrap_or_default();
-        CliError::input(format!("invalid TOML{at}: {}", e.message()))
+        Error::input(format!("invalid TOML{at}: {}", e.message()))
     })
 }
 
@@ -710,7 +675,7 @@ fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
     check(&Node::from_toml(&value))?;
     value
         .try_into::<CameraSpec>()
-        .map_err(|e| CliError::input(format!("invalid config: {}", e.message())))
+        .map_err(|e| Error::input(format!("invalid config: {}", e.message())))
 }
 
 /// Parses and checks a JSON config.
@@ -719,7 +684,7 @@ pub fn parse_json(text: &str) -> Result<CameraSpec> {
 }
 
 fn json_value(text: &str) -> Result<serde_json::Value> {
-    serde_json::from_str(text).map_err(|e| CliError::input(format!("invalid JSON: {e}")))
+    serde_json::from_str(text).map_err(|e| Error::input(format!("invalid JSON: {e}")))
 }
 
 fn micro_lens_json(value: serde_json::Value) -> Result<CameraSpec> {
@@ -728,63 +693,18 @@ fn micro_lens_json(value: serde_json::Value) -> Result<CameraSpec> {
     }
     check(&Node::from_json(&value))?;
     serde_json::from_value::<CameraSpec>(value)
-        .map_err(|e| CliError::input(format!("invalid config: {e}")))
+        .map_err(|e| Error::input(format!("invalid config: {e}")))
 }
 
-fn not_micro_lens() -> CliError {
-    CliError::input(format!(
+fn not_micro_lens() -> Error {
+    Error::input(format!(
         "this is a general design (a [dmu] section), and this command supports micro-lens \
          cameras ([mla]) only; commands for general designs: {DESIGN_COMMANDS}"
     ))
 }
 
-/// A camera description of either format.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Description {
-    /// A micro-lens camera (DESIGN.md §5, `[mla]`).
-    MicroLens(CameraSpec),
-    /// A general design (`[dmu]`, [`DESIGN_SCHEMA`]).
-    Design(DesignSpec),
-}
-
-impl Description {
-    /// The `name` field.
-    pub fn name(&self) -> &str {
-        match self {
-            Description::MicroLens(s) => &s.name,
-            Description::Design(d) => &d.name,
-        }
-    }
-    /// The `description` field.
-    pub fn description(&self) -> &str {
-        match self {
-            Description::MicroLens(s) => &s.description,
-            Description::Design(d) => &d.description,
-        }
-    }
-    /// The `source` field.
-    pub fn source(&self) -> &str {
-        match self {
-            Description::MicroLens(s) => &s.source,
-            Description::Design(d) => &d.source,
-        }
-    }
-    /// The `assumed` keys.
-    pub fn assumed(&self) -> &[String] {
-        match self {
-            Description::MicroLens(s) => &s.assumed,
-            Description::Design(d) => &d.assumed,
-        }
-    }
-    /// The general form: a micro-lens camera through
-    /// [`DesignSpec::from_camera`].
-    pub fn to_design(&self) -> DesignSpec {
-        match self {
-            Description::MicroLens(s) => DesignSpec::from_camera(s),
-            Description::Design(d) => d.clone(),
-        }
-    }
-}
+/// A camera description of either format (the core's front type).
+pub use eca_core::model::{Description, Validated};
 
 /// Parses a TOML config of either format.
 pub fn parse_toml_any(text: &str) -> Result<Description> {
@@ -797,7 +717,7 @@ pub fn parse_toml_any(text: &str) -> Result<Description> {
     value
         .try_into::<DesignSpec>()
         .map(Description::Design)
-        .map_err(|e| CliError::input(format!("invalid config: {}", e.message())))
+        .map_err(|e| Error::input(format!("invalid config: {}", e.message())))
 }
 
 /// Parses a JSON config of either format.
@@ -809,7 +729,7 @@ pub fn parse_json_any(text: &str) -> Result<Description> {
     check_with(&Node::from_json(&value), DESIGN_SCHEMA)?;
     serde_json::from_value::<DesignSpec>(value)
         .map(Description::Design)
-        .map_err(|e| CliError::input(format!("invalid config: {e}")))
+        .map_err(|e| Error::input(format!("invalid config: {e}")))
 }
 
 /// Parses an embedded preset of either format.
@@ -888,14 +808,14 @@ fn parse_bool(arg: &str, key: &str, value: &str) -> Result<bool> {
     match value {
         "true" => Ok(true),
         "false" => Ok(false),
-        _ => Err(CliError::input(format!(
+        _ => Err(Error::input(format!(
             "--set {arg}: {key} = `{value}` is not allowed; allowed: true, false"
         ))),
     }
 }
 
-fn bad_pairing(arg: &str, value: &str) -> CliError {
-    CliError::input(format!(
+fn bad_pairing(arg: &str, value: &str) -> Error {
+    Error::input(format!(
         "--set {arg}: eca.pairing = `{value}` is not allowed; allowed: {}",
         PAIRINGS.join(", ")
     ))
@@ -906,7 +826,7 @@ fn bad_pairing(arg: &str, value: &str) -> CliError {
 /// `eca.vignetting`).
 pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--set {arg}: expected section.key=value (e.g. main.0.position=120)"
         )));
     };
@@ -918,48 +838,26 @@ pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String
         "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
         _ => {
             let v: f64 = value.parse().map_err(|_| {
-                CliError::input(format!("--set {arg}: {key} = `{value}` is not a number"))
+                Error::input(format!("--set {arg}: {key} = `{value}` is not a number"))
             })?;
             d.set(key, v)
-                .map_err(|e| CliError::input(format!("--set {arg}: {}", spec_error_message(&e))))?;
+                .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
         }
     }
     Ok((key.to_owned(), value.to_owned()))
-}
-
-/// A validated description of either format.
-#[derive(Clone, Debug)]
-pub enum Validated {
-    /// A micro-lens camera that the paper's model covers.
-    MicroLens(eca_core::Camera),
-    /// A general design (or a micro-lens camera with another pairing rule or
-    /// vignetting, in its general form).
-    Design(eca_core::design::Design),
 }
 
 /// Validates a loaded description, naming its origin (or the `--set`).
 pub fn validate_any(loaded: &LoadedAny) -> Result<Validated> {
     let wrap = |e: SpecError| {
         let param = e.parameter().to_owned();
-        let msg = spec_error_message(&e);
+        let msg = e.to_string();
         match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
-            Some((k, v)) => CliError::input(format!("--set {k}={v}: {msg}")),
-            None => CliError::input(format!("{}: {msg}", loaded.origin)),
+            Some((k, v)) => Error::input(format!("--set {k}={v}: {msg}")),
+            None => Error::input(format!("{}: {msg}", loaded.origin)),
         }
     };
-    match &loaded.desc {
-        Description::MicroLens(spec) => {
-            let camera = spec.validate().map_err(wrap)?;
-            if camera.needs_general_path() {
-                Ok(Validated::Design(
-                    DesignSpec::from_camera(spec).validate().map_err(wrap)?,
-                ))
-            } else {
-                Ok(Validated::MicroLens(camera))
-            }
-        }
-        Description::Design(d) => Ok(Validated::Design(d.validate().map_err(wrap)?)),
-    }
+    loaded.desc.validate().map_err(wrap)
 }
 
 #[cfg(test)]
@@ -1057,7 +955,7 @@ mod tests {
             e.message(),
             "unknown parameter `mla.pich` (did you mean `mla.pitch`?)"
         );
-        assert_eq!(e.exit_code(), 2);
+        assert_eq!(e.kind(), crate::error::ErrorKind::Input);
     }
 
     #[test]

@@ -52,7 +52,7 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationRe
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
 use super::extract::Extracted;
-use crate::error::{CliError, Result};
+use crate::{Error, Result};
 
 /// The fitted parameters, as config keys.
 pub const PARAMETERS: [&str; 4] = [
@@ -420,8 +420,8 @@ fn rms(v: impl Iterator<Item = f64>) -> (f64, usize) {
 /// converge (exit code 1).
 ///
 /// ```
-/// use eca_cli::validation::{extract::{extract, ExtractOptions}, fit::fit, rays::{simulate, SimulateOptions}};
-/// let truth = eca_cli::config::load(Some("lytro-f01"), None, &[])?.spec;
+/// use eca_fit::{extract::{extract, ExtractOptions}, fit::fit, rays::{simulate, SimulateOptions}};
+/// let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec;
 /// let opts = SimulateOptions { displacements: vec![0.0, 2.0, 4.0], ..Default::default() };
 /// let rays = simulate(&truth.validate().unwrap(), &opts)?;
 /// let props = extract(&rays, ExtractOptions::default())?;
@@ -430,23 +430,20 @@ fn rms(v: impl Iterator<Item = f64>) -> (f64, usize) {
 /// let report = fit(&start, &props)?;
 /// let f = report.get("main_lens.focal_length").unwrap();
 /// assert!((f.value - 25.21).abs() < 1e-6 * 25.21);
-/// # Ok::<(), eca_cli::error::CliError>(())
+/// # Ok::<(), eca_fit::Error>(())
 /// ```
 pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
-    let camera = start.validate().map_err(|e| {
-        CliError::input(format!(
-            "fit: start camera: {}",
-            crate::config::spec_error_message(&e)
-        ))
-    })?;
+    let camera = start
+        .validate()
+        .map_err(|e| Error::input(format!("fit: start camera: {}", e)))?;
     let main = camera.main_lens().ok_or_else(|| {
-        CliError::input(
+        Error::input(
             "fit: the camera has no [main_lens] section; allowed: a camera with a main lens",
         )
     })?;
     let eca = Eca::new(&camera);
     if eca.kind() != EcaKind::AfocalQw {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "fit: the camera is {} (ECA {}); allowed: an afocal camera with a Q_W-centred ECA (mla.sensor_distance = mla.focal_length), like the paper's Lytro",
             camera.configuration().as_str(),
             eca.kind().as_str()
@@ -462,7 +459,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
                           sensor: [Option<u32>; 2]|
      -> Result<usize> {
         if subview as usize >= n_sub {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "--rays: sub-view {subview} is not a camera of this ECA; allowed: sub-views 0 to {} (`eca cameras`)",
                 n_sub.saturating_sub(1)
             )));
@@ -478,7 +475,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
                 return Ok((t, v));
             }
             eca.camera_elements(subview as usize).find(|e| e.0 == t).ok_or_else(|| {
-                CliError::input(format!(
+                Error::input(format!(
                     "--rays: sub-view {subview}, pixel {t}: not a pixel of this sub-view (afocal: a micro-lens index behind which the sub-view has a pixel); allowed: the lenses of `eca cameras` camera {subview}"
                 ))
             })
@@ -519,7 +516,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
     }
     let m = slots.len();
     if m <= NP {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--rays: {m} extracted properties are too few to fit {NP} parameters (the main lens, the MLA shift and the axis); allowed: more sub-views or displacements"
         )));
     }
@@ -547,7 +544,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         1e-7,
     ];
     if model.eval(&p0).is_none() {
-        return Err(CliError::input(
+        return Err(Error::input(
             "fit: the start camera gives no finite centres or best-focus plane at these displacements; allowed: start values of a camera whose ECA centres are finite",
         ));
     }
@@ -573,7 +570,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
     for (d, (_, range, _, _)) in data.displacements.iter().zip(&model.blocks) {
         let k = range.len();
         if d.covariance.len() != k * k {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "fit: the properties at ΔZ = {} have a covariance of {} entries; allowed: {} ({k} × {k})",
                 d.dz,
                 d.covariance.len(),
@@ -598,10 +595,10 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
     // forms of the afocal ECA); the solution with the smaller cost wins, so
     // that a poor guess in the config does not end in a local minimum.
     let mut starts = vec![p0];
-    if let Some(q) = data_start(&camera, data, &model, &values) {
-        if model.eval(&q).is_some() {
-            starts.push(q);
-        }
+    if let Some(q) = data_start(&camera, data, &model, &values)
+        && model.eval(&q).is_some()
+    {
+        starts.push(q);
     }
     let mut best: Option<(DVector<f64>, f64, usize)> = None;
     let mut failure = None;
@@ -634,7 +631,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         }
     }
     let Some((p, _, evaluations)) = best else {
-        return Err(CliError::failure(format!(
+        return Err(Error::failure(format!(
             "fit: the solver did not converge ({}); allowed: start values nearer the camera (--set main_lens.focal_length=…) or data that fit the model",
             failure.unwrap_or_default()
         )));
@@ -714,7 +711,7 @@ pub fn fit(start: &CameraSpec, data: &Extracted) -> Result<FitReport> {
         .collect();
     let camera = model
         .spec(&p.as_slice()[..4])
-        .ok_or_else(|| CliError::failure("fit: the solution is not a valid camera"))?;
+        .ok_or_else(|| Error::failure("fit: the solution is not a valid camera"))?;
     Ok(FitReport {
         estimates,
         axis,
@@ -799,12 +796,12 @@ fn analyse(
         n
     };
     let fitted = model.eval(p).ok_or_else(|| {
-        CliError::failure(
+        Error::failure(
             "fit: the solution is not a valid camera; allowed: start values nearer the camera",
         )
     })?;
     let j = jacobian(model, p, steps)
-        .ok_or_else(|| CliError::failure("fit: no Jacobian at the solution"))?;
+        .ok_or_else(|| Error::failure("fit: no Jacobian at the solution"))?;
     let mut jw = j.clone();
     for (mut row, w) in jw.row_iter_mut().zip(w) {
         row *= w.sqrt();
@@ -813,7 +810,7 @@ fn analyse(
     let scale: Vec<f64> = (0..NP).map(|k| normal[(k, k)].sqrt()).collect();
     for (k, s) in scale.iter().enumerate() {
         if !s.is_finite() || *s <= 0.0 {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "--rays: degenerate data: {} does not change the model at these data; allowed: data that determine all of {}",
                 names()[k],
                 names().join(", ")
@@ -836,7 +833,7 @@ fn analyse(
         let worst = (0..NP)
             .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
             .unwrap_or(0);
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--rays: degenerate data: {} cannot be told apart from the other parameters (smallest normalised eigenvalue {lmin:.1e}); allowed: data that determine all of {} (several displacements and sub-views)",
             names()[worst],
             names().join(", ")
@@ -844,7 +841,7 @@ fn analyse(
     }
     let cov_corr = corr
         .try_inverse()
-        .ok_or_else(|| CliError::input("--rays: degenerate data: the normal matrix is singular"))?;
+        .ok_or_else(|| Error::input("--rays: degenerate data: the normal matrix is singular"))?;
     let binv = DMatrix::from_fn(NP, NP, |a, b| cov_corr[(a, b)] / (scale[a] * scale[b]));
     let ssr = fitted
         .iter()

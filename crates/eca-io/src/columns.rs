@@ -5,7 +5,7 @@
 
 use eca_core::spec::closest_key;
 
-use crate::error::{CliError, Result};
+use crate::error::{Error, Result};
 
 /// A column of a table.
 pub trait Column: Copy + PartialEq + 'static {
@@ -33,13 +33,13 @@ pub fn select<C: Column>(
     let mut seen: Vec<&str> = Vec::new();
     for name in spec.split(',').map(str::trim) {
         if name.is_empty() {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "--columns {spec}: empty column name; allowed: {}",
                 valid(C::ALL, extra).join(", ")
             )));
         }
         if seen.contains(&name) {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "--columns {spec}: column `{name}` is given twice; allowed: each column once"
             )));
         }
@@ -54,7 +54,7 @@ pub fn select<C: Column>(
                 let hint = closest_key(name, &names)
                     .map(|s| format!(" (did you mean `{s}`?)"))
                     .unwrap_or_default();
-                return Err(CliError::input(format!(
+                return Err(Error::input(format!(
                     "--columns: unknown column `{name}` for `eca {command}`{hint}; valid columns: {}",
                     names.join(", ")
                 )));

@@ -14,7 +14,7 @@ use image::ImageEncoder;
 use image::codecs::png::PngEncoder;
 
 use super::fit::{FitReport, Property};
-use crate::error::{CliError, Result};
+use crate::{Error, Result};
 
 /// One sub-view's (or the best-focus plane's) points of a panel, in output
 /// units (mm, degrees) against ΔZ (mm).
@@ -361,7 +361,7 @@ pub fn render_png(out: &mut dyn Write, panels: &[Panel]) -> Result<()> {
     let (w, h, px) = render(panels);
     PngEncoder::new(out)
         .write_image(&px, w, h, image::ExtendedColorType::Rgb8)
-        .map_err(|e| CliError::failure(format!("writing the PNG plot: {e}")))
+        .map_err(|e| Error::failure(format!("writing the PNG plot: {e}")))
 }
 
 #[cfg(test)]

@@ -25,8 +25,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use crate::csvout::CsvOut;
-use crate::error::{CliError, Result};
+use crate::{Error, Result};
+use eca_io::csv::CsvOut;
 
 /// One world ray of one pixel at one main-lens displacement.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,20 +141,20 @@ fn trace(
 /// generator in that order, so a seed reproduces the file exactly.
 ///
 /// ```
-/// use eca_cli::validation::rays::{simulate, SimulateOptions};
-/// let camera = eca_cli::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
+/// use eca_fit::rays::{simulate, SimulateOptions};
+/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
 /// let opts = SimulateOptions { displacements: vec![0.0, 1.0], ..Default::default() };
 /// let rays = simulate(&camera, &opts)?;
 /// assert_eq!(rays.len(), 2 * 3280);
-/// # Ok::<(), eca_cli::error::CliError>(())
+/// # Ok::<(), eca_fit::Error>(())
 /// ```
 pub fn simulate(camera: &Camera, opts: &SimulateOptions) -> Result<Vec<Ray>> {
     let main = camera.main_lens().ok_or_else(|| {
-        CliError::input("simulate-rays: the camera has no [main_lens] section; allowed: a camera with a main lens")
+        Error::input("simulate-rays: the camera has no [main_lens] section; allowed: a camera with a main lens")
     })?;
     let noise = |sigma: f64, what: &str| {
         Normal::new(0.0, sigma).map_err(|_| {
-            CliError::input(format!(
+            Error::input(format!(
                 "{what} = {sigma} is out of range: allowed a finite value >= 0"
             ))
         })
@@ -168,9 +168,9 @@ pub fn simulate(camera: &Camera, opts: &SimulateOptions) -> Result<Vec<Ray>> {
     for &dz in &opts.displacements {
         let hz = main.position + dz;
         let moved = camera.with_main_lens_position(hz).map_err(|e| {
-            CliError::input(format!(
+            Error::input(format!(
                 "--displacements: ΔZ = {dz} puts the main lens at {hz}: {}",
-                crate::config::spec_error_message(&e)
+                e
             ))
         })?;
         let eca = Eca::new(&moved);
@@ -191,7 +191,7 @@ pub fn simulate(camera: &Camera, opts: &SimulateOptions) -> Result<Vec<Ray>> {
                     opts.tilt,
                 )
                 .ok_or_else(|| {
-                    CliError::input(format!(
+                    Error::input(format!(
                         "--tilt: pixel {v} at ΔZ = {dz}: its ray misses the tilted main lens; allowed: a smaller tilt"
                     ))
                 })?;
@@ -249,7 +249,7 @@ pub fn write_csv(out: &mut CsvOut<'_>, rays: &[Ray]) -> Result<()> {
 /// data row), the column, the bad value and what is allowed.
 pub fn read_file(path: &Path) -> Result<Vec<Ray>> {
     let file = std::fs::File::open(path)
-        .map_err(|e| CliError::input(format!("--rays {}: cannot open: {e}", path.display())))?;
+        .map_err(|e| Error::input(format!("--rays {}: cannot open: {e}", path.display())))?;
     read_csv(file, &format!("--rays {}", path.display()))
 }
 
@@ -257,12 +257,12 @@ pub fn read_file(path: &Path) -> Result<Vec<Ray>> {
 ///
 /// ```
 /// let text = "dz_mm,subview,pixel,x_mm,z_mm,dir_x,dir_z\n0,1,2,0.5,-3,0,1\n";
-/// let rays = eca_cli::validation::rays::read_csv(text.as_bytes(), "example")?;
+/// let rays = eca_fit::rays::read_csv(text.as_bytes(), "example")?;
 /// assert_eq!(rays[0].subview, 1);
 /// let bad = "dz_mm,subview,pixel,x_mm,z_mm,dir_x,dir_z\n0,1,2,NaN,-3,0,1\n";
-/// let e = eca_cli::validation::rays::read_csv(bad.as_bytes(), "example").unwrap_err();
+/// let e = eca_fit::rays::read_csv(bad.as_bytes(), "example").unwrap_err();
 /// assert!(e.message().contains("row 1, column x_mm"));
-/// # Ok::<(), eca_cli::error::CliError>(())
+/// # Ok::<(), eca_fit::Error>(())
 /// ```
 pub fn read_csv<R: Read>(input: R, what: &str) -> Result<Vec<Ray>> {
     let mut rdr = csv::ReaderBuilder::new()
@@ -272,13 +272,13 @@ pub fn read_csv<R: Read>(input: R, what: &str) -> Result<Vec<Ray>> {
         .from_reader(input);
     let headers = rdr
         .headers()
-        .map_err(|e| CliError::input(format!("{what}: cannot read the header: {e}")))?
+        .map_err(|e| Error::input(format!("{what}: cannot read the header: {e}")))?
         .clone();
     let find = |name: &str| headers.iter().position(|h| h == name);
     let mut idx = [0usize; 7];
     for (i, name) in REQUIRED_COLUMNS.iter().enumerate() {
         idx[i] = find(name).ok_or_else(|| {
-            CliError::input(format!(
+            Error::input(format!(
                 "{what}: missing column `{name}`; required columns: {}",
                 REQUIRED_COLUMNS.join(", ")
             ))
@@ -288,27 +288,27 @@ pub fn read_csv<R: Read>(input: R, what: &str) -> Result<Vec<Ray>> {
     let mut rays = Vec::new();
     for (row, rec) in rdr.records().enumerate() {
         let row = row + 1;
-        let rec = rec.map_err(|e| CliError::input(format!("{what}: row {row}: {e}")))?;
+        let rec = rec.map_err(|e| Error::input(format!("{what}: row {row}: {e}")))?;
         let cell = |i: usize| rec.get(i).unwrap_or("");
         let num = |c: usize| -> Result<f64> {
             let s = cell(idx[c]);
             let name = REQUIRED_COLUMNS[c];
             let v: f64 = s.parse().map_err(|_| {
-                CliError::input(format!(
+                Error::input(format!(
                     "{what}: row {row}, column {name}: `{s}` is not a number; allowed: a finite number"
                 ))
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(CliError::input(format!(
+                Err(Error::input(format!(
                     "{what}: row {row}, column {name}: `{s}` is not finite; allowed: a finite number"
                 )))
             }
         };
         let int = |name: &str, s: &str| -> Result<u32> {
             s.parse().map_err(|_| {
-                CliError::input(format!(
+                Error::input(format!(
                     "{what}: row {row}, column {name}: `{s}` is not an index; allowed: an integer from 0 to {}",
                     u32::MAX
                 ))
@@ -316,7 +316,7 @@ pub fn read_csv<R: Read>(input: R, what: &str) -> Result<Vec<Ray>> {
         };
         let dir = [num(5)?, num(6)?];
         if dir[0] == 0.0 && dir[1] == 0.0 {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "{what}: row {row}, columns dir_x, dir_z: (0, 0) has no direction; allowed: a non-zero vector"
             )));
         }
@@ -334,7 +334,7 @@ pub fn read_csv<R: Read>(input: R, what: &str) -> Result<Vec<Ray>> {
         });
     }
     if rays.is_empty() {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "{what}: no rays; allowed: a header and at least one row per pixel"
         )));
     }
@@ -362,8 +362,8 @@ mod tests {
     use super::*;
 
     fn lytro() -> Camera {
-        crate::config::load(Some("lytro-f01"), None, &[])
-            .and_then(|l| crate::config::validate(&l))
+        eca_io::config::load(Some("lytro-f01"), None, &[])
+            .and_then(|l| eca_io::config::validate(&l))
             .expect("lytro preset")
     }
 

@@ -28,7 +28,7 @@
 use std::collections::BTreeMap;
 
 use super::rays::{Ray, order_key};
-use crate::error::{CliError, Result};
+use crate::{Error, Result};
 
 /// How to extract properties.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -230,7 +230,7 @@ fn properties_at(
         }
     }
     if groups.is_empty() {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "ΔZ = {dz}: no corresponding rays (same `pixel` in two sub-views) meet; allowed: at least one pixel seen by two sub-views"
         )));
     }
@@ -248,7 +248,7 @@ fn properties_at(
         let (dx, depth) = (mid - c[0], best_focus_z - c[1]);
         let vd = (dx / depth).atan();
         if !vd.is_finite() || depth == 0.0 {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "sub-view {s} at ΔZ = {dz}: its centre lies on the best-focus plane (degenerate: no view direction)"
             )));
         }
@@ -382,14 +382,14 @@ fn rotate(p: [f64; 2], sn: f64, cs: f64) -> [f64; 2] {
 /// that do not define an axis, no corresponding rays that meet.
 ///
 /// ```
-/// use eca_cli::validation::{extract::{extract, ExtractOptions}, rays::{simulate, SimulateOptions}};
-/// let camera = eca_cli::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
+/// use eca_fit::{extract::{extract, ExtractOptions}, rays::{simulate, SimulateOptions}};
+/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
 /// let rays = simulate(&camera, &SimulateOptions::default())?;
 /// let props = extract(&rays, ExtractOptions::default())?;
 /// let s0 = &props.displacements[0].subviews[0];
 /// // Sub-view 0 of the Lytro preset is centred on Q_W, the main lens' front focal plane.
 /// assert!((s0.centre_z - (26.4 - 58.3 + 25.21)).abs() < 1e-9);
-/// # Ok::<(), eca_cli::error::CliError>(())
+/// # Ok::<(), eca_fit::Error>(())
 /// ```
 pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     // Group: displacement → sub-view → rays (sorted by pixel).
@@ -407,7 +407,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     let (lo, hi) = match (all.first(), all.last()) {
         (Some(&a), Some(&b)) => (a, b),
         _ => {
-            return Err(CliError::input("no rays; allowed: at least two sub-views"));
+            return Err(Error::input("no rays; allowed: at least two sub-views"));
         }
     };
     let (keep_lo, keep_hi) = (
@@ -420,13 +420,13 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
         .filter(|&s| s >= keep_lo && s <= keep_hi)
         .collect();
     if all.len() < 2 {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "{} sub-view ({lo}); allowed: at least 2 sub-views",
             all.len()
         )));
     }
     if included.len() < 2 {
-        return Err(CliError::input(format!(
+        return Err(Error::input(format!(
             "--exclude {}: leaves {} of the {} sub-views ({lo} to {hi}); allowed: at least 2 sub-views after excluding",
             opts.exclude,
             included.len(),
@@ -450,20 +450,20 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
             }
             list.sort_by_key(|r| r.pixel);
             if list.len() < 2 {
-                return Err(CliError::input(format!(
+                return Err(Error::input(format!(
                     "sub-view {s} at ΔZ = {dz} has {} ray; allowed: at least 2 rays per sub-view",
                     list.len()
                 )));
             }
             let c = intersect(list.iter().map(|r| (r.point, unit(r.dir)))).ok_or_else(|| {
-                CliError::input(format!(
+                Error::input(format!(
                     "sub-view {s} at ΔZ = {dz}: its rays are parallel (degenerate: no centre of perspective); allowed: rays that meet"
                 ))
             })?;
             subviews.push((s, c, list.clone()));
         }
         if subviews.len() < 2 {
-            return Err(CliError::input(format!(
+            return Err(Error::input(format!(
                 "ΔZ = {dz} has {} included sub-view; allowed: at least 2 per displacement",
                 subviews.len()
             )));
@@ -489,7 +489,7 @@ pub fn extract(rays: &[Ray], opts: ExtractOptions) -> Result<Extracted> {
     let aniso = ((sxx - szz).powi(2) + 4.0 * sxz * sxz).sqrt();
     let undetermined = spread.is_nan() || spread <= 0.0 || aniso.is_nan() || aniso <= 1e-6 * spread;
     if opts.axis.is_none() && undetermined {
-        return Err(CliError::input(
+        return Err(Error::input(
             "the centres of perspective do not lie along a line (degenerate geometry: no optical axis); allowed: sub-views whose centres are spread across the axis",
         ));
     }

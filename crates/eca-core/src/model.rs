@@ -1,0 +1,409 @@
+//! One way in: a camera description of either format, validated, built into
+//! one ECA type.
+//!
+//! ```text
+//! Description ──validate()──▶ Validated ──build(budget)──▶ AnyEca
+//!  MicroLens(CameraSpec)       MicroLens(Camera)            MicroLens(Eca)
+//!  Design(DesignSpec)          Design(Design)               Design(DesignEca)
+//! ```
+//!
+//! The **routing rule** lives here and nowhere else: a micro-lens camera is
+//! built by the lazy micro-lens [`Eca`] (the paper's model: straight-behind
+//! pairing, no vignetting) unless it asks for another pairing rule or for
+//! vignetting ([`Camera::needs_general_path`]); then, like every general
+//! design, it goes through [`DesignEca`] (matrices applied in turn, one
+//! camera per DMU element). The **element budget** is checked here too
+//! ([`ElementBudget`]): the general path materialises every two-aperture
+//! element, the micro-lens path none.
+//!
+//! Front ends match on the engine only where the engines really differ
+//! (the Q_W-centred afocal grouping, the main-lens sweep fast path).
+//!
+//! ```
+//! use eca_core::model::{AnyEca, Description, ElementBudget};
+//! use eca_core::CameraSpec;
+//!
+//! let desc = Description::MicroLens(CameraSpec::table_i_focused());
+//! let eca = desc.validate()?.build(ElementBudget::DEFAULT)?;
+//! assert_eq!(eca.len(), 273);
+//! assert!(matches!(eca, AnyEca::MicroLens(_)));
+//! assert!(eca.existence().exact);
+//! # Ok::<(), eca_core::SpecError>(())
+//! ```
+
+use alloc::boxed::Box;
+use alloc::format;
+use alloc::string::String;
+
+use crate::Eca;
+use crate::design::{Design, DesignEca, DesignSpec, Existence, Pairing};
+use crate::field::Field;
+use crate::properties::VirtualCamera;
+use crate::spec::{AfocalCentre, Camera, CameraSpec, SpecError};
+
+/// A camera description of either format.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Description {
+    /// A micro-lens camera (`[sensor]`, `[mla]`, `[main_lens]`, `[eca]`).
+    MicroLens(CameraSpec),
+    /// A general design (`[sensor]`, `[[relay]]`, `[dmu]`, `[[main]]`,
+    /// `[eca]`).
+    Design(DesignSpec),
+}
+
+impl Description {
+    /// The `name` field.
+    pub fn name(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.name,
+            Description::Design(d) => &d.name,
+        }
+    }
+    /// The `description` field.
+    pub fn description(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.description,
+            Description::Design(d) => &d.description,
+        }
+    }
+    /// The `source` field.
+    pub fn source(&self) -> &str {
+        match self {
+            Description::MicroLens(s) => &s.source,
+            Description::Design(d) => &d.source,
+        }
+    }
+    /// The `assumed` keys.
+    pub fn assumed(&self) -> &[String] {
+        match self {
+            Description::MicroLens(s) => &s.assumed,
+            Description::Design(d) => &d.assumed,
+        }
+    }
+
+    /// The general form: a micro-lens camera through
+    /// [`DesignSpec::from_camera`], a design as it is.
+    pub fn to_design(&self) -> DesignSpec {
+        match self {
+            Description::MicroLens(s) => DesignSpec::from_camera(s),
+            Description::Design(d) => d.clone(),
+        }
+    }
+
+    /// Sets a numeric parameter by its key (`mla.pitch`, `main.0.position`,
+    /// …), as the description's own `set` does.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), SpecError> {
+        match self {
+            Description::MicroLens(s) => s.set(key, value),
+            Description::Design(d) => d.set(key, value),
+        }
+    }
+
+    /// Validates the description and decides which engine builds its ECA
+    /// (the routing rule of this module).
+    pub fn validate(&self) -> Result<Validated, SpecError> {
+        match self {
+            Description::MicroLens(spec) => {
+                let camera = spec.validate()?;
+                if camera.needs_general_path() {
+                    Ok(Validated::Design(DesignSpec::from_camera(spec).validate()?))
+                } else {
+                    Ok(Validated::MicroLens(camera))
+                }
+            }
+            Description::Design(d) => Ok(Validated::Design(d.validate()?)),
+        }
+    }
+
+    /// What a user should know about the routing of this description, if
+    /// anything: an afocal micro-lens camera that asks for the Q_W-centred
+    /// ECA but also for another pairing rule or vignetting gets the general
+    /// path's P_W-centred cameras (one per micro-lens).
+    pub fn routing_note(&self) -> Option<String> {
+        let Description::MicroLens(spec) = self else {
+            return None;
+        };
+        let general = spec.eca.pairing != Pairing::StraightBehind || spec.eca.vignetting;
+        let afocal = spec.mla.sensor_distance == spec.mla.focal_length;
+        if !(general && afocal && spec.eca.afocal_centre == AfocalCentre::Qw) {
+            return None;
+        }
+        Some(format!(
+            "with eca.pairing = \"{}\"{} the general path builds the P_W-centred cameras (one \
+             per micro-lens); the Q_W-centred afocal ECA is built under the paper's \
+             straight-behind rule without vignetting only",
+            spec.eca.pairing.as_str(),
+            if spec.eca.vignetting {
+                " and vignetting"
+            } else {
+                ""
+            }
+        ))
+    }
+}
+
+/// How many two-aperture elements a build may materialise.
+///
+/// The micro-lens ECA is lazy (a camera costs O(1), nothing is stored per
+/// pixel) and has no limit; the general path stores one record per
+/// two-aperture element (about 32 bytes each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ElementBudget {
+    /// Most two-aperture elements.
+    pub max_elements: u64,
+}
+
+impl ElementBudget {
+    /// The default of every front end: 16 M elements (about 0.5 GB).
+    pub const DEFAULT: ElementBudget = ElementBudget {
+        max_elements: 16_000_000,
+    };
+}
+
+impl ElementBudget {
+    /// The two-aperture elements the general path materialises for
+    /// `design`: pixels × elements a pixel is paired with.
+    pub fn elements_of(design: &Design) -> u64 {
+        let x = design.x();
+        let per_pixel = match design.pairing() {
+            Pairing::All => x.elements.len().max(1) as u64,
+            _ => 1,
+        };
+        u64::from(x.pixels).saturating_mul(per_pixel)
+    }
+
+    /// Checks the general path's build of `design` against this budget; the
+    /// error names `sensor.pixels` and the limit.
+    pub fn check(self, design: &Design) -> Result<(), SpecError> {
+        let work = Self::elements_of(design);
+        if work <= self.max_elements {
+            return Ok(());
+        }
+        Err(SpecError::TooLarge {
+            parameter: "sensor.pixels",
+            value: f64::from(design.x().pixels),
+            size: work,
+            what: "two-aperture elements through the general path",
+            limit: self.max_elements,
+            hint: "fewer pixels or DMU elements; micro-lens cameras under the paper's rule have \
+                   no such limit",
+        })
+    }
+}
+
+impl Default for ElementBudget {
+    fn default() -> Self {
+        ElementBudget::DEFAULT
+    }
+}
+
+/// A validated description of either format, with its engine decided.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per description
+pub enum Validated {
+    /// A micro-lens camera that the paper's model covers: the lazy [`Eca`].
+    MicroLens(Camera),
+    /// A general design, or a micro-lens camera with another pairing rule
+    /// or vignetting in its general form: [`DesignEca`].
+    Design(Design),
+}
+
+impl Validated {
+    /// The two-aperture elements the build materialises: 0 for the lazy
+    /// micro-lens ECA; pixels × elements a pixel is paired with for the
+    /// general path.
+    pub fn materialised_elements(&self) -> u64 {
+        match self {
+            Validated::MicroLens(_) => 0,
+            Validated::Design(d) => ElementBudget::elements_of(d),
+        }
+    }
+
+    /// Checks the build against `budget`; the error names `sensor.pixels`
+    /// and the limit.
+    pub fn check_budget(&self, budget: ElementBudget) -> Result<(), SpecError> {
+        match self {
+            Validated::MicroLens(_) => Ok(()),
+            Validated::Design(d) => budget.check(d),
+        }
+    }
+
+    /// Builds the ECA, after checking `budget`.
+    pub fn build(&self, budget: ElementBudget) -> Result<AnyEca, SpecError> {
+        self.check_budget(budget)?;
+        Ok(match self {
+            Validated::MicroLens(c) => AnyEca::MicroLens(Eca::new(c)),
+            Validated::Design(d) => AnyEca::Design(DesignEca::new(d)),
+        })
+    }
+}
+
+/// Why the field properties of an ECA cannot be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum FieldError {
+    /// No pixel is paired with a DMU element: there is no camera.
+    NoCamera,
+    /// The cameras' centres do not lie on one plane.
+    NotCoplanar,
+}
+
+impl core::fmt::Display for FieldError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            FieldError::NoCamera => {
+                "the design has no camera: no pixel is paired with a DMU element"
+            }
+            FieldError::NotCoplanar => {
+                "the design's cameras lie on different planes, which the field properties do \
+                 not support"
+            }
+        })
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for FieldError {}
+
+/// The Equivalent Camera Array of a description, whichever engine built it.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one per description
+pub enum AnyEca {
+    /// The lazy micro-lens ECA (the paper's model).
+    MicroLens(Eca),
+    /// The general path's ECA (x section).
+    Design(DesignEca),
+}
+
+impl AnyEca {
+    /// Number of virtual cameras.
+    pub fn len(&self) -> usize {
+        match self {
+            AnyEca::MicroLens(e) => e.len(),
+            AnyEca::Design(d) => d.cameras().len(),
+        }
+    }
+
+    /// Whether there is no camera.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Camera `index` (O(1) for the micro-lens ECA).
+    pub fn camera(&self, index: usize) -> Option<VirtualCamera> {
+        match self {
+            AnyEca::MicroLens(e) => e.camera(index),
+            AnyEca::Design(d) => d.cameras().get(index).map(|c| c.camera),
+        }
+    }
+
+    /// Every camera, in index order (computed one at a time for the
+    /// micro-lens ECA).
+    pub fn cameras(&self) -> Box<dyn Iterator<Item = VirtualCamera> + '_> {
+        match self {
+            AnyEca::MicroLens(e) => Box::new(e.cameras()),
+            AnyEca::Design(d) => Box::new(d.cameras().iter().map(|c| c.camera)),
+        }
+    }
+
+    /// Whether an exact ECA exists (O(1) for an exact micro-lens ECA).
+    pub fn is_exact(&self) -> bool {
+        match self {
+            AnyEca::MicroLens(e) => e.is_exact() || e.existence().exact,
+            AnyEca::Design(d) => d.existence().exact,
+        }
+    }
+
+    /// Whether an exact ECA exists, and why not.
+    pub fn existence(&self) -> Existence {
+        match self {
+            AnyEca::MicroLens(e) => e.existence(),
+            AnyEca::Design(d) => d.existence().clone(),
+        }
+    }
+
+    /// The field properties (cameras seeing a point, baselines,
+    /// accuracies).
+    pub fn field(&self) -> Result<Field, FieldError> {
+        match self {
+            AnyEca::MicroLens(e) => Ok(Field::new(e)),
+            AnyEca::Design(d) => {
+                let cams: alloc::vec::Vec<VirtualCamera> =
+                    d.cameras().iter().map(|c| c.camera).collect();
+                let dof = cams
+                    .first()
+                    .map(|c| c.depth_of_field)
+                    .ok_or(FieldError::NoCamera)?;
+                Field::from_cameras(&cams, dof).ok_or(FieldError::NotCoplanar)
+            }
+        }
+    }
+
+    /// The micro-lens ECA, if this is one.
+    pub fn as_micro_lens(&self) -> Option<&Eca> {
+        match self {
+            AnyEca::MicroLens(e) => Some(e),
+            AnyEca::Design(_) => None,
+        }
+    }
+
+    /// The general path's ECA, if this is one.
+    pub fn as_design(&self) -> Option<&DesignEca> {
+        match self {
+            AnyEca::Design(d) => Some(d),
+            AnyEca::MicroLens(_) => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn routing_rule() {
+        let mut spec = CameraSpec::table_i_focused();
+        let v = Description::MicroLens(spec.clone()).validate().unwrap();
+        assert!(matches!(v, Validated::MicroLens(_)));
+        assert_eq!(v.materialised_elements(), 0);
+        spec.eca.vignetting = true;
+        let v = Description::MicroLens(spec).validate().unwrap();
+        assert!(matches!(v, Validated::Design(_)));
+        assert!(v.materialised_elements() > 0);
+    }
+
+    #[test]
+    fn budget_names_the_parameter_and_the_limit() {
+        let mut spec = CameraSpec::table_i_focused();
+        spec.eca.vignetting = true;
+        let v = Description::MicroLens(spec).validate().unwrap();
+        let n = v.materialised_elements();
+        assert!(v.build(ElementBudget { max_elements: n }).is_ok());
+        let e = v
+            .build(ElementBudget {
+                max_elements: n - 1,
+            })
+            .unwrap_err();
+        let msg = alloc::string::ToString::to_string(&e);
+        assert_eq!(e.parameter(), "sensor.pixels");
+        assert!(msg.contains(&format!("at most {}", n - 1)), "{msg}");
+    }
+
+    #[test]
+    fn both_engines_agree_on_a_micro_lens_camera() {
+        let spec = CameraSpec::table_i_focused();
+        let lens = Description::MicroLens(spec.clone())
+            .validate()
+            .unwrap()
+            .build(ElementBudget::DEFAULT)
+            .unwrap();
+        let general = Validated::Design(DesignSpec::from_camera(&spec).validate().unwrap())
+            .build(ElementBudget::DEFAULT)
+            .unwrap();
+        assert_eq!(lens.len(), general.len());
+        let (a, b) = (lens.camera(7).unwrap(), general.camera(7).unwrap());
+        assert!((a.view_direction - b.view_direction).abs() < 1e-12);
+        assert_eq!(lens.cameras().count(), lens.len());
+        assert!(lens.field().is_ok() && general.field().is_ok());
+    }
+}

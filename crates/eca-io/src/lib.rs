@@ -1,0 +1,29 @@
+//! # eca-io: camera descriptions and tables in and out
+//!
+//! The library between the geometry core ([`eca_core`]) and the front ends
+//! (the `eca` command, the explorer): presets, TOML/JSON descriptions of
+//! both formats with the schema check and closest-key suggestions, `--set`
+//! overrides ([`config`]), the CSV writer with the toolkit's number format
+//! ([`csv`]), column selection ([`columns`]), and the one error type
+//! ([`error::Error`]) whose kind a front end maps to its own reporting.
+//!
+//! ```
+//! // A preset, an override, validated: the Table I camera moved to 150 mm.
+//! let loaded = eca_io::config::load_any(
+//!     Some("bishop-focused"),
+//!     None,
+//!     &["main_lens.position=150".to_string()],
+//! )?;
+//! let validated = eca_io::config::validate_any(&loaded)?;
+//! assert!(matches!(validated, eca_io::config::Validated::MicroLens(_)));
+//! # Ok::<(), eca_io::Error>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod columns;
+pub mod config;
+pub mod csv;
+pub mod error;
+
+pub use error::{Error, ErrorKind, Result};
