@@ -8,7 +8,7 @@
 //! Methods: the exact reference itself (BigRational), the compensated
 //! closed form in `f64` (the default path, `Eca::camera`), the general
 //! matrix path in `f64` (`Method::Matrix`), the plain closed forms in `f64`
-//! (the bare scalar loop) and in `f32` (`closed_form::plain`), and ray-traced
+//! (the bare scalar loop) and in `f32` (`eca_core::plain`), and ray-traced
 //! estimates (`raytrace`) with 16, 256 and 4096 rays.
 //!
 //! The stress set: the Table I cameras (focused, afocal Q_W and P_W,
@@ -32,7 +32,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Parser;
-use eca_core::closed_form::plain::{PlainCamera, PlainTerms};
+use eca_core::plain::{PlainCamera, PlainTerms};
 use eca_core::raytrace::{self, RayTracedCamera};
 use eca_core::spec::AfocalCentre;
 use eca_core::{CameraSpec, Eca, ExtReal, Method, PlaneZ, Position, VirtualCamera};

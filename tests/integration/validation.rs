@@ -14,7 +14,9 @@ use crate::cli::{eca, fails, ok};
 fn lytro() -> CameraSpec {
     eca_io::config::load(Some("lytro-f01"), None, &[])
         .unwrap()
-        .spec
+        .camera_spec()
+        .unwrap()
+        .clone()
 }
 
 /// The paper's fitted values (Sec. VI), the truth of the simulations:

@@ -10,7 +10,7 @@
 //! * `eca/sweep_10k`: 10 000 main-lens positions from 81 to 200 mm, each
 //!   with all cameras (one iteration = one sweep).
 //! * `eca/bare_f64`, `eca/plain_f32`: every camera from the plain closed
-//!   forms (`closed_form::plain`) in `f64` — the bare scalar loop, the
+//!   forms (`eca_core::plain`) in `f64` — the bare scalar loop, the
 //!   yardstick of the performance targets — and in `f32`.
 //! * `eca/sweep_10k_par` (feature `rayon`): `sweep_10k` through
 //!   `Eca::par_sweep`; run with `--features rayon`.
@@ -32,8 +32,8 @@ use std::time::Duration;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use eca_core::closed_form::plain::PlainTerms;
 use eca_core::field::{Field, ObjectPoint, Quantities};
+use eca_core::plain::PlainTerms;
 use eca_core::{Camera, CameraSpec, Eca, Method, phase_space};
 
 /// The two Table I presets, validated.

@@ -33,6 +33,7 @@
 use alloc::vec::Vec;
 
 use crate::eca::{Eca, EcaKind};
+pub use crate::family::Family;
 use crate::float::Float;
 use crate::homogeneous::{ExtReal, PlaneZ};
 use crate::properties::DepthOfField;
@@ -116,26 +117,6 @@ pub struct PointProperties {
     pub long_accuracy_theory: Option<ExtReal>,
     /// Whether the point lies in the (common) depth of field.
     pub in_dof: bool,
-}
-
-/// The continuous camera family: camera `τ` has centre value `c0 + τ dc` and
-/// ideal sensor `[l0 + τ de, h0 + τ de]`; `pixel` is the ideal virtual
-/// pixel width. Values are positions on their planes (x, or slopes at
-/// infinity).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Family {
-    /// Centre value at `τ = 0`.
-    pub c0: f64,
-    /// Centre step per unit `τ`.
-    pub dc: f64,
-    /// Lower sensor edge at `τ = 0`.
-    pub l0: f64,
-    /// Upper sensor edge at `τ = 0`.
-    pub h0: f64,
-    /// Sensor edge step per unit `τ`.
-    pub de: f64,
-    /// Ideal virtual pixel width (> 0).
-    pub pixel: f64,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -846,17 +827,6 @@ enum TheoryEnds {
     None,
 }
 
-impl DepthOfField {
-    /// Whether points at infinity are in the depth of field.
-    pub fn contains_infinity(&self) -> bool {
-        use crate::properties::DofStatus;
-        match self.status {
-            DofStatus::Finite => false,
-            DofStatus::Hyperfocal | DofStatus::Infinite => true,
-        }
-    }
-}
-
 /// A boundary line in coordinates relative to the query point: it crosses
 /// the point's depth at transversal offset `u` with slope `s = dx/dz`. The
 /// kept side is `sign · (s·z - (x - u)) ≥ 0`.
@@ -974,34 +944,6 @@ fn region_extent(w: &[Wedge; 2]) -> (ExtReal, ExtReal) {
         finite_or_inf(x_inf, xmax - xmin),
         finite_or_inf(z_inf, zmax - zmin),
     )
-}
-
-impl Eca {
-    /// The continuous, unclamped camera family (see [`Family`]).
-    pub fn family(&self) -> Family {
-        let m = self.sensor.afocal.as_ref().map_or(1, |g| g.m);
-        match &self.main.terms {
-            Some(t) => t.family(self.kind(), m),
-            None => crate::eca::matrix::family(self, m),
-        }
-    }
-
-    /// Rounding residual of the camera-centre plane's z (0 when unknown).
-    pub(crate) fn centre_plane_residual(&self) -> f64 {
-        self.main
-            .terms
-            .as_ref()
-            .map_or(0.0, |t| t.centre_residual(self.kind()))
-    }
-
-    /// The family parameter `τ` of camera `index` (lens index for micro-lens
-    /// cameras, pixel offset for afocal Q_W cameras).
-    pub fn family_tau(&self, index: usize) -> f64 {
-        match &self.sensor.afocal {
-            Some(g) => g.offsets.get(index).copied().unwrap_or(0) as f64,
-            None => (self.sensor.lens_range.0 as usize + index) as f64,
-        }
-    }
 }
 
 #[cfg(test)]

@@ -57,22 +57,30 @@
 
 extern crate alloc;
 
-pub mod closed_form;
 pub mod design;
 pub mod eca;
+pub mod elements;
+pub mod existence;
+pub mod family;
 pub mod field;
-pub mod float;
+mod float;
 pub mod grid;
 pub mod homogeneous;
+pub mod keys;
 pub mod model;
-pub mod numeric;
+mod numeric;
 pub mod optics;
+pub mod options;
 pub mod phase_space;
 pub mod properties;
 pub mod raytrace;
 pub mod spec;
 
 pub use design::{DesignEca, DesignSpec};
+/// The same closed forms evaluated plainly in `f32`/`f64`, without the
+/// compensated arithmetic: the bare loop that the benchmarks and the
+/// accuracy report compare the model against. Not the model's answer.
+pub use eca::closed_form::plain;
 pub use eca::{Eca, EcaKind, Method, PlaneReport};
 pub use field::Field;
 pub use homogeneous::{ExtReal, HPoint, Nature, PlaneZ, Position};

@@ -42,7 +42,12 @@ use crate::properties::VirtualCamera;
 use crate::spec::{AfocalCentre, Camera, CameraSpec, SpecError};
 
 /// A camera description of either format.
+///
+/// With the `serde` feature it serialises as the description it holds (the
+/// same tree as a config file); parsing goes through a loader that checks
+/// the schema and tells the formats apart (`eca-io`).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize), serde(untagged))]
 pub enum Description {
     /// A micro-lens camera (`[sensor]`, `[mla]`, `[main_lens]`, `[eca]`).
     MicroLens(CameraSpec),
@@ -78,6 +83,22 @@ impl Description {
         match self {
             Description::MicroLens(s) => &s.assumed,
             Description::Design(d) => &d.assumed,
+        }
+    }
+
+    /// The micro-lens camera, if this is one.
+    pub fn as_micro_lens(&self) -> Option<&CameraSpec> {
+        match self {
+            Description::MicroLens(s) => Some(s),
+            Description::Design(_) => None,
+        }
+    }
+
+    /// The general design, if this is one.
+    pub fn as_design(&self) -> Option<&DesignSpec> {
+        match self {
+            Description::Design(d) => Some(d),
+            Description::MicroLens(_) => None,
         }
     }
 

@@ -98,9 +98,6 @@ pub struct Dd {
 }
 
 impl Dd {
-    /// Zero.
-    pub const ZERO: Dd = Dd { hi: 0.0, lo: 0.0 };
-
     /// The exact value of an `f64`.
     #[inline]
     pub const fn from_f64(x: f64) -> Dd {

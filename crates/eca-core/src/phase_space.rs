@@ -20,7 +20,7 @@
 //! # Ok::<(), eca_core::SpecError>(())
 //! ```
 
-use crate::eca::TwoApertureElement;
+use crate::elements::TwoApertureElement;
 use crate::float::Float;
 use crate::homogeneous::HPoint;
 

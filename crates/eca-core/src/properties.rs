@@ -9,8 +9,10 @@
 use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Sub};
 
-use crate::homogeneous::{ExtReal, Nature, PlaneZ, Position};
+use crate::float::Float;
+use crate::homogeneous::{ExtReal, HPoint, Nature, PlaneZ, Position};
 use crate::numeric::Dd;
+use crate::optics::nature_after;
 
 /// Which shared aperture defines a virtual camera.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -100,6 +102,16 @@ pub struct DepthOfField {
     pub total: ExtReal,
     /// Finite, hyperfocal or infinite.
     pub status: DofStatus,
+}
+
+impl DepthOfField {
+    /// Whether points at infinity are in the depth of field.
+    pub fn contains_infinity(&self) -> bool {
+        match self.status {
+            DofStatus::Finite => false,
+            DofStatus::Hyperfocal | DofStatus::Infinite => true,
+        }
+    }
 }
 
 impl DepthOfField {
@@ -456,5 +468,131 @@ mod tests {
         assert_eq!(d.total, ExtReal::Finite(4.0));
         let d = depth_of_field(inp(Some(3.0), 1.0, None, 0.5));
         assert_eq!(d.gap(), Some((1.0, 5.0)));
+    }
+}
+
+// ---------------------------------------------------------------------------
+// A virtual camera from its points (the one assembly both engines use).
+
+/// The transversal value of a point on its plane: `x` when finite, the slope
+/// when at infinity.
+#[inline]
+pub(crate) fn on_plane(p: HPoint) -> f64 {
+    if p.w == 0.0 {
+        if p.z == 0.0 { 0.0 } else { p.x / p.z }
+    } else {
+        p.x / p.w
+    }
+}
+
+/// The plane `z = const` a homogeneous point lies on.
+#[inline]
+pub(crate) fn plane_of(p: HPoint) -> PlaneZ {
+    PlaneZ::from_homogeneous(p.z, p.w)
+}
+
+/// A homogeneous point as a position (finite, or a direction).
+#[inline]
+pub(crate) fn position(p: HPoint) -> Position {
+    match p.to_cartesian() {
+        Some((x, z)) => Position::Finite { x, z },
+        None => Position::AtInfinity { slope: on_plane(p) },
+    }
+}
+
+/// Slope `dx/dz` of the line through two homogeneous points (either may be
+/// at infinity): the direction is `c.w · s.xz - s.w · c.xz`.
+#[inline]
+pub(crate) fn line_slope(c: HPoint, s: HPoint) -> f64 {
+    let dx = c.w * s.x - s.w * c.x;
+    let dz = c.w * s.z - s.w * c.z;
+    if dz == 0.0 {
+        // A line perpendicular to the axis; report the largest slope that
+        // keeps atan at ±π/2 without producing an infinity.
+        if dx >= 0.0 { f64::MAX } else { -f64::MAX }
+    } else {
+        dx / dz
+    }
+}
+
+/// The angle between two lines of slopes `s0`, `s1` through one point, given
+/// their slope difference `ds = s1 - s0` computed without cancellation:
+/// `atan2(|ds|, 1 + s0 s1)`, in `[0, π)`.
+#[inline]
+pub(crate) fn angle_between(ds: f64, s0: f64, s1: f64) -> f64 {
+    ds.abs_().atan2_(s0.mul_add_(s1, 1.0))
+}
+
+/// The depth of field of a camera from its centre's plane, aperture, sensor
+/// plane and pixel (plain `f64` inputs, exact comparisons).
+pub(crate) fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthOfField {
+    let a = aperture.abs_();
+    let p = pixel.abs_();
+    depth_of_field(DofInput {
+        centre_z: centre.finite().map(Dd::from_f64),
+        aperture: Dd::from_f64(a),
+        sensor_z: sensor.finite().map(Dd::from_f64),
+        pixel: Dd::from_f64(p),
+        a_minus_p: a.partial_cmp(&p).unwrap_or(Ordering::Equal),
+    })
+}
+
+/// The object-space points that define a virtual camera: its centre, the
+/// edges of its aperture, and the outer edges and middle of its virtual
+/// sensor (the images of the first and last paired pixels' outer edges).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CameraPoints {
+    /// Camera index in the ECA.
+    pub index: u32,
+    /// Which aperture defines it.
+    pub aperture: CameraAperture,
+    /// Centre of perspective.
+    pub centre: HPoint,
+    /// Edges of the aperture (images of the element's edges).
+    pub aperture_edges: [HPoint; 2],
+    /// Outer edges of the virtual sensor.
+    pub sensor_edges: [HPoint; 2],
+    /// Middle of the virtual sensor.
+    pub sensor_mid: HPoint,
+    /// Number of virtual pixels.
+    pub pixels: u32,
+    /// First element (pixel or lens) of the virtual sensor.
+    pub first_element: u32,
+    /// Plane of the last optic's exit (decides real or virtual).
+    pub exit_z: f64,
+}
+
+impl VirtualCamera {
+    /// Assembles a virtual camera from its points: pitches, sensor extent,
+    /// view direction, angle of view and depth of field.
+    pub(crate) fn from_points(p: CameraPoints) -> VirtualCamera {
+        let e_lo = on_plane(p.sensor_edges[0]);
+        let e_hi = on_plane(p.sensor_edges[1]);
+        let pixel_pitch = (e_hi - e_lo) / p.pixels as f64;
+        let aperture_pitch = on_plane(p.aperture_edges[1]) - on_plane(p.aperture_edges[0]);
+        let s_lo = line_slope(p.centre, p.sensor_edges[0]);
+        let s_hi = line_slope(p.centre, p.sensor_edges[1]);
+        let centre_plane = plane_of(p.centre);
+        let sensor_plane = plane_of(p.sensor_mid);
+        VirtualCamera {
+            index: p.index,
+            aperture: p.aperture,
+            centre: position(p.centre),
+            centre_nature: nature_after(centre_plane, p.exit_z),
+            aperture_pitch,
+            sensor: VirtualSensor {
+                plane: sensor_plane,
+                nature: nature_after(sensor_plane, p.exit_z),
+                centre: on_plane(p.sensor_mid),
+                min: e_lo.min(e_hi),
+                max: e_lo.max(e_hi),
+                pixel_pitch,
+                pixels: p.pixels,
+                first_element: p.first_element,
+            },
+            view_direction: line_slope(p.centre, p.sensor_mid).atan_(),
+            angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
+            depth_of_field: dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch),
+        }
     }
 }

@@ -34,11 +34,11 @@
 //! # Ok::<(), eca_core::SpecError>(())
 //! ```
 
-use crate::closed_form::angle_between;
 use crate::eca::{Eca, Layout};
 use crate::float::Float;
 use crate::homogeneous::HPoint;
 use crate::optics::Transform;
+use crate::properties::angle_between;
 
 /// The ray-traced estimate of one virtual camera.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -383,7 +383,7 @@ fn rotate(p: [f64; 2], sn: f64, cs: f64) -> [f64; 2] {
 ///
 /// ```
 /// use eca_fit::{extract::{extract, ExtractOptions}, rays::{simulate, SimulateOptions}};
-/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
+/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.camera_spec()?.clone().validate().unwrap();
 /// let rays = simulate(&camera, &SimulateOptions::default())?;
 /// let props = extract(&rays, ExtractOptions::default())?;
 /// let s0 = &props.displacements[0].subviews[0];

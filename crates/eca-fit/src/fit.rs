@@ -421,7 +421,7 @@ fn rms(v: impl Iterator<Item = f64>) -> (f64, usize) {
 ///
 /// ```
 /// use eca_fit::{extract::{extract, ExtractOptions}, fit::fit, rays::{simulate, SimulateOptions}};
-/// let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec;
+/// let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.camera_spec()?.clone();
 /// let opts = SimulateOptions { displacements: vec![0.0, 2.0, 4.0], ..Default::default() };
 /// let rays = simulate(&truth.validate().unwrap(), &opts)?;
 /// let props = extract(&rays, ExtractOptions::default())?;

@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use eca_fit::{extract, fit, rays};
-//! let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec;
+//! let truth = eca_io::config::load(Some("lytro-f01"), None, &[])?.camera_spec()?.clone();
 //! let opts = rays::SimulateOptions { displacements: rays::linspace(0.0, 4.0, 3), ..Default::default() };
 //! let rays = rays::simulate(&truth.validate().unwrap(), &opts)?;
 //! let props = extract::extract(&rays, extract::ExtractOptions { exclude: 1, axis: None })?;

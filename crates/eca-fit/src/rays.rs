@@ -142,7 +142,7 @@ fn trace(
 ///
 /// ```
 /// use eca_fit::rays::{simulate, SimulateOptions};
-/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.spec.validate().unwrap();
+/// let camera = eca_io::config::load(Some("lytro-f01"), None, &[])?.camera_spec()?.clone().validate().unwrap();
 /// let opts = SimulateOptions { displacements: vec![0.0, 1.0], ..Default::default() };
 /// let rays = simulate(&camera, &opts)?;
 /// assert_eq!(rays.len(), 2 * 3280);
@@ -363,7 +363,7 @@ mod tests {
 
     fn lytro() -> Camera {
         eca_io::config::load(Some("lytro-f01"), None, &[])
-            .and_then(|l| eca_io::config::validate(&l))
+            .and_then(|l| l.validate_camera())
             .expect("lytro preset")
     }
 

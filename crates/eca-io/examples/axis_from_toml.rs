@@ -27,7 +27,7 @@ position = 100.0
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // A bad file is an `eca_io::Error` naming the key, e.g. "missing
     // parameter `main_lens.diameter`; required: a number (lengths in mm)".
-    let desc = eca_io::config::parse_toml_any(CAMERA)?;
+    let desc = eca_io::config::parse_toml(CAMERA)?;
     let eca = desc.validate()?.build(ElementBudget::DEFAULT)?;
     let field = eca.field()?;
     println!("{} cameras; along the axis:", eca.len());

@@ -8,11 +8,58 @@ use eca_core::spec::closest_key;
 use crate::error::{Error, Result};
 
 /// A column of a table.
+///
+/// Define a column enum with [`columns!`](crate::columns!): each variant
+/// with its header name, written once, from which [`Column::ALL`] (in
+/// declaration order) and [`Column::name`] follow.
 pub trait Column: Copy + PartialEq + 'static {
     /// Every column, in default order.
     const ALL: &'static [Self];
     /// The header name (with units).
     fn name(self) -> &'static str;
+}
+
+/// Defines a column enum and its [`Column`] implementation from one list of
+/// `Variant => "header_name"` pairs (attributes and doc comments allowed on
+/// the enum and on each variant). `ALL` is the declaration order.
+///
+/// ```
+/// eca_io::columns! {
+///     /// The columns of a small table.
+///     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+///     pub enum Small {
+///         /// The index.
+///         Index => "index",
+///         Depth => "z_mm",
+///     }
+/// }
+/// use eca_io::columns::Column;
+/// assert_eq!(Small::ALL, &[Small::Index, Small::Depth]);
+/// assert_eq!(Small::Depth.name(), "z_mm");
+/// ```
+#[macro_export]
+macro_rules! columns {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            $( $(#[$vmeta:meta])* $variant:ident => $text:literal ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        $vis enum $name {
+            $( $(#[$vmeta])* $variant ),+
+        }
+
+        impl $crate::columns::Column for $name {
+            const ALL: &'static [$name] = &[ $( $name::$variant ),+ ];
+
+            fn name(self) -> &'static str {
+                match self {
+                    $( $name::$variant => $text ),+
+                }
+            }
+        }
+    };
 }
 
 /// The columns named in `spec` (comma-separated), or all of them.

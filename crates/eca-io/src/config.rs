@@ -10,6 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use eca_core::design::{DESIGN_KEYS, DesignSpec};
+use eca_core::options::{AfocalCentre, Choice, DmuKind, Pairing};
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
 
@@ -74,15 +75,57 @@ impl std::fmt::Display for Origin {
     }
 }
 
-/// A loaded (not yet validated) camera description and where it came from.
+/// A loaded (not yet validated) camera description of either format, where
+/// it came from, and the `--set` overrides applied to it.
 #[derive(Clone, Debug)]
 pub struct Loaded {
     /// The description, with overrides applied.
-    pub spec: CameraSpec,
+    pub desc: Description,
     /// Where it came from.
     pub origin: Origin,
     /// The `--set` overrides applied, as `(key, value text)`.
     pub overrides: Vec<(String, String)>,
+}
+
+impl Loaded {
+    /// Validates the description (the core decides the engine), naming its
+    /// origin, or the `--set` that introduced the bad value, in the error.
+    pub fn validate(&self) -> Result<Validated> {
+        self.desc.validate().map_err(|e| self.spec_error(e))
+    }
+
+    /// The micro-lens camera description, for the commands that take only
+    /// those (`simulate-rays`, `fit`); a general design is bad input.
+    pub fn camera_spec(&self) -> Result<&CameraSpec> {
+        match &self.desc {
+            Description::MicroLens(s) => Ok(s),
+            Description::Design(_) => Err(not_micro_lens().context(&self.origin)),
+        }
+    }
+
+    /// The micro-lens camera description, mutable (see [`Self::camera_spec`]).
+    pub fn camera_spec_mut(&mut self) -> Result<&mut CameraSpec> {
+        match &mut self.desc {
+            Description::MicroLens(s) => Ok(s),
+            Description::Design(_) => Err(not_micro_lens().context(&self.origin)),
+        }
+    }
+
+    /// The validated micro-lens camera (the paper's model, whatever its
+    /// pairing rule asks for), for the commands that take only those.
+    pub fn validate_camera(&self) -> Result<eca_core::Camera> {
+        self.camera_spec()?
+            .validate()
+            .map_err(|e| self.spec_error(e))
+    }
+
+    fn spec_error(&self, e: SpecError) -> Error {
+        let param = e.parameter().to_owned();
+        match self.overrides.iter().rev().find(|(k, _)| *k == param) {
+            Some((k, v)) => Error::input(format!("--set {k}={v}: {e}")),
+            None => Error::input(format!("{}: {e}", self.origin)),
+        }
+    }
 }
 
 /// Looks up an embedded preset by name.
@@ -99,23 +142,23 @@ pub fn find_preset(name: &str) -> Result<&'static Preset> {
     })
 }
 
-/// Parses an embedded preset.
-pub fn load_preset(name: &str) -> Result<(CameraSpec, Origin)> {
+/// Parses an embedded preset of either format.
+pub fn load_preset(name: &str) -> Result<(Description, Origin)> {
     let p = find_preset(name)?;
     let origin = Origin::Preset(p.name);
-    let spec = parse_toml(p.text).map_err(|e| e.context(&origin))?;
-    Ok((spec, origin))
+    let d = parse_toml(p.text).map_err(|e| e.context(&origin))?;
+    Ok((d, origin))
 }
 
-/// Reads and parses a config file, TOML or JSON by its extension.
-pub fn load_file(path: &Path) -> Result<(CameraSpec, Origin)> {
+/// Reads a config file of either format (TOML or JSON by its extension).
+pub fn load_file(path: &Path) -> Result<(Description, Origin)> {
     let (text, format, origin) = read_config(path)?;
-    let spec = match format {
+    let d = match format {
         Format::Toml => parse_toml(&text),
         Format::Json => parse_json(&text),
     }
     .map_err(|e| e.context(&origin))?;
-    Ok((spec, origin))
+    Ok((d, origin))
 }
 
 #[derive(Clone, Copy)]
@@ -149,10 +192,10 @@ fn read_config(path: &Path) -> Result<(String, Format, Origin)> {
     Ok((text, format, Origin::File(path.to_path_buf())))
 }
 
-/// Loads a camera description from a preset or a file and applies the
-/// overrides `section.key=value` in order.
+/// Loads a camera description of either format from a preset or a file and
+/// applies the overrides `section.key=value` in order.
 pub fn load(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Result<Loaded> {
-    let (mut spec, origin) = match (preset, config) {
+    let (mut desc, origin) = match (preset, config) {
         (Some(name), None) => load_preset(name)?,
         (None, Some(path)) => load_file(path)?,
         (Some(_), Some(_)) => {
@@ -170,14 +213,22 @@ pub fn load(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Res
     };
     let mut overrides = Vec::new();
     for s in sets {
-        let (key, value) = apply_set(&mut spec, s)?;
-        overrides.push((key, value));
+        overrides.push(apply_set(&mut desc, s)?);
     }
     Ok(Loaded {
-        spec,
+        desc,
         origin,
         overrides,
     })
+}
+
+/// Applies one `--set key=value` to a description of either format; returns
+/// the key and the value text.
+pub fn apply_set(desc: &mut Description, arg: &str) -> Result<(String, String)> {
+    match desc {
+        Description::MicroLens(spec) => apply_set_camera(spec, arg),
+        Description::Design(d) => apply_set_design(d, arg),
+    }
 }
 
 /// Non-numeric keys `--set` accepts besides [`NUMERIC_KEYS`].
@@ -188,9 +239,8 @@ pub fn set_keys() -> Vec<&'static str> {
     NUMERIC_KEYS.iter().chain(TEXT_SET_KEYS).copied().collect()
 }
 
-/// Applies one `--set section.key=value` to `spec`; returns the key and the
-/// value text.
-pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
+/// Applies one `--set section.key=value` to a micro-lens camera.
+fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
         return Err(Error::input(format!(
             "--set {arg}: expected section.key=value (e.g. main_lens.position=120)"
@@ -198,19 +248,16 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
     };
     let (key, value) = (key.trim(), value.trim());
     if key == "eca.afocal_centre" {
-        spec.eca.afocal_centre = match value {
-            "qw" => eca_core::spec::AfocalCentre::Qw,
-            "pw" => eca_core::spec::AfocalCentre::Pw,
-            _ => {
-                return Err(Error::input(format!(
-                    "--set {arg}: eca.afocal_centre = `{value}` is not allowed; allowed: qw, pw"
-                )));
-            }
-        };
+        spec.eca.afocal_centre = AfocalCentre::parse(value).map_err(|e| {
+            Error::input(format!(
+                "--set {arg}: eca.afocal_centre = `{value}` is not allowed; allowed: {}",
+                e.allowed.join(", ")
+            ))
+        })?;
         return Ok((key.to_owned(), value.to_owned()));
     }
     if key == "eca.pairing" {
-        spec.eca.pairing = parse_pairing(value).ok_or_else(|| bad_pairing(arg, value))?;
+        spec.eca.pairing = Pairing::parse(value).map_err(|_| bad_pairing(arg, value))?;
         return Ok((key.to_owned(), value.to_owned()));
     }
     if key == "eca.vignetting" {
@@ -236,19 +283,6 @@ pub fn apply_set(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
     spec.set(key, v)
         .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
     Ok((key.to_owned(), value.to_owned()))
-}
-
-/// Validates a loaded description, naming its origin (or the `--set` that
-/// introduced the bad value) in the error.
-pub fn validate(loaded: &Loaded) -> Result<eca_core::Camera> {
-    loaded.spec.validate().map_err(|e| {
-        let param = e.parameter().to_owned();
-        let msg = e.to_string();
-        match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
-            Some((k, v)) => Error::input(format!("--set {k}={v}: {msg}")),
-            None => Error::input(format!("{}: {msg}", loaded.origin)),
-        }
-    })
 }
 
 /// The type of a config value.
@@ -337,17 +371,13 @@ pub const SCHEMA: &[Field] = &[
     field("main_lens.position", Kind::Number, true),
     field("main_lens.exit_pupil_position", Kind::Number, false),
     field("eca", Kind::Section, false),
-    field("eca.afocal_centre", Kind::Choice(&["qw", "pw"]), false),
-    field("eca.pairing", Kind::Choice(PAIRINGS), false),
+    field(
+        "eca.afocal_centre",
+        Kind::Choice(AfocalCentre::NAMES),
+        false,
+    ),
+    field("eca.pairing", Kind::Choice(Pairing::NAMES), false),
     field("eca.vignetting", Kind::Bool, false),
-];
-
-/// The pairing rules, as written in configs.
-pub const PAIRINGS: &[&str] = &[
-    "straight-behind",
-    "micro-image-centre",
-    "pupil-projection",
-    "all",
 ];
 
 /// The format of a general design (a config with `[dmu]`): sensor, optional
@@ -370,11 +400,7 @@ pub const DESIGN_SCHEMA: &[Field] = &[
     field("relay.principal_plane_separation", Kind::Number, false),
     field("relay.diameter", Kind::Number, false),
     field("dmu", Kind::Section, true),
-    field(
-        "dmu.kind",
-        Kind::Choice(&["lens-array", "pinhole-array", "apertures", "light-pipe"]),
-        true,
-    ),
+    field("dmu.kind", Kind::Choice(DmuKind::NAMES), true),
     field("dmu.pitch", Kind::Number, false),
     field("dmu.count", Kind::Integer, false),
     field("dmu.aperture", Kind::Number, false),
@@ -393,7 +419,7 @@ pub const DESIGN_SCHEMA: &[Field] = &[
     field("main.principal_plane_separation", Kind::Number, false),
     field("main.diameter", Kind::Number, false),
     field("eca", Kind::Section, false),
-    field("eca.pairing", Kind::Choice(PAIRINGS), false),
+    field("eca.pairing", Kind::Choice(Pairing::NAMES), false),
     field("eca.vignetting", Kind::Bool, false),
     field("eca.pupil_position", Kind::Number, false),
     field("eca.pupil_diameter", Kind::Number, false),
@@ -662,11 +688,6 @@ fn toml_table(text: &str) -> Result<toml::Table> {
     })
 }
 
-/// Parses and checks a TOML config.
-pub fn parse_toml(text: &str) -> Result<CameraSpec> {
-    micro_lens_toml(toml_table(text)?)
-}
-
 fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
     if table.contains_key("dmu") {
         return Err(not_micro_lens());
@@ -676,11 +697,6 @@ fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
     value
         .try_into::<CameraSpec>()
         .map_err(|e| Error::input(format!("invalid config: {}", e.message())))
-}
-
-/// Parses and checks a JSON config.
-pub fn parse_json(text: &str) -> Result<CameraSpec> {
-    micro_lens_json(json_value(text)?)
 }
 
 fn json_value(text: &str) -> Result<serde_json::Value> {
@@ -707,7 +723,7 @@ fn not_micro_lens() -> Error {
 pub use eca_core::model::{Description, Validated};
 
 /// Parses a TOML config of either format.
-pub fn parse_toml_any(text: &str) -> Result<Description> {
+pub fn parse_toml(text: &str) -> Result<Description> {
     let table = toml_table(text)?;
     if !table.contains_key("dmu") {
         return micro_lens_toml(table).map(Description::MicroLens);
@@ -721,7 +737,7 @@ pub fn parse_toml_any(text: &str) -> Result<Description> {
 }
 
 /// Parses a JSON config of either format.
-pub fn parse_json_any(text: &str) -> Result<Description> {
+pub fn parse_json(text: &str) -> Result<Description> {
     let value = json_value(text)?;
     if value.get("dmu").is_none() {
         return micro_lens_json(value).map(Description::MicroLens);
@@ -730,78 +746,6 @@ pub fn parse_json_any(text: &str) -> Result<Description> {
     serde_json::from_value::<DesignSpec>(value)
         .map(Description::Design)
         .map_err(|e| Error::input(format!("invalid config: {e}")))
-}
-
-/// Parses an embedded preset of either format.
-pub fn load_preset_any(name: &str) -> Result<(Description, Origin)> {
-    let p = find_preset(name)?;
-    let origin = Origin::Preset(p.name);
-    let d = parse_toml_any(p.text).map_err(|e| e.context(&origin))?;
-    Ok((d, origin))
-}
-
-/// Reads a config file of either format (TOML or JSON by extension).
-pub fn load_file_any(path: &Path) -> Result<(Description, Origin)> {
-    let (text, format, origin) = read_config(path)?;
-    let d = match format {
-        Format::Toml => parse_toml_any(&text),
-        Format::Json => parse_json_any(&text),
-    }
-    .map_err(|e| e.context(&origin))?;
-    Ok((d, origin))
-}
-
-/// A loaded description of either format, with its overrides.
-#[derive(Clone, Debug)]
-pub struct LoadedAny {
-    /// The description, with overrides applied.
-    pub desc: Description,
-    /// Where it came from.
-    pub origin: Origin,
-    /// The `--set` overrides applied, as `(key, value text)`.
-    pub overrides: Vec<(String, String)>,
-}
-
-/// Loads a description of either format and applies the overrides.
-pub fn load_any(preset: Option<&str>, config: Option<&Path>, sets: &[String]) -> Result<LoadedAny> {
-    let (mut desc, origin) = match (preset, config) {
-        (Some(name), None) => load_preset_any(name)?,
-        (None, Some(path)) => load_file_any(path)?,
-        _ => {
-            // The same messages as the micro-lens loader.
-            let l = load(preset, config, sets)?;
-            return Ok(LoadedAny {
-                desc: Description::MicroLens(l.spec),
-                origin: l.origin,
-                overrides: l.overrides,
-            });
-        }
-    };
-    let mut overrides = Vec::new();
-    for s in sets {
-        let kv = match &mut desc {
-            Description::MicroLens(spec) => apply_set(spec, s)?,
-            Description::Design(d) => apply_set_design(d, s)?,
-        };
-        overrides.push(kv);
-    }
-    Ok(LoadedAny {
-        desc,
-        origin,
-        overrides,
-    })
-}
-
-/// Parses a pairing rule name.
-pub fn parse_pairing(value: &str) -> Option<eca_core::design::Pairing> {
-    use eca_core::design::Pairing as P;
-    Some(match value {
-        "straight-behind" => P::StraightBehind,
-        "micro-image-centre" => P::MicroImageCentre,
-        "pupil-projection" => P::PupilProjection,
-        "all" => P::All,
-        _ => return None,
-    })
 }
 
 fn parse_bool(arg: &str, key: &str, value: &str) -> Result<bool> {
@@ -817,14 +761,14 @@ fn parse_bool(arg: &str, key: &str, value: &str) -> Result<bool> {
 fn bad_pairing(arg: &str, value: &str) -> Error {
     Error::input(format!(
         "--set {arg}: eca.pairing = `{value}` is not allowed; allowed: {}",
-        PAIRINGS.join(", ")
+        Pairing::NAMES.join(", ")
     ))
 }
 
 /// Applies one `--set key=value` to a general design (numeric keys of
 /// [`DESIGN_KEYS`], `relay.N.key`, `main.N.key`, `eca.pairing`,
 /// `eca.vignetting`).
-pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
+fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
         return Err(Error::input(format!(
             "--set {arg}: expected section.key=value (e.g. main.0.position=120)"
@@ -833,7 +777,7 @@ pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String
     let (key, value) = (key.trim(), value.trim());
     match key {
         "eca.pairing" => {
-            d.eca.pairing = parse_pairing(value).ok_or_else(|| bad_pairing(arg, value))?;
+            d.eca.pairing = Pairing::parse(value).map_err(|_| bad_pairing(arg, value))?;
         }
         "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
         _ => {
@@ -847,19 +791,6 @@ pub fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String
     Ok((key.to_owned(), value.to_owned()))
 }
 
-/// Validates a loaded description, naming its origin (or the `--set`).
-pub fn validate_any(loaded: &LoadedAny) -> Result<Validated> {
-    let wrap = |e: SpecError| {
-        let param = e.parameter().to_owned();
-        let msg = e.to_string();
-        match loaded.overrides.iter().rev().find(|(k, _)| *k == param) {
-            Some((k, v)) => Error::input(format!("--set {k}={v}: {msg}")),
-            None => Error::input(format!("{}: {msg}", loaded.origin)),
-        }
-    };
-    loaded.desc.validate().map_err(wrap)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -867,17 +798,22 @@ mod tests {
     #[test]
     fn presets_parse_and_validate() {
         for p in PRESETS {
-            let (desc, origin) = load_preset_any(p.name).unwrap();
+            let (desc, origin) = load_preset(p.name).unwrap();
             assert_eq!(desc.name(), p.name, "preset name field");
             assert!(!desc.source().is_empty(), "{} cites a source", p.name);
-            let loaded = LoadedAny {
+            let loaded = Loaded {
                 desc,
                 origin,
                 overrides: Vec::new(),
             };
-            validate_any(&loaded).unwrap_or_else(|e| panic!("{}: {e}", p.name));
+            loaded
+                .validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", p.name));
         }
-        let e = load_preset("kaleidocamera").unwrap_err();
+        let e = load(Some("kaleidocamera"), None, &[])
+            .unwrap()
+            .camera_spec()
+            .unwrap_err();
         assert!(e.message().contains("general design"), "{e}");
     }
 
@@ -885,11 +821,11 @@ mod tests {
     fn table_i_presets_equal_the_core() {
         assert_eq!(
             load_preset("bishop-focused").unwrap().0,
-            CameraSpec::table_i_focused()
+            Description::MicroLens(CameraSpec::table_i_focused())
         );
         assert_eq!(
             load_preset("bishop-afocal").unwrap().0,
-            CameraSpec::table_i_afocal()
+            Description::MicroLens(CameraSpec::table_i_afocal())
         );
     }
 
@@ -1000,22 +936,22 @@ mod tests {
 
     #[test]
     fn designs_parse_from_toml_and_json_and_check_keys() {
-        let (d, _) = load_preset_any("kaleidocamera").unwrap();
+        let (d, _) = load_preset("kaleidocamera").unwrap();
         let Description::Design(spec) = &d else {
             panic!("kaleidocamera is a design")
         };
         let json = serde_json::to_string(spec).unwrap();
-        assert_eq!(parse_json_any(&json).unwrap(), d);
+        assert_eq!(parse_json(&json).unwrap(), d);
         let text = find_preset("kaleidocamera").unwrap().text;
-        let e = parse_toml_any(&text.replace("pitch = 10.0", "pich = 10.0")).unwrap_err();
+        let e = parse_toml(&text.replace("pitch = 10.0", "pich = 10.0")).unwrap_err();
         assert_eq!(
             e.message(),
             "unknown parameter `dmu.pich` (did you mean `dmu.pitch`?)"
         );
-        let e = parse_toml_any(&text.replace("position = 200.0", "positon = 200.0")).unwrap_err();
+        let e = parse_toml(&text.replace("position = 200.0", "positon = 200.0")).unwrap_err();
         assert!(e.message().contains("main.positon"), "{e}");
-        let e = parse_toml_any(&text.replace("kind = \"light-pipe\"", "kind = \"mirror\""))
-            .unwrap_err();
+        let e =
+            parse_toml(&text.replace("kind = \"light-pipe\"", "kind = \"mirror\"")).unwrap_err();
         assert!(e.message().contains("light-pipe"), "{e}");
         let mut spec = spec.clone();
         apply_set_design(&mut spec, "main.1.position=210").unwrap();
@@ -1025,20 +961,47 @@ mod tests {
         assert!(e.message().contains("true, false"), "{e}");
     }
 
+    /// The schema and the core's key lists say the same (one source of
+    /// truth for the numeric keys: `eca_core::keys`).
+    #[test]
+    fn schema_numeric_keys_are_the_core_keys() {
+        use std::collections::BTreeSet;
+        let numeric = |schema: &[Field]| -> BTreeSet<String> {
+            schema
+                .iter()
+                .filter(|f| matches!(f.kind, Kind::Number | Kind::Integer))
+                .map(|f| f.path.to_owned())
+                .collect()
+        };
+        let core: BTreeSet<String> = NUMERIC_KEYS.iter().map(|k| k.to_string()).collect();
+        assert_eq!(numeric(SCHEMA), core);
+        let mut design: BTreeSet<String> = DESIGN_KEYS.iter().map(|k| k.to_string()).collect();
+        for list in ["relay", "main"] {
+            for k in eca_core::keys::OPTIC_KEYS {
+                design.insert(format!("{list}.{k}"));
+            }
+        }
+        assert_eq!(numeric(DESIGN_SCHEMA), design);
+        // The text keys --set takes are in the schema too.
+        for k in TEXT_SET_KEYS {
+            assert!(SCHEMA.iter().any(|f| f.path == *k), "{k}");
+        }
+    }
+
     #[test]
     fn set_overrides() {
         let mut spec = CameraSpec::table_i_focused();
-        apply_set(&mut spec, "main_lens.position=120").unwrap();
+        apply_set_camera(&mut spec, "main_lens.position=120").unwrap();
         assert_eq!(spec.main_lens.as_ref().unwrap().position, 120.0);
-        apply_set(&mut spec, "eca.afocal_centre=pw").unwrap();
-        let e = apply_set(&mut spec, "mla.pich=1").unwrap_err();
+        apply_set_camera(&mut spec, "eca.afocal_centre=pw").unwrap();
+        let e = apply_set_camera(&mut spec, "mla.pich=1").unwrap_err();
         assert_eq!(
             e.message(),
             "--set mla.pich=1: unknown parameter `mla.pich` (did you mean `mla.pitch`?)"
         );
-        let e = apply_set(&mut spec, "mla.pitch=abc").unwrap_err();
+        let e = apply_set_camera(&mut spec, "mla.pitch=abc").unwrap_err();
         assert!(e.message().contains("is not a number"), "{e}");
-        let e = apply_set(&mut spec, "mla.pitch").unwrap_err();
+        let e = apply_set_camera(&mut spec, "mla.pitch").unwrap_err();
         assert!(e.message().contains("expected section.key=value"), "{e}");
     }
 }

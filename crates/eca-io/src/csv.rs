@@ -18,6 +18,30 @@
 
 use std::io::Write;
 
+/// One number in the table format, as a string: the shortest round trip
+/// (`0.135`, `1.5e-7`), `0.0` for either zero, `inf`/`-inf`; `None` for NaN
+/// (which a table never holds: [`CsvOut`] refuses it).
+///
+/// ```
+/// use eca_io::csv::format_f64;
+/// assert_eq!(format_f64(0.135).as_deref(), Some("0.135"));
+/// assert_eq!(format_f64(-0.0).as_deref(), Some("0.0"));
+/// assert_eq!(format_f64(f64::NEG_INFINITY).as_deref(), Some("-inf"));
+/// assert_eq!(format_f64(f64::NAN), None);
+/// ```
+pub fn format_f64(v: f64) -> Option<String> {
+    if v.is_nan() {
+        None
+    } else if v == f64::INFINITY {
+        Some("inf".into())
+    } else if v == f64::NEG_INFINITY {
+        Some("-inf".into())
+    } else {
+        let v = if v == 0.0 { 0.0 } else { v };
+        Some(zmij::Buffer::new().format_finite(v).to_owned())
+    }
+}
+
 use eca_core::ExtReal;
 
 use crate::error::{Error, Result};

@@ -4,17 +4,18 @@
 //! (the `eca` command, the explorer): presets, TOML/JSON descriptions of
 //! both formats with the schema check and closest-key suggestions, `--set`
 //! overrides ([`config`]), the CSV writer with the toolkit's number format
-//! ([`csv`]), column selection ([`columns`]), and the one error type
+//! ([`csv`]), column selection ([`columns`]), the tables the CLI and the
+//! explorer share ([`tables`]), and the one error type
 //! ([`error::Error`]) whose kind a front end maps to its own reporting.
 //!
 //! ```
 //! // A preset, an override, validated: the Table I camera moved to 150 mm.
-//! let loaded = eca_io::config::load_any(
+//! let loaded = eca_io::config::load(
 //!     Some("bishop-focused"),
 //!     None,
 //!     &["main_lens.position=150".to_string()],
 //! )?;
-//! let validated = eca_io::config::validate_any(&loaded)?;
+//! let validated = loaded.validate()?;
 //! assert!(matches!(validated, eca_io::config::Validated::MicroLens(_)));
 //! # Ok::<(), eca_io::Error>(())
 //! ```
@@ -25,5 +26,6 @@ pub mod columns;
 pub mod config;
 pub mod csv;
 pub mod error;
+pub mod tables;
 
 pub use error::{Error, ErrorKind, Result};

@@ -360,7 +360,7 @@ impl ExplorerApp {
 
     /// Loads a preset by name (resetting the view settings).
     pub fn load_preset(&mut self, name: &str) {
-        match eca_io::config::load_preset_any(name) {
+        match eca_io::config::load_preset(name) {
             Ok((d, _)) => {
                 self.set_description(d, name);
                 self.status = Some((true, format!("loaded preset {name}")));
@@ -371,7 +371,7 @@ impl ExplorerApp {
 
     /// Loads a TOML or JSON config file.
     pub fn load_file(&mut self, path: &Path) {
-        match eca_io::config::load_file_any(path) {
+        match eca_io::config::load_file(path) {
             Ok((d, _)) => {
                 self.set_description(d, "");
                 self.state.config_path = path.display().to_string();

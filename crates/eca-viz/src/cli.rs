@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Parser;
+use eca_core::Description;
 
 use crate::app::ExplorerApp;
 use crate::headless::Headless;
@@ -82,8 +83,8 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 /// overrides), the view, the selection, the animation.
 pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     let source = match (&args.preset, &args.config) {
-        (Some(p), _) => Some(eca_io::config::load_preset_any(p).map(|(d, _)| (d, p.clone()))),
-        (None, Some(f)) => Some(eca_io::config::load_file_any(f).map(|(d, _)| (d, String::new()))),
+        (Some(p), _) => Some(eca_io::config::load_preset(p).map(|(d, _)| (d, p.clone()))),
+        (None, Some(f)) => Some(eca_io::config::load_file(f).map(|(d, _)| (d, String::new()))),
         (None, None) => None,
     };
     if let Some(r) = source {
@@ -98,12 +99,18 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
             base.config_path = f.display().to_string();
         }
     }
-    for s in &args.sets {
-        match base.design.as_mut() {
-            Some(d) => eca_io::config::apply_set_design(d, s).map(|_| ()),
-            None => eca_io::config::apply_set(&mut base.spec, s).map(|_| ()),
+    if !args.sets.is_empty() {
+        let mut desc = match &base.design {
+            Some(d) => Description::Design(d.clone()),
+            None => Description::MicroLens(base.spec.clone()),
+        };
+        for s in &args.sets {
+            eca_io::config::apply_set(&mut desc, s).map_err(|e| e.message().to_owned())?;
         }
-        .map_err(|e| e.message().to_owned())?;
+        match desc {
+            Description::Design(d) => base.design = Some(d),
+            Description::MicroLens(spec) => base.spec = spec,
+        }
     }
     if !args.sets.is_empty() {
         base.layout.needs_fit = true;

@@ -250,7 +250,7 @@ mod tests {
     use super::*;
 
     fn preset(name: &str) -> DesignModel {
-        let (d, _) = eca_io::config::load_preset_any(name).unwrap();
+        let (d, _) = eca_io::config::load_preset(name).unwrap();
         let spec = d.to_design();
         DesignModel::build(&spec, false, 1).unwrap()
     }

@@ -5,74 +5,40 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use eca_core::homogeneous::Position;
-use eca_core::{ExtReal, PlaneZ};
-
 use crate::app::ExplorerApp;
 use crate::state::View;
 
-/// A number for CSV: Rust's shortest round-trip form, `inf`/`-inf`, and an
-/// empty cell for NaN (which the core never produces).
+/// A number for CSV, in the command line's format (`eca_io::csv`): the
+/// shortest round trip, `inf`/`-inf`, and an empty cell for NaN (which the
+/// core never produces).
 pub fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else if v == f64::INFINITY {
-        "inf".into()
-    } else if v == f64::NEG_INFINITY {
-        "-inf".into()
-    } else {
-        format!("{v}")
-    }
+    eca_io::csv::format_f64(v).unwrap_or_default()
 }
 
 fn opt(v: Option<f64>) -> String {
     v.map(num).unwrap_or_default()
 }
 
-fn ext(v: ExtReal) -> String {
-    num(v.to_f64())
-}
-
-/// The per-camera table of the layout view.
+/// The per-camera table of the layout view: the columns and number format
+/// of `eca cameras` (the same writer, `eca_io::tables`).
 pub fn cameras_csv(app: &ExplorerApp) -> Result<String, String> {
+    use eca_io::columns::Column;
     if app.model().is_none() && app.general().is_none() {
         return Err("no valid design".into());
     }
-    let mut s = String::from(
-        "camera,center_x_mm,center_z_mm,center_slope,sensor_z_mm,sensor_center_x_mm,\
-         sensor_min_x_mm,sensor_max_x_mm,aperture_pitch_mm,pixel_pitch_mm,pixels,\
-         view_direction_deg,angle_of_view_deg,dof_near_z_mm,dof_far_z_mm,dof_mm,dof_status\n",
-    );
-    for i in 0..app.camera_count().min(crate::model::MAX_CACHED_CAMERAS) {
-        let Some(c) = app.camera(i) else { continue };
-        let (cx, cz, cs) = match c.centre {
-            Position::Finite { x, z } => (num(x), num(z), String::new()),
-            Position::AtInfinity { slope } => (String::new(), "inf".into(), num(slope)),
-        };
-        let sz = match c.sensor.plane {
-            PlaneZ::Finite(z) => num(z),
-            PlaneZ::Infinity => "inf".into(),
-        };
-        let d = c.depth_of_field;
-        let _ = writeln!(
-            s,
-            "{},{cx},{cz},{cs},{sz},{},{},{},{},{},{},{},{},{},{},{},{}",
-            c.index,
-            num(c.sensor.centre),
-            num(c.sensor.min),
-            num(c.sensor.max),
-            num(c.aperture_pitch),
-            num(c.sensor.pixel_pitch),
-            c.sensor.pixels,
-            num(c.view_direction.to_degrees()),
-            num(c.angle_of_view.to_degrees()),
-            ext(d.near),
-            ext(d.far),
-            ext(d.total),
-            d.status.as_str()
-        );
+    let n = app.camera_count().min(crate::model::MAX_CACHED_CAMERAS);
+    let mut bytes = Vec::new();
+    {
+        let mut out = eca_io::csv::CsvOut::new(Box::new(&mut bytes));
+        eca_io::tables::write_cameras(
+            &mut out,
+            eca_io::tables::CameraColumn::ALL,
+            (0..n).filter_map(|i| app.camera(i)),
+        )
+        .and_then(|()| out.finish())
+        .map_err(|e| e.message().to_owned())?;
     }
-    Ok(s)
+    String::from_utf8(bytes).map_err(|e| e.to_string())
 }
 
 /// The phase-space cells at the current evaluation plane.
@@ -168,9 +134,9 @@ fn fit_csv(app: &ExplorerApp) -> Result<String, String> {
             s,
             "{},{sub},{},{},{}",
             d.property.name(),
-            d.dz,
-            d.measured * sc,
-            d.fitted * sc
+            num(d.dz),
+            num(d.measured * sc),
+            num(d.fitted * sc)
         );
     }
     Ok(s)

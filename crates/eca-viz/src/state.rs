@@ -460,7 +460,7 @@ mod tests {
             "external-lens-array",
             "kaleidocamera",
         ] {
-            let (d, _) = eca_io::config::load_preset_any(name).unwrap();
+            let (d, _) = eca_io::config::load_preset(name).unwrap();
             let s = State::for_description(d, name);
             assert!(s.is_design(), "{name}");
             let text = serde_json::to_string(&s).unwrap();

@@ -9,7 +9,15 @@ use eca_viz::views::{camera_color, layout, phase_space};
 use eca_viz::{ExplorerApp, State, View};
 
 fn state(preset: &str, view: View) -> State {
-    let (spec, _) = eca_io::config::load_preset(preset).expect("preset");
+    let (spec, _) = (
+        eca_io::config::load_preset(preset)
+            .expect("preset")
+            .0
+            .as_micro_lens()
+            .cloned()
+            .expect("a micro-lens preset"),
+        (),
+    );
     let mut s = State::for_spec(spec, preset);
     s.view = view;
     s
@@ -312,7 +320,15 @@ fn series_pixels(img: &image::RgbaImage) -> usize {
 fn the_fit_screenshot_draws_measured_and_fitted_properties() {
     use eca_fit::rays;
     let dir = tempfile::tempdir().expect("temp dir");
-    let (truth, _) = eca_io::config::load_preset("lytro-f01").expect("preset");
+    let (truth, _) = (
+        eca_io::config::load_preset("lytro-f01")
+            .expect("preset")
+            .0
+            .as_micro_lens()
+            .cloned()
+            .expect("a micro-lens preset"),
+        (),
+    );
     let opts = rays::SimulateOptions {
         displacements: rays::linspace(0.0, 10.0, 6),
         ..Default::default()
@@ -405,7 +421,7 @@ const FIG_3: [&str; 4] = [
 ];
 
 fn design_state(preset: &str, view: View) -> State {
-    let (d, _) = eca_io::config::load_preset_any(preset).expect("preset");
+    let (d, _) = eca_io::config::load_preset(preset).expect("preset");
     let mut s = State::for_description(d, preset);
     s.view = view;
     s

@@ -111,7 +111,7 @@ fn evaluation_plane_slider_snaps_to_q_w() {
 }
 
 fn snapshot(preset: &str, view: View, select: Option<u32>) {
-    let (desc, _) = eca_io::config::load_preset_any(preset).expect("preset");
+    let (desc, _) = eca_io::config::load_preset(preset).expect("preset");
     let mut state = State::for_description(desc, preset);
     state.view = view;
     state.selected_camera = select;
@@ -359,7 +359,15 @@ fn click_at(h: &mut Harness<'_, ExplorerApp>, p: egui::Pos2) {
 #[test]
 fn hovering_and_clicking_a_camera_in_the_layout() {
     // The afocal Table I camera: 15 cameras, centres spread on Q_W.
-    let (spec, _) = eca_io::config::load_preset("bishop-afocal").expect("preset");
+    let (spec, _) = (
+        eca_io::config::load_preset("bishop-afocal")
+            .expect("preset")
+            .0
+            .as_micro_lens()
+            .cloned()
+            .expect("a micro-lens preset"),
+        (),
+    );
     let mut h = logic_harness(State::for_spec(spec, "bishop-afocal"));
     h.run();
     let p = centre_on_screen(h.state(), 3);
@@ -714,7 +722,15 @@ fn the_six_plots_fit_in_the_view() {
 /// noise), as `eca simulate-rays --preset lytro-f01 --displacements 0:10:6`.
 fn lytro_rays_csv(dir: &std::path::Path) -> std::path::PathBuf {
     use eca_fit::rays;
-    let (truth, _) = eca_io::config::load_preset("lytro-f01").expect("preset");
+    let (truth, _) = (
+        eca_io::config::load_preset("lytro-f01")
+            .expect("preset")
+            .0
+            .as_micro_lens()
+            .cloned()
+            .expect("a micro-lens preset"),
+        (),
+    );
     let camera = truth.validate().expect("valid camera");
     let opts = rays::SimulateOptions {
         displacements: rays::linspace(0.0, 10.0, 6),
@@ -735,7 +751,15 @@ fn lytro_rays_csv(dir: &std::path::Path) -> std::path::PathBuf {
 /// `lytro-f01` with its main lens' focal length moved off the truth: the
 /// fit's starting point.
 fn lytro_start() -> State {
-    let (mut spec, _) = eca_io::config::load_preset("lytro-f01").expect("preset");
+    let (mut spec, _) = (
+        eca_io::config::load_preset("lytro-f01")
+            .expect("preset")
+            .0
+            .as_micro_lens()
+            .cloned()
+            .expect("a micro-lens preset"),
+        (),
+    );
     spec.set("main_lens.focal_length", 23.0).expect("key");
     State::for_spec(spec, "")
 }
@@ -857,7 +881,7 @@ fn kaleidocamera_from_the_preset_menu_has_three_cameras() {
 
 #[test]
 fn kaleidocamera_from_a_saved_state_has_three_cameras() {
-    let (d, _) = eca_io::config::load_preset_any("kaleidocamera").expect("preset");
+    let (d, _) = eca_io::config::load_preset("kaleidocamera").expect("preset");
     let state = State::for_description(d, "kaleidocamera");
     // Through the persisted form (RON, as eframe stores it) and back.
     let text = serde_json::to_string(&state).expect("serialises");
@@ -918,7 +942,7 @@ fn the_physical_camera_panel_shows_a_sensor_distance() {
 
 #[test]
 fn the_physical_camera_panel_works_for_a_design() {
-    let (d, _) = eca_io::config::load_preset_any("camera-array").expect("preset");
+    let (d, _) = eca_io::config::load_preset("camera-array").expect("preset");
     let mut state = State::for_description(d, "camera-array");
     state.selected_camera = Some(0);
     let mut h = tall_harness(state);
@@ -969,7 +993,7 @@ fn an_over_filled_pairing_set_on_the_command_line_warns() {
 #[test]
 fn a_design_file_loads_by_drop_and_saves_back() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let (d, _) = eca_io::config::load_preset_any("programmable-aperture").expect("preset");
+    let (d, _) = eca_io::config::load_preset("programmable-aperture").expect("preset");
     let eca_io::config::Description::Design(spec) = d else {
         panic!("a design preset")
     };
@@ -986,13 +1010,13 @@ fn a_design_file_loads_by_drop_and_saves_back() {
     // Saved as a design, it loads back the same.
     let out = dir.path().join("saved.json");
     h.state_mut().save_file(&out);
-    let (back, _) = eca_io::config::load_file_any(&out).expect("loads");
+    let (back, _) = eca_io::config::load_file(&out).expect("loads");
     assert_eq!(back, eca_io::config::Description::Design(spec));
 }
 
 #[test]
 fn snapshot_physical_camera_panel() {
-    let (d, _) = eca_io::config::load_preset_any("kaleidocamera").expect("preset");
+    let (d, _) = eca_io::config::load_preset("kaleidocamera").expect("preset");
     let mut state = State::for_description(d, "kaleidocamera");
     state.physical_focal_length = 20.0;
     let mut h = Harness::builder()
@@ -1014,7 +1038,7 @@ fn snapshot_physical_camera_panel() {
 
 #[test]
 fn design_sliders_edit_the_design_and_never_panic() {
-    let (d, _) = eca_io::config::load_preset_any("kaleidocamera").expect("preset");
+    let (d, _) = eca_io::config::load_preset("kaleidocamera").expect("preset");
     let mut h = tall_harness(State::for_description(d, "kaleidocamera"));
     h.run();
     let before = h.state().derived.rebuilds;

@@ -12,59 +12,33 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-/// The columns of the axis table (and of the map table after `x_mm`).
-///
-/// * `cameras_seeing`: how many virtual cameras' fields of view contain the
-///   point (closed cones).
-/// * `baseline_mm`: the real baseline, the largest distance between the
-///   centres of the cameras that see the point (0 for one camera, empty for
-///   none, `inf` for cameras at infinity); `baseline_theory_mm`: the same for
-///   the continuous, unclamped camera family.
-/// * `trans_accuracy_mm`, `long_accuracy_mm`: x- and z-extent of the
-///   intersection of the pixel cones of the two extreme cameras (empty with
-///   fewer than two cameras, `inf` when unbounded); `_theory_` variants:
-///   pixels centred on the point's projections in the theoretical end
-///   cameras.
-/// * `in_dof`: `true` when the depth is inside the common depth of field.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum AxisColumn {
-    Z,
-    CamerasSeeing,
-    Baseline,
-    BaselineTheory,
-    TransAccuracy,
-    TransAccuracyTheory,
-    LongAccuracy,
-    LongAccuracyTheory,
-    InDof,
-}
-
-impl Column for AxisColumn {
-    const ALL: &'static [AxisColumn] = &[
-        AxisColumn::Z,
-        AxisColumn::CamerasSeeing,
-        AxisColumn::Baseline,
-        AxisColumn::BaselineTheory,
-        AxisColumn::TransAccuracy,
-        AxisColumn::TransAccuracyTheory,
-        AxisColumn::LongAccuracy,
-        AxisColumn::LongAccuracyTheory,
-        AxisColumn::InDof,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            AxisColumn::Z => "z_mm",
-            AxisColumn::CamerasSeeing => "cameras_seeing",
-            AxisColumn::Baseline => "baseline_mm",
-            AxisColumn::BaselineTheory => "baseline_theory_mm",
-            AxisColumn::TransAccuracy => "trans_accuracy_mm",
-            AxisColumn::TransAccuracyTheory => "trans_accuracy_theory_mm",
-            AxisColumn::LongAccuracy => "long_accuracy_mm",
-            AxisColumn::LongAccuracyTheory => "long_accuracy_theory_mm",
-            AxisColumn::InDof => "in_dof",
-        }
+eca_io::columns! {
+    /// The columns of the axis table (and of the map table after `x_mm`).
+    ///
+    /// * `cameras_seeing`: how many virtual cameras' fields of view contain the
+    ///   point (closed cones).
+    /// * `baseline_mm`: the real baseline, the largest distance between the
+    ///   centres of the cameras that see the point (0 for one camera, empty for
+    ///   none, `inf` for cameras at infinity); `baseline_theory_mm`: the same for
+    ///   the continuous, unclamped camera family.
+    /// * `trans_accuracy_mm`, `long_accuracy_mm`: x- and z-extent of the
+    ///   intersection of the pixel cones of the two extreme cameras (empty with
+    ///   fewer than two cameras, `inf` when unbounded); `_theory_` variants:
+    ///   pixels centred on the point's projections in the theoretical end
+    ///   cameras.
+    /// * `in_dof`: `true` when the depth is inside the common depth of field.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum AxisColumn {
+        Z => "z_mm",
+        CamerasSeeing => "cameras_seeing",
+        Baseline => "baseline_mm",
+        BaselineTheory => "baseline_theory_mm",
+        TransAccuracy => "trans_accuracy_mm",
+        TransAccuracyTheory => "trans_accuracy_theory_mm",
+        LongAccuracy => "long_accuracy_mm",
+        LongAccuracyTheory => "long_accuracy_theory_mm",
+        InDof => "in_dof",
     }
 }
 

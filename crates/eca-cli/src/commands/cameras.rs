@@ -1,7 +1,6 @@
 //! `eca cameras`: one row per virtual camera (docs/model.md, "CSV output").
 
-use eca_core::properties::VirtualCamera;
-use eca_core::{DepthOfField, Eca, PlaneZ, Position};
+use eca_core::Eca;
 
 use super::{AnyEca, Progress, load_model, write_table};
 use crate::args::CamerasArgs;
@@ -9,94 +8,7 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-/// The columns of the per-camera table, in the order of docs/model.md, "CSV output".
-///
-/// Positions on a plane at infinity are slopes `dx/dz`: a centre at
-/// infinity has `center_z_mm = inf`, an empty `center_x_mm` and its
-/// direction in `center_slope`; a finite centre has an empty `center_slope`.
-/// A virtual sensor at infinity has `sensor_z_mm = inf` and slopes in the
-/// sensor x columns (and a slope pitch in `pixel_pitch_mm`; likewise
-/// `aperture_pitch_mm` for a centre at infinity).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum CameraColumn {
-    Camera,
-    CenterX,
-    CenterZ,
-    CenterSlope,
-    SensorZ,
-    SensorCenterX,
-    SensorMinX,
-    SensorMaxX,
-    AperturePitch,
-    PixelPitch,
-    Pixels,
-    ViewDirection,
-    AngleOfView,
-    DofNear,
-    DofFar,
-    Dof,
-    DofStatus,
-}
-
-impl Column for CameraColumn {
-    const ALL: &'static [CameraColumn] = &[
-        CameraColumn::Camera,
-        CameraColumn::CenterX,
-        CameraColumn::CenterZ,
-        CameraColumn::CenterSlope,
-        CameraColumn::SensorZ,
-        CameraColumn::SensorCenterX,
-        CameraColumn::SensorMinX,
-        CameraColumn::SensorMaxX,
-        CameraColumn::AperturePitch,
-        CameraColumn::PixelPitch,
-        CameraColumn::Pixels,
-        CameraColumn::ViewDirection,
-        CameraColumn::AngleOfView,
-        CameraColumn::DofNear,
-        CameraColumn::DofFar,
-        CameraColumn::Dof,
-        CameraColumn::DofStatus,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            CameraColumn::Camera => "camera",
-            CameraColumn::CenterX => "center_x_mm",
-            CameraColumn::CenterZ => "center_z_mm",
-            CameraColumn::CenterSlope => "center_slope",
-            CameraColumn::SensorZ => "sensor_z_mm",
-            CameraColumn::SensorCenterX => "sensor_center_x_mm",
-            CameraColumn::SensorMinX => "sensor_min_x_mm",
-            CameraColumn::SensorMaxX => "sensor_max_x_mm",
-            CameraColumn::AperturePitch => "aperture_pitch_mm",
-            CameraColumn::PixelPitch => "pixel_pitch_mm",
-            CameraColumn::Pixels => "pixels",
-            CameraColumn::ViewDirection => "view_direction_deg",
-            CameraColumn::AngleOfView => "angle_of_view_deg",
-            CameraColumn::DofNear => "dof_near_z_mm",
-            CameraColumn::DofFar => "dof_far_z_mm",
-            CameraColumn::Dof => "dof_mm",
-            CameraColumn::DofStatus => "dof_status",
-        }
-    }
-}
-
-impl CameraColumn {
-    /// Whether the column needs the camera's properties computed (the index
-    /// and the depth of field, common to the whole ECA, do not).
-    pub fn needs_camera(self) -> bool {
-        !matches!(
-            self,
-            CameraColumn::Camera
-                | CameraColumn::DofNear
-                | CameraColumn::DofFar
-                | CameraColumn::Dof
-                | CameraColumn::DofStatus
-        )
-    }
-}
+pub use eca_io::tables::{CameraColumn, camera_cell as cell};
 
 /// A value written before each camera row (the varied value of a sweep).
 #[derive(Clone, Copy, Debug)]
@@ -150,52 +62,6 @@ pub(super) fn write_rows(
         }
     }
     Ok(())
-}
-
-#[inline]
-pub(super) fn cell(
-    out: &mut CsvOut<'_>,
-    c: CameraColumn,
-    index: usize,
-    cam: Option<&VirtualCamera>,
-    dof: &DepthOfField,
-) -> Result<()> {
-    use CameraColumn as C;
-    match c {
-        C::Camera => return out.u64(index as u64),
-        C::DofNear => return out.ext(dof.near),
-        C::DofFar => return out.ext(dof.far),
-        C::Dof => return out.ext(dof.total),
-        C::DofStatus => return out.str(dof.status.as_str()),
-        _ => {}
-    }
-    let Some(v) = cam else {
-        return out.empty();
-    };
-    match c {
-        C::CenterX => out.opt_f64(match v.centre {
-            Position::Finite { x, .. } => Some(x),
-            Position::AtInfinity { .. } => None,
-        }),
-        C::CenterZ => out.f64(v.centre.plane().to_f64()),
-        C::CenterSlope => out.opt_f64(match v.centre {
-            Position::Finite { .. } => None,
-            Position::AtInfinity { slope } => Some(slope),
-        }),
-        C::SensorZ => out.f64(match v.sensor.plane {
-            PlaneZ::Finite(z) => z,
-            PlaneZ::Infinity => f64::INFINITY,
-        }),
-        C::SensorCenterX => out.f64(v.sensor.centre),
-        C::SensorMinX => out.f64(v.sensor.min),
-        C::SensorMaxX => out.f64(v.sensor.max),
-        C::AperturePitch => out.f64(v.aperture_pitch),
-        C::PixelPitch => out.f64(v.sensor.pixel_pitch),
-        C::Pixels => out.u64(u64::from(v.sensor.pixels)),
-        C::ViewDirection => out.f64(v.view_direction.to_degrees()),
-        C::AngleOfView => out.f64(v.angle_of_view.to_degrees()),
-        C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => out.empty(),
-    }
 }
 
 /// Header names of `cols`.

@@ -10,73 +10,35 @@ use crate::columns::{self, Column};
 use crate::config::{self, Validated};
 use crate::error::{CliError, Result};
 
-/// The columns of the comparison, one row per preset.
-///
-/// * `cameras_x`, `cameras_y`: the grid (`cameras_y` empty for a 1D camera);
-/// * `baseline_mm`: the span of the camera centres along x (`inf` for
-///   centres at infinity);
-/// * `angle_of_view_deg`, `dof_*`: of the central camera;
-/// * `view_spread_deg`: largest minus smallest view direction;
-/// * `point_z_mm`: the comparison point on the axis, `--distance` in front of
-///   the camera's last optic; the field columns are at that point (empty
-///   when fewer than two cameras see it).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum CompareColumn {
-    Preset,
-    Design,
-    CamerasX,
-    CamerasY,
-    Baseline,
-    AngleOfView,
-    ViewSpread,
-    DofNear,
-    DofFar,
-    Dof,
-    PointZ,
-    CamerasSeeing,
-    BaselineAtPoint,
-    TransAccuracy,
-    LongAccuracy,
-}
-
-impl Column for CompareColumn {
-    const ALL: &'static [CompareColumn] = &[
-        CompareColumn::Preset,
-        CompareColumn::Design,
-        CompareColumn::CamerasX,
-        CompareColumn::CamerasY,
-        CompareColumn::Baseline,
-        CompareColumn::AngleOfView,
-        CompareColumn::ViewSpread,
-        CompareColumn::DofNear,
-        CompareColumn::DofFar,
-        CompareColumn::Dof,
-        CompareColumn::PointZ,
-        CompareColumn::CamerasSeeing,
-        CompareColumn::BaselineAtPoint,
-        CompareColumn::TransAccuracy,
-        CompareColumn::LongAccuracy,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            CompareColumn::Preset => "preset",
-            CompareColumn::Design => "design",
-            CompareColumn::CamerasX => "cameras_x",
-            CompareColumn::CamerasY => "cameras_y",
-            CompareColumn::Baseline => "baseline_mm",
-            CompareColumn::AngleOfView => "angle_of_view_deg",
-            CompareColumn::ViewSpread => "view_spread_deg",
-            CompareColumn::DofNear => "dof_near_z_mm",
-            CompareColumn::DofFar => "dof_far_z_mm",
-            CompareColumn::Dof => "dof_mm",
-            CompareColumn::PointZ => "point_z_mm",
-            CompareColumn::CamerasSeeing => "cameras_seeing",
-            CompareColumn::BaselineAtPoint => "baseline_at_point_mm",
-            CompareColumn::TransAccuracy => "trans_accuracy_mm",
-            CompareColumn::LongAccuracy => "long_accuracy_mm",
-        }
+eca_io::columns! {
+    /// The columns of the comparison, one row per preset.
+    ///
+    /// * `cameras_x`, `cameras_y`: the grid (`cameras_y` empty for a 1D camera);
+    /// * `baseline_mm`: the span of the camera centres along x (`inf` for
+    ///   centres at infinity);
+    /// * `angle_of_view_deg`, `dof_*`: of the central camera;
+    /// * `view_spread_deg`: largest minus smallest view direction;
+    /// * `point_z_mm`: the comparison point on the axis, `--distance` in front of
+    ///   the camera's last optic; the field columns are at that point (empty
+    ///   when fewer than two cameras see it).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum CompareColumn {
+        Preset => "preset",
+        Design => "design",
+        CamerasX => "cameras_x",
+        CamerasY => "cameras_y",
+        Baseline => "baseline_mm",
+        AngleOfView => "angle_of_view_deg",
+        ViewSpread => "view_spread_deg",
+        DofNear => "dof_near_z_mm",
+        DofFar => "dof_far_z_mm",
+        Dof => "dof_mm",
+        PointZ => "point_z_mm",
+        CamerasSeeing => "cameras_seeing",
+        BaselineAtPoint => "baseline_at_point_mm",
+        TransAccuracy => "trans_accuracy_mm",
+        LongAccuracy => "long_accuracy_mm",
     }
 }
 
@@ -93,8 +55,8 @@ struct Row {
 }
 
 fn row(name: &str, distance: f64) -> Result<Row> {
-    let loaded = config::load_any(Some(name), None, &[])?;
-    let v = config::validate_any(&loaded)?;
+    let loaded = config::load(Some(name), None, &[])?;
+    let v = loaded.validate()?;
     let model = v
         .build(eca_core::ElementBudget::DEFAULT)
         .map_err(|e| CliError::input(format!("preset `{name}`: {e}")))?;

@@ -9,53 +9,25 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::Result;
 
-/// The columns of the element table. Image positions are `x` on their plane
-/// (a slope `dx/dz` when the plane is at infinity, with `_z_mm = inf`).
-/// `fraction` is the part of the DMU element's aperture that rays from the
-/// pixel centre get through (1 without vignetting), and
-/// `effective_lo_mm`/`effective_hi_mm` that part on the DMU plane.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum ElementColumn {
-    Camera,
-    DmuElement,
-    Pixel,
-    Fraction,
-    EffectiveLo,
-    EffectiveHi,
-    PixelImageX,
-    PixelImageZ,
-    DmuImageX,
-    DmuImageZ,
-}
-
-impl Column for ElementColumn {
-    const ALL: &'static [ElementColumn] = &[
-        ElementColumn::Camera,
-        ElementColumn::DmuElement,
-        ElementColumn::Pixel,
-        ElementColumn::Fraction,
-        ElementColumn::EffectiveLo,
-        ElementColumn::EffectiveHi,
-        ElementColumn::PixelImageX,
-        ElementColumn::PixelImageZ,
-        ElementColumn::DmuImageX,
-        ElementColumn::DmuImageZ,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            ElementColumn::Camera => "camera",
-            ElementColumn::DmuElement => "dmu_element",
-            ElementColumn::Pixel => "pixel",
-            ElementColumn::Fraction => "fraction",
-            ElementColumn::EffectiveLo => "effective_lo_mm",
-            ElementColumn::EffectiveHi => "effective_hi_mm",
-            ElementColumn::PixelImageX => "pixel_image_x_mm",
-            ElementColumn::PixelImageZ => "pixel_image_z_mm",
-            ElementColumn::DmuImageX => "dmu_image_x_mm",
-            ElementColumn::DmuImageZ => "dmu_image_z_mm",
-        }
+eca_io::columns! {
+    /// The columns of the element table. Image positions are `x` on their plane
+    /// (a slope `dx/dz` when the plane is at infinity, with `_z_mm = inf`).
+    /// `fraction` is the part of the DMU element's aperture that rays from the
+    /// pixel centre get through (1 without vignetting), and
+    /// `effective_lo_mm`/`effective_hi_mm` that part on the DMU plane.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum ElementColumn {
+        Camera => "camera",
+        DmuElement => "dmu_element",
+        Pixel => "pixel",
+        Fraction => "fraction",
+        EffectiveLo => "effective_lo_mm",
+        EffectiveHi => "effective_hi_mm",
+        PixelImageX => "pixel_image_x_mm",
+        PixelImageZ => "pixel_image_z_mm",
+        DmuImageX => "dmu_image_x_mm",
+        DmuImageZ => "dmu_image_z_mm",
     }
 }
 

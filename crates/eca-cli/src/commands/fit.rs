@@ -30,7 +30,7 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
     }
     let loaded = load(&args.source)?;
     // The start values must make a valid camera.
-    crate::config::validate(&loaded)?;
+    loaded.validate_camera()?;
     let rays = rays::read_file(&args.rays)?;
     let props = extract::extract(
         &rays,
@@ -46,7 +46,7 @@ pub(super) fn run(args: FitArgs) -> Result<()> {
             e.context(format!("--rays {}", args.rays.display()))
         }
     })?;
-    let report = fit::fit(&loaded.spec, &props)?;
+    let report = fit::fit(loaded.camera_spec()?, &props)?;
 
     // Write the plot first, then the text: both or neither.
     let plot_sink = match &args.plot {

@@ -10,54 +10,24 @@ use crate::columns::{self, Column};
 use crate::config::Validated;
 use crate::error::{CliError, Result};
 
-/// The columns of the grid table: one row per camera `(camera_x,
-/// camera_y)`, row by row. On a centre plane at infinity (`center_z_mm =
-/// inf`) the centre columns hold the direction slopes `dx/dz`, `dy/dz`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum GridColumn {
-    CameraX,
-    CameraY,
-    CenterX,
-    CenterY,
-    CenterZ,
-    ViewDirectionX,
-    ViewDirectionY,
-    AngleOfViewX,
-    AngleOfViewY,
-    PixelsX,
-    PixelsY,
-}
-
-impl Column for GridColumn {
-    const ALL: &'static [GridColumn] = &[
-        GridColumn::CameraX,
-        GridColumn::CameraY,
-        GridColumn::CenterX,
-        GridColumn::CenterY,
-        GridColumn::CenterZ,
-        GridColumn::ViewDirectionX,
-        GridColumn::ViewDirectionY,
-        GridColumn::AngleOfViewX,
-        GridColumn::AngleOfViewY,
-        GridColumn::PixelsX,
-        GridColumn::PixelsY,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            GridColumn::CameraX => "camera_x",
-            GridColumn::CameraY => "camera_y",
-            GridColumn::CenterX => "center_x_mm",
-            GridColumn::CenterY => "center_y_mm",
-            GridColumn::CenterZ => "center_z_mm",
-            GridColumn::ViewDirectionX => "view_direction_x_deg",
-            GridColumn::ViewDirectionY => "view_direction_y_deg",
-            GridColumn::AngleOfViewX => "angle_of_view_x_deg",
-            GridColumn::AngleOfViewY => "angle_of_view_y_deg",
-            GridColumn::PixelsX => "pixels_x",
-            GridColumn::PixelsY => "pixels_y",
-        }
+eca_io::columns! {
+    /// The columns of the grid table: one row per camera `(camera_x,
+    /// camera_y)`, row by row. On a centre plane at infinity (`center_z_mm =
+    /// inf`) the centre columns hold the direction slopes `dx/dz`, `dy/dz`.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum GridColumn {
+        CameraX => "camera_x",
+        CameraY => "camera_y",
+        CenterX => "center_x_mm",
+        CenterY => "center_y_mm",
+        CenterZ => "center_z_mm",
+        ViewDirectionX => "view_direction_x_deg",
+        ViewDirectionY => "view_direction_y_deg",
+        AngleOfViewX => "angle_of_view_x_deg",
+        AngleOfViewY => "angle_of_view_y_deg",
+        PixelsX => "pixels_x",
+        PixelsY => "pixels_y",
     }
 }
 

@@ -19,19 +19,20 @@ pub enum MapColumn {
     Prop(AxisColumn),
 }
 
+/// `x_mm`, then every column of `eca axis` in its order.
+const MAP_COLUMNS: [MapColumn; <AxisColumn as Column>::ALL.len() + 1] = {
+    let axis = <AxisColumn as Column>::ALL;
+    let mut all = [MapColumn::X; <AxisColumn as Column>::ALL.len() + 1];
+    let mut i = 0;
+    while i < axis.len() {
+        all[i + 1] = MapColumn::Prop(axis[i]);
+        i += 1;
+    }
+    all
+};
+
 impl Column for MapColumn {
-    const ALL: &'static [MapColumn] = &[
-        MapColumn::X,
-        MapColumn::Prop(AxisColumn::Z),
-        MapColumn::Prop(AxisColumn::CamerasSeeing),
-        MapColumn::Prop(AxisColumn::Baseline),
-        MapColumn::Prop(AxisColumn::BaselineTheory),
-        MapColumn::Prop(AxisColumn::TransAccuracy),
-        MapColumn::Prop(AxisColumn::TransAccuracyTheory),
-        MapColumn::Prop(AxisColumn::LongAccuracy),
-        MapColumn::Prop(AxisColumn::LongAccuracyTheory),
-        MapColumn::Prop(AxisColumn::InDof),
-    ];
+    const ALL: &'static [MapColumn] = &MAP_COLUMNS;
 
     fn name(self) -> &'static str {
         match self {

@@ -9,70 +9,34 @@ use crate::columns::{self, Column};
 use crate::config::Validated;
 use crate::error::Result;
 
-/// The columns of the matching report (one row).
-///
-/// * `micro_image_mm`: the pupil projected through the central element's
-///   centre onto the sensor; `micro_image_pitch_mm`: the spacing of
-///   neighbouring micro-image centres; `fnumber_ratio` their ratio (1
-///   matched, > 1 over-filled micro-images that overlap, < 1 under-filled
-///   ones with gaps); empty when the design has no pupil on the object side
-///   of the DMU with a diameter.
-/// * `cameras_paper`, `elements_paper`: the same camera under the paper's
-///   straight-behind rule without vignetting.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum MatchingColumn {
-    Pairing,
-    Vignetting,
-    Exact,
-    Cameras,
-    Elements,
-    UnpairedPixels,
-    ConflictingPixels,
-    MeanFraction,
-    MicroImage,
-    MicroImagePitch,
-    Ratio,
-    Status,
-    CamerasPaper,
-    ElementsPaper,
-}
-
-impl Column for MatchingColumn {
-    const ALL: &'static [MatchingColumn] = &[
-        MatchingColumn::Pairing,
-        MatchingColumn::Vignetting,
-        MatchingColumn::Exact,
-        MatchingColumn::Cameras,
-        MatchingColumn::Elements,
-        MatchingColumn::UnpairedPixels,
-        MatchingColumn::ConflictingPixels,
-        MatchingColumn::MeanFraction,
-        MatchingColumn::MicroImage,
-        MatchingColumn::MicroImagePitch,
-        MatchingColumn::Ratio,
-        MatchingColumn::Status,
-        MatchingColumn::CamerasPaper,
-        MatchingColumn::ElementsPaper,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            MatchingColumn::Pairing => "pairing",
-            MatchingColumn::Vignetting => "vignetting",
-            MatchingColumn::Exact => "exact",
-            MatchingColumn::Cameras => "cameras",
-            MatchingColumn::Elements => "elements",
-            MatchingColumn::UnpairedPixels => "unpaired_pixels",
-            MatchingColumn::ConflictingPixels => "conflicting_pixels",
-            MatchingColumn::MeanFraction => "mean_aperture_fraction",
-            MatchingColumn::MicroImage => "micro_image_mm",
-            MatchingColumn::MicroImagePitch => "micro_image_pitch_mm",
-            MatchingColumn::Ratio => "fnumber_ratio",
-            MatchingColumn::Status => "fnumber_status",
-            MatchingColumn::CamerasPaper => "cameras_paper",
-            MatchingColumn::ElementsPaper => "elements_paper",
-        }
+eca_io::columns! {
+    /// The columns of the matching report (one row).
+    ///
+    /// * `micro_image_mm`: the pupil projected through the central element's
+    ///   centre onto the sensor; `micro_image_pitch_mm`: the spacing of
+    ///   neighbouring micro-image centres; `fnumber_ratio` their ratio (1
+    ///   matched, > 1 over-filled micro-images that overlap, < 1 under-filled
+    ///   ones with gaps); empty when the design has no pupil on the object side
+    ///   of the DMU with a diameter.
+    /// * `cameras_paper`, `elements_paper`: the same camera under the paper's
+    ///   straight-behind rule without vignetting.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum MatchingColumn {
+        Pairing => "pairing",
+        Vignetting => "vignetting",
+        Exact => "exact",
+        Cameras => "cameras",
+        Elements => "elements",
+        UnpairedPixels => "unpaired_pixels",
+        ConflictingPixels => "conflicting_pixels",
+        MeanFraction => "mean_aperture_fraction",
+        MicroImage => "micro_image_mm",
+        MicroImagePitch => "micro_image_pitch_mm",
+        Ratio => "fnumber_ratio",
+        Status => "fnumber_status",
+        CamerasPaper => "cameras_paper",
+        ElementsPaper => "elements_paper",
     }
 }
 

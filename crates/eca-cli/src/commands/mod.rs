@@ -79,12 +79,12 @@ fn field_of(eca: &AnyEca) -> Result<eca_core::field::Field> {
 /// the default element budget, warning on stderr about the routing and
 /// when no exact ECA exists.
 fn load_model(source: &CameraSource) -> Result<(config::Validated, AnyEca)> {
-    let loaded = config::load_any(
+    let loaded = config::load(
         source.preset.as_deref(),
         source.config.as_deref(),
         &source.sets,
     )?;
-    let v = config::validate_any(&loaded)?;
+    let v = loaded.validate()?;
     if matches!(v, config::Validated::Design(_))
         && let Some(note) = loaded.desc.routing_note()
     {

@@ -8,56 +8,28 @@ use crate::args::{NamedPlane, PhaseSpaceArgs};
 use crate::columns::{self, Column};
 use crate::error::{CliError, Result};
 
-/// The columns of the cell table: the camera, the element's index within
-/// it (ascending virtual pixel), and the four corner rays `(u, s)` in order
-/// around the parallelogram (u = ray height at the plane in mm, s = slope
-/// dx/dz). Corner 0 joins edge 0 of the micro-lens image (on P_W) to edge 0
-/// of the pixel image (on Q_W), corner 1 P-edge 0 to Q-edge 1, corner 2
-/// P-edge 1 to Q-edge 1, corner 3 P-edge 1 to Q-edge 0
-/// ([`eca_core::phase_space::Cell`]). Empty cells for a corner ray
-/// perpendicular to the axis (never for a paraxial system).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum CellColumn {
-    Camera,
-    Element,
-    U0,
-    S0,
-    U1,
-    S1,
-    U2,
-    S2,
-    U3,
-    S3,
-}
-
-impl Column for CellColumn {
-    const ALL: &'static [CellColumn] = &[
-        CellColumn::Camera,
-        CellColumn::Element,
-        CellColumn::U0,
-        CellColumn::S0,
-        CellColumn::U1,
-        CellColumn::S1,
-        CellColumn::U2,
-        CellColumn::S2,
-        CellColumn::U3,
-        CellColumn::S3,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            CellColumn::Camera => "camera",
-            CellColumn::Element => "element",
-            CellColumn::U0 => "u0_mm",
-            CellColumn::S0 => "s0",
-            CellColumn::U1 => "u1_mm",
-            CellColumn::S1 => "s1",
-            CellColumn::U2 => "u2_mm",
-            CellColumn::S2 => "s2",
-            CellColumn::U3 => "u3_mm",
-            CellColumn::S3 => "s3",
-        }
+eca_io::columns! {
+    /// The columns of the cell table: the camera, the element's index within
+    /// it (ascending virtual pixel), and the four corner rays `(u, s)` in order
+    /// around the parallelogram (u = ray height at the plane in mm, s = slope
+    /// dx/dz). Corner 0 joins edge 0 of the micro-lens image (on P_W) to edge 0
+    /// of the pixel image (on Q_W), corner 1 P-edge 0 to Q-edge 1, corner 2
+    /// P-edge 1 to Q-edge 1, corner 3 P-edge 1 to Q-edge 0
+    /// ([`eca_core::phase_space::Cell`]). Empty cells for a corner ray
+    /// perpendicular to the axis (never for a paraxial system).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum CellColumn {
+        Camera => "camera",
+        Element => "element",
+        U0 => "u0_mm",
+        S0 => "s0",
+        U1 => "u1_mm",
+        S1 => "s1",
+        U2 => "u2_mm",
+        S2 => "s2",
+        U3 => "u3_mm",
+        S3 => "s3",
     }
 }
 

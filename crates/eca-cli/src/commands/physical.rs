@@ -14,53 +14,29 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-/// The columns of `eca physical`.
-///
-/// * `camera`: the virtual camera index.
-/// * `center_x_mm`, `center_z_mm`: the lens position (the camera centre).
-/// * `aperture_mm`: lens diameter (the virtual camera's aperture width).
-/// * `f_number`: focal length / aperture.
-/// * `sensor_distance_mm`: sensor behind the lens (`inf` when the
-///   virtual-sensor plane is one focal length away; negative: not
-///   realisable).
-/// * `pixel_pitch_mm`: signed pitch of the physical pixels.
-/// * `realisable`: `true` when the sensor distance is finite and positive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum PhysicalColumn {
-    Camera,
-    CenterX,
-    CenterZ,
-    Aperture,
-    FNumber,
-    SensorDistance,
-    PixelPitch,
-    Realisable,
-}
-
-impl Column for PhysicalColumn {
-    const ALL: &'static [PhysicalColumn] = &[
-        PhysicalColumn::Camera,
-        PhysicalColumn::CenterX,
-        PhysicalColumn::CenterZ,
-        PhysicalColumn::Aperture,
-        PhysicalColumn::FNumber,
-        PhysicalColumn::SensorDistance,
-        PhysicalColumn::PixelPitch,
-        PhysicalColumn::Realisable,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            PhysicalColumn::Camera => "camera",
-            PhysicalColumn::CenterX => "center_x_mm",
-            PhysicalColumn::CenterZ => "center_z_mm",
-            PhysicalColumn::Aperture => "aperture_mm",
-            PhysicalColumn::FNumber => "f_number",
-            PhysicalColumn::SensorDistance => "sensor_distance_mm",
-            PhysicalColumn::PixelPitch => "pixel_pitch_mm",
-            PhysicalColumn::Realisable => "realisable",
-        }
+eca_io::columns! {
+    /// The columns of `eca physical`.
+    ///
+    /// * `camera`: the virtual camera index.
+    /// * `center_x_mm`, `center_z_mm`: the lens position (the camera centre).
+    /// * `aperture_mm`: lens diameter (the virtual camera's aperture width).
+    /// * `f_number`: focal length / aperture.
+    /// * `sensor_distance_mm`: sensor behind the lens (`inf` when the
+    ///   virtual-sensor plane is one focal length away; negative: not
+    ///   realisable).
+    /// * `pixel_pitch_mm`: signed pitch of the physical pixels.
+    /// * `realisable`: `true` when the sensor distance is finite and positive.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum PhysicalColumn {
+        Camera => "camera",
+        CenterX => "center_x_mm",
+        CenterZ => "center_z_mm",
+        Aperture => "aperture_mm",
+        FNumber => "f_number",
+        SensorDistance => "sensor_distance_mm",
+        PixelPitch => "pixel_pitch_mm",
+        Realisable => "realisable",
     }
 }
 

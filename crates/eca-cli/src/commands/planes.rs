@@ -9,48 +9,28 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::Result;
 
-/// The columns of the plane table: one row each for `pw`, `qw` and
-/// `front_focal`.
-///
-/// * `z_mm`: the plane's z (`inf` at infinity; empty for the front focal
-///   plane without a main lens).
-/// * `nature`: `real`, `virtual` or `infinity` (empty for the front focal
-///   plane, which is not an image).
-/// * `table_ii`: the letter of the paper's Table II: `R`, `V`, `F` (front
-///   focal plane) or `∞`.
-/// * `configuration`: `galilean` (b < f_p), `afocal` or `keplerian`.
-/// * `lens_position`: the Table II column: `images-mla` (P_W at infinity),
-///   `images-pixel-image` (Q_W at infinity), `neither`, `no-main-lens`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum PlaneColumn {
-    Plane,
-    Z,
-    Nature,
-    TableII,
-    Configuration,
-    LensPosition,
-}
-
-impl Column for PlaneColumn {
-    const ALL: &'static [PlaneColumn] = &[
-        PlaneColumn::Plane,
-        PlaneColumn::Z,
-        PlaneColumn::Nature,
-        PlaneColumn::TableII,
-        PlaneColumn::Configuration,
-        PlaneColumn::LensPosition,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            PlaneColumn::Plane => "plane",
-            PlaneColumn::Z => "z_mm",
-            PlaneColumn::Nature => "nature",
-            PlaneColumn::TableII => "table_ii",
-            PlaneColumn::Configuration => "configuration",
-            PlaneColumn::LensPosition => "lens_position",
-        }
+eca_io::columns! {
+    /// The columns of the plane table: one row each for `pw`, `qw` and
+    /// `front_focal`.
+    ///
+    /// * `z_mm`: the plane's z (`inf` at infinity; empty for the front focal
+    ///   plane without a main lens).
+    /// * `nature`: `real`, `virtual` or `infinity` (empty for the front focal
+    ///   plane, which is not an image).
+    /// * `table_ii`: the letter of the paper's Table II: `R`, `V`, `F` (front
+    ///   focal plane) or `∞`.
+    /// * `configuration`: `galilean` (b < f_p), `afocal` or `keplerian`.
+    /// * `lens_position`: the Table II column: `images-mla` (P_W at infinity),
+    ///   `images-pixel-image` (Q_W at infinity), `neither`, `no-main-lens`.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum PlaneColumn {
+        Plane => "plane",
+        Z => "z_mm",
+        Nature => "nature",
+        TableII => "table_ii",
+        Configuration => "configuration",
+        LensPosition => "lens_position",
     }
 }
 

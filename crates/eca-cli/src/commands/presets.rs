@@ -3,35 +3,19 @@
 use super::write_table;
 use crate::args::PresetsArgs;
 use crate::columns::{self, Column};
-use crate::config::{PRESETS, load_preset_any};
+use crate::config::{PRESETS, load_preset};
 use crate::error::Result;
 
-/// The columns of the preset list. `assumed` lists the keys whose values
-/// are assumed rather than published, separated by `;`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum PresetColumn {
-    Name,
-    Description,
-    Source,
-    Assumed,
-}
-
-impl Column for PresetColumn {
-    const ALL: &'static [PresetColumn] = &[
-        PresetColumn::Name,
-        PresetColumn::Description,
-        PresetColumn::Source,
-        PresetColumn::Assumed,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            PresetColumn::Name => "name",
-            PresetColumn::Description => "description",
-            PresetColumn::Source => "source",
-            PresetColumn::Assumed => "assumed",
-        }
+eca_io::columns! {
+    /// The columns of the preset list. `assumed` lists the keys whose values
+    /// are assumed rather than published, separated by `;`.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum PresetColumn {
+        Name => "name",
+        Description => "description",
+        Source => "source",
+        Assumed => "assumed",
     }
 }
 
@@ -39,7 +23,7 @@ pub(super) fn run(args: PresetsArgs) -> Result<()> {
     let cols = columns::select::<PresetColumn>(args.columns.columns.as_deref(), "presets", &[])?;
     let mut specs = Vec::new();
     for p in PRESETS {
-        specs.push(load_preset_any(p.name)?.0);
+        specs.push(load_preset(p.name)?.0);
     }
     write_table(&args.output, |out, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();

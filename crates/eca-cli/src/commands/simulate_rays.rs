@@ -54,7 +54,7 @@ pub(super) fn run(args: SimulateRaysArgs) -> Result<()> {
         )));
     }
     let loaded = load(&args.source)?;
-    let camera = crate::config::validate(&loaded)?;
+    let camera = loaded.validate_camera()?;
     let opts = SimulateOptions {
         displacements,
         position_noise: noise,

@@ -130,66 +130,27 @@ impl Vary {
     }
 }
 
-/// The columns of `sweep --summary`: one row per step (after the varied
-/// value).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum SummaryColumn {
-    Cameras,
-    ViewDirectionMin,
-    ViewDirectionMax,
-    AngleOfViewMin,
-    AngleOfViewMax,
-    DofNear,
-    DofFar,
-    Dof,
-    DofStatus,
-    PwZ,
-    PwNature,
-    PwTableII,
-    QwZ,
-    QwNature,
-    QwTableII,
-}
-
-impl Column for SummaryColumn {
-    const ALL: &'static [SummaryColumn] = &[
-        SummaryColumn::Cameras,
-        SummaryColumn::ViewDirectionMin,
-        SummaryColumn::ViewDirectionMax,
-        SummaryColumn::AngleOfViewMin,
-        SummaryColumn::AngleOfViewMax,
-        SummaryColumn::DofNear,
-        SummaryColumn::DofFar,
-        SummaryColumn::Dof,
-        SummaryColumn::DofStatus,
-        SummaryColumn::PwZ,
-        SummaryColumn::PwNature,
-        SummaryColumn::PwTableII,
-        SummaryColumn::QwZ,
-        SummaryColumn::QwNature,
-        SummaryColumn::QwTableII,
-    ];
-
-    fn name(self) -> &'static str {
-        use SummaryColumn as S;
-        match self {
-            S::Cameras => "cameras",
-            S::ViewDirectionMin => "view_direction_min_deg",
-            S::ViewDirectionMax => "view_direction_max_deg",
-            S::AngleOfViewMin => "angle_of_view_min_deg",
-            S::AngleOfViewMax => "angle_of_view_max_deg",
-            S::DofNear => "dof_near_z_mm",
-            S::DofFar => "dof_far_z_mm",
-            S::Dof => "dof_mm",
-            S::DofStatus => "dof_status",
-            S::PwZ => "pw_z_mm",
-            S::PwNature => "pw_nature",
-            S::PwTableII => "pw_table_ii",
-            S::QwZ => "qw_z_mm",
-            S::QwNature => "qw_nature",
-            S::QwTableII => "qw_table_ii",
-        }
+eca_io::columns! {
+    /// The columns of `sweep --summary`: one row per step (after the varied
+    /// value).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum SummaryColumn {
+        Cameras => "cameras",
+        ViewDirectionMin => "view_direction_min_deg",
+        ViewDirectionMax => "view_direction_max_deg",
+        AngleOfViewMin => "angle_of_view_min_deg",
+        AngleOfViewMax => "angle_of_view_max_deg",
+        DofNear => "dof_near_z_mm",
+        DofFar => "dof_far_z_mm",
+        Dof => "dof_mm",
+        DofStatus => "dof_status",
+        PwZ => "pw_z_mm",
+        PwNature => "pw_nature",
+        PwTableII => "pw_table_ii",
+        QwZ => "qw_z_mm",
+        QwNature => "qw_nature",
+        QwTableII => "qw_table_ii",
     }
 }
 
@@ -224,16 +185,16 @@ impl Stepper {
         // description's own position does not matter.
         let mut first = loaded.clone();
         first
-            .spec
+            .camera_spec_mut()?
             .set(vary.key, vary.start)
             .map_err(|e| step_error(vary, 0, vary.start, &e))?;
-        let camera = match first.spec.validate() {
+        let camera = match first.camera_spec()?.validate() {
             Ok(c) => c,
             Err(e) if e.parameter() == vary.key => {
                 return Err(step_error(vary, 0, vary.start, &e));
             }
             // Reported with its origin (preset, file or --set).
-            Err(_) => config::validate(&first)?,
+            Err(_) => first.validate_camera()?,
         };
         Ok(Stepper::Position(Eca::new(&camera)))
     }
@@ -247,7 +208,7 @@ impl Stepper {
                 .with_main_lens_position(v)
                 .map(|_| ())
                 .map_err(|e| step_error(vary, i, v, &e)),
-            Stepper::Spec(l) => self::spec_step(&l.spec, vary, i, v).map(|_| ()),
+            Stepper::Spec(l) => self::spec_step(l.camera_spec()?, vary, i, v).map(|_| ()),
         }
     }
 
@@ -256,7 +217,7 @@ impl Stepper {
         let v = vary.value(i);
         match self {
             Stepper::Position(eca) => position_step(eca, vary, i),
-            Stepper::Spec(l) => Ok(Eca::new(&spec_step(&l.spec, vary, i, v)?)),
+            Stepper::Spec(l) => Ok(Eca::new(&spec_step(l.camera_spec()?, vary, i, v)?)),
         }
     }
 }
@@ -426,7 +387,7 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
 }
 
 pub(super) fn run(args: SweepArgs) -> Result<()> {
-    let any = config::load_any(
+    let any = config::load(
         args.source.preset.as_deref(),
         args.source.config.as_deref(),
         &args.source.sets,

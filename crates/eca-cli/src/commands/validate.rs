@@ -101,7 +101,7 @@ fn write_report(
 /// path).
 fn run_design(
     args: &ValidateArgs,
-    loaded: &crate::config::LoadedAny,
+    loaded: &crate::config::Loaded,
     design: &eca_core::design::Design,
 ) -> Result<()> {
     let d = &loaded.desc;
@@ -244,12 +244,12 @@ fn run_design(
 }
 
 pub(super) fn run(args: ValidateArgs) -> Result<()> {
-    let any = crate::config::load_any(
+    let any = crate::config::load(
         args.source.preset.as_deref(),
         args.source.config.as_deref(),
         &args.source.sets,
     )?;
-    let camera = match crate::config::validate_any(&any)? {
+    let camera = match any.validate()? {
         crate::config::Validated::Design(d) => return run_design(&args, &any, &d),
         crate::config::Validated::MicroLens(c) => c,
     };

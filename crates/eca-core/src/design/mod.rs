@@ -44,12 +44,11 @@ pub use spec::{
 use alloc::string::String;
 use alloc::vec::Vec;
 
-use crate::closed_form::angle_between;
-use crate::eca::matrix::{dof_from, line_slope, on_plane, position};
+pub use crate::existence::Existence;
 use crate::float::Float;
-use crate::homogeneous::{HPoint, PlaneZ};
-use crate::optics::{Transform, nature_after};
-use crate::properties::{CameraAperture, VirtualCamera, VirtualSensor};
+use crate::homogeneous::HPoint;
+use crate::optics::Transform;
+use crate::properties::{CameraAperture, CameraPoints, VirtualCamera, on_plane};
 
 /// One two-aperture element of a design.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,20 +91,6 @@ pub struct DesignCamera {
     pub effective_aperture: f64,
     /// Range of this camera's elements in [`DesignEca::elements`].
     pub elements: (usize, usize),
-}
-
-/// Whether an exact ECA exists (paper Sec. VII-A and IV-C).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Existence {
-    /// True when every element could be grouped under a common aperture.
-    pub exact: bool,
-    /// Pixels that more than one element claimed (each was kept by the
-    /// element whose chief ray is nearest the pupil centre).
-    pub conflicting_pixels: u32,
-    /// Pixels no element claimed (unpaired, incl. fully vignetted ones).
-    pub unpaired_pixels: u32,
-    /// Why not, in words (empty when exact).
-    pub reason: String,
 }
 
 /// The f-number matching check of Sec. IV-C.
@@ -245,7 +230,7 @@ impl DesignEca {
 
     /// The two-aperture element geometry: pixel image centre and edges, DMU
     /// image centre and edges (of the effective aperture with vignetting).
-    pub fn element_geometry(&self, e: &DesignElement) -> crate::eca::TwoApertureElement {
+    pub fn element_geometry(&self, e: &DesignElement) -> crate::elements::TwoApertureElement {
         let d = &self.design;
         let el = &d.x.elements[e.element as usize];
         let main = &self.main;
@@ -253,7 +238,7 @@ impl DesignEca {
         let x_v = pixel_x(&d.x, e.pixel as f64);
         let ds = d.x.pixel_pitch;
         let z = d.sensor_z;
-        crate::eca::TwoApertureElement {
+        crate::elements::TwoApertureElement {
             lens: e.element,
             pixel: e.pixel,
             dmu_centre: through(main, HPoint::from_cartesian(el.centre, 0.0)),
@@ -694,40 +679,20 @@ fn camera(
     let z = d.sensor_z;
     let pix = |v: f64| through(&full, HPoint::from_cartesian(pixel_x(sec, v), z));
     let dmu = |x: f64| through(main, HPoint::from_cartesian(x, 0.0));
-    let centre = dmu(e.centre);
-    let a_lo = dmu(e.centre - 0.5 * e.aperture);
-    let a_hi = dmu(e.centre + 0.5 * e.aperture);
-    let (first, last) = (pix(v_lo as f64 - 0.5), pix(v_hi as f64 + 0.5));
-    let mid = pix((v_lo as f64 + v_hi as f64) * 0.5);
-    let n = v_hi - v_lo + 1;
-    let (e_lo, e_hi) = (on_plane(first), on_plane(last));
-    let pixel_pitch = (e_hi - e_lo) / n as f64;
-    let aperture_pitch = on_plane(a_hi) - on_plane(a_lo);
-    let centre_plane = PlaneZ::from_homogeneous(centre.z, centre.w);
-    let sensor_plane = PlaneZ::from_homogeneous(mid.z, mid.w);
-    let exit_z = d.exit_z();
-    let s_lo = line_slope(centre, first);
-    let s_hi = line_slope(centre, last);
-    let cam = VirtualCamera {
+    let cam = VirtualCamera::from_points(CameraPoints {
         index,
         aperture: CameraAperture::MicroLens(element),
-        centre: position(centre),
-        centre_nature: nature_after(centre_plane, exit_z),
-        aperture_pitch,
-        sensor: VirtualSensor {
-            plane: sensor_plane,
-            nature: nature_after(sensor_plane, exit_z),
-            centre: on_plane(mid),
-            min: e_lo.min(e_hi),
-            max: e_lo.max(e_hi),
-            pixel_pitch,
-            pixels: n,
-            first_element: v_lo,
-        },
-        view_direction: line_slope(centre, mid).atan_(),
-        angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
-        depth_of_field: dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch),
-    };
+        centre: dmu(e.centre),
+        aperture_edges: [
+            dmu(e.centre - 0.5 * e.aperture),
+            dmu(e.centre + 0.5 * e.aperture),
+        ],
+        sensor_edges: [pix(v_lo as f64 - 0.5), pix(v_hi as f64 + 0.5)],
+        sensor_mid: pix((v_lo as f64 + v_hi as f64) * 0.5),
+        pixels: v_hi - v_lo + 1,
+        first_element: v_lo,
+        exit_z: d.exit_z(),
+    });
     let fraction_min = list.iter().map(|x| x.fraction).fold(f64::MAX, f64::min);
     let fraction_max = list.iter().map(|x| x.fraction).fold(0.0, f64::max);
     let common_lo = list.iter().map(|x| x.effective.0).fold(f64::MIN, f64::max);

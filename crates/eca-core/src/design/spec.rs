@@ -15,77 +15,8 @@ use crate::spec::{
     signed_length as signed,
 };
 
-/// How pixels are paired with DMU elements (docs/model.md, "Pairing").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
-pub enum Pairing {
-    /// The paper's rule: the pixel (as imaged by the relay, unfolded by the
-    /// element's mirrors) projected along z onto the DMU plane lies in the
-    /// element's cell `[c - p/2, c + p/2)`.
-    #[default]
-    StraightBehind,
-    /// By micro-image centres: the pixel belongs to the element whose
-    /// micro-image centre (the projection of the pupil centre through the
-    /// element centre) is nearest, i.e. the chief ray from the pixel through
-    /// the pupil centre crosses the DMU plane in the element's cell.
-    MicroImageCentre,
-    /// The paper's KaleidoCamera rule (Sec. IV-C): the pixel pairs with every
-    /// element whose chief ray (pixel → element centre) passes through the
-    /// pupil aperture. A pixel may get none (under-filled micro-images) or
-    /// several (over-filled: no exact ECA; the ray nearest the pupil centre
-    /// is kept).
-    PupilProjection,
-    /// Time-multiplexed (programmable aperture): every pixel pairs with every
-    /// element, one exposure per element.
-    All,
-}
-
-impl Pairing {
-    /// The config name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Pairing::StraightBehind => "straight-behind",
-            Pairing::MicroImageCentre => "micro-image-centre",
-            Pairing::PupilProjection => "pupil-projection",
-            Pairing::All => "all",
-        }
-    }
-}
-
-/// What the directional multiplexing unit is made of.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
-pub enum DmuKind {
-    /// A regular array of lenses (`pitch`, `count`, `focal_length`,
-    /// optional `aperture` ≤ pitch, `shift`).
-    #[default]
-    LensArray,
-    /// A regular array of pinholes or open cells (`pitch`, `count`,
-    /// `aperture` ≤ pitch, `shift`); no refraction.
-    PinholeArray,
-    /// Explicit apertures (an aperture mask, e.g. a programmable aperture):
-    /// `centres` (ascending) and one `aperture` width; no refraction.
-    Apertures,
-    /// A pickup lens (`focal_length`, `aperture`, offset `shift`) at the
-    /// entrance of a mirror light pipe of width `pitch`: the mirrors make
-    /// `count` (odd) virtual copies of the lens and of everything behind it,
-    /// at `k·pitch`, mirrored for odd `k` (paper Fig. 3d).
-    LightPipe,
-}
-
-impl DmuKind {
-    /// The config name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            DmuKind::LensArray => "lens-array",
-            DmuKind::PinholeArray => "pinhole-array",
-            DmuKind::Apertures => "apertures",
-            DmuKind::LightPipe => "light-pipe",
-        }
-    }
-}
+pub use crate::keys::{DESIGN_KEYS, OPTIC_KEYS};
+pub use crate::options::{DmuKind, Pairing};
 
 /// The sensor (`[sensor]`).
 #[derive(Clone, Debug, PartialEq)]
@@ -423,35 +354,6 @@ fn inconsistent(parameter: &'static str, value: f64, reason: String) -> SpecErro
         reason,
     }
 }
-
-/// Every scalar key of a design that [`DesignSpec::set`] and
-/// [`DesignSpec::get`] accept; optics are addressed as `relay.N.key` and
-/// `main.N.key` (N from 0).
-pub const DESIGN_KEYS: &[&str] = &[
-    "sensor.pixel_pitch",
-    "sensor.pixels",
-    "sensor.distance",
-    "sensor.pixel_pitch_y",
-    "sensor.pixels_y",
-    "dmu.pitch",
-    "dmu.count",
-    "dmu.aperture",
-    "dmu.focal_length",
-    "dmu.shift",
-    "dmu.pitch_y",
-    "dmu.count_y",
-    "dmu.shift_y",
-    "dmu.deviation",
-    "eca.pupil_position",
-    "eca.pupil_diameter",
-];
-
-const OPTIC_KEYS: &[&str] = &[
-    "focal_length",
-    "position",
-    "principal_plane_separation",
-    "diameter",
-];
 
 impl DesignSpec {
     /// The general description of a micro-lens camera (docs/config.md): a

@@ -1,6 +1,5 @@
 use super::*;
 use crate::Eca;
-use crate::homogeneous::PlaneZ;
 use crate::spec::{AfocalCentre, CameraSpec};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -190,7 +189,10 @@ fn fig3_presets_build() {
     for c in x.cameras() {
         assert_eq!(c.paired, 1000);
         assert!(close(c.camera.sensor.plane.to_f64(), 402.0, 1e-12));
-        assert_eq!(c.camera.centre.plane(), PlaneZ::Finite(0.0));
+        assert_eq!(
+            c.camera.centre.plane(),
+            crate::homogeneous::PlaneZ::Finite(0.0)
+        );
     }
     // Programmable aperture: every sub-aperture sees the whole sensor.
     let (x, _) = build("programmable-aperture");

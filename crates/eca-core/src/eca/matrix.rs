@@ -6,57 +6,14 @@
 //! beyond their being a projective map with `ŵ'` independent of `x`, and is
 //! the reference the closed forms are tested against.
 
-use core::cmp::Ordering;
-
-use crate::closed_form::angle_between;
 use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport, TwoApertureElement};
 use crate::float::Float;
-use crate::homogeneous::{HPoint, Nature, PlaneZ, Position};
-use crate::numeric::Dd;
+use crate::homogeneous::{HPoint, Nature, PlaneZ};
 use crate::optics::{Transform, nature_after};
 use crate::properties::{
-    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, depth_of_field,
+    CameraAperture, CameraPoints, DepthOfField, VirtualCamera, dof_from, on_plane,
 };
 use crate::spec::Camera;
-
-/// The transversal value of a point on its plane: `x` when finite, the slope
-/// when at infinity.
-#[inline]
-pub(crate) fn on_plane(p: HPoint) -> f64 {
-    if p.w == 0.0 {
-        if p.z == 0.0 { 0.0 } else { p.x / p.z }
-    } else {
-        p.x / p.w
-    }
-}
-
-#[inline]
-fn plane_of(p: HPoint) -> PlaneZ {
-    PlaneZ::from_homogeneous(p.z, p.w)
-}
-
-#[inline]
-pub(crate) fn position(p: HPoint) -> Position {
-    match p.to_cartesian() {
-        Some((x, z)) => Position::Finite { x, z },
-        None => Position::AtInfinity { slope: on_plane(p) },
-    }
-}
-
-/// Slope `dx/dz` of the line through two homogeneous points (either may be
-/// at infinity): the direction is `c.w · s.xz - s.w · c.xz`.
-#[inline]
-pub(crate) fn line_slope(c: HPoint, s: HPoint) -> f64 {
-    let dx = c.w * s.x - s.w * c.x;
-    let dz = c.w * s.z - s.w * c.z;
-    if dz == 0.0 {
-        // A line perpendicular to the axis; report the largest slope that
-        // keeps atan at ±π/2 without producing an infinity.
-        if dx >= 0.0 { f64::MAX } else { -f64::MAX }
-    } else {
-        dx / dz
-    }
-}
 
 /// Two maps applied in turn (first, then second) rather than composed:
 /// composing `L_main · L_t` first cancels digits in the pixel-image weight.
@@ -132,46 +89,16 @@ pub(crate) fn camera(eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
             (geo, CameraAperture::PixelOffset(j), t_hi - t_lo + 1, t_lo)
         }
     };
-    let e_lo = on_plane(geo.sensor_edges[0]);
-    let e_hi = on_plane(geo.sensor_edges[1]);
-    let pixel_pitch = (e_hi - e_lo) / n as f64;
-    let aperture_pitch = on_plane(geo.aperture_edges[1]) - on_plane(geo.aperture_edges[0]);
-    let s_lo = line_slope(geo.centre, geo.sensor_edges[0]);
-    let s_hi = line_slope(geo.centre, geo.sensor_edges[1]);
-    let centre_plane = plane_of(geo.centre);
-    let sensor_plane = plane_of(geo.sensor_mid);
-    let dof = dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch);
-    VirtualCamera {
+    VirtualCamera::from_points(CameraPoints {
         index,
         aperture,
-        centre: position(geo.centre),
-        centre_nature: nature_after(centre_plane, eca.main.exit_z),
-        aperture_pitch,
-        sensor: VirtualSensor {
-            plane: sensor_plane,
-            nature: nature_after(sensor_plane, eca.main.exit_z),
-            centre: on_plane(geo.sensor_mid),
-            min: e_lo.min(e_hi),
-            max: e_lo.max(e_hi),
-            pixel_pitch,
-            pixels: n,
-            first_element: first,
-        },
-        view_direction: line_slope(geo.centre, geo.sensor_mid).atan_(),
-        angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
-        depth_of_field: dof,
-    }
-}
-
-pub(crate) fn dof_from(centre: PlaneZ, aperture: f64, sensor: PlaneZ, pixel: f64) -> DepthOfField {
-    let a = aperture.abs_();
-    let p = pixel.abs_();
-    depth_of_field(DofInput {
-        centre_z: centre.finite().map(Dd::from_f64),
-        aperture: Dd::from_f64(a),
-        sensor_z: sensor.finite().map(Dd::from_f64),
-        pixel: Dd::from_f64(p),
-        a_minus_p: a.partial_cmp(&p).unwrap_or(Ordering::Equal),
+        centre: geo.centre,
+        aperture_edges: geo.aperture_edges,
+        sensor_edges: geo.sensor_edges,
+        sensor_mid: geo.sensor_mid,
+        pixels: n,
+        first_element: first,
+        exit_z: eca.main.exit_z,
     })
 }
 
@@ -250,8 +177,8 @@ pub(crate) fn no_main_lens_config(c: &Camera, kind: EcaKind) -> (DepthOfField, P
 }
 
 /// The continuous camera family without a main lens (the micro-lens array
-/// is the camera array): see [`crate::field::Family`].
-pub(crate) fn family(eca: &Eca, m: i64) -> crate::field::Family {
+/// is the camera array): see [`crate::family::Family`].
+pub(crate) fn family(eca: &Eca, m: i64) -> crate::family::Family {
     let c = &eca.sensor.camera;
     let (ds, dp, fp, b, tp) = (
         c.pixel_pitch(),
@@ -266,7 +193,7 @@ pub(crate) fn family(eca: &Eca, m: i64) -> crate::field::Family {
     match eca.kind() {
         EcaKind::AfocalQw => {
             let o0 = tp - ds * (m as f64 * c_p - c_s);
-            crate::field::Family {
+            crate::family::Family {
                 c0: o0 / fp,
                 dc: -ds / fp,
                 l0: x0 - 0.5 * dp,
@@ -284,7 +211,7 @@ pub(crate) fn family(eca: &Eca, m: i64) -> crate::field::Family {
             };
             let base = kq * (fp - b) * x0;
             let half = 0.5 * (kq * fp * dp).abs_();
-            crate::field::Family {
+            crate::family::Family {
                 c0: x0,
                 dc: dp,
                 l0: base - half,

@@ -30,17 +30,21 @@
 //! # Ok::<(), eca_core::spec::SpecError>(())
 //! ```
 
+pub(crate) mod closed_form;
 pub(crate) mod matrix;
-pub(crate) mod pairing;
 mod sweep;
 
 use alloc::sync::Arc;
 use alloc::vec::Vec;
 
-use crate::closed_form::Terms;
-use crate::homogeneous::{HPoint, Nature, PlaneZ};
+use crate::eca::closed_form::Terms;
+pub use crate::elements::TwoApertureElement;
+use crate::existence::Existence;
+pub use crate::family::Family;
+use crate::homogeneous::{Nature, PlaneZ};
 use crate::optics::{Lens, Transform};
 use crate::properties::{DepthOfField, VirtualCamera};
+use crate::spec::pairing;
 use crate::spec::{AfocalCentre, Camera, Configuration, SpecError};
 
 /// Which ECA the camera has (see the module docs).
@@ -388,7 +392,7 @@ impl Eca {
     /// assert_eq!(eca.kind(), eca_core::EcaKind::AfocalPw);
     /// # Ok::<(), eca_core::SpecError>(())
     /// ```
-    pub fn existence(&self) -> crate::design::Existence {
+    pub fn existence(&self) -> Existence {
         let c = &self.sensor.camera;
         let paired: u64 = (self.sensor.lens_range.0..=self.sensor.lens_range.1)
             .filter_map(|t| pairing::pixel_range_of_lens(c, t))
@@ -396,13 +400,13 @@ impl Eca {
             .sum();
         let unpaired_pixels = (c.pixels() as u64).saturating_sub(paired) as u32;
         match self.sensor.no_qw {
-            None => crate::design::Existence {
+            None => Existence {
                 exact: true,
                 conflicting_pixels: 0,
                 unpaired_pixels,
                 reason: alloc::string::String::new(),
             },
-            Some(ratio) => crate::design::Existence {
+            Some(ratio) => Existence {
                 exact: false,
                 conflicting_pixels: 0,
                 unpaired_pixels,
@@ -588,25 +592,6 @@ pub(crate) enum Layout {
     },
 }
 
-/// A two-aperture element (paper Fig. 2, right): the images of a pixel and of
-/// its micro-lens aperture in object space. Edges are ordered by ascending
-/// element coordinate (lower edge first, before imaging).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TwoApertureElement {
-    /// Micro-lens index `t`.
-    pub lens: u32,
-    /// Pixel index `v`.
-    pub pixel: u32,
-    /// Centre of the micro-lens image (on P_W).
-    pub dmu_centre: HPoint,
-    /// Edges of the micro-lens image.
-    pub dmu_edges: [HPoint; 2],
-    /// Centre of the pixel image (on Q_W).
-    pub pixel_centre: HPoint,
-    /// Edges of the pixel image.
-    pub pixel_edges: [HPoint; 2],
-}
-
 fn main_side(sensor: &SensorSide) -> MainSide {
     let c = &sensor.camera;
     match c.main_lens() {
@@ -632,6 +617,34 @@ fn main_side(sensor: &SensorSide) -> MainSide {
                 dof,
                 planes,
             }
+        }
+    }
+}
+
+impl Eca {
+    /// The continuous, unclamped camera family (see [`Family`]).
+    pub fn family(&self) -> Family {
+        let m = self.sensor.afocal.as_ref().map_or(1, |g| g.m);
+        match &self.main.terms {
+            Some(t) => t.family(self.kind(), m),
+            None => matrix::family(self, m),
+        }
+    }
+
+    /// Rounding residual of the camera-centre plane's z (0 when unknown).
+    pub(crate) fn centre_plane_residual(&self) -> f64 {
+        self.main
+            .terms
+            .as_ref()
+            .map_or(0.0, |t| t.centre_residual(self.kind()))
+    }
+
+    /// The family parameter `τ` of camera `index` (lens index for micro-lens
+    /// cameras, pixel offset for afocal Q_W cameras).
+    pub fn family_tau(&self, index: usize) -> f64 {
+        match &self.sensor.afocal {
+            Some(g) => g.offsets.get(index).copied().unwrap_or(0) as f64,
+            None => (self.sensor.lens_range.0 as usize + index) as f64,
         }
     }
 }

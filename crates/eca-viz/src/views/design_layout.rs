@@ -636,7 +636,7 @@ mod tests {
     #[test]
     fn fit_shows_the_sensor_and_every_optic() {
         for name in ["camera-array", "kaleidocamera", "external-lens-array"] {
-            let (d, _) = eca_io::config::load_preset_any(name).unwrap();
+            let (d, _) = eca_io::config::load_preset(name).unwrap();
             let m = DesignModel::build(&d.to_design(), false, 1).unwrap();
             let rect = Rect::from_min_size(pos2(0.0, 0.0), vec2(800.0, 500.0));
             let mut s = LayoutSettings::default();

@@ -2,7 +2,7 @@
 //! differences, no compensated products, no exact signs.
 //!
 //! These are the same dimensional formulas as the compensated fast path of
-//! [`crate::closed_form`] (table there), written the way one would write them
+//! [`crate::eca::closed_form`] (table there), written the way one would write them
 //! first. They exist for two reasons:
 //!
 //! * `f32` is what a renderer may use for drawing; the accuracy report
@@ -18,7 +18,7 @@
 //!
 //! ```
 //! use eca_core::{CameraSpec, Eca};
-//! use eca_core::closed_form::plain;
+//! use eca_core::plain;
 //!
 //! let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
 //! let fast = eca.camera(100).unwrap();

@@ -29,18 +29,10 @@ pub const MAX_LENGTH: f64 = 1e9;
 /// Largest pixel or lens count.
 pub const MAX_COUNT: i64 = 1 << 30;
 
-/// Which ECA to build for an afocal camera (`b = f_p`), paper Fig. 7.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum AfocalCentre {
-    /// Cameras centred on Q_W (the main lens' front focal plane), one per
-    /// relative pixel offset (Fig. 7 right). The default.
-    #[default]
-    Qw,
-    /// Cameras centred on P_W, one per micro-lens (Fig. 7 middle).
-    Pw,
-}
+pub(crate) mod pairing;
+
+pub use crate::keys::{NUMERIC_KEYS, closest_key};
+pub use crate::options::AfocalCentre;
 
 /// Sensor description (`[sensor]`).
 #[derive(Clone, Debug, PartialEq)]
@@ -138,7 +130,7 @@ pub struct EcaSpec {
     /// rule, or vignetting, is computed by the general path
     /// ([`crate::design`]).
     #[cfg_attr(feature = "serde", serde(default))]
-    pub pairing: crate::design::Pairing,
+    pub pairing: crate::options::Pairing,
     /// Crop each element by the main-lens aperture (at the exit pupil) and
     /// drop the elements no ray gets through (general path).
     #[cfg_attr(feature = "serde", serde(default))]
@@ -313,7 +305,7 @@ impl fmt::Display for SpecError {
                         f,
                         "; valid parameters: {}, relay.N.KEY and main.N.KEY (N from 0; KEY one \
                          of focal_length, position, principal_plane_separation, diameter)",
-                        crate::design::DESIGN_KEYS.join(", ")
+                        crate::keys::DESIGN_KEYS.join(", ")
                     ),
                 }
             }
@@ -330,29 +322,6 @@ impl fmt::Display for SpecError {
 
 #[cfg(feature = "std")]
 impl std::error::Error for SpecError {}
-
-/// Every numeric parameter, as `section.key`, in config order. These are the
-/// keys [`CameraSpec::set`] and [`CameraSpec::get`] accept (and that a sweep
-/// can vary).
-pub const NUMERIC_KEYS: &[&str] = &[
-    "sensor.pixel_pitch",
-    "sensor.pixels",
-    "mla.pitch",
-    "mla.focal_length",
-    "mla.lenses",
-    "mla.sensor_distance",
-    "mla.shift",
-    "main_lens.focal_length",
-    "main_lens.diameter",
-    "main_lens.principal_plane_separation",
-    "main_lens.position",
-    "sensor.pixel_pitch_y",
-    "sensor.pixels_y",
-    "mla.pitch_y",
-    "mla.lenses_y",
-    "mla.shift_y",
-    "main_lens.exit_pupil_position",
-];
 
 const LENGTH: &str = "a finite length in [1e-12, 1e9] mm";
 const SIGNED_LENGTH: &str = "a finite signed length in [-1e9, 1e9] mm";
@@ -391,36 +360,6 @@ pub(crate) fn count(parameter: &'static str, value: i64) -> Result<u32, SpecErro
             value: value as f64,
             allowed: COUNT,
         })
-    }
-}
-
-/// Levenshtein distance, for "did you mean" suggestions.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = alloc::vec![0usize; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
-        cur[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != cb);
-            cur[j + 1] = (prev[j + 1] + 1).min(cur[j] + 1).min(prev[j] + cost);
-        }
-        core::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
-
-/// The candidate closest to `key` (by edit distance), if it is close enough
-/// to be a plausible misspelling (at most a third of its length away).
-pub fn closest_key<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
-    let (best, d) = candidates
-        .iter()
-        .map(|c| (*c, edit_distance(key, c)))
-        .min_by_key(|&(_, d)| d)?;
-    if d <= key.len().max(3) / 3 + 1 {
-        Some(best)
-    } else {
-        None
     }
 }
 
@@ -686,10 +625,6 @@ impl CameraSpec {
                 });
             }
         }
-        if camera.pairing != crate::design::Pairing::StraightBehind || camera.vignetting {
-            // The general path must accept it too (a pupil for the rule).
-            crate::design::DesignSpec::from_camera(self).validate()?;
-        }
         if camera.paired_lens_range().is_none() {
             return Err(SpecError::Inconsistent {
                 parameter: "mla.shift",
@@ -759,7 +694,7 @@ pub struct Camera {
     main: Option<MainLens>,
     afocal_centre: AfocalCentre,
     y: Option<YSection>,
-    pairing: crate::design::Pairing,
+    pairing: crate::options::Pairing,
     vignetting: bool,
 }
 
@@ -823,7 +758,7 @@ impl Camera {
     /// The pairing rule asked for (the [`crate::Eca`] itself always uses
     /// the paper's straight-behind rule; see [`Camera::needs_general_path`]).
     #[inline]
-    pub fn pairing(&self) -> crate::design::Pairing {
+    pub fn pairing(&self) -> crate::options::Pairing {
         self.pairing
     }
     /// Whether vignetting was asked for.
@@ -837,7 +772,7 @@ impl Camera {
     /// [`crate::design::DesignSpec::from_camera`].
     #[inline]
     pub fn needs_general_path(&self) -> bool {
-        self.pairing != crate::design::Pairing::StraightBehind || self.vignetting
+        self.pairing != crate::options::Pairing::StraightBehind || self.vignetting
     }
     /// Whether the camera declares a y extent (a two-dimensional grid).
     #[inline]
@@ -951,13 +886,13 @@ impl Camera {
     /// rule (docs/model.md: `x_v ∈ [x_t - d_p/2, x_t + d_p/2)`), decided on
     /// the exact values of the inputs; `None` when it lies behind no lens.
     pub fn lens_of_pixel(&self, v: u32) -> Option<u32> {
-        crate::eca::pairing::lens_of_pixel(self, v)
+        pairing::lens_of_pixel(self, v)
     }
 
     /// The range of micro-lenses that have at least one paired pixel, or
     /// `None` when no pixel is paired.
     pub fn paired_lens_range(&self) -> Option<(u32, u32)> {
-        crate::eca::pairing::paired_lens_range(self)
+        pairing::paired_lens_range(self)
     }
 }
 

@@ -29,12 +29,13 @@ use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport};
-use crate::field::Family;
+use crate::family::Family;
 use crate::float::Float;
 use crate::homogeneous::{Nature, PlaneZ, Position};
 use crate::numeric::{Dd, TermList, push_prod, push_prod_dd};
 use crate::properties::{
-    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, depth_of_field,
+    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, angle_between,
+    depth_of_field,
 };
 use crate::spec::{Camera, MainLens};
 
@@ -569,12 +570,4 @@ impl Terms {
             }
         }
     }
-}
-
-/// The angle between two lines of slopes `s0`, `s1` through one point, given
-/// their slope difference `ds = s1 - s0` computed without cancellation:
-/// `atan2(|ds|, 1 + s0 s1)`, in `[0, π)`.
-#[inline]
-pub(crate) fn angle_between(ds: f64, s0: f64, s1: f64) -> f64 {
-    ds.abs_().atan2_(s0.mul_add_(s1, 1.0))
 }
