@@ -80,6 +80,73 @@ pub enum Kind {
     AfocalPw,
 }
 
+/// A focused-or-not micro-lens camera from its numbers: `(d_s, n_s)` the
+/// pixels, `(d_p, n_p)` the micro-lenses, `(f_p, b)` their focal length
+/// and distance to the sensor, `t_p` the shift, and the main lens if any —
+/// the one builder the test suites share (the rest of the description is
+/// the Table I camera's).
+pub fn micro_lens(
+    (ds, ns): (f64, i64),
+    (dp, np): (f64, i64),
+    (fp, b): (f64, f64),
+    shift: f64,
+    main: Option<MainLensSpec>,
+) -> CameraSpec {
+    let mut s = CameraSpec::table_i_focused();
+    s.sensor.pixel_pitch = ds;
+    s.sensor.pixels = ns;
+    s.mla.pitch = dp;
+    s.mla.lenses = np;
+    s.mla.focal_length = fp;
+    s.mla.sensor_distance = b;
+    s.mla.shift = shift;
+    s.main_lens = main;
+    s
+}
+
+/// A thin or thick main lens: focal length, diameter, `L_H`, position.
+pub fn main_lens(focal_length: f64, diameter: f64, l_h: f64, position: f64) -> MainLensSpec {
+    MainLensSpec {
+        focal_length,
+        diameter,
+        principal_plane_separation: l_h,
+        position,
+        exit_pupil_position: None,
+    }
+}
+
+/// Random cameras of the given kinds for property tests: every length over
+/// several decades, both signs of `L_H` and `t_p`, the main lens in front of
+/// and behind its focal point (the arguments of [`random_spec`]). Some are
+/// invalid (filter with `validate`).
+pub fn random_spec_strategy(
+    kinds: &'static [Kind],
+    gamma: (std::ops::Range<f64>, std::ops::Range<f64>),
+) -> impl proptest::strategy::Strategy<Value = CameraSpec> {
+    use proptest::prelude::*;
+    (
+        proptest::sample::select(kinds),
+        -2.0f64..2.0,
+        0.3f64..3.0,
+        1.0f64..40.0,
+        2i64..30,
+        3i64..60,
+        0.3f64..3.0,
+        1.01f64..3.0,
+        0.3f64..3.0,
+        prop_oneof![gamma.0, gamma.1],
+        -0.5f64..0.5,
+        -0.5f64..0.5,
+    )
+        .prop_map(
+            |(kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift)| {
+                random_spec(
+                    kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift,
+                )
+            },
+        )
+}
+
 /// A random valid camera: every length of the Table I camera scaled by a
 /// common factor `10^scale` and by independent factors of up to a decade
 /// each, both signs of `L_H` and `t_p`, the main lens at `γ = H_z / f_H`

@@ -337,7 +337,7 @@ fn existence_is_reported() {
     s.eca.pairing = Pairing::PupilProjection;
     let d = DesignEca::new(&DesignSpec::from_camera(&s).validate().unwrap());
     assert!(!d.existence().exact);
-    assert!(d.existence().reason.contains("more than one DMU element"));
+    assert!(d.existence().reason().contains("more than one DMU element"));
     assert_eq!(d.elements().len(), 4095);
     let mut a = CameraSpec::table_i_afocal();
     a.mla.pitch = 0.1377;
@@ -389,26 +389,15 @@ proptest::proptest! {
     /// decided exactly on the inputs in both) and agrees on every property.
     #[test]
     fn general_path_is_the_micro_lens_eca_on_random_cameras(
-        kind in proptest::prop_oneof![
-            proptest::strategy::Just(eca_tests::stress_set::Kind::Keplerian),
-            proptest::strategy::Just(eca_tests::stress_set::Kind::Galilean),
-            proptest::strategy::Just(eca_tests::stress_set::Kind::AfocalPw)
-        ],
-        scale in -2.0f64..2.0,
-        pixel in 0.3f64..3.0,
-        ratio in 1.0f64..40.0,
-        m in 2i64..30,
-        lenses in 3i64..60,
-        fp in 0.3f64..3.0,
-        b_over_fp in 1.01f64..3.0,
-        f_main in 0.3f64..3.0,
-        gamma in proptest::prop_oneof![0.2f64..0.95, 1.05f64..5.0],
-        l_h in -0.5f64..0.5,
-        shift in -0.5f64..0.5,
+        spec in eca_tests::stress_set::random_spec_strategy(
+            &[
+                eca_tests::stress_set::Kind::Keplerian,
+                eca_tests::stress_set::Kind::Galilean,
+                eca_tests::stress_set::Kind::AfocalPw,
+            ],
+            (0.2..0.95, 1.05..5.0),
+        ),
     ) {
-        let spec = eca_tests::stress_set::random_spec(
-            kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift,
-        );
         proptest::prop_assume!(spec.validate().is_ok());
         let core = Eca::new(&spec.validate().unwrap());
         let d = DesignEca::new(&DesignSpec::from_camera(&spec).validate().unwrap());

@@ -26,7 +26,7 @@ use std::fmt::Write as _;
 
 use eca_core::eca::LensPosition;
 use eca_core::properties::CameraAperture;
-use eca_core::spec::{AfocalCentre, CameraSpec, Configuration, MainLensSpec};
+use eca_core::spec::{AfocalCentre, CameraSpec, Configuration};
 use eca_core::{
     DepthOfField, Eca, EcaKind, ExtReal, Method, PlaneReport, PlaneZ, Position, VirtualCamera,
 };
@@ -46,6 +46,44 @@ pub const MATRIX_REL_REGULAR: f64 = 1e-12;
 /// Largest relative error accepted from the matrix path within 1e-9
 /// (relative) of a singularity.
 pub const MATRIX_REL_NEAR: f64 = 1e-4;
+/// Within 1e-9 of a singularity the matrix path's relative error is bounded
+/// by `MATRIX_VERY_NEAR_K · u / ε`, `ε` the configuration's relative distance
+/// from the singular value and `u` the unit roundoff: the quantity is a
+/// difference that cancels to `ε` of its terms, each carrying a few
+/// roundings. The largest `rel · ε / u` the stress sets measure is about
+/// 420 (`dof.far` at an afocal hyperfocal position, ε = 1e-14); values that
+/// are infinite on one side only are classification differences, reported
+/// separately.
+pub const MATRIX_VERY_NEAR_K: f64 = 1e3;
+
+/// How close a configuration is to a singularity: its [`Class`] and its
+/// relative distance `eps` from the singular value.
+#[derive(Clone, Copy, Debug)]
+pub struct Placement {
+    pub class: Class,
+    pub eps: f64,
+}
+
+impl Class {
+    /// This class at relative distance `eps` from the singularity.
+    pub fn at(self, eps: f64) -> Placement {
+        Placement { class: self, eps }
+    }
+}
+
+impl From<Class> for Placement {
+    /// A class without a measured distance: the nearest the class allows
+    /// (the weakest bound).
+    fn from(class: Class) -> Placement {
+        let eps = match class {
+            Class::Regular => 1e-2,
+            Class::ExactSingular => 0.0,
+            Class::Near => 1e-9,
+            Class::VeryNear => f64::EPSILON,
+        };
+        Placement { class, eps }
+    }
+}
 
 /// How close a configuration is to a singularity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,15 +112,19 @@ pub struct Config {
     pub spec: CameraSpec,
     pub which: Which,
     pub class: Class,
+    /// Relative distance from the nearest singular value.
+    pub eps: f64,
 }
 
 impl Config {
-    pub fn new(name: impl Into<String>, spec: CameraSpec, class: Class) -> Config {
+    pub fn new(name: impl Into<String>, spec: CameraSpec, at: impl Into<Placement>) -> Config {
+        let at = at.into();
         Config {
             name: name.into(),
             spec,
             which: Which::Spread,
-            class,
+            class: at.class,
+            eps: at.eps,
         }
     }
 }
@@ -120,6 +162,9 @@ pub struct Harness {
     /// Classification disagreements of the matrix path near singularities
     /// (reported, not failures).
     pub mx_class_notes: Vec<String>,
+    /// Matrix path within 1e-9 of a singularity: the largest
+    /// `rel · ε / u` (asserted at most [`MATRIX_VERY_NEAR_K`]).
+    pub mx_very_near: Stats,
     pub failures: Vec<String>,
     pub cameras_checked: usize,
 }
@@ -394,7 +439,8 @@ impl Harness {
         self.failures.push(format!("{ctx}: {what}"));
     }
 
-    fn compare(&mut self, ctx: &str, class: Class, vals: &[Val], matrix: bool) {
+    fn compare(&mut self, ctx: &str, cfg: &Config, vals: &[Val], matrix: bool) {
+        let class = cfg.class;
         for v in vals {
             if v.got.is_nan() {
                 self.fail(ctx, format!("{} is NaN", v.name));
@@ -403,6 +449,10 @@ impl Harness {
             if matrix {
                 let err = rel_err(v.got, v.exact, v.floor);
                 let c = || format!("{ctx} (exact {:e}, got {:e})", v.exact, v.got);
+                if class == Class::VeryNear && v.exact.is_finite() && v.got.is_finite() {
+                    let scaled = err * cfg.eps.max(f64::EPSILON) / (0.5 * f64::EPSILON);
+                    self.mx_very_near.record(v.name, scaled, &c);
+                }
                 self.mx
                     .entry(class_key(class))
                     .or_default()
@@ -599,7 +649,7 @@ impl Harness {
         if planes.configuration != conf {
             self.fail(ctx, "plane report configuration");
         }
-        self.compare(ctx, cfg.class, &pv, false);
+        self.compare(ctx, cfg, &pv, false);
 
         // Pitches.
         let (dp, ds) = r.pitches();
@@ -618,7 +668,7 @@ impl Harness {
                 floor: 0.0,
             },
         ];
-        self.compare(ctx, cfg.class, &pitch_vals, r.inp.main.is_none());
+        self.compare(ctx, cfg, &pitch_vals, r.inp.main.is_none());
 
         // The common depth of field, from camera 0's exact geometry.
         let cam0 = r.camera(0);
@@ -631,12 +681,7 @@ impl Harness {
                 format!("ECA dof status {:?} != {:?}", core_dof.status, dof.status),
             );
         }
-        self.compare(
-            ctx,
-            cfg.class,
-            &dof_vals(&dof, &core_dof),
-            r.inp.main.is_none(),
-        );
+        self.compare(ctx, cfg, &dof_vals(&dof, &core_dof), r.inp.main.is_none());
 
         // Cameras.
         let (a0, p0) = (
@@ -699,7 +744,7 @@ impl Harness {
                             floor: 0.0,
                         })
                         .collect();
-                    self.compare(&cctx, cfg.class, &vals, true);
+                    self.compare(&cctx, cfg, &vals, true);
                 }
                 let bad = classify_camera(&e, &dof, &c, i);
                 for b in bad {
@@ -710,9 +755,9 @@ impl Harness {
                     }
                 }
                 let vals = expected_camera_vals(&e, &dof, &c);
-                // (Matrix errors within ~1e-12 of a singularity are measured
-                // and reported, not bounded: plain f64 has no guarantee.)
-                self.compare(&cctx, cfg.class, &vals, is_matrix);
+                // (Matrix errors within 1e-9 of a singularity are bounded by
+                // MATRIX_VERY_NEAR_K · u / ε.)
+                self.compare(&cctx, cfg, &vals, is_matrix);
             }
             self.cameras_checked += 1;
         }
@@ -729,6 +774,9 @@ impl Harness {
         for (k, s) in &self.mx {
             report.push_str(&s.table(&format!("matrix path, max relative error, {k}")));
         }
+        report.push_str(&self.mx_very_near.table(&format!(
+            "matrix path within 1e-9 of a singularity, max rel · ε / u (bound {MATRIX_VERY_NEAR_K})"
+        )));
         if !self.mx_class_notes.is_empty() {
             let _ = writeln!(
                 report,
@@ -744,6 +792,13 @@ impl Harness {
         for (k, (v, w)) in &self.cf.max {
             if *v > CF_MAX_ULPS as f64 {
                 failures.push(format!("closed form {k}: {v} ulps > {CF_MAX_ULPS} at {w}"));
+            }
+        }
+        for (k, (v, w)) in &self.mx_very_near.max {
+            if *v > MATRIX_VERY_NEAR_K {
+                failures.push(format!(
+                    "matrix very near {k}: rel · ε / u = {v:e} > {MATRIX_VERY_NEAR_K:e} at {w}"
+                ));
             }
         }
         for (class, s) in &self.mx {
@@ -791,16 +846,22 @@ fn next_down(x: f64) -> f64 {
 
 /// Values at and around an exact singular value `x`: `x (1 ± 1e-9)` (Near),
 /// `x (1 ± 1e-12)` and the nearest f64 and its two neighbours (VeryNear).
-fn around(x: &Q) -> Vec<(String, f64, Class)> {
+fn around(x: &Q) -> Vec<(String, f64, Placement)> {
     let n = to_f64(x);
+    // The nearest f64 and its neighbours: within 1.5 ulps of the singular
+    // value (VeryNear's default distance, the weakest bound).
     vec![
-        ("(1-1e-9)".into(), rel(n, -1e-9), Class::Near),
-        ("(1+1e-9)".into(), rel(n, 1e-9), Class::Near),
-        ("(1-1e-12)".into(), rel(n, -1e-12), Class::VeryNear),
-        ("(1+1e-12)".into(), rel(n, 1e-12), Class::VeryNear),
-        ("nearest-1ulp".into(), next_down(n), Class::VeryNear),
-        ("nearest".into(), n, Class::VeryNear),
-        ("nearest+1ulp".into(), next_up(n), Class::VeryNear),
+        ("(1-1e-9)".into(), rel(n, -1e-9), Class::Near.at(1e-9)),
+        ("(1+1e-9)".into(), rel(n, 1e-9), Class::Near.at(1e-9)),
+        (
+            "(1-1e-12)".into(),
+            rel(n, -1e-12),
+            Class::VeryNear.at(1e-12),
+        ),
+        ("(1+1e-12)".into(), rel(n, 1e-12), Class::VeryNear.at(1e-12)),
+        ("nearest-1ulp".into(), next_down(n), Class::VeryNear.into()),
+        ("nearest".into(), n, Class::VeryNear.into()),
+        ("nearest+1ulp".into(), next_up(n), Class::VeryNear.into()),
     ]
 }
 
@@ -1032,21 +1093,13 @@ fn dyadic(
     (fp, b): (f64, f64),
     (f, h): (f64, f64),
 ) -> CameraSpec {
-    let mut s = CameraSpec::table_i_focused();
-    s.sensor.pixel_pitch = ds;
-    s.sensor.pixels = ns;
-    s.mla.pitch = dp;
-    s.mla.lenses = np;
-    s.mla.focal_length = fp;
-    s.mla.sensor_distance = b;
-    s.main_lens = Some(MainLensSpec {
-        focal_length: f,
-        diameter: 40.0,
-        principal_plane_separation: 0.0,
-        position: h,
-        exit_pupil_position: None,
-    });
-    s
+    eca_tests::stress_set::micro_lens(
+        (ds, ns),
+        (dp, np),
+        (fp, b),
+        0.0,
+        Some(eca_tests::stress_set::main_lens(f, 40.0, 0.0, h)),
+    )
 }
 
 #[test]

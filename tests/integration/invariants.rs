@@ -4,7 +4,7 @@
 //! and whose closed form must equal the matrix path away from singularities.
 
 use eca_core::optics::{Lens, Transform};
-use eca_core::spec::{AfocalCentre, CameraSpec, MainLensSpec};
+use eca_core::spec::{AfocalCentre, CameraSpec};
 use eca_core::{Eca, EcaKind, HPoint, Method, PlaneZ, Position, VirtualCamera};
 use proptest::prelude::*;
 
@@ -144,21 +144,13 @@ fn spec_strategy() -> impl Strategy<Value = CameraSpec> {
                     _ => f * 1.5,
                 };
                 let shift = tp * dp + if half { 0.5 * ds } else { 0.0 };
-                let mut s = CameraSpec::table_i_focused();
-                s.sensor.pixel_pitch = ds;
-                s.sensor.pixels = ns;
-                s.mla.pitch = dp;
-                s.mla.lenses = np;
-                s.mla.focal_length = fp;
-                s.mla.sensor_distance = b;
-                s.mla.shift = shift;
-                s.main_lens = Some(MainLensSpec {
-                    focal_length: f,
-                    diameter: f * 0.5,
-                    principal_plane_separation: lh * f,
-                    position: h,
-                    exit_pupil_position: None,
-                });
+                let mut s = eca_tests::stress_set::micro_lens(
+                    (ds, ns),
+                    (dp, np),
+                    (fp, b),
+                    shift,
+                    Some(eca_tests::stress_set::main_lens(f, f * 0.5, lh * f, h)),
+                );
                 if matches!(mode, Mode::AfocalPw) {
                     s.eca.afocal_centre = AfocalCentre::Pw;
                 }
@@ -532,19 +524,56 @@ fn methods_agree(
     Ok(())
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 384, ..ProptestConfig::default() })]
+/// Runs `test` on `cases` random inputs of `strategy` and fails unless at
+/// least `floor` of them were actually checked (`test` returns whether it
+/// checked its input, or skipped it as out of scope): a property test that
+/// skips everything proves nothing.
+fn run_counted<S: Strategy>(
+    name: &str,
+    cases: u32,
+    floor: usize,
+    strategy: S,
+    test: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) where
+    S::Value: std::fmt::Debug,
+{
+    let checked = std::cell::Cell::new(0usize);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases,
+        ..ProptestConfig::default()
+    });
+    runner
+        .run(&strategy, |v| {
+            if test(v)? {
+                checked.set(checked.get() + 1);
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let n = checked.get();
+    assert!(
+        n >= floor,
+        "{name}: only {n} of {cases} random cases were checked (floor {floor})"
+    );
+    println!("{name}: {n} of {cases} random cases checked");
+}
 
-    /// Random valid cameras, singular placements included: no NaN, no
-    /// panic, no untyped infinity, in any field of any camera, the depth of
-    /// field or the plane report; and moving the main lens keeps it so.
-    #[test]
-    fn random_cameras_never_nan_or_panic(
-        spec in spec_strategy(),
-        extra in any::<u64>(),
-        move_to in decades(-1.0, 1.0),
-    ) {
-        if let Some(eca) = exercise(&spec, extra) {
+/// Random valid cameras, singular placements included: no NaN, no panic, no
+/// untyped infinity, in any field of any camera, the depth of field or the
+/// plane report; and moving the main lens keeps it so. At least 300 of the
+/// 384 random descriptions must be valid cameras (about 383 are; the rest
+/// exercise the validation only).
+#[test]
+fn random_cameras_never_nan_or_panic() {
+    run_counted(
+        "random_cameras_never_nan_or_panic",
+        384,
+        300,
+        (spec_strategy(), any::<u64>(), decades(-1.0, 1.0)),
+        |(spec, extra, move_to)| {
+            let Some(eca) = exercise(&spec, extra) else {
+                return Ok(false);
+            };
             let f = spec.main_lens.as_ref().map_or(1.0, |m| m.focal_length);
             if let Ok(moved) = eca.with_main_lens_position(f * move_to) {
                 let ctx = format!("{spec:?} moved to {}", f * move_to);
@@ -558,28 +587,41 @@ proptest! {
             let mut bare = spec.clone();
             bare.main_lens = None;
             exercise(&bare, extra);
-        }
-    }
+            Ok(true)
+        },
+    );
+}
 
-    /// Away from every singularity (1e-3 relative), the closed form and the
-    /// plain-f64 matrix path agree to a relative tolerance of 1e-11 times
-    /// the matrix path's cancellation factor (and the geometric conditioning
-    /// factors of `methods_agree`).
-    #[test]
-    fn closed_form_equals_matrix_path(spec in spec_strategy(), extra in any::<u64>()) {
-        let Ok(camera) = spec.validate() else { return Ok(()) };
-        let eca = Eca::new(&camera);
-        // (Skipped, not rejected: too many rejects abort proptest.)
-        let tol = 1e-11 * (1.0 + matrix_weight_condition(&eca));
-        if distance_to_singularities(&eca) <= 1e-3 || tol >= 1e-4 {
-            return Ok(());
-        }
-        for i in indices(eca.len(), extra) {
-            let cf = eca.camera_with(i, Method::ClosedForm).expect("camera");
-            let mx = eca.camera_with(i, Method::Matrix).expect("camera");
-            methods_agree(&format!("{spec:?} cam {i}"), &cf, &mx, tol)?;
-        }
-    }
+/// Away from every singularity (1e-3 relative), the closed form and the
+/// plain-f64 matrix path agree to a relative tolerance of 1e-11 times the
+/// matrix path's cancellation factor (and the geometric conditioning
+/// factors of `methods_agree`). At least 160 of the 384 random cases must
+/// be compared (about 260 are; the others are invalid or near a
+/// singularity, where `stress` bounds the matrix path).
+#[test]
+fn closed_form_equals_matrix_path() {
+    run_counted(
+        "closed_form_equals_matrix_path",
+        384,
+        160,
+        (spec_strategy(), any::<u64>()),
+        |(spec, extra)| {
+            let Ok(camera) = spec.validate() else {
+                return Ok(false);
+            };
+            let eca = Eca::new(&camera);
+            let tol = 1e-11 * (1.0 + matrix_weight_condition(&eca));
+            if distance_to_singularities(&eca) <= 1e-3 || tol >= 1e-4 {
+                return Ok(false);
+            }
+            for i in indices(eca.len(), extra) {
+                let cf = eca.camera_with(i, Method::ClosedForm).expect("camera");
+                let mx = eca.camera_with(i, Method::Matrix).expect("camera");
+                methods_agree(&format!("{spec:?} cam {i}"), &cf, &mx, tol)?;
+            }
+            Ok(true)
+        },
+    );
 }
 
 /// The exact-geometry helpers agree with the core on a known value.

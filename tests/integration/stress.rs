@@ -22,10 +22,10 @@ use proptest::prelude::*;
 
 use eca_tests::stress_set::{
     Kind, afocal_hyperfocal_positions, at_h, focused_hyperfocal_positions, q_infinity_position,
-    random_spec,
+    random_spec_strategy,
 };
 
-use super::exact_vs_core::{Class, Config, rel, run};
+use super::exact_vs_core::{Class, Config, Placement, rel, run};
 use crate::exact::rational::{Q, q, to_f64};
 
 /// `ε = 1e-1 … 1e-15`.
@@ -37,18 +37,19 @@ const EPS: [f64; 15] = [
 /// it only sets the tolerance of the (unrounded) matrix path, which is
 /// reported beside the closed form; the closed form is held to the same
 /// ulp bound everywhere.
-fn class_of(eps: f64) -> Class {
-    if eps > 1e-2 {
+fn class_of(eps: f64) -> Placement {
+    let class = if eps > 1e-2 {
         Class::Regular
     } else if eps >= 1e-9 {
         Class::Near
     } else {
         Class::VeryNear
-    }
+    };
+    class.at(eps)
 }
 
 /// `x (1 ± ε)` for every ε, with names.
-fn approach(name: &str, x: &Q) -> Vec<(String, f64, Class)> {
+fn approach(name: &str, x: &Q) -> Vec<(String, f64, Placement)> {
     let n = to_f64(x);
     let mut out = Vec::new();
     for eps in EPS {
@@ -160,26 +161,14 @@ proptest! {
 
     #[test]
     fn random_configurations_against_exact(
-        kind in prop_oneof![
-            Just(Kind::Keplerian), Just(Kind::Galilean), Just(Kind::AfocalQw), Just(Kind::AfocalPw)
-        ],
-        scale in -2.0f64..2.0,
-        pixel in 0.3f64..3.0,
-        ratio in 1.0f64..40.0,
-        m in 2i64..30,
-        lenses in 3i64..60,
-        fp in 0.3f64..3.0,
-        b_over_fp in 1.01f64..3.0,
-        f_main in 0.3f64..3.0,
-        gamma in prop_oneof![0.2f64..0.99, 1.01f64..5.0],
-        l_h in -0.5f64..0.5,
-        shift in -0.5f64..0.5,
+        spec in random_spec_strategy(
+            &[Kind::Keplerian, Kind::Galilean, Kind::AfocalQw, Kind::AfocalPw],
+            (0.2..0.99, 1.01..5.0),
+        ),
     ) {
-        let spec = random_spec(
-            kind, scale, pixel, ratio, m, lenses, fp, b_over_fp, f_main, gamma, l_h, shift,
-        );
         let name = format!(
-            "{kind:?} scale=1e{scale:.2} d_s={} d_p={} f_p={} b={} f_H={:?}",
+            "{:?} d_s={} d_p={} f_p={} b={} f_H={:?}",
+            spec.eca.afocal_centre,
             spec.sensor.pixel_pitch, spec.mla.pitch, spec.mla.focal_length,
             spec.mla.sensor_distance, spec.main_lens.as_ref().map(|m| (m.focal_length, m.position, m.principal_plane_separation))
         );

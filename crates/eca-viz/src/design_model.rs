@@ -102,10 +102,10 @@ impl DesignModel {
         let e = self.eca.existence();
         if e.exact {
             None
-        } else if e.reason.is_empty() {
+        } else if e.issue.is_none() {
             Some("no exact ECA exists for this design".into())
         } else {
-            Some(format!("no exact ECA: {}", e.reason))
+            Some(format!("no exact ECA: {}", e.reason()))
         }
     }
 

@@ -976,7 +976,7 @@ fn an_over_filled_pairing_set_on_the_command_line_warns() {
     assert!(g.from_micro_lens);
     assert!(!g.eca.existence().exact, "pupil projection over-fills");
     assert!(app.model().is_none());
-    let reason = g.eca.existence().reason.clone();
+    let reason = g.eca.existence().reason().clone();
     assert!(!reason.is_empty());
     assert!(
         h.query_by_label_contains("no exact ECA").is_some(),

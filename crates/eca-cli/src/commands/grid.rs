@@ -49,7 +49,7 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
         (Validated::Design(d), AnyEca::Design(dx)) => {
             let dy = DesignEca::new_y(d).ok_or_else(no_y)?;
             if !dy.existence().exact {
-                crate::error::warn(format_args!("(y section) {}", dy.existence().reason));
+                crate::error::warn(format_args!("(y section) {}", dy.existence().reason()));
             }
             (
                 dx.cameras().iter().map(|c| c.camera).collect(),

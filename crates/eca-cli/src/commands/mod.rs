@@ -65,7 +65,7 @@ pub fn run(cli: Cli) -> Result<()> {
 /// micro-lens ECA that is exact).
 fn warn_existence(eca: &AnyEca) {
     if !eca.is_exact() {
-        crate::error::warn(&eca.existence().reason);
+        crate::error::warn(eca.existence().reason());
     }
 }
 

@@ -313,7 +313,7 @@ fn run_design(args: &SweepArgs, base: DesignBase) -> Result<()> {
             ))
         })?;
         if i == 0 && !eca.existence().exact {
-            crate::error::warn(format_args!("(step 0) {}", eca.existence().reason));
+            crate::error::warn(format_args!("(step 0) {}", eca.existence().reason()));
         }
         Ok((v, eca))
     };
@@ -407,7 +407,7 @@ pub(super) fn run(args: SweepArgs) -> Result<()> {
     if let Stepper::Position(eca) = &stepper
         && !eca.is_exact()
     {
-        crate::error::warn(&eca.existence().reason);
+        crate::error::warn(eca.existence().reason());
     }
     if args.summary {
         let cols =

@@ -184,7 +184,7 @@ fn run_design(
         ),
     );
     if !ex.exact {
-        warnings.push(ex.reason.clone());
+        warnings.push(ex.reason().clone());
     }
     if ex.unpaired_pixels > 0 {
         warnings.push(format!(
@@ -446,7 +446,7 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
 
     let ex = eca.existence();
     if !ex.exact {
-        warnings.push(ex.reason);
+        warnings.push(ex.reason());
     }
     write_report(&args, &loaded.origin, &lines, &warnings)
 }

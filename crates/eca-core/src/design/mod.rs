@@ -41,10 +41,9 @@ pub use spec::{
     Optic, OpticSpec, Pairing, Pupil, Section,
 };
 
-use alloc::string::String;
 use alloc::vec::Vec;
 
-pub use crate::existence::Existence;
+pub use crate::existence::{Existence, ExistenceIssue};
 use crate::float::Float;
 use crate::homogeneous::HPoint;
 use crate::optics::Transform;
@@ -513,15 +512,6 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             (start, end),
         ));
     }
-    let mut reason = String::new();
-    if conflicting > 0 {
-        reason = alloc::format!(
-            "{conflicting} pixel(s) are paired with more than one DMU element (overlapping \
-             micro-images, the f-number matching rule of Sec. IV-C is broken): their \
-             elements cannot be grouped under one aperture per camera; each was kept by the \
-             element whose chief ray passes nearest the pupil centre"
-        );
-    }
     DesignEca {
         design: d.clone(),
         relay,
@@ -532,7 +522,8 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             exact: conflicting == 0,
             conflicting_pixels: conflicting,
             unpaired_pixels: unpaired,
-            reason,
+            issue: (conflicting > 0)
+                .then_some(ExistenceIssue::ConflictingPixels { count: conflicting }),
         },
     }
 }

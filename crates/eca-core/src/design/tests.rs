@@ -107,7 +107,7 @@ fn non_integer_pixels_per_lens_reports_no_exact_qw_eca() {
     let eca = Eca::new(&spec.validate().unwrap());
     let ex = eca.existence();
     assert!(!ex.exact);
-    assert!(ex.reason.contains("15.3"), "{}", ex.reason);
+    assert!(ex.reason().contains("15.3"), "{}", ex.reason());
     assert_eq!(eca.kind(), crate::EcaKind::AfocalPw);
     let ok = Eca::new(&CameraSpec::table_i_afocal().validate().unwrap());
     assert!(ok.existence().exact);

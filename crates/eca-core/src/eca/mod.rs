@@ -39,7 +39,7 @@ use alloc::vec::Vec;
 
 use crate::eca::closed_form::Terms;
 pub use crate::elements::TwoApertureElement;
-use crate::existence::Existence;
+use crate::existence::{Existence, ExistenceIssue};
 pub use crate::family::Family;
 use crate::homogeneous::{Nature, PlaneZ};
 use crate::optics::{Lens, Transform};
@@ -404,18 +404,13 @@ impl Eca {
                 exact: true,
                 conflicting_pixels: 0,
                 unpaired_pixels,
-                reason: alloc::string::String::new(),
+                issue: None,
             },
             Some(ratio) => Existence {
                 exact: false,
                 conflicting_pixels: 0,
                 unpaired_pixels,
-                reason: alloc::format!(
-                    "no exact Q_W-centred ECA: mla.pitch / sensor.pixel_pitch = {ratio} pixels \
-                     per micro-lens is not an integer, so pixels at one offset behind \
-                     different micro-lenses do not share an aperture on Q_W; the P_W-centred \
-                     cameras (one per micro-lens, exact) are reported instead"
-                ),
+                issue: Some(ExistenceIssue::NonIntegerPitchRatio { ratio }),
             },
         }
     }
