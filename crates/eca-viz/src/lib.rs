@@ -21,6 +21,7 @@
 pub mod app;
 pub mod browser;
 pub mod cli;
+pub mod derived;
 pub mod design_model;
 pub mod export;
 pub mod gpu;

@@ -11,11 +11,11 @@
 use eca_core::design::{DmuKind, Optic};
 use eca_core::homogeneous::{PlaneZ, Position};
 use eca_core::{ExtReal, VirtualCamera};
-use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
+use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, pos2, vec2};
 
 use super::layout::{
-    Hover, MAX_FOV, READOUT_LINE, SCALE_RANGE, Xform, camera_summary, clip_line, fov_lines,
-    fov_polygons, line_distance, navigate, readout, scale_bar,
+    Hover, MAX_FOV, SCALE_RANGE, Scene, Xform, camera_summary, centres_at_infinity_note,
+    fields_of_view, line_distance, optical_axis,
 };
 use super::{MARKER_COLOR, PW_COLOR, QW_COLOR, arrow, dashed, fmt_len, fmt_len_at, fmt_num};
 use crate::design_model::DesignModel;
@@ -151,42 +151,22 @@ pub fn camera_at(m: &DesignModel, t: &Xform, p: Pos2, radius: f32) -> Option<u32
     best.map(|(_, i)| i)
 }
 
-/// Draws the layout of the design and handles pan, zoom, hover and click;
-/// returns the read-out lines it drew.
-pub fn ui(
-    ui: &mut egui::Ui,
-    m: &DesignModel,
-    s: &mut LayoutSettings,
-    selected: &mut Option<u32>,
-) -> Vec<String> {
-    let rect = ui.available_rect_before_wrap();
-    let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    navigate(ui, &response, rect, s, |s| fit(m, rect, s));
-    let t = Xform::new(rect, s);
-    if response.clicked()
-        && let Some(p) = response.interact_pointer_pos()
-    {
-        *selected = camera_at(m, &t, p, 12.0);
+impl Scene for DesignModel {
+    fn fit(&self, rect: Rect, s: &mut LayoutSettings) {
+        fit(self, rect, s);
     }
-    let painter = ui.painter_at(rect);
-    draw(&painter, m, &t, s, *selected);
-    let hover = response.hover_pos().map(|p| {
-        let (z, x) = t.world(p);
-        let seeing = m.field.as_ref().map(|f| {
-            f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x, z })
-                .count() as u32
-        });
-        Hover {
-            world: Some((z, x)),
-            camera: camera_at(m, &t, p, 12.0),
-            seeing,
-            resolution: (1.0 / t.scale.0, 1.0 / t.scale.1),
-        }
-    });
-    let lines = readout_lines(m, hover.as_ref(), *selected);
-    readout(&painter, &t, &lines);
-    scale_bar(&painter, &t, READOUT_LINE * lines.len() as f32);
-    lines
+    fn camera_at(&self, t: &Xform, p: Pos2, radius: f32) -> Option<u32> {
+        camera_at(self, t, p, radius)
+    }
+    fn draw(&self, painter: &egui::Painter, t: &Xform, s: &LayoutSettings, selected: Option<u32>) {
+        draw(painter, self, t, s, selected);
+    }
+    fn field(&self) -> Option<&eca_core::field::Field> {
+        self.field.as_ref()
+    }
+    fn readout_lines(&self, hover: Option<&Hover>, selected: Option<u32>) -> Vec<String> {
+        readout_lines(self, hover, selected)
+    }
 }
 
 /// One line about what the general path adds to camera `i`.
@@ -486,46 +466,23 @@ pub fn draw(
     s: &LayoutSettings,
     selected: Option<u32>,
 ) {
-    let r = t.rect;
     let (z0, z1, x0, x1) = t.window();
     let font = FontId::proportional(12.0);
     if s.show_dof {
         dof_band(painter, m, t);
     }
-    // Optical axis.
-    let ya = t.pos(0.0, 0.0).y;
-    painter.line_segment(
-        [pos2(r.left(), ya), pos2(r.right(), ya)],
-        Stroke::new(1.0, Color32::from_gray(170)),
-    );
+    optical_axis(painter, t);
     let n = m.len();
     let sel = selected.filter(|&i| (i as usize) < n);
-    // Fields of view.
-    if s.show_fov {
-        let red = Color32::from_rgba_unmultiplied(220, 30, 30, 110);
-        for i in sample_indices(n, MAX_FOV, None) {
-            if Some(i as u32) == sel {
-                continue;
-            }
-            let Some(c) = m.camera(i) else { continue };
-            if let Some(lines) = fov_lines(t, &c) {
-                for l in lines {
-                    if let Some(seg) = clip_line(l, r) {
-                        painter.line_segment(seg, Stroke::new(0.8, red));
-                    }
-                }
-            }
-        }
-    }
-    if let Some(c) = sel.and_then(|i| m.camera(i as usize)) {
-        for poly in fov_polygons(t, &c) {
-            painter.add(Shape::convex_polygon(
-                poly,
-                Color32::from_rgba_unmultiplied(255, 120, 0, 50),
-                Stroke::new(1.2, MARKER_COLOR),
-            ));
-        }
-    }
+    let camera = |i: usize| m.camera(i);
+    fields_of_view(
+        painter,
+        t,
+        s.show_fov,
+        sample_indices(n, MAX_FOV, None),
+        &camera,
+        sel,
+    );
 
     // Sensor.
     let zs = m.design.sensor_z();
@@ -578,17 +535,7 @@ pub fn draw(
             );
         }
     }
-    if m.camera(0)
-        .is_some_and(|c| matches!(c.centre, Position::AtInfinity { .. }))
-    {
-        painter.text(
-            r.center_bottom() - vec2(0.0, 40.0),
-            Align2::CENTER_BOTTOM,
-            "camera centres at infinity: orthographic cameras (parallel fields of view)",
-            font,
-            PW_COLOR,
-        );
-    }
+    centres_at_infinity_note(painter, t, m.camera(0).as_ref());
 }
 
 fn draw_camera(

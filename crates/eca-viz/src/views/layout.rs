@@ -403,41 +403,76 @@ pub(crate) fn navigate(
     }
 }
 
-/// Draws the layout of `model` and handles pan, zoom, hover and click;
-/// returns the lines of the read-out it drew (hover, selection, summary).
+/// What the layout view needs of a model, whichever engine built it: the
+/// micro-lens [`Model`] and the general path's [`crate::design_model::DesignModel`] implement
+/// it, each with its own drawing of the camera's components; [`ui`] does the
+/// rest (pan, zoom, selection, hover read-out, scale bar) once.
+pub trait Scene {
+    /// Sets the view to show the whole camera and its ECA.
+    fn fit(&self, rect: Rect, s: &mut LayoutSettings);
+    /// The camera whose centre (or field of view) is near screen point `p`.
+    fn camera_at(&self, t: &Xform, p: Pos2, radius: f32) -> Option<u32>;
+    /// Draws the scene.
+    fn draw(&self, painter: &egui::Painter, t: &Xform, s: &LayoutSettings, selected: Option<u32>);
+    /// The field model, for the hover read-out's count of cameras.
+    fn field(&self) -> Option<&eca_core::field::Field>;
+    /// The read-out lines for the hover state and selection.
+    fn readout_lines(&self, hover: Option<&Hover>, selected: Option<u32>) -> Vec<String>;
+}
+
+impl Scene for Model {
+    fn fit(&self, rect: Rect, s: &mut LayoutSettings) {
+        fit(self, rect, s);
+    }
+    fn camera_at(&self, t: &Xform, p: Pos2, radius: f32) -> Option<u32> {
+        camera_at(self, t, p, radius)
+    }
+    fn draw(&self, painter: &egui::Painter, t: &Xform, s: &LayoutSettings, selected: Option<u32>) {
+        draw(painter, self, t, s, selected);
+    }
+    fn field(&self) -> Option<&eca_core::field::Field> {
+        self.field.as_ref()
+    }
+    fn readout_lines(&self, hover: Option<&Hover>, selected: Option<u32>) -> Vec<String> {
+        readout_lines(self, hover, selected)
+    }
+}
+
+/// Draws the layout of `scene` and handles pan, zoom, hover and click;
+/// returns the read-out lines it drew.
 pub fn ui(
     ui: &mut egui::Ui,
-    model: &Model,
+    scene: &dyn Scene,
     s: &mut LayoutSettings,
     selected: &mut Option<u32>,
 ) -> Vec<String> {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
-    navigate(ui, &response, rect, s, |s| fit(model, rect, s));
+    navigate(ui, &response, rect, s, |s| scene.fit(rect, s));
     let t = Xform::new(rect, s);
     if response.clicked()
         && let Some(p) = response.interact_pointer_pos()
     {
-        *selected = camera_at(model, &t, p, 12.0);
+        *selected = scene.camera_at(&t, p, 12.0);
     }
     let painter = ui.painter_at(rect);
-    draw(&painter, model, &t, s, *selected);
+    scene.draw(&painter, &t, s, *selected);
 
     // Hover read-out.
     let hover = response.hover_pos().map(|p| {
         let (z, x) = t.world(p);
-        let seeing = model.field.as_ref().map(|f| {
+        let seeing = scene.field().map(|f| {
             f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x, z })
                 .count() as u32
         });
         Hover {
             world: Some((z, x)),
-            camera: camera_at(model, &t, p, 12.0),
+            camera: scene.camera_at(&t, p, 12.0),
             seeing,
             resolution: (1.0 / t.scale.0, 1.0 / t.scale.1),
         }
     });
-    let lines = readout_lines(model, hover.as_ref(), *selected);
+    let lines = scene.readout_lines(hover.as_ref(), *selected);
     readout(&painter, &t, &lines);
     // Above the read-out, whose lines can run the whole width.
     scale_bar(&painter, &t, READOUT_LINE * lines.len() as f32);
@@ -468,73 +503,106 @@ pub fn draw(
     s: &LayoutSettings,
     selected: Option<u32>,
 ) {
-    let r = t.rect;
     // No background fill of our own: the central panel's fill is the
     // background. A second full-view fill would double the pixels that a
     // software rasteriser shades every frame.
-    let (z0, z1, x0, x1) = t.window();
-    let spec = &model.spec;
-    let font = FontId::proportional(12.0);
-    let text = Color32::from_gray(30);
-
-    // Depth-of-field band.
     if s.show_dof {
-        let fill = Color32::from_rgba_unmultiplied(90, 160, 255, 40);
-        let zs = |v: ExtReal| match v {
-            ExtReal::Finite(z) => t.screen(z, 0.0).0,
-            ExtReal::PosInfinity => r.right() as f64 + 10.0,
-            ExtReal::NegInfinity => r.left() as f64 - 10.0,
-        };
-        let (a, b) = (zs(model.dof.near), zs(model.dof.far));
-        let (a, b) = (a.min(b), a.max(b));
-        let band = |lo: f64, hi: f64| {
-            let lo = lo.max(r.left() as f64 - 5.0);
-            let hi = hi.min(r.right() as f64 + 5.0);
-            (lo < hi).then(|| Rect::from_x_y_ranges(lo as f32..=hi as f32, r.y_range()))
-        };
-        let bands = match model.dof.status {
-            DofStatus::Finite | DofStatus::Hyperfocal => vec![band(a, b)],
-            DofStatus::Infinite => vec![
-                band(r.left() as f64 - 10.0, a),
-                band(b, r.right() as f64 + 10.0),
-            ],
-        };
-        for br in bands.into_iter().flatten() {
-            painter.rect_filled(br, 0.0, fill);
-        }
-        let label = match model.dof.status {
-            DofStatus::Finite => "depth of field",
-            DofStatus::Hyperfocal => "depth of field (hyperfocal: far limit at ∞)",
-            DofStatus::Infinite => "depth of field (infinite, except the gap)",
-        };
-        let ax = ((a + b) * 0.5).clamp(r.left() as f64 + 60.0, r.right() as f64 - 60.0);
-        painter.text(
-            pos2(ax as f32, r.top() + 4.0),
-            Align2::CENTER_TOP,
-            label,
-            font.clone(),
-            Color32::from_rgb(40, 90, 170),
-        );
+        dof_band(painter, t, &model.dof);
     }
+    optical_axis(painter, t);
+    let n = model.len();
+    let camera = |i: usize| model.camera(i);
+    fields_of_view(
+        painter,
+        t,
+        s.show_fov,
+        sample_indices(n, MAX_FOV, selected.map(|i| i as usize)),
+        &camera,
+        selected,
+    );
+    planes(painter, t, &model.planes);
+    sensor_and_mla(painter, t, &model.spec);
+    if let Some(i) = selected.filter(|&i| (i as usize) < n) {
+        selected_elements(painter, t, model, i);
+    }
+    if let Some(m) = &model.spec.main_lens {
+        main_lens(painter, t, m);
+    }
+    virtual_cameras(painter, t, model, selected);
+    centres_at_infinity_note(painter, t, model.camera(0).as_ref());
+}
 
-    // Optical axis.
+/// The depth-of-field band (two half-planes when the status is infinite),
+/// labelled with its status.
+pub(crate) fn dof_band(painter: &egui::Painter, t: &Xform, dof: &eca_core::DepthOfField) {
+    let r = t.rect;
+    let font = FontId::proportional(12.0);
+    let fill = Color32::from_rgba_unmultiplied(90, 160, 255, 40);
+    let zs = |v: ExtReal| match v {
+        ExtReal::Finite(z) => t.screen(z, 0.0).0,
+        ExtReal::PosInfinity => r.right() as f64 + 10.0,
+        ExtReal::NegInfinity => r.left() as f64 - 10.0,
+    };
+    let (a, b) = (zs(dof.near), zs(dof.far));
+    let (a, b) = (a.min(b), a.max(b));
+    let band = |lo: f64, hi: f64| {
+        let lo = lo.max(r.left() as f64 - 5.0);
+        let hi = hi.min(r.right() as f64 + 5.0);
+        (lo < hi).then(|| Rect::from_x_y_ranges(lo as f32..=hi as f32, r.y_range()))
+    };
+    let bands = match dof.status {
+        DofStatus::Finite | DofStatus::Hyperfocal => vec![band(a, b)],
+        DofStatus::Infinite => vec![
+            band(r.left() as f64 - 10.0, a),
+            band(b, r.right() as f64 + 10.0),
+        ],
+    };
+    for br in bands.into_iter().flatten() {
+        painter.rect_filled(br, 0.0, fill);
+    }
+    let label = match dof.status {
+        DofStatus::Finite => "depth of field",
+        DofStatus::Hyperfocal => "depth of field (hyperfocal: far limit at ∞)",
+        DofStatus::Infinite => "depth of field (infinite, except the gap)",
+    };
+    let ax = ((a + b) * 0.5).clamp(r.left() as f64 + 60.0, r.right() as f64 - 60.0);
+    painter.text(
+        pos2(ax as f32, r.top() + 4.0),
+        Align2::CENTER_TOP,
+        label,
+        font.clone(),
+        Color32::from_rgb(40, 90, 170),
+    );
+}
+
+/// The optical axis across the view.
+pub(crate) fn optical_axis(painter: &egui::Painter, t: &Xform) {
+    let r = t.rect;
     let ya = t.pos(0.0, 0.0).y;
     painter.line_segment(
         [pos2(r.left(), ya), pos2(r.right(), ya)],
         Stroke::new(1.0, Color32::from_gray(170)),
     );
+}
 
-    let n = model.len();
-    let chosen = sample_indices(n, MAX_FOV, selected.map(|i| i as usize));
-
-    // Fields of view (red).
-    if s.show_fov {
+/// The fields of view of the cameras `chosen` (red lines, when `show`), and
+/// the selected camera's as a filled polygon.
+pub(crate) fn fields_of_view(
+    painter: &egui::Painter,
+    t: &Xform,
+    show: bool,
+    chosen: Vec<usize>,
+    camera: &dyn Fn(usize) -> Option<VirtualCamera>,
+    selected: Option<u32>,
+) {
+    let r = t.rect;
+    if show {
         let red = Color32::from_rgba_unmultiplied(220, 30, 30, 110);
         for &i in &chosen {
-            let Some(c) = model.camera(i) else { continue };
             if Some(i as u32) == selected {
                 continue;
             }
+            let Some(c) = camera(i) else { continue };
             if let Some(lines) = fov_lines(t, &c) {
                 for l in lines {
                     if let Some(seg) = clip_line(l, r) {
@@ -544,7 +612,7 @@ pub fn draw(
             }
         }
     }
-    if let Some(c) = selected.and_then(|i| model.camera(i as usize)) {
+    if let Some(c) = selected.and_then(|i| camera(i as usize)) {
         for poly in fov_polygons(t, &c) {
             painter.add(Shape::convex_polygon(
                 poly,
@@ -553,8 +621,14 @@ pub fn draw(
             ));
         }
     }
+}
 
-    // Planes: P_W, Q_W, front focal plane.
+/// P_W, Q_W and the front focal plane: a line (dashed when virtual) with its
+/// label, an arrow at the edge when off screen or at infinity.
+fn planes(painter: &egui::Painter, t: &Xform, pl: &eca_core::PlaneReport) {
+    let r = t.rect;
+    let (z0, z1, _, _) = t.window();
+    let font = FontId::proportional(12.0);
     let mut label_y = r.top() + 24.0;
     let mut plane = |name: &str, z: PlaneZ, nature: Nature, ff: bool, color: Color32| {
         let label = plane_label(name, nature, ff);
@@ -623,7 +697,6 @@ pub fn draw(
         }
         label_y += 16.0;
     };
-    let pl = &model.planes;
     plane("P_W", pl.p_w.z, pl.p_w.nature, pl.p_w.front_focal, PW_COLOR);
     plane("Q_W", pl.q_w.z, pl.q_w.nature, pl.q_w.front_focal, QW_COLOR);
     if let Some(zf) = pl.front_focal_plane
@@ -631,8 +704,14 @@ pub fn draw(
     {
         plane("F", PlaneZ::Finite(zf), Nature::Real, true, FOCAL_COLOR);
     }
+}
 
-    // Sensor and micro-lens array.
+/// The sensor and the micro-lens array, with the pixel and lens boundaries
+/// where they are far enough apart.
+fn sensor_and_mla(painter: &egui::Painter, t: &Xform, spec: &eca_core::CameraSpec) {
+    let (_, _, x0, x1) = t.window();
+    let font = FontId::proportional(12.0);
+    let text = Color32::from_gray(30);
     let b = spec.mla.sensor_distance;
     let ds = spec.sensor.pixel_pitch;
     let ns = spec.sensor.pixels.max(1) as f64;
@@ -684,73 +763,83 @@ pub fn draw(
     };
     ticks(ds, -sensor_half, ns, -b, 4.0, Color32::from_gray(90));
     ticks(dp, mla_lo, np, 0.0, 6.0, Color32::from_rgb(0, 120, 120));
+}
 
-    // The selected camera's pixels and lens.
-    if let Some(i) = selected.filter(|&i| (i as usize) < n) {
-        let orange = Stroke::new(5.0, MARKER_COLOR.gamma_multiply(0.8));
-        if let (Some(((t0, v0), (t1, v1))), Ok(cam)) =
-            (model.element_range(i as usize), spec.validate())
-        {
-            let (va, vb) = (v0.min(v1), v0.max(v1));
-            if model.kind_is_pixel_offset() {
-                // Pixels at one offset, spread over the lenses (sampled).
-                let m = model.pixels_per_lens() as u32;
-                let step = ((t1 - t0) / 400).max(1);
-                let mut k = 0;
-                while k <= t1 - t0 {
-                    let c = cam.pixel_centre(va + k * m);
-                    painter
-                        .line_segment([t.pos(-b, c - 0.5 * ds), t.pos(-b, c + 0.5 * ds)], orange);
-                    k += step;
-                }
-            } else {
-                let lo = cam.pixel_centre(va) - 0.5 * ds;
-                let hi = cam.pixel_centre(vb) + 0.5 * ds;
-                painter.line_segment([t.pos(-b, lo), t.pos(-b, hi)], orange);
+/// The selected camera's pixels on the sensor and its lens(es) on the MLA.
+fn selected_elements(painter: &egui::Painter, t: &Xform, model: &Model, i: u32) {
+    let spec = &model.spec;
+    let b = spec.mla.sensor_distance;
+    let ds = spec.sensor.pixel_pitch;
+    let dp = spec.mla.pitch;
+    let orange = Stroke::new(5.0, MARKER_COLOR.gamma_multiply(0.8));
+    if let (Some(((t0, v0), (t1, v1))), Ok(cam)) =
+        (model.element_range(i as usize), spec.validate())
+    {
+        let (va, vb) = (v0.min(v1), v0.max(v1));
+        if model.kind_is_pixel_offset() {
+            // Pixels at one offset, spread over the lenses (sampled).
+            let m = model.pixels_per_lens() as u32;
+            let step = ((t1 - t0) / 400).max(1);
+            let mut k = 0;
+            while k <= t1 - t0 {
+                let c = cam.pixel_centre(va + k * m);
+                painter.line_segment([t.pos(-b, c - 0.5 * ds), t.pos(-b, c + 0.5 * ds)], orange);
+                k += step;
             }
-            let (ta, tb) = (t0.min(t1), t0.max(t1));
-            let la = cam.lens_centre(ta) - 0.5 * dp;
-            let lb = cam.lens_centre(tb) + 0.5 * dp;
-            painter.line_segment(
-                [t.pos(0.0, la), t.pos(0.0, lb)],
-                Stroke::new(3.0, MARKER_COLOR),
+        } else {
+            let lo = cam.pixel_centre(va) - 0.5 * ds;
+            let hi = cam.pixel_centre(vb) + 0.5 * ds;
+            painter.line_segment([t.pos(-b, lo), t.pos(-b, hi)], orange);
+        }
+        let (ta, tb) = (t0.min(t1), t0.max(t1));
+        let la = cam.lens_centre(ta) - 0.5 * dp;
+        let lb = cam.lens_centre(tb) + 0.5 * dp;
+        painter.line_segment(
+            [t.pos(0.0, la), t.pos(0.0, lb)],
+            Stroke::new(3.0, MARKER_COLOR),
+        );
+    }
+}
+
+/// The main lens: its principal planes with the converging-lens arrows.
+fn main_lens(painter: &egui::Painter, t: &Xform, m: &eca_core::spec::MainLensSpec) {
+    let font = FontId::proportional(12.0);
+    let half = 0.5 * m.diameter;
+    let col = Color32::from_rgb(60, 60, 60);
+    for (zp, name) in [
+        (m.position, "H"),
+        (m.position + m.principal_plane_separation, "H'"),
+    ] {
+        let a = t.pos(zp, -half);
+        let bpt = t.pos(zp, half);
+        painter.line_segment([a, bpt], Stroke::new(2.0, col));
+        arrow(painter, bpt + vec2(0.0, 12.0), bpt, col);
+        arrow(painter, a - vec2(0.0, 12.0), a, col);
+        if m.principal_plane_separation != 0.0 || name == "H" {
+            painter.text(
+                bpt + vec2(4.0, -2.0),
+                Align2::LEFT_BOTTOM,
+                name,
+                font.clone(),
+                col,
             );
         }
     }
+    painter.text(
+        t.pos(m.position, -half) + vec2(4.0, 4.0),
+        Align2::LEFT_TOP,
+        format!("main lens f = {}", fmt_len(m.focal_length)),
+        font.clone(),
+        col,
+    );
+}
 
-    // Main lens: principal planes with the converging-lens arrows.
-    if let Some(m) = &spec.main_lens {
-        let half = 0.5 * m.diameter;
-        let col = Color32::from_rgb(60, 60, 60);
-        for (zp, name) in [
-            (m.position, "H"),
-            (m.position + m.principal_plane_separation, "H'"),
-        ] {
-            let a = t.pos(zp, -half);
-            let bpt = t.pos(zp, half);
-            painter.line_segment([a, bpt], Stroke::new(2.0, col));
-            arrow(painter, bpt + vec2(0.0, 12.0), bpt, col);
-            arrow(painter, a - vec2(0.0, 12.0), a, col);
-            if m.principal_plane_separation != 0.0 || name == "H" {
-                painter.text(
-                    bpt + vec2(4.0, -2.0),
-                    Align2::LEFT_BOTTOM,
-                    name,
-                    font.clone(),
-                    col,
-                );
-            }
-        }
-        painter.text(
-            t.pos(m.position, -half) + vec2(4.0, 4.0),
-            Align2::LEFT_TOP,
-            format!("main lens f = {}", fmt_len(m.focal_length)),
-            font.clone(),
-            col,
-        );
-    }
-
-    // Virtual sensors and camera centres.
+/// The virtual sensors (merged into their union when many share a plane)
+/// and the camera centres (a line when too dense to tell apart), the
+/// selected camera's virtual pixels and centre on top.
+fn virtual_cameras(painter: &egui::Painter, t: &Xform, model: &Model, selected: Option<u32>) {
+    let (z0, z1, x0, x1) = t.window();
+    let n = model.len();
     let dense = {
         let a = model.camera(0);
         let b = model.camera(n.saturating_sub(1));
@@ -864,14 +953,20 @@ pub fn draw(
             Stroke::new(1.5, Color32::BLACK),
         );
     }
-    if let Some(c) = model.camera(0)
-        && matches!(c.centre, Position::AtInfinity { .. })
-    {
+}
+
+/// A note when the camera centres are at infinity (orthographic cameras).
+pub(crate) fn centres_at_infinity_note(
+    painter: &egui::Painter,
+    t: &Xform,
+    first: Option<&VirtualCamera>,
+) {
+    if first.is_some_and(|c| matches!(c.centre, Position::AtInfinity { .. })) {
         painter.text(
-            r.center_bottom() - vec2(0.0, 40.0),
+            t.rect.center_bottom() - vec2(0.0, 40.0),
             Align2::CENTER_BOTTOM,
             "camera centres at infinity: orthographic cameras (parallel fields of view)",
-            font.clone(),
+            FontId::proportional(12.0),
             PW_COLOR,
         );
     }

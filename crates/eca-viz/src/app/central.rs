@@ -1,0 +1,171 @@
+//! The central view: what `state.view` selects, for either engine.
+
+use egui::{Color32, RichText};
+
+use super::*;
+
+impl ExplorerApp {
+    pub(super) fn central(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for v in View::ALL {
+                if ui
+                    .selectable_label(self.state.view == v, v.title())
+                    .clicked()
+                {
+                    self.state.view = v;
+                }
+            }
+            ui.separator();
+            if let Some(g) = self.general() {
+                let y = g
+                    .y_cameras
+                    .map(|n| format!(" (x section; {n} along y)"))
+                    .unwrap_or_default();
+                ui.add(
+                    egui::Label::new(format!(
+                        "{} · {} DMU · {} pairing{} · {} cameras{y}",
+                        if g.from_micro_lens {
+                            "micro-lens camera (general path)"
+                        } else {
+                            "general design"
+                        },
+                        g.design.dmu_kind().as_str(),
+                        g.design.pairing().as_str(),
+                        if g.design.vignetting() {
+                            ", vignetting"
+                        } else {
+                            ""
+                        },
+                        g.len()
+                    ))
+                    .truncate(),
+                );
+            } else if let Some(m) = self.model() {
+                let pl = m.planes;
+                // Truncated, so that a narrow window does not widen the view.
+                ui.add(
+                    egui::Label::new(format!(
+                        "{} · {} · P_W {} · Q_W {} · DOF {}",
+                        pl.configuration.as_str(),
+                        m.eca.kind().as_str(),
+                        plane_text(pl.p_w),
+                        plane_text(pl.q_w),
+                        m.dof.status.as_str()
+                    ))
+                    .truncate(),
+                );
+            }
+        });
+        if let Some(e) = &self.derived.error {
+            ui.colored_label(
+                Color32::from_rgb(200, 30, 30),
+                format!("invalid design: {e} — showing the last valid one"),
+            );
+        }
+        if let Some(g) = self.derived.general() {
+            if let Some(w) = g.existence_warning() {
+                ui.colored_label(Color32::from_rgb(190, 40, 0), format!("warning: {w}"));
+            }
+            if let (Some(t), Some(m)) = (g.matching_text(), g.matching()) {
+                let c = if m.status() == "matched" {
+                    Color32::from_rgb(30, 130, 30)
+                } else {
+                    Color32::from_rgb(170, 100, 0)
+                };
+                ui.colored_label(c, t);
+            }
+        }
+        self.derived.update_view(&self.state);
+        self.view_rect = Some(ui.available_rect_before_wrap());
+        let scene: &dyn views::layout::Scene = match &self.derived.shown {
+            Some(Shown::MicroLens(m)) => m,
+            Some(Shown::Design(g)) => g,
+            None => {
+                ui.label("no valid design yet");
+                return;
+            }
+        };
+        match self.state.view {
+            View::Layout => {
+                self.layout_readout = views::layout::ui(
+                    ui,
+                    scene,
+                    &mut self.state.layout,
+                    &mut self.state.selected_camera,
+                );
+            }
+            View::PhaseSpace => self.phase_space(ui),
+            View::Plots => self.plots(ui),
+            View::Fit => match self.derived.shown {
+                Some(Shown::MicroLens(_)) => {
+                    views::fit::ui(ui, self.fit.as_ref(), &self.state.spec);
+                }
+                _ => {
+                    ui.label(
+                        "The fit to ray data (paper Sec. VI) is not available for general \
+                         designs: it fits the main lens of a micro-lens camera.",
+                    );
+                }
+            },
+        }
+    }
+
+    /// The phase-space view of either engine's cells.
+    fn phase_space(&mut self, ui: &mut egui::Ui) {
+        let info = match &self.derived.shown {
+            Some(Shown::MicroLens(m)) => views::phase_space::PhaseInfo::of_model(m),
+            Some(Shown::Design(g)) => views::phase_space::PhaseInfo::of_design(g),
+            None => return,
+        };
+        if let Some(Err(e)) = &self.derived.z_e {
+            ui.colored_label(Color32::from_rgb(200, 30, 30), e);
+        }
+        if let Some(((_, zbits), cells)) = &self.derived.cells {
+            self.phase_readout = views::phase_space::ui(
+                ui,
+                &info,
+                cells,
+                self.derived.cells_serial,
+                f64::from_bits(*zbits),
+                &mut self.state.phase,
+                &mut self.state.selected_camera,
+                &mut self.derived.instances,
+                self.gpu_ready,
+            );
+        }
+    }
+
+    /// The plots: against the main-lens position and along the axis for the
+    /// micro-lens model; along the axis only for the general path.
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        let key = self.plot_fit_key();
+        let refit = self.plots_fitted != Some(key);
+        match &self.derived.shown {
+            Some(Shown::MicroLens(model)) => {
+                let inp = views::plots::PlotInputs {
+                    model,
+                    sweep: self.derived.sweep.as_ref().map(|s| &s.1),
+                    axis: self.derived.axis.as_ref().map(|a| &a.1),
+                    selected: self.state.selected_camera,
+                    refit,
+                };
+                views::plots::ui(ui, &inp);
+            }
+            Some(Shown::Design(_)) => {
+                ui.label(
+                    RichText::new(
+                        "Properties against the main-lens position (Figs. 8–10) are not \
+                         available for general designs (nor for micro-lens cameras on the \
+                         general path: eca.pairing, eca.vignetting): the sweeps follow the \
+                         paper's micro-lens model. Shown: the field along the optical axis \
+                         (Figs. 11–12).",
+                    )
+                    .color(Color32::from_rgb(120, 70, 0)),
+                );
+                views::plots::axis_only_ui(ui, self.derived.axis.as_ref().map(|a| &a.1), refit);
+            }
+            None => return,
+        }
+        self.plots_fitted = Some(key);
+    }
+}
