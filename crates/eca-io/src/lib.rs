@@ -4,7 +4,7 @@
 //! (the `eca` command, the explorer): presets, TOML/JSON descriptions of
 //! both formats with the schema check and closest-key suggestions, `--set`
 //! overrides ([`config`]), the CSV writer with the toolkit's number format
-//! ([`csv`]), column selection ([`columns`]), the tables the CLI and the
+//! ([`csv`]), column selection ([`mod@columns`]), the tables the CLI and the
 //! explorer share ([`tables`]), and the one error type
 //! ([`error::Error`]) whose kind a front end maps to its own reporting.
 //!

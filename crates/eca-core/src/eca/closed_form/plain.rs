@@ -2,7 +2,7 @@
 //! differences, no compensated products, no exact signs.
 //!
 //! These are the same dimensional formulas as the compensated fast path of
-//! [`crate::eca::closed_form`] (table there), written the way one would write them
+//! `eca::closed_form` (the table there), written the way one would write them
 //! first. They exist for two reasons:
 //!
 //! * `f32` is what a renderer may use for drawing; the accuracy report
