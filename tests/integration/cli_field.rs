@@ -139,8 +139,9 @@ fn axis_and_map_bad_input() {
             "--at-file",
             "/nonexistent/depths",
         ],
-        1,
-        &["--at-file"],
+        // Bad input (a file the user named), like a missing --config.
+        2,
+        &["--at-file /nonexistent/depths", "cannot read"],
     );
     fails(
         &[

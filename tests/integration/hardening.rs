@@ -272,3 +272,210 @@ fn signals_leave_no_temporary_file() {
         assert!(left.is_empty(), "SIG{sig} left {left:?}");
     }
 }
+
+/// A negative value after a space is the option's value, not a flag:
+/// valid ones work, invalid ones are bad input naming the option and what
+/// is allowed (before: "unexpected argument '-5' found").
+#[test]
+fn negative_values_after_a_space_are_values() {
+    use super::cli::fails;
+    let out = ok(&[
+        "axis",
+        "--preset",
+        "bishop-focused",
+        "--x",
+        "-1",
+        "--from",
+        "-5",
+        "--to",
+        "10",
+        "--steps",
+        "3",
+    ]);
+    assert_eq!(out.lines().count(), 4, "{out}");
+    assert!(out.lines().nth(1).unwrap().starts_with("-5.0,"), "{out}");
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &[
+                "phase-space",
+                "--preset",
+                "bishop-focused",
+                "--plane-z",
+                "-inf",
+            ],
+            &["--plane-z -inf", "allowed"],
+        ),
+        (
+            &[
+                "map",
+                "--preset",
+                "bishop-focused",
+                "--x-range",
+                "-1:1",
+                "--z-range",
+                "100:200",
+                "--nx",
+                "-1",
+            ],
+            &["--nx", "-1", "allowed"],
+        ),
+        (
+            &[
+                "simulate-rays",
+                "--preset",
+                "lytro-f01",
+                "--displacements",
+                "0:1:2",
+                "--tilt",
+                "-inf",
+            ],
+            &["--tilt -inf", "allowed"],
+        ),
+        (
+            &[
+                "axis",
+                "--preset",
+                "bishop-focused",
+                "--from",
+                "1",
+                "--to",
+                "2",
+                "--steps",
+                "-3",
+            ],
+            &["--steps", "allowed"],
+        ),
+    ];
+    for (args, needles) in cases {
+        fails(args, 2, needles);
+    }
+}
+
+/// Bad input is exit 2 with one line naming the file, key or option: a
+/// missing `--at-file`, TOML and JSON duplicate keys, an integer beyond 64
+/// bits, JSON `NaN` and `null`, `--set KEY=nan`, a config beyond the size
+/// limit, and `eca` without a command.
+#[test]
+fn bad_input_names_the_key() {
+    use super::cli::fails;
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_owned()
+    };
+    fails(
+        &[
+            "axis",
+            "--preset",
+            "bishop-focused",
+            "--at-file",
+            "/nonexistent/depths",
+        ],
+        2,
+        &["--at-file /nonexistent/depths", "cannot read"],
+    );
+    let cases = [
+        (
+            "dup.toml",
+            "[sensor]\npixel_pitch = 0.01\npixel_pitch = 0.02\n",
+            "sensor.pixel_pitch",
+        ),
+        (
+            "big.toml",
+            "[sensor]\npixels = 99999999999999999999999\n",
+            "sensor.pixels",
+        ),
+        (
+            "dup.json",
+            r#"{"sensor": {"pixels": 3, "pixels": 4}}"#,
+            "sensor.pixels",
+        ),
+        (
+            "nan.json",
+            r#"{"sensor": {"pixel_pitch": NaN}}"#,
+            "sensor.pixel_pitch",
+        ),
+        (
+            "null.json",
+            r#"{"sensor": {"pixel_pitch": null}}"#,
+            "sensor.pixel_pitch",
+        ),
+    ];
+    for (name, text, key) in cases {
+        let p = file(name, text);
+        fails(&["validate", "--config", &p], 2, &[key]);
+    }
+    fails(
+        &[
+            "cameras",
+            "--preset",
+            "bishop-focused",
+            "--set",
+            "mla.shift_y=nan",
+        ],
+        2,
+        &["mla.shift_y", "not a number", "allowed"],
+    );
+    let big = file("huge.toml", &"# padding\n".repeat(1_800_000));
+    fails(
+        &["validate", "--config", &big],
+        2,
+        &["--config", "at most 16 MiB"],
+    );
+    let o = eca(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("no command given; allowed: cameras"), "{err}");
+}
+
+/// Ranges whose width overflows f64 are sampled without NaN (before: an
+/// internal error, exit 1, and a PNG of NaN points with exit 0).
+#[test]
+fn overflowing_ranges_give_finite_samples() {
+    let out = ok(&[
+        "axis",
+        "--preset",
+        "bishop-focused",
+        "--from",
+        "-1.7e308",
+        "--to",
+        "1.7e308",
+        "--steps",
+        "3",
+        "--columns",
+        "z_mm",
+    ]);
+    let z: Vec<f64> = out.lines().skip(1).map(|l| l.parse().unwrap()).collect();
+    assert_eq!(z, [-1.7e308, 0.0, 1.7e308]);
+    let out = ok(&[
+        "map",
+        "--preset",
+        "bishop-focused",
+        "--x-range",
+        "-1e308:1e308",
+        "--z-range",
+        "100:200",
+        "--nx",
+        "3",
+        "--nz",
+        "2",
+        "--columns",
+        "x_mm,z_mm",
+    ]);
+    assert_eq!(out.lines().nth(2), Some("0.0,100.0"), "{out}");
+    // A sweep over such a range is bad input naming its first bad step.
+    super::cli::fails(
+        &[
+            "sweep",
+            "--preset",
+            "bishop-focused",
+            "--vary",
+            "mla.shift=-1.7e308:1.7e308:3",
+            "--summary",
+        ],
+        2,
+        &["--vary mla.shift: step 1 of 3", "allowed"],
+    );
+}

@@ -84,7 +84,7 @@ pub struct CompareArgs {
         long,
         value_name = "MM",
         default_value = "1000",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub distance: f64,
     #[command(flatten)]
@@ -161,7 +161,7 @@ pub struct PhysicalArgs {
     #[allow(missing_docs)]
     pub source: CameraSource,
     /// Focal length of the physical cameras (mm, finite, nonzero).
-    #[arg(long, value_name = "MM")]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     pub focal_length: String,
     #[command(flatten)]
     #[allow(missing_docs)]
@@ -203,18 +203,13 @@ pub struct AxisArgs {
     #[allow(missing_docs)]
     pub source: CameraSource,
     /// First depth z (mm), with --to and --steps.
-    #[arg(long, value_name = "Z", allow_negative_numbers = true)]
+    #[arg(long, value_name = "Z", allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Last depth z (mm), inclusive.
-    #[arg(
-        long,
-        value_name = "Z",
-        allow_negative_numbers = true,
-        requires = "from"
-    )]
+    #[arg(long, value_name = "Z", allow_hyphen_values = true, requires = "from")]
     pub to: Option<f64>,
     /// Number of depths from --from to --to inclusive.
-    #[arg(long, value_name = "N", requires = "from")]
+    #[arg(long, value_name = "N", requires = "from", allow_hyphen_values = true, value_parser = whole_number)]
     pub steps: Option<u64>,
     /// Depths as a comma-separated list (mm; `inf` for the point at infinity).
     #[arg(long, value_name = "Z1,Z2,...", allow_hyphen_values = true)]
@@ -223,7 +218,7 @@ pub struct AxisArgs {
     #[arg(long, value_name = "FILE")]
     pub at_file: Option<PathBuf>,
     /// Transversal position of the line (mm); 0 is the optical axis.
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub x: Option<f64>,
     #[command(flatten)]
     #[allow(missing_docs)]
@@ -255,10 +250,10 @@ pub struct MapArgs {
     #[arg(long, value_name = "Z0:Z1", allow_hyphen_values = true)]
     pub z_range: String,
     /// Grid points along x.
-    #[arg(long, value_name = "N", default_value_t = 200)]
+    #[arg(long, value_name = "N", default_value_t = 200, allow_hyphen_values = true, value_parser = whole_usize)]
     pub nx: usize,
     /// Grid points along z.
-    #[arg(long, value_name = "N", default_value_t = 200)]
+    #[arg(long, value_name = "N", default_value_t = 200, allow_hyphen_values = true, value_parser = whole_usize)]
     pub nz: usize,
     /// Output format (default: png when -o ends in .png, else csv).
     #[arg(long, value_name = "FORMAT")]
@@ -297,7 +292,7 @@ pub struct PhaseSpaceArgs {
     #[arg(
         long,
         value_name = "Z",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         conflicts_with = "plane"
     )]
     pub plane_z: Option<f64>,
@@ -350,15 +345,15 @@ pub struct SimulateRaysArgs {
         long,
         value_name = "SIGMA",
         default_value_t = 0.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub noise: f64,
     /// Standard deviation of Gaussian noise on the ray directions' angle
     /// (degrees); default: --noise, taken in radians.
-    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     pub noise_angle: Option<f64>,
     /// Seed of the noise generator (the same seed gives the same file).
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(long, value_name = "S", default_value_t = 0, allow_hyphen_values = true, value_parser = whole_number)]
     pub seed: u64,
     /// Tilt of the main lens' axis relative to the MLA (degrees, about the
     /// lens' back principal point): a misalignment the model does not have.
@@ -366,7 +361,7 @@ pub struct SimulateRaysArgs {
         long,
         value_name = "DEG",
         default_value_t = 0.0,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     pub tilt: f64,
     #[command(flatten)]
@@ -385,7 +380,7 @@ pub struct FitArgs {
     pub rays: PathBuf,
     /// Exclude this many sub-views at each end of the sub-view range (the
     /// paper ignores the outer-most ones).
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = 0, allow_hyphen_values = true, value_parser = whole_u32)]
     pub exclude: u32,
     /// Also write a PNG of measured (squares) against fitted (lines)
     /// properties per displacement (the paper's Figs. 15 and 16).
@@ -394,4 +389,24 @@ pub struct FitArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,
+}
+
+/// A whole number for an integer option, with what is allowed in the error
+/// (clap prints it after the option and the value).
+fn whole_number(s: &str) -> Result<u64, String> {
+    s.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("allowed: a whole number from 0 to {}", u64::MAX))
+}
+
+fn whole_usize(s: &str) -> Result<usize, String> {
+    s.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("allowed: a whole number from 0 to {}", usize::MAX))
+}
+
+fn whole_u32(s: &str) -> Result<u32, String> {
+    s.trim()
+        .parse::<u32>()
+        .map_err(|_| format!("allowed: a whole number from 0 to {}", u32::MAX))
 }

@@ -78,10 +78,11 @@ fn clap_error(e: &clap::Error) -> ExitCode {
             let _ = e.print();
             ExitCode::SUCCESS
         }
-        K::DisplayHelpOnMissingArgumentOrSubcommand => {
-            let _ = e.print();
-            ExitCode::from(2)
-        }
+        // `eca` alone: one line, not the whole help on stderr.
+        K::DisplayHelpOnMissingArgumentOrSubcommand => report(&CliError::input(format!(
+            "no command given; allowed: {} (`eca --help` describes them)",
+            subcommands().join(", ")
+        ))),
         _ => {
             let text = e.render().to_string();
             let parts: Vec<&str> = text

@@ -802,13 +802,7 @@ impl Field {
         want: Quantities,
         mut f: impl FnMut(usize, usize, f64, f64, &PointProperties),
     ) {
-        let step = |a: f64, b: f64, n: usize, i: usize| {
-            if n <= 1 {
-                a
-            } else {
-                a + (b - a) * (i as f64 / (n - 1) as f64)
-            }
-        };
+        let step = |a: f64, b: f64, n: usize, i: usize| sample_at(a, b, n as u64, i as u64);
         for iz in 0..nz {
             let z = step(z0, z1, nz, iz);
             for ix in 0..nx {
@@ -817,6 +811,30 @@ impl Field {
                 f(ix, iz, x, z, &p);
             }
         }
+    }
+}
+
+/// Sample `i` of `n` evenly spaced values from `a` to `b` inclusive (`a`
+/// when `n ≤ 1`). `a + (b - a)·i/(n-1)` where the width `b - a` is finite
+/// (the usual case, exact at `a`); `a·(1-t) + b·t` where it overflows
+/// (`a = -1.7e308`, `b = 1.7e308`), which stays finite for finite ends.
+///
+/// ```
+/// use eca_core::field::sample_at;
+/// assert_eq!(sample_at(150.0, 1000.0, 851, 1), 151.0);
+/// assert_eq!(sample_at(-1.7e308, 1.7e308, 3, 1), 0.0);
+/// assert!(sample_at(-1.7e308, 1.7e308, 3, 2).is_finite());
+/// ```
+pub fn sample_at(a: f64, b: f64, n: u64, i: u64) -> f64 {
+    if n <= 1 {
+        return a;
+    }
+    let t = i as f64 / (n - 1) as f64;
+    let w = b - a;
+    if w.is_finite() {
+        a + w * t
+    } else {
+        a * (1.0 - t) + b * t
     }
 }
 

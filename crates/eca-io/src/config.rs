@@ -183,12 +183,7 @@ fn read_config(path: &Path) -> Result<(String, Format, Origin)> {
             )));
         }
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Error::input(format!(
-            "--config {}: cannot read the file ({e}); allowed: a readable TOML or JSON file",
-            path.display()
-        ))
-    })?;
+    let text = crate::read_text_file(path, "--config")?;
     Ok((text, format, Origin::File(path.to_path_buf())))
 }
 
@@ -274,12 +269,16 @@ fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)
             "--set {arg}: unknown parameter `{key}`{hint}"
         )));
     }
-    let v: f64 = value.parse().map_err(|_| {
-        Error::input(format!(
-            "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
-            kind_of(key).describe()
-        ))
-    })?;
+    let v: f64 = value
+        .parse()
+        .ok()
+        .filter(|v: &f64| !v.is_nan())
+        .ok_or_else(|| {
+            Error::input(format!(
+                "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
+                kind_of(key).describe()
+            ))
+        })?;
     spec.set(key, v)
         .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
     Ok((key.to_owned(), value.to_owned()))
@@ -674,17 +673,57 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Parses TOML text into a table, naming the line and column of a syntax
-/// error.
+/// error and the key being assigned there.
 fn toml_table(text: &str) -> Result<toml::Table> {
     toml::from_str(text).map_err(|e| {
         let at = e
             .span()
             .map(|s| {
                 let (l, c) = line_col(text, s.start);
-                format!(" at line {l}, column {c}")
+                let key = toml_key_at(text, s.start)
+                    .map(|k| format!(" (key `{k}`)"))
+                    .unwrap_or_default();
+                format!(" at line {l}, column {c}{key}")
             })
             .unwrap_or_default();
-        Error::input(format!("invalid TOML{at}: {}", e.message()))
+        // The toml crate's wording for an integer beyond 64 bits.
+        let msg = e.message();
+        let msg = if msg.contains("as i128") {
+            "an integer beyond 64 bits; allowed: an integer in the key's range (docs/config.md)"
+                .to_owned()
+        } else {
+            msg.to_owned()
+        };
+        Error::input(format!("invalid TOML{at}: {msg}"))
+    })
+}
+
+/// The dotted key assigned on the line of byte `offset` of TOML `text`: the
+/// last `[table]` or `[[table]]` header above it, then the key before `=`.
+fn toml_key_at(text: &str, offset: usize) -> Option<String> {
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let line_start = text[..end].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[line_start..]
+        .find('\n')
+        .map_or(text.len(), |i| line_start + i);
+    let line = &text[line_start..line_end];
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|h| h.trim_matches(|c| c == '[' || c == ']').trim().to_owned());
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_owned(),
     })
 }
 
@@ -699,8 +738,97 @@ fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
         .map_err(|e| Error::input(format!("invalid config: {}", e.message())))
 }
 
+/// Parses JSON text, naming the key near a syntax error (`NaN`, a trailing
+/// comma) and refusing duplicate keys (which JSON parsers otherwise resolve
+/// silently, the last one winning).
 fn json_value(text: &str) -> Result<serde_json::Value> {
-    serde_json::from_str(text).map_err(|e| Error::input(format!("invalid JSON: {e}")))
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        let offset = byte_offset(text, e.line(), e.column());
+        let key = json_scan(text, offset)
+            .0
+            .map(|k| format!(" (key `{k}`)"))
+            .unwrap_or_default();
+        Error::input(format!("invalid JSON{key}: {e}"))
+    })?;
+    if let Some(dup) = json_scan(text, text.len()).1 {
+        return Err(Error::input(format!(
+            "duplicate key `{dup}`; allowed: each key once"
+        )));
+    }
+    Ok(value)
+}
+
+/// The byte offset of 1-based line `line`, column `col` of `text`.
+fn byte_offset(text: &str, line: usize, col: usize) -> usize {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (start + col.saturating_sub(1)).min(text.len())
+}
+
+/// Scans JSON `text` up to byte `upto`: the dotted key path open there, and
+/// the first duplicate key (as a dotted path) of any object before it.
+fn json_scan(text: &str, upto: usize) -> (Option<String>, Option<String>) {
+    // One frame per open object or array: the keys seen, the current key.
+    struct Frame {
+        object: bool,
+        keys: Vec<String>,
+        key: Option<String>,
+    }
+    let bytes = text.as_bytes();
+    let mut stack: Vec<Frame> = Vec::new();
+    let mut dup = None;
+    let mut i = 0;
+    let path = |stack: &[Frame]| -> Option<String> {
+        let parts: Vec<&str> = stack.iter().filter_map(|f| f.key.as_deref()).collect();
+        (!parts.is_empty()).then(|| parts.join("."))
+    };
+    while i < bytes.len().min(upto) {
+        match bytes[i] {
+            b'{' | b'[' => stack.push(Frame {
+                object: bytes[i] == b'{',
+                keys: Vec::new(),
+                key: None,
+            }),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            b',' => {
+                if let Some(f) = stack.last_mut().filter(|f| f.object) {
+                    f.key = None;
+                }
+            }
+            b'"' => {
+                let start = i + 1;
+                let mut j = start;
+                while j < bytes.len() && bytes[j] != b'"' {
+                    j += if bytes[j] == b'\\' { 2 } else { 1 };
+                }
+                let s = text.get(start..j.min(text.len())).unwrap_or("");
+                let mut k = j + 1;
+                while k < bytes.len() && bytes[k].is_ascii_whitespace() {
+                    k += 1;
+                }
+                let is_key = k < bytes.len() && bytes[k] == b':';
+                if is_key && let Some(f) = stack.last_mut().filter(|f| f.object) {
+                    if f.keys.iter().any(|x| x == s) && dup.is_none() {
+                        f.key = Some(s.to_owned());
+                        dup = path(&stack);
+                    }
+                    if let Some(f) = stack.last_mut() {
+                        f.keys.push(s.to_owned());
+                        f.key = Some(s.to_owned());
+                    }
+                }
+                i = j;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    (path(&stack), dup)
 }
 
 fn micro_lens_json(value: serde_json::Value) -> Result<CameraSpec> {
@@ -781,9 +909,16 @@ fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
         }
         "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
         _ => {
-            let v: f64 = value.parse().map_err(|_| {
-                Error::input(format!("--set {arg}: {key} = `{value}` is not a number"))
-            })?;
+            let v: f64 = value
+                .parse()
+                .ok()
+                .filter(|v: &f64| !v.is_nan())
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
+                        kind_of(key).describe()
+                    ))
+                })?;
             d.set(key, v)
                 .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
         }

@@ -90,8 +90,34 @@ fn parse_depth(s: &str, what: &str) -> Result<Option<f64>> {
     }
 }
 
-/// The depths of the command, in order (`None` is the point at infinity).
-fn depths(args: &AxisArgs) -> Result<Vec<Option<f64>>> {
+/// The depths of a command: a list (`--at`, `--at-file`; `None` is the
+/// point at infinity) or an even range computed as it is written (memory
+/// O(1) whatever `--steps`).
+enum Depths {
+    List(Vec<Option<f64>>),
+    Range { from: f64, to: f64, steps: u64 },
+}
+
+impl Depths {
+    fn len(&self) -> u64 {
+        match self {
+            Depths::List(v) => v.len() as u64,
+            Depths::Range { steps, .. } => *steps,
+        }
+    }
+
+    fn iter(&self) -> Box<dyn Iterator<Item = Option<f64>> + '_> {
+        match self {
+            Depths::List(v) => Box::new(v.iter().copied()),
+            &Depths::Range { from, to, steps } => Box::new(
+                (0..steps).map(move |i| Some(eca_core::field::sample_at(from, to, steps, i))),
+            ),
+        }
+    }
+}
+
+/// The depths of the command, in order.
+fn depths(args: &AxisArgs) -> Result<Depths> {
     let given = [
         args.at.is_some(),
         args.at_file.is_some(),
@@ -109,10 +135,11 @@ fn depths(args: &AxisArgs) -> Result<Vec<Option<f64>>> {
         return list
             .split(',')
             .map(|s| parse_depth(s, "--at"))
-            .collect::<Result<Vec<_>>>();
+            .collect::<Result<Vec<_>>>()
+            .map(Depths::List);
     }
     if let Some(path) = &args.at_file {
-        return read_depth_file(path);
+        return read_depth_file(path).map(Depths::List);
     }
     let (Some(from), Some(to), Some(steps)) = (args.from, args.to, args.steps) else {
         return Err(CliError::input(
@@ -129,20 +156,11 @@ fn depths(args: &AxisArgs) -> Result<Vec<Option<f64>>> {
             "--steps = {steps} is out of range: allowed 1 to 100000000"
         )));
     }
-    Ok((0..steps)
-        .map(|i| {
-            Some(if steps == 1 {
-                from
-            } else {
-                from + (to - from) * (i as f64 / (steps - 1) as f64)
-            })
-        })
-        .collect())
+    Ok(Depths::Range { from, to, steps })
 }
 
 fn read_depth_file(path: &Path) -> Result<Vec<Option<f64>>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::io(format_args!("--at-file {}", path.display()), &e))?;
+    let text = eca_io::read_text_file(path, "--at-file")?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
@@ -180,17 +198,17 @@ pub(super) fn run(args: AxisArgs) -> Result<()> {
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
-        let progress = Progress::new(zs.len() as u64, 200_000, to_terminal, "axis");
-        for z in &zs {
+        let progress = Progress::new(zs.len(), 200_000, to_terminal, "axis");
+        for z in zs.iter() {
             let point = match z {
-                Some(z) => ObjectPoint::Finite { x, z: *z },
+                Some(z) => ObjectPoint::Finite { x, z },
                 None => ObjectPoint::AtInfinity { slope: 0.0 },
             };
             let p = field.query(point, want);
             for &c in &cols {
                 match c {
                     AxisColumn::Z => match z {
-                        Some(z) => out.f64(*z)?,
+                        Some(z) => out.f64(z)?,
                         None => out.ext(ExtReal::PosInfinity)?,
                     },
                     _ => write_point(out, c, &p)?,

@@ -112,8 +112,14 @@ impl Vary {
             (la + (lb - la) * t).exp()
         } else {
             // (stop - start) * i / (n - 1): integer-valued for integer
-            // ranges whose span is a multiple of n - 1.
-            self.start + (self.stop - self.start) * i as f64 / (self.steps - 1) as f64
+            // ranges whose span is a multiple of n - 1; a span that
+            // overflows (-1.7e308:1.7e308) is interpolated without it.
+            let w = self.stop - self.start;
+            if w.is_finite() {
+                self.start + w * i as f64 / (self.steps - 1) as f64
+            } else {
+                eca_core::field::sample_at(self.start, self.stop, self.steps, i)
+            }
         }
     }
 
@@ -453,9 +459,14 @@ pub(super) fn run(args: SweepArgs) -> Result<()> {
     }
 }
 
-/// Steps formatted in parallel per batch (bounded memory: about
-/// `BATCH × cameras × row length` bytes, ≈ 5 MB for the Table I camera).
+/// Most steps formatted in parallel per batch.
 const BATCH: u64 = 64;
+
+/// Most bytes of formatted rows one batch holds (two batches are alive at a
+/// time): the batch has as many steps as fit, at least one. A step larger
+/// than this on its own (a camera of hundreds of thousands of virtual
+/// cameras) is written row by row instead, in O(1) memory.
+const BATCH_BYTES: u64 = 32 << 20;
 
 /// The per-camera rows of a main-lens position sweep. Batches of steps are
 /// computed and formatted in parallel (rayon), each step into its own
@@ -471,10 +482,22 @@ fn position_rows(
 ) -> Result<()> {
     use rayon::prelude::*;
     let per_step = base.len() as u64;
+    // A generous estimate of a row's length: a float is at most 24 bytes.
+    let row_bytes = 25 * (cols.len() as u64 + 1);
+    let step_bytes = per_step.max(1).saturating_mul(row_bytes);
+    if step_bytes > BATCH_BYTES {
+        for k in 0..vary.steps {
+            let eca = position_step(base, vary, k)?;
+            cameras::write_rows(out, &eca, cols, Some(vary.lead(vary.value(k))), None)?;
+            progress.inc(1);
+        }
+        return Ok(());
+    }
+    let batch_len = (BATCH_BYTES / step_bytes).clamp(1, BATCH);
     let names = out.names().to_vec();
     // One batch of steps, formatted in parallel, one fragment per step.
     let batch = |i: u64| -> Vec<Result<Vec<u8>>> {
-        let end = (i + BATCH).min(vary.steps);
+        let end = (i + batch_len).min(vary.steps);
         (i..end)
             .into_par_iter()
             .map(|k| {
@@ -495,7 +518,7 @@ fn position_rows(
     let mut i = 0;
     let mut ready = batch(0);
     while i < vary.steps {
-        let next_i = i + BATCH;
+        let next_i = i + batch_len;
         let mut next = None;
         let written = rayon::in_place_scope(|s| -> Result<u64> {
             if next_i < vary.steps {
@@ -514,8 +537,18 @@ fn position_rows(
     Ok(())
 }
 
-/// Checks every step before any output.
+/// Sweeps of at most this many steps are checked whole before any output,
+/// so that an invalid step leaves stdout empty; longer ones are checked as
+/// they are written (the first row comes at once; an invalid step ends the
+/// command there with exit 2, and `-o` still leaves no file).
+const PRECHECK_STEPS: u64 = 100_000;
+
+/// Checks every step before any output (sweeps of at most
+/// [`PRECHECK_STEPS`] steps; longer ones are checked as they are computed).
 fn check_all(stepper: &Stepper, vary: &Vary) -> Result<()> {
+    if vary.steps > PRECHECK_STEPS {
+        return Ok(());
+    }
     for i in 0..vary.steps {
         stepper.check(vary, i)?;
     }
