@@ -479,3 +479,83 @@ fn overflowing_ranges_give_finite_samples() {
         &["--vary mla.shift: step 1 of 3", "allowed"],
     );
 }
+
+/// Impossible sizes are refused up front with the parameter named: a DMU of
+/// a billion elements (before: a minute and gigabytes for three cameras),
+/// the general path's element budget in sweeps, `validate` and `matching`
+/// (before: skipped), a PNG map beyond 4096 × 4096 (before: 6 GB asked up
+/// front).
+#[test]
+fn impossible_sizes_are_refused_up_front() {
+    use super::cli::fails;
+    fails(
+        &[
+            "cameras",
+            "--preset",
+            "camera-array",
+            "--set",
+            "dmu.count=1000000000",
+        ],
+        2,
+        &["dmu.count = 1000000000", "allowed: at most 1000000"],
+    );
+    fails(
+        &[
+            "cameras",
+            "--preset",
+            "camera-array",
+            "--set",
+            "dmu.count_y=1000000000",
+        ],
+        2,
+        &["dmu.count_y", "allowed: at most 1000000"],
+    );
+    for cmd in ["validate", "matching"] {
+        fails(
+            &[
+                cmd,
+                "--preset",
+                "programmable-aperture",
+                "--set",
+                "sensor.pixels=900000000",
+            ],
+            2,
+            &[
+                "sensor.pixels",
+                "two-aperture elements",
+                "allowed: at most 16000000",
+            ],
+        );
+    }
+    fails(
+        &[
+            "sweep",
+            "--preset",
+            "programmable-aperture",
+            "--vary",
+            "sensor.pixels=100:900000000:2",
+            "--summary",
+        ],
+        2,
+        &["sensor.pixels", "allowed: at most 16000000"],
+    );
+    fails(
+        &[
+            "map",
+            "--preset",
+            "bishop-focused",
+            "--x-range",
+            "-1:1",
+            "--z-range",
+            "100:200",
+            "--nx",
+            "20000",
+            "--nz",
+            "20000",
+            "--format",
+            "png",
+        ],
+        2,
+        &["--nx 20000 --nz 20000", "allowed: at most 16777216"],
+    );
+}

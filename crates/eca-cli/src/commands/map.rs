@@ -141,7 +141,18 @@ fn value(c: AxisColumn, p: &PointProperties) -> Option<ExtReal> {
     }
 }
 
+/// Most pixels of a PNG map (4096 × 4096): the image is held whole (about
+/// 20 bytes a pixel with its values). CSV maps stream, whatever their size.
+pub const MAX_PNG_PIXELS: usize = 1 << 24;
+
 fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize) -> Result<()> {
+    if nx * nz > MAX_PNG_PIXELS {
+        return Err(CliError::input(format!(
+            "--nx {nx} --nz {nz}: {} pixels for a PNG map; allowed: at most {MAX_PNG_PIXELS} \
+             (4096 x 4096; a CSV map has no such limit)",
+            nx * nz
+        )));
+    }
     let name = args.quantity.as_deref().unwrap_or("baseline_mm");
     let quantity = AxisColumn::ALL
         .iter()

@@ -51,13 +51,25 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
             .validate()
             .map_err(|e| crate::error::CliError::input(e.to_string()))?,
     };
+    let budget = |d: &eca_core::design::Design| {
+        eca_core::ElementBudget::DEFAULT
+            .check(d)
+            .map_err(|e| crate::error::CliError::input(e.to_string()))
+    };
     let eca = match model {
         AnyEca::Design(d) => d,
-        AnyEca::MicroLens(_) => DesignEca::new(&design),
+        AnyEca::MicroLens(_) => {
+            budget(&design)?;
+            DesignEca::new(&design)
+        }
     };
-    let paper = design
-        .with_options(Pairing::StraightBehind, false)
-        .map(|d| DesignEca::new(&d));
+    let paper = match design.with_options(Pairing::StraightBehind, false) {
+        Some(d) => {
+            budget(&d)?;
+            Some(DesignEca::new(&d))
+        }
+        None => None,
+    };
     let m = eca.matching();
     let ex = eca.existence();
     let n_el = eca.elements().len();

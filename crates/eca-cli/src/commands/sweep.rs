@@ -280,6 +280,7 @@ impl DesignBase {
                 d.validate()?
             }
         };
+        eca_core::ElementBudget::DEFAULT.check(&design)?;
         Ok(eca_core::design::DesignEca::new(&design))
     }
 }

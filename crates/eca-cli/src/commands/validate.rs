@@ -105,6 +105,9 @@ fn run_design(
     design: &eca_core::design::Design,
 ) -> Result<()> {
     let d = &loaded.desc;
+    eca_core::ElementBudget::DEFAULT
+        .check(design)
+        .map_err(|e| crate::error::CliError::input(e.to_string()))?;
     let eca = eca_core::design::DesignEca::new(design);
     let mut lines: Vec<(String, String)> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();

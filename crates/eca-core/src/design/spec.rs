@@ -16,6 +16,13 @@ use crate::spec::{
 };
 
 pub use crate::keys::{DESIGN_KEYS, OPTIC_KEYS};
+
+/// Most DMU elements in one direction of a general design: they are stored
+/// one by one (about 190 bytes each with their pairing state), so 1 M
+/// elements cost about 0.2 GB and 0.4 s. Real designs have a few to a few
+/// thousand; a regular micro-lens array of more lenses is a micro-lens
+/// camera (`[mla]`), built lazily without this limit.
+pub const MAX_DMU_ELEMENTS: u64 = 1_000_000;
 pub use crate::options::{DmuKind, Pairing};
 
 /// The sensor (`[sensor]`).
@@ -853,11 +860,14 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
                 &d.centres
             };
             let key = if y { "dmu.centres_y" } else { "dmu.centres" };
-            if centres.is_empty() || centres.len() > MAX_COUNT as usize {
+            if centres.is_empty() || centres.len() as u64 > MAX_DMU_ELEMENTS.min(MAX_COUNT as u64) {
                 return Err(inconsistent(
                     key,
                     centres.len() as f64,
-                    "an `apertures` DMU needs a non-empty list of aperture centres".into(),
+                    alloc::format!(
+                        "an `apertures` DMU needs a non-empty list of at most \
+                         {MAX_DMU_ELEMENTS} aperture centres"
+                    ),
                 ));
             }
             let a = length("dmu.aperture", required("dmu.aperture", d.aperture, kind)?)?;
@@ -890,6 +900,17 @@ fn elements(d: &DmuSpec, kind: DmuKind, axis: Axis) -> Result<Vec<DmuElement>, S
             let pitch = length(k_pitch, required(k_pitch, pitch_v, kind)?)?;
             let n_v = if y { d.count_y } else { d.count };
             let n = count(k_count, required(k_count, n_v, kind)?)?;
+            if u64::from(n) > MAX_DMU_ELEMENTS {
+                return Err(SpecError::TooLarge {
+                    parameter: k_count,
+                    value: f64::from(n),
+                    size: u64::from(n),
+                    what: "DMU elements, each stored by the general path",
+                    limit: MAX_DMU_ELEMENTS,
+                    hint: "a regular micro-lens array of more lenses is a micro-lens camera \
+                           ([mla]), built lazily without this limit",
+                });
+            }
             let a = match (kind, d.aperture) {
                 (DmuKind::PinholeArray, a) => {
                     length("dmu.aperture", required("dmu.aperture", a, kind)?)?
