@@ -559,3 +559,24 @@ fn impossible_sizes_are_refused_up_front() {
         &["--nx 20000 --nz 20000", "allowed: at most 16777216"],
     );
 }
+
+/// A Q_W-centred afocal camera whose micro-lens spans 10¹¹ pixels answers
+/// with its three cameras (before: a loop over every pixel offset that
+/// never finished).
+#[test]
+fn huge_pitch_ratios_answer_in_proportion_to_the_output() {
+    let out = ok(&[
+        "cameras",
+        "--preset",
+        "bishop-afocal",
+        "--set",
+        "mla.pitch=900000000",
+        "--set",
+        "mla.lenses=3",
+        "--set",
+        "sensor.pixels=3",
+        "--columns",
+        "camera,center_x_mm",
+    ]);
+    assert_eq!(out.lines().count(), 4, "{out}");
+}

@@ -7,6 +7,7 @@ mod designs;
 pub(crate) use eca_tests::exact;
 mod exact_vs_core;
 mod field_exact;
+mod fuzz_cli;
 mod hardening;
 mod invariants;
 mod paper_facts;

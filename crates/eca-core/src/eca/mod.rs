@@ -210,14 +210,24 @@ fn afocal_grid(camera: &Camera, lens_range: (u32, u32)) -> AfocalGrid {
     };
     let n_s = camera.pixels() as i64;
     let n_p = camera.lenses() as i64;
-    let mut offsets = Vec::new();
-    for j in base..base + m {
+    // Offset j has cameras when some lens t puts a pixel j + m t on the
+    // sensor. Work is O(min(m, n_s)): with more pixels per lens than pixels
+    // (a huge pitch ratio), the candidates are the offsets of the pixels.
+    let has_pixels = |j: i64| {
         let lo = div_ceil(-j, m).max(0);
         let hi = (n_s - 1 - j).div_euclid(m).min(n_p - 1);
-        if lo <= hi {
-            offsets.push(j);
-        }
-    }
+        lo <= hi
+    };
+    let mut offsets: Vec<i64> = if m <= n_s {
+        (base..base + m).filter(|&j| has_pixels(j)).collect()
+    } else {
+        (0..n_s)
+            .map(|v| base + (v - base).rem_euclid(m))
+            .filter(|&j| has_pixels(j))
+            .collect()
+    };
+    offsets.sort_unstable();
+    offsets.dedup();
     AfocalGrid { m, base, offsets }
 }
 
@@ -646,6 +656,32 @@ impl Eca {
 
 #[cfg(test)]
 mod tests {
+
+    /// The afocal offsets from the pixels (when a lens spans more pixels
+    /// than the sensor has) equal a scan of every offset.
+    #[test]
+    fn afocal_offsets_from_the_pixels_equal_a_full_scan() {
+        for (ratio, pixels, lenses, shift) in
+            [(50, 20, 3, 0.0), (7, 5, 9, 0.013), (64, 63, 2, -0.2)]
+        {
+            let mut s = CameraSpec::table_i_afocal();
+            s.mla.pitch = s.sensor.pixel_pitch * ratio as f64;
+            s.sensor.pixels = pixels;
+            s.mla.lenses = lenses;
+            s.mla.shift = shift;
+            let Ok(c) = s.validate() else { continue };
+            let g = afocal_grid(&c, c.paired_lens_range().unwrap());
+            let (n_s, n_p, m) = (c.pixels() as i64, c.lenses() as i64, g.m);
+            let scan: Vec<i64> = (g.base..g.base + m)
+                .filter(|&j| div_ceil(-j, m).max(0) <= (n_s - 1 - j).div_euclid(m).min(n_p - 1))
+                .collect();
+            assert_eq!(
+                g.offsets, scan,
+                "ratio {ratio}, {pixels} pixels, {lenses} lenses"
+            );
+            assert!(!scan.is_empty());
+        }
+    }
     use super::*;
     use crate::homogeneous::Position;
     use crate::spec::CameraSpec;
