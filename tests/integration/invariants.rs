@@ -634,3 +634,45 @@ fn exact_lens_matches_core_lens() {
     let det: Q = exact_lens(&l).det();
     assert_eq!(det, q(80.0) * q(80.0) * q(80.0));
 }
+
+/// What holds of the real and theoretical baselines (docs/model.md, "Real
+/// and theoretical baselines"): where every camera's pixel block is its
+/// lens cell (an integer number of pixels per lens, pixel edges on the cell
+/// edges, as the Table I cameras), the real baseline never exceeds the
+/// theoretical one, at any depth. (Where blocks are wider than cells — a
+/// non-integer number of pixels per lens — it can: the wider blocks see
+/// more; the docs give the measured excess.)
+#[test]
+fn real_baseline_never_exceeds_the_theoretical_one_where_blocks_are_cells() {
+    use eca_core::ExtReal;
+    use eca_core::field::{Field, ObjectPoint, Quantities};
+    let mut pw = CameraSpec::table_i_afocal();
+    pw.eca.afocal_centre = AfocalCentre::Pw;
+    for spec in [
+        CameraSpec::table_i_focused(),
+        CameraSpec::table_i_afocal(),
+        pw,
+    ] {
+        let eca = Eca::new(&spec.validate().expect("valid"));
+        let field = Field::new(&eca);
+        let mut compared = 0;
+        for k in 0..4000 {
+            // Depths from 150 mm to 20 m, log-spaced, on and off the axis.
+            let z = 150.0 * (20_000.0f64 / 150.0).powf(k as f64 / 3999.0);
+            for x in [0.0, 5.0] {
+                let p = field.query(ObjectPoint::Finite { x, z }, Quantities::ALL);
+                if let (Some(ExtReal::Finite(real)), Some(ExtReal::Finite(theory))) =
+                    (p.baseline, p.baseline_theory)
+                {
+                    assert!(
+                        real <= theory * (1.0 + 1e-12) + 1e-9,
+                        "{}: z = {z}, x = {x}: real {real} > theoretical {theory}",
+                        spec.name
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 4000, "{}: only {compared} points compared", spec.name);
+    }
+}
