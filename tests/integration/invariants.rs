@@ -673,6 +673,10 @@ fn real_baseline_never_exceeds_the_theoretical_one_where_blocks_are_cells() {
                 }
             }
         }
-        assert!(compared > 4000, "{}: only {compared} points compared", spec.name);
+        assert!(
+            compared > 4000,
+            "{}: only {compared} points compared",
+            spec.name
+        );
     }
 }
