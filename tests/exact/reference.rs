@@ -492,9 +492,14 @@ pub fn depth_of_field(cam: &Camera) -> Dof {
                     status: DofStatus::Hyperfocal,
                 }
             } else {
+                // The gap of unsharpness around the centre, lower z first
+                // (as with the sensor at infinity, which has no side).
+                let Ext::Fin(n) = near else { unreachable!() };
+                let f = &zs + &p * &l / (&p - &a);
+                let (lo, hi) = if f < n { (f, n) } else { (n, f) };
                 Dof {
-                    near,
-                    far: Ext::Fin(&zs + &p * &l / (&p - &a)),
+                    near: Ext::Fin(lo),
+                    far: Ext::Fin(hi),
                     total: Ext::PosInf,
                     status: DofStatus::Infinite,
                 }

@@ -193,6 +193,7 @@ fn ext_real_f64(e: ExtReal) -> f64 {
 /// A quantity to compare: name, exact value rounded to f64, core value, and
 /// the magnitude under which the matrix path's relative error is measured
 /// against an absolute floor.
+#[derive(Clone, Copy)]
 struct Val {
     name: &'static str,
     exact: f64,
@@ -441,6 +442,25 @@ impl Harness {
 
     fn compare(&mut self, ctx: &str, cfg: &Config, vals: &[Val], matrix: bool) {
         let class = cfg.class;
+        // An infinite depth of field reports its gap in increasing z. Within
+        // an ulp of a hyperfocal position the plain-f64 matrix path can get
+        // the sign of p - A wrong, which moves its far edge to the other side
+        // of the centre and with it the order: the matrix path's gap is
+        // compared as the unordered pair it is (the closed form, in order).
+        let mut owned;
+        let mut vals = vals;
+        let pos = |n: &str| vals.iter().position(|v| v.name == n);
+        if matrix && let (Some(i), Some(j)) = (pos("dof.near"), pos("dof.far")) {
+            let (a, b) = (vals[i], vals[j]);
+            let straight = rel_err(a.got, a.exact, a.floor).max(rel_err(b.got, b.exact, b.floor));
+            let swapped = rel_err(b.got, a.exact, a.floor).max(rel_err(a.got, b.exact, b.floor));
+            if swapped < straight {
+                owned = vals.to_vec();
+                owned[i].got = b.got;
+                owned[j].got = a.got;
+                vals = &owned;
+            }
+        }
         for v in vals {
             if v.got.is_nan() {
                 self.fail(ctx, format!("{} is NaN", v.name));

@@ -580,3 +580,35 @@ fn huge_pitch_ratios_answer_in_proportion_to_the_output() {
     ]);
     assert_eq!(out.lines().count(), 4, "{out}");
 }
+
+/// A grid whose sections' centres lie on different planes (x Q_W-centred,
+/// y falling back to P_W-centred) says why, exit 2, instead of printing a
+/// header alone with exit 0; the P_W-centred grid of the same camera works.
+#[test]
+fn a_grid_without_a_common_centre_plane_says_why() {
+    let base = [
+        "grid",
+        "--preset",
+        "bishop-afocal",
+        "--set",
+        "sensor.pixels_y=100",
+        "--set",
+        "mla.lenses_y=7",
+        "--set",
+        "mla.pitch_y=0.13",
+    ];
+    super::cli::fails(
+        &base,
+        2,
+        &[
+            "no two-dimensional camera",
+            "z = 180 mm",
+            "z = 500 mm",
+            "eca.afocal_centre",
+        ],
+    );
+    let mut pw = base.to_vec();
+    pw.extend(["--set", "eca.afocal_centre=pw"]);
+    let out = ok(&pw);
+    assert!(out.lines().count() > 1, "{out}");
+}

@@ -680,3 +680,34 @@ fn real_baseline_never_exceeds_the_theoretical_one_where_blocks_are_cells() {
         );
     }
 }
+
+/// The gap of an infinite depth of field is reported in increasing z on
+/// both sides of the position where the virtual sensor goes to infinity,
+/// and there (docs/model.md, "Depth of field"): before, its two limits
+/// swapped when the sensor was at infinity.
+#[test]
+fn infinite_dof_gaps_are_ordered_by_z_on_both_sides_of_a_sensor_at_infinity() {
+    use eca_core::{DofStatus, ExtReal};
+    let base = CameraSpec::table_i_focused();
+    let hq = to_f64(&eca_tests::stress_set::q_infinity_position(&base));
+    let mut infinite = 0;
+    for k in -200..=200 {
+        let h = hq * (1.0 + k as f64 * 1e-4);
+        let Ok(c) = eca_tests::stress_set::at_h(&base, h).validate() else {
+            continue;
+        };
+        let eca = Eca::new(&c);
+        let d = eca.depth_of_field();
+        if d.status == DofStatus::Infinite {
+            let (ExtReal::Finite(near), ExtReal::Finite(far)) = (d.near, d.far) else {
+                panic!("H_z = {h}: an infinite depth of field with limits {d:?}");
+            };
+            assert!(near < far, "H_z = {h}: near {near} >= far {far}");
+            infinite += 1;
+        }
+    }
+    assert!(
+        infinite > 50,
+        "only {infinite} positions with an infinite depth of field"
+    );
+}

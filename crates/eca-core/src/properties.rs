@@ -94,9 +94,13 @@ impl DofStatus {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DepthOfField {
-    /// Near limit (z, mm).
+    /// Near limit (z, mm): for the finite and hyperfocal status the limit
+    /// between the virtual sensor and the camera centre; for the infinite
+    /// status the lower z of the gap of unsharpness around the centre
+    /// (`near < far`, whether the virtual sensor is finite or at infinity).
     pub near: ExtReal,
-    /// Far limit (z, mm), `±∞` when hyperfocal.
+    /// Far limit (z, mm), `±∞` when hyperfocal; for the infinite status the
+    /// upper z of the gap.
     pub far: ExtReal,
     /// Total extent (mm), `+∞` unless finite.
     pub total: ExtReal,
@@ -193,10 +197,15 @@ pub(crate) fn depth_of_field(inp: DofInput) -> DepthOfField {
                     status: DofStatus::Hyperfocal,
                 },
                 Ordering::Less => {
+                    // The gap of unsharpness around the centre, lower z
+                    // first: the same order as with the sensor at infinity,
+                    // which has no side to order by.
                     let far = zs.add(p.mul(l).div(p.sub(a)));
+                    let (n, f) = (near.to_f64(), far.to_f64());
+                    let (lo, hi) = if f < n { (f, n) } else { (n, f) };
                     DepthOfField {
-                        near: ExtReal::Finite(near.to_f64()),
-                        far: ExtReal::Finite(far.to_f64()),
+                        near: ExtReal::Finite(lo),
+                        far: ExtReal::Finite(hi),
                         total: ExtReal::PosInfinity,
                         status: DofStatus::Infinite,
                     }
@@ -456,8 +465,9 @@ mod tests {
         assert_eq!(d.far, ExtReal::PosInfinity);
         let d = depth_of_field(inp(Some(0.0), 1.0, Some(10.0), 2.0));
         assert_eq!(d.status, DofStatus::Infinite);
-        // gap between d = pL/(A+p) = -20/3 and d = pL/(p-A) = -20.
-        assert_eq!(d.gap(), Some((3.3333333333333335, -10.0)));
+        // gap between d = pL/(A+p) = -20/3 and d = pL/(p-A) = -20, lower z
+        // first (the sensor is on the far side of the centre here).
+        assert_eq!(d.gap(), Some((-10.0, 3.3333333333333335)));
         assert!(d.contains(1e9) && !d.contains(0.0));
     }
 

@@ -62,6 +62,23 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
             ));
         }
     };
+    if !xs.is_empty() && !ys.is_empty() && grid(&xs, &ys).next().is_none() {
+        // Say why instead of printing a header alone.
+        let plane = |c: &VirtualCamera| match c.centre.plane() {
+            eca_core::PlaneZ::Finite(z) => format!("z = {} mm", eca_core::spec::Num(z)),
+            eca_core::PlaneZ::Infinity => "infinity".to_owned(),
+        };
+        return Err(CliError::input(format!(
+            "no two-dimensional camera: the x section's cameras are centred at {} and the y \
+             section's at {}, and a camera of the grid needs one centre for both (an afocal \
+             camera gets its Q_W-centred ECA only along a direction with a whole number of \
+             pixels per lens, and falls back to the P_W-centred one along the other); allowed: \
+             sections whose centres share a plane, e.g. eca.afocal_centre = \"pw\" for the \
+             P_W-centred grid",
+            plane(&xs[0]),
+            plane(&ys[0])
+        )));
+    }
     write_table(&args.output, |out, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
