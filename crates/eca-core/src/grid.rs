@@ -66,8 +66,26 @@ pub fn grid<'a>(
     xs: &'a [VirtualCamera],
     ys: &'a [VirtualCamera],
 ) -> impl Iterator<Item = GridCamera> + 'a {
-    ys.iter().flat_map(move |cy| {
-        xs.iter()
+    grid_lazy(
+        xs.len(),
+        ys.len(),
+        move |i| xs.get(i).copied(),
+        move |j| ys.get(j).copied(),
+    )
+}
+
+/// The full grid as [`grid`], with the section cameras computed when needed
+/// (`x(i)`, `y(j)`: the lazy micro-lens ECA's `camera`): memory O(1)
+/// whatever the sections' sizes, each x camera computed once per row.
+pub fn grid_lazy<'a>(
+    nx: usize,
+    ny: usize,
+    x: impl Fn(usize) -> Option<VirtualCamera> + Copy + 'a,
+    y: impl Fn(usize) -> Option<VirtualCamera> + 'a,
+) -> impl Iterator<Item = GridCamera> + 'a {
+    (0..ny).filter_map(y).flat_map(move |cy| {
+        (0..nx)
+            .filter_map(x)
             .filter(move |cx| same_plane(cx.centre, cy.centre))
             .map(move |cx| GridCamera {
                 ix: cx.index,

@@ -1,7 +1,7 @@
 //! `eca grid`: the two-dimensional grid of virtual cameras.
 
 use eca_core::design::DesignEca;
-use eca_core::grid::grid;
+use eca_core::grid::grid_lazy;
 use eca_core::{Eca, VirtualCamera};
 
 use super::{AnyEca, load_model, write_table};
@@ -41,10 +41,17 @@ fn no_y() -> CliError {
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
     let cols = columns::select::<GridColumn>(args.columns.columns.as_deref(), "grid", &[])?;
     let (validated, model) = load_model(&args.source)?;
-    let (xs, ys): (Vec<VirtualCamera>, Vec<VirtualCamera>) = match (&validated, &model) {
+    // The micro-lens sections are lazy (a camera in O(1), nothing stored);
+    // a design's are stored by the general path anyway.
+    let (ex, ey, dx, dy): (
+        Option<&Eca>,
+        Option<Eca>,
+        Vec<VirtualCamera>,
+        Vec<VirtualCamera>,
+    ) = match (&validated, &model) {
         (Validated::MicroLens(c), AnyEca::MicroLens(ex)) => {
             let cy = c.y_camera().ok_or_else(no_y)?;
-            (ex.cameras().collect(), Eca::new(&cy).cameras().collect())
+            (Some(ex), Some(Eca::new(&cy)), Vec::new(), Vec::new())
         }
         (Validated::Design(d), AnyEca::Design(dx)) => {
             let dy = DesignEca::new_y(d).ok_or_else(no_y)?;
@@ -52,6 +59,8 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
                 crate::error::warn(format_args!("(y section) {}", dy.existence().reason()));
             }
             (
+                None,
+                None,
                 dx.cameras().iter().map(|c| c.camera).collect(),
                 dy.cameras().iter().map(|c| c.camera).collect(),
             )
@@ -62,7 +71,22 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
             ));
         }
     };
-    if !xs.is_empty() && !ys.is_empty() && grid(&xs, &ys).next().is_none() {
+    let (nx, ny) = match (ex, &ey) {
+        (Some(ex), Some(ey)) => (ex.len(), ey.len()),
+        _ => (dx.len(), dy.len()),
+    };
+    let x = |i: usize| match ex {
+        Some(e) => e.camera(i),
+        None => dx.get(i).copied(),
+    };
+    let y = |j: usize| match &ey {
+        Some(e) => e.camera(j),
+        None => dy.get(j).copied(),
+    };
+    // Each section's cameras share one centre plane: compare the first ones.
+    if let (Some(cx), Some(cy)) = (x(0), y(0))
+        && grid_lazy(1, 1, |_| Some(cx), |_| Some(cy)).next().is_none()
+    {
         // Say why instead of printing a header alone.
         let plane = |c: &VirtualCamera| match c.centre.plane() {
             eca_core::PlaneZ::Finite(z) => format!("z = {} mm", eca_core::spec::Num(z)),
@@ -75,14 +99,14 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
              pixels per lens, and falls back to the P_W-centred one along the other); allowed: \
              sections whose centres share a plane, e.g. eca.afocal_centre = \"pw\" for the \
              P_W-centred grid",
-            plane(&xs[0]),
-            plane(&ys[0])
+            plane(&cx),
+            plane(&cy)
         )));
     }
     write_table(&args.output, |out, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
-        for g in grid(&xs, &ys) {
+        for g in grid_lazy(nx, ny, x, y) {
             for &c in &cols {
                 match c {
                     GridColumn::CameraX => out.u64(u64::from(g.ix))?,
