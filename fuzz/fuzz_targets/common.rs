@@ -5,13 +5,16 @@
 
 use eca_core::{Description, ElementBudget};
 
-/// Checks an error's promises.
+/// Checks an error's promises for `input`: a message, on one line, and no
+/// `NaN` of the toolkit's own (a message may quote the input, which can).
 #[allow(dead_code)]
-pub fn check_error(e: &eca_io::Error) {
+pub fn check_error(e: &eca_io::Error, input: &str) {
     let m = e.message();
     assert!(!m.is_empty(), "an empty error message");
     assert!(!m.contains('\n'), "a multi-line error message: {m}");
-    assert!(!m.contains("NaN"), "NaN in an error message: {m}");
+    if !input.contains("NaN") {
+        assert!(!m.contains("NaN"), "NaN in an error message: {m}");
+    }
 }
 
 /// Validates and builds a parsed description, checking a few cameras.

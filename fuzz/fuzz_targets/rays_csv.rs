@@ -5,6 +5,7 @@
 mod common;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let input = String::from_utf8_lossy(data);
     match eca_fit::rays::read_csv(data, "--rays fuzz.csv") {
         Ok(rays) => {
             let opts = eca_fit::extract::ExtractOptions {
@@ -12,9 +13,9 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
                 axis: None,
             };
             if let Err(e) = eca_fit::extract::extract(&rays, opts) {
-                common::check_error(&e);
+                common::check_error(&e, &input);
             }
         }
-        Err(e) => common::check_error(&e),
+        Err(e) => common::check_error(&e, &input),
     }
 });

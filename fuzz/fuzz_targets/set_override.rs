@@ -14,7 +14,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     // Several overrides in one input, separated by newlines.
     for line in arg.lines().take(8) {
         if let Err(e) = eca_io::config::apply_set(&mut desc, line) {
-            common::check_error(&e);
+            common::check_error(&e, arg);
             return;
         }
     }
