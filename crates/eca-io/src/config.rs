@@ -234,6 +234,21 @@ pub fn set_keys() -> Vec<&'static str> {
     NUMERIC_KEYS.iter().chain(TEXT_SET_KEYS).copied().collect()
 }
 
+/// The number of `--set arg` (`key=value`): `NaN` is refused, whatever the
+/// key (a range check may let it through on a key the camera ignores).
+fn set_number(arg: &str, key: &str, value: &str) -> Result<f64> {
+    value
+        .parse()
+        .ok()
+        .filter(|v: &f64| !v.is_nan())
+        .ok_or_else(|| {
+            Error::input(format!(
+                "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
+                kind_of(key).describe()
+            ))
+        })
+}
+
 /// Applies one `--set section.key=value` to a micro-lens camera.
 fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
@@ -269,16 +284,7 @@ fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)
             "--set {arg}: unknown parameter `{key}`{hint}"
         )));
     }
-    let v: f64 = value
-        .parse()
-        .ok()
-        .filter(|v: &f64| !v.is_nan())
-        .ok_or_else(|| {
-            Error::input(format!(
-                "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
-                kind_of(key).describe()
-            ))
-        })?;
+    let v = set_number(arg, key, value)?;
     spec.set(key, v)
         .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
     Ok((key.to_owned(), value.to_owned()))
@@ -909,16 +915,7 @@ fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
         }
         "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
         _ => {
-            let v: f64 = value
-                .parse()
-                .ok()
-                .filter(|v: &f64| !v.is_nan())
-                .ok_or_else(|| {
-                    Error::input(format!(
-                        "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
-                        kind_of(key).describe()
-                    ))
-                })?;
+            let v = set_number(arg, key, value)?;
             d.set(key, v)
                 .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
         }
