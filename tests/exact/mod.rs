@@ -12,11 +12,14 @@
 //!   lens with an offset axis and separated principal planes);
 //! * [`reference`]: pairing, grouping and every per-camera property, the
 //!   depth of field and the plane report, from the matrices alone;
+//! * [`lattice`]: nearest-lens pairing on two-dimensional lattices and each
+//!   lens's camera in both sections;
 //! * [`field`]: which cameras see a point, real and theoretical baselines and
 //!   accuracies, the depth of field at a point, and the continuous camera
 //!   family, from the exact cameras and matrices.
 
 pub mod field;
 pub mod geometry;
+pub mod lattice;
 pub mod rational;
 pub mod reference;

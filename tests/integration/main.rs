@@ -10,6 +10,7 @@ mod field_exact;
 mod fuzz_cli;
 mod hardening;
 mod invariants;
+mod lattice;
 mod paper_facts;
 mod stress;
 mod validation;

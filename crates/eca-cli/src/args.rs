@@ -66,6 +66,15 @@ pub enum Command {
     /// The full two-dimensional grid of virtual cameras (configs with a y
     /// extent): centres and view directions in x and y.
     Grid(CamerasArgs),
+    /// Multi-focus arrays (two-dimensional lattices): per depth, the lens
+    /// types in focus, the best type and its blur, the virtual depth and the
+    /// effective resolution ratio; with --types, one row per lens type
+    /// (focal length, planes, depth of field).
+    Focus(FocusArgs),
+    /// Depth from disparity between two cameras of a two-dimensional
+    /// lattice ECA: the depth and its uncertainty for a measured disparity,
+    /// or the table of depth per disparity step.
+    Depth(DepthArgs),
     /// A comparison of designs (paper Sec. V in spirit): number of cameras,
     /// baseline, angle of view, depth of field, and the field properties on
     /// the axis at a common distance in front of each camera.
@@ -138,6 +147,10 @@ pub struct CamerasArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub columns: ColumnArgs,
+    /// Only the cameras of this lens type (multi-focus arrays; type 0 is the
+    /// `[mla]` lens).
+    #[arg(long, value_name = "T")]
+    pub lens_type: Option<u8>,
 }
 
 /// Arguments of `eca planes`.
@@ -220,6 +233,82 @@ pub struct AxisArgs {
     /// Transversal position of the line (mm); 0 is the optical axis.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub x: Option<f64>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca focus`.
+#[derive(Debug, Args)]
+pub struct FocusArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// One row per lens type instead of one per depth.
+    #[arg(long, conflicts_with_all = ["from", "at", "at_file"])]
+    pub types: bool,
+    /// First depth z (mm), with --to and --steps.
+    #[arg(long, value_name = "Z", allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// Last depth z (mm), inclusive.
+    #[arg(long, value_name = "Z", allow_hyphen_values = true, requires = "from")]
+    pub to: Option<f64>,
+    /// Number of depths from --from to --to inclusive.
+    #[arg(long, value_name = "N", requires = "from", allow_hyphen_values = true, value_parser = whole_number)]
+    pub steps: Option<u64>,
+    /// Depths as a comma-separated list (mm).
+    #[arg(long, value_name = "Z1,Z2,...", allow_hyphen_values = true)]
+    pub at: Option<String>,
+    /// Depths from a file, one z (mm) per line (`#` comments).
+    #[arg(long, value_name = "FILE")]
+    pub at_file: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca depth`.
+#[derive(Debug, Args)]
+pub struct DepthArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// The two cameras, by index (`eca cameras`' `camera` column).
+    #[arg(long, value_name = "I,J")]
+    pub cameras: String,
+    /// Measured disparity `u_i − u_j` in virtual pixels: `DX` or `DX,DY`
+    /// (comma-separated list of measurements with `;`).
+    #[arg(
+        long,
+        value_name = "DX[,DY]",
+        allow_hyphen_values = true,
+        conflicts_with = "from"
+    )]
+    pub disparity: Option<String>,
+    /// Standard uncertainty of the disparity (virtual pixels, per axis).
+    #[arg(
+        long,
+        value_name = "PX",
+        default_value = "0.1",
+        allow_hyphen_values = true
+    )]
+    pub sigma: f64,
+    /// Depth-resolution table: first disparity (virtual pixels along the
+    /// baseline), with --to and --steps.
+    #[arg(long, value_name = "D", allow_hyphen_values = true)]
+    pub from: Option<f64>,
+    /// Last disparity of the table, inclusive.
+    #[arg(long, value_name = "D", allow_hyphen_values = true, requires = "from")]
+    pub to: Option<f64>,
+    /// Number of disparities of the table.
+    #[arg(long, value_name = "N", requires = "from", allow_hyphen_values = true, value_parser = whole_number)]
+    pub steps: Option<u64>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -24,6 +24,15 @@ pub enum ExistenceIssue {
         /// How many pixels.
         count: u32,
     },
+    /// A two-dimensional afocal camera asked for its sub-aperture (Q_W-
+    /// centred) cameras, but the lattice puts the lens centres at different
+    /// offsets from the pixel grid (hexagonal or rotated lattices,
+    /// non-integer pixels per lens): elements are grouped by nearest offset.
+    UnequalOffsets {
+        /// The largest deviation of an element's offset from its camera's
+        /// (mm on the sensor).
+        spread: f64,
+    },
 }
 
 impl fmt::Display for ExistenceIssue {
@@ -42,6 +51,13 @@ impl fmt::Display for ExistenceIssue {
                  micro-images, the f-number matching rule of Sec. IV-C is broken): their \
                  elements cannot be grouped under one aperture per camera; each was kept by \
                  the element whose chief ray passes nearest the pupil centre"
+            ),
+            ExistenceIssue::UnequalOffsets { spread } => write!(
+                f,
+                "no exact sub-aperture ECA: the lattice puts the lens centres at different \
+                 offsets from the pixel grid (up to {spread} mm from the cameras' offsets); \
+                 the elements are grouped by nearest offset, as a light-field decoder \
+                 resamples them"
             ),
         }
     }

@@ -29,10 +29,16 @@ pub trait Float: sealed::Sealed + Copy {
     fn floor_(self) -> Self;
     /// Square root.
     fn sqrt_(self) -> Self;
+    /// Sine (radians).
+    fn sin_(self) -> Self;
+    /// Cosine (radians).
+    fn cos_(self) -> Self;
+    /// Tangent (radians).
+    fn tan_(self) -> Self;
 }
 
 macro_rules! impl_float {
-    ($t:ty, $abs:ident, $atan:ident, $atan2:ident, $fma:ident, $floor:ident, $sqrt:ident) => {
+    ($t:ty, $abs:ident, $atan:ident, $atan2:ident, $fma:ident, $floor:ident, $sqrt:ident, $sin:ident, $cos:ident, $tan:ident) => {
         impl Float for $t {
             #[inline]
             fn abs_(self) -> Self {
@@ -94,6 +100,39 @@ macro_rules! impl_float {
                     libm::$sqrt(self)
                 }
             }
+            #[inline]
+            fn sin_(self) -> Self {
+                #[cfg(feature = "std")]
+                {
+                    self.sin()
+                }
+                #[cfg(not(feature = "std"))]
+                {
+                    libm::$sin(self)
+                }
+            }
+            #[inline]
+            fn tan_(self) -> Self {
+                #[cfg(feature = "std")]
+                {
+                    self.tan()
+                }
+                #[cfg(not(feature = "std"))]
+                {
+                    libm::$tan(self)
+                }
+            }
+            #[inline]
+            fn cos_(self) -> Self {
+                #[cfg(feature = "std")]
+                {
+                    self.cos()
+                }
+                #[cfg(not(feature = "std"))]
+                {
+                    libm::$cos(self)
+                }
+            }
         }
     };
 }
@@ -108,8 +147,10 @@ impl BitsMinusOne for f32 {
     const BITS_MINUS_ONE: u32 = 31;
 }
 
-impl_float!(f64, fabs, atan, atan2, fma, floor, sqrt);
-impl_float!(f32, fabsf, atanf, atan2f, fmaf, floorf, sqrtf);
+impl_float!(f64, fabs, atan, atan2, fma, floor, sqrt, sin, cos, tan);
+impl_float!(
+    f32, fabsf, atanf, atan2f, fmaf, floorf, sqrtf, sinf, cosf, tanf
+);
 
 #[cfg(test)]
 mod tests {

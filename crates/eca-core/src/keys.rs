@@ -25,7 +25,23 @@ pub const NUMERIC_KEYS: &[&str] = &[
     "mla.lenses_y",
     "mla.shift_y",
     "main_lens.exit_pupil_position",
+    "mla.row_pitch",
+    "mla.rotation",
+    "mla.aperture_diameter",
 ];
+
+/// The numeric keys of each further lens type of a multi-focus array,
+/// addressed as `mla.types.N.KEY` with `N ≥ 1` the type number (type 0 is
+/// the `[mla]` lens itself).
+pub const LENS_TYPE_KEYS: &[&str] = &["focal_length", "aperture_diameter"];
+
+/// The type number and key of `mla.types.N.KEY`, if `key` has that form.
+pub fn lens_type_key(key: &str) -> Option<(usize, &str)> {
+    let rest = key.strip_prefix("mla.types.")?;
+    let (n, k) = rest.split_once('.')?;
+    let n: usize = n.parse().ok()?;
+    (n >= 1 && LENS_TYPE_KEYS.contains(&k)).then_some((n, k))
+}
 
 /// Levenshtein distance, for "did you mean" suggestions.
 fn edit_distance(a: &str, b: &str) -> usize {

@@ -38,6 +38,7 @@ use alloc::string::String;
 use crate::Eca;
 use crate::design::{Design, DesignEca, DesignSpec, Existence, Pairing};
 use crate::field::Field;
+use crate::lattice_eca::LatticeEca;
 use crate::properties::VirtualCamera;
 use crate::spec::{AfocalCentre, Camera, CameraSpec, SpecError};
 
@@ -253,6 +254,9 @@ impl Validated {
     pub fn build(&self, budget: ElementBudget) -> Result<AnyEca, SpecError> {
         self.check_budget(budget)?;
         Ok(match self {
+            Validated::MicroLens(c) if c.lattice().is_some() => {
+                AnyEca::Lattice(LatticeEca::new(c)?)
+            }
             Validated::MicroLens(c) => AnyEca::MicroLens(Eca::new(c)),
             Validated::Design(d) => AnyEca::Design(DesignEca::new(d)),
         })
@@ -267,6 +271,9 @@ pub enum FieldError {
     NoCamera,
     /// The cameras' centres do not lie on one plane.
     NotCoplanar,
+    /// A two-dimensional lattice: its field is queried per camera pair
+    /// (disparity and depth), not through the section's field.
+    Lattice,
 }
 
 impl core::fmt::Display for FieldError {
@@ -278,6 +285,10 @@ impl core::fmt::Display for FieldError {
             FieldError::NotCoplanar => {
                 "the design's cameras lie on different planes, which the field properties do \
                  not support"
+            }
+            FieldError::Lattice => {
+                "the section field (axis, map, baselines) is not available for two-dimensional \
+                 lattices yet; use `eca depth` for disparity and depth between two cameras"
             }
         })
     }
@@ -294,6 +305,10 @@ pub enum AnyEca {
     MicroLens(Eca),
     /// The general path's ECA (x section).
     Design(DesignEca),
+    /// A two-dimensional lattice (hexagonal, rotated or multi-focus): its
+    /// cameras' x views through the common surface, the full cameras
+    /// through [`AnyEca::as_lattice`].
+    Lattice(LatticeEca),
 }
 
 impl AnyEca {
@@ -302,6 +317,7 @@ impl AnyEca {
         match self {
             AnyEca::MicroLens(e) => e.len(),
             AnyEca::Design(d) => d.cameras().len(),
+            AnyEca::Lattice(l) => l.len(),
         }
     }
 
@@ -315,6 +331,7 @@ impl AnyEca {
         match self {
             AnyEca::MicroLens(e) => e.camera(index),
             AnyEca::Design(d) => d.cameras().get(index).map(|c| c.camera),
+            AnyEca::Lattice(l) => l.camera(index).map(|c| c.x),
         }
     }
 
@@ -324,6 +341,7 @@ impl AnyEca {
         match self {
             AnyEca::MicroLens(e) => Box::new(e.cameras()),
             AnyEca::Design(d) => Box::new(d.cameras().iter().map(|c| c.camera)),
+            AnyEca::Lattice(l) => Box::new(l.cameras().map(|c| c.x)),
         }
     }
 
@@ -332,6 +350,7 @@ impl AnyEca {
         match self {
             AnyEca::MicroLens(e) => e.is_exact() || e.existence().exact,
             AnyEca::Design(d) => d.existence().exact,
+            AnyEca::Lattice(l) => l.existence().exact,
         }
     }
 
@@ -340,6 +359,7 @@ impl AnyEca {
         match self {
             AnyEca::MicroLens(e) => e.existence(),
             AnyEca::Design(d) => d.existence().clone(),
+            AnyEca::Lattice(l) => l.existence(),
         }
     }
 
@@ -357,6 +377,7 @@ impl AnyEca {
                     .ok_or(FieldError::NoCamera)?;
                 Field::from_cameras(&cams, dof).ok_or(FieldError::NotCoplanar)
             }
+            AnyEca::Lattice(_) => Err(FieldError::Lattice),
         }
     }
 
@@ -364,7 +385,7 @@ impl AnyEca {
     pub fn as_micro_lens(&self) -> Option<&Eca> {
         match self {
             AnyEca::MicroLens(e) => Some(e),
-            AnyEca::Design(_) => None,
+            _ => None,
         }
     }
 
@@ -372,7 +393,15 @@ impl AnyEca {
     pub fn as_design(&self) -> Option<&DesignEca> {
         match self {
             AnyEca::Design(d) => Some(d),
-            AnyEca::MicroLens(_) => None,
+            _ => None,
+        }
+    }
+
+    /// The two-dimensional lattice ECA, if this is one.
+    pub fn as_lattice(&self) -> Option<&LatticeEca> {
+        match self {
+            AnyEca::Lattice(l) => Some(l),
+            _ => None,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The options of the camera descriptions: the pairing rule, the afocal
-//! centre and the DMU kind — each with its config names ([`Choice::ALL`],
+//! centre, the DMU kind and the micro-lens lattice's kind, row axis and
+//! aperture — each with its config names ([`Choice::ALL`],
 //! [`Choice::as_str`]) and `FromStr`, so that every front end lists and
 //! parses them from this one place.
 
@@ -176,6 +177,69 @@ impl Choice for DmuKind {
 from_str_by_choice!(Pairing);
 from_str_by_choice!(DmuKind);
 
+/// The micro-lens lattice of a two-dimensional array (`mla.lattice`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum LatticeKind {
+    /// Lenses on a rectangular grid (`mla.pitch` along x, `mla.pitch_y`
+    /// along y). Unrotated, it is the product of an x and a y section.
+    #[default]
+    Rectangular,
+    /// Lenses in rows `mla.pitch` apart along the row, rows `mla.row_pitch`
+    /// apart (default `pitch·√3/2`: a regular hexagonal array), every other
+    /// row shifted by half a pitch along the row.
+    Hexagonal,
+}
+
+impl Choice for LatticeKind {
+    const KEY: &'static str = "mla.lattice";
+    const ALL: &'static [LatticeKind] = &[LatticeKind::Rectangular, LatticeKind::Hexagonal];
+    const NAMES: &'static [&'static str] = &["rectangular", "hexagonal"];
+}
+
+/// The sensor axis the rows of a hexagonal lattice run along (`mla.rows`),
+/// before the array's rotation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum RowAxis {
+    /// Rows along x (lens `i` of row `j` at `x ∝ i + (j mod 2)/2`).
+    #[default]
+    X,
+    /// Rows along y (the lattice transposed).
+    Y,
+}
+
+impl Choice for RowAxis {
+    const KEY: &'static str = "mla.rows";
+    const ALL: &'static [RowAxis] = &[RowAxis::X, RowAxis::Y];
+    const NAMES: &'static [&'static str] = &["x", "y"];
+}
+
+/// The aperture of each micro-lens (`mla.aperture`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum ApertureShape {
+    /// The lattice cell (rectangle or hexagon): a fill factor of one.
+    #[default]
+    Cell,
+    /// A circle of diameter `mla.aperture_diameter` (at most the cell's
+    /// inscribed circle).
+    Circle,
+}
+
+impl Choice for ApertureShape {
+    const KEY: &'static str = "mla.aperture";
+    const ALL: &'static [ApertureShape] = &[ApertureShape::Cell, ApertureShape::Circle];
+    const NAMES: &'static [&'static str] = &["cell", "circle"];
+}
+
+from_str_by_choice!(LatticeKind);
+from_str_by_choice!(RowAxis);
+from_str_by_choice!(ApertureShape);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,6 +260,9 @@ mod tests {
         round_trip::<Pairing>();
         round_trip::<AfocalCentre>();
         round_trip::<DmuKind>();
+        round_trip::<LatticeKind>();
+        round_trip::<RowAxis>();
+        round_trip::<ApertureShape>();
         assert_eq!("micro-image-centre".parse(), Ok(Pairing::MicroImageCentre));
         assert_eq!(Pairing::All.to_string(), "all");
     }

@@ -27,6 +27,7 @@ const LAYERS: &[(&str, u32)] = &[
     // 4: the engines
     ("eca", 4),
     ("design", 4),
+    ("lattice_eca", 4),
     // 5: what is built on the engines
     ("field", 5),
     ("phase_space", 5),

@@ -10,7 +10,9 @@
 use std::path::{Path, PathBuf};
 
 use eca_core::design::{DESIGN_KEYS, DesignSpec};
-use eca_core::options::{AfocalCentre, Choice, DmuKind, Pairing};
+use eca_core::options::{
+    AfocalCentre, ApertureShape, Choice, DmuKind, LatticeKind, Pairing, RowAxis,
+};
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
 
@@ -46,6 +48,8 @@ pub const PRESETS: &[Preset] = &[
     preset!("programmable-aperture"),
     preset!("external-lens-array"),
     preset!("kaleidocamera"),
+    preset!("lytro-illum"),
+    preset!("raytrix-multifocus"),
 ];
 
 /// Commands that accept general designs (configs with a `[dmu]` section).
@@ -274,7 +278,7 @@ fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)
         spec.eca.vignetting = parse_bool(arg, key, value)?;
         return Ok((key.to_owned(), value.to_owned()));
     }
-    if !NUMERIC_KEYS.contains(&key) {
+    if !NUMERIC_KEYS.contains(&key) && eca_core::keys::lens_type_key(key).is_none() {
         let keys = set_keys();
         let hint = match closest_key(key, &keys) {
             Some(s) => format!(" (did you mean `{s}`?)"),
@@ -311,6 +315,8 @@ pub enum Kind {
     SectionList,
     /// A list of numbers.
     NumberList,
+    /// A list of lists of integers (`mla.type_tile`).
+    IntegerGrid,
 }
 
 impl Kind {
@@ -325,6 +331,7 @@ impl Kind {
             Kind::Bool => "true or false".into(),
             Kind::SectionList => "a list of tables ([[section]] entries)".into(),
             Kind::NumberList => "a list of numbers such as [-6.0, 0.0, 6.0]".into(),
+            Kind::IntegerGrid => "a list of rows of type numbers such as [[0, 1, 2]]".into(),
         }
     }
 }
@@ -369,6 +376,16 @@ pub const SCHEMA: &[Field] = &[
     field("mla.pitch_y", Kind::Number, false),
     field("mla.lenses_y", Kind::Integer, false),
     field("mla.shift_y", Kind::Number, false),
+    field("mla.lattice", Kind::Choice(LatticeKind::NAMES), false),
+    field("mla.rows", Kind::Choice(RowAxis::NAMES), false),
+    field("mla.row_pitch", Kind::Number, false),
+    field("mla.rotation", Kind::Number, false),
+    field("mla.aperture", Kind::Choice(ApertureShape::NAMES), false),
+    field("mla.aperture_diameter", Kind::Number, false),
+    field("mla.types", Kind::SectionList, false),
+    field("mla.types.focal_length", Kind::Number, true),
+    field("mla.types.aperture_diameter", Kind::Number, false),
+    field("mla.type_tile", Kind::IntegerGrid, false),
     field("main_lens", Kind::Section, false),
     field("main_lens.focal_length", Kind::Number, true),
     field("main_lens.diameter", Kind::Number, true),
@@ -606,6 +623,10 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
         (Kind::NumberList, Node::Array(items)) => items
             .iter()
             .all(|i| matches!(i, Node::Int(_) | Node::Float(_))),
+        (Kind::IntegerGrid, Node::Array(rows)) => rows.iter().all(|r| match r {
+            Node::Array(items) => items.iter().all(|i| matches!(i, Node::Int(_))),
+            _ => false,
+        }),
         (Kind::Bool, Node::Bool(_)) => true,
         (Kind::Number, Node::Int(_) | Node::Float(_)) => true,
         (Kind::Integer, Node::Int(_)) => true,
@@ -630,6 +651,11 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
                         || k.starts_with("main.")
                 } else {
                     NUMERIC_KEYS.contains(&k.as_str())
+                        || eca_core::keys::lens_type_key(k).is_some()
+                        || matches!(
+                            k.as_str(),
+                            "mla.lattice" | "mla.rows" | "mla.aperture" | "mla.type_tile"
+                        )
                 };
                 if !known {
                     let keys = if design { DESIGN_KEYS } else { NUMERIC_KEYS };
@@ -1105,7 +1131,10 @@ mod tests {
                 .map(|f| f.path.to_owned())
                 .collect()
         };
-        let core: BTreeSet<String> = NUMERIC_KEYS.iter().map(|k| k.to_string()).collect();
+        let mut core: BTreeSet<String> = NUMERIC_KEYS.iter().map(|k| k.to_string()).collect();
+        for k in eca_core::keys::LENS_TYPE_KEYS {
+            core.insert(format!("mla.types.{k}"));
+        }
         assert_eq!(numeric(SCHEMA), core);
         let mut design: BTreeSet<String> = DESIGN_KEYS.iter().map(|k| k.to_string()).collect();
         for list in ["relay", "main"] {

@@ -136,3 +136,109 @@ pub fn write_cameras(
     }
     Ok(())
 }
+
+crate::columns! {
+    /// The columns of the per-camera table of a two-dimensional lattice
+    /// (`eca cameras` on a hexagonal, rotated or multi-focus camera;
+    /// docs/model.md, "Two-dimensional cameras").
+    ///
+    /// The x columns keep the names of the section table; each has its y
+    /// twin. `lens_i`, `lens_j` name the lens (per-lens cameras), `offset_u`,
+    /// `offset_v` the pixel offset (sub-aperture cameras); the others are
+    /// empty. `view_angle_from_axis_deg` is the angle of the view direction
+    /// from the axis; `solid_angle_sr` the field of view's solid angle.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum LatticeColumn {
+        Camera => "camera",
+        LensI => "lens_i",
+        LensJ => "lens_j",
+        OffsetU => "offset_u",
+        OffsetV => "offset_v",
+        LensType => "lens_type",
+        CenterX => "center_x_mm",
+        CenterY => "center_y_mm",
+        CenterZ => "center_z_mm",
+        CenterSlope => "center_slope",
+        CenterSlopeY => "center_slope_y",
+        SensorZ => "sensor_z_mm",
+        SensorCenterX => "sensor_center_x_mm",
+        SensorCenterY => "sensor_center_y_mm",
+        SensorMinX => "sensor_min_x_mm",
+        SensorMaxX => "sensor_max_x_mm",
+        SensorMinY => "sensor_min_y_mm",
+        SensorMaxY => "sensor_max_y_mm",
+        PixelPitch => "pixel_pitch_mm",
+        PixelPitchY => "pixel_pitch_y_mm",
+        Pixels => "pixels",
+        ViewDirection => "view_direction_deg",
+        ViewDirectionY => "view_direction_y_deg",
+        ViewAngleFromAxis => "view_angle_from_axis_deg",
+        AngleOfView => "angle_of_view_deg",
+        AngleOfViewY => "angle_of_view_y_deg",
+        SolidAngle => "solid_angle_sr",
+        DofNear => "dof_near_z_mm",
+        DofFar => "dof_far_z_mm",
+        Dof => "dof_mm",
+        DofStatus => "dof_status",
+    }
+}
+
+/// Writes the cell of column `c` for the lattice camera `cam`.
+pub fn lattice_cell(
+    out: &mut CsvOut<'_>,
+    c: LatticeColumn,
+    cam: &eca_core::lattice_eca::LatticeCamera,
+) -> Result<()> {
+    use LatticeColumn as C;
+    let finite = |p: Position| match p {
+        Position::Finite { x, .. } => Some(x),
+        Position::AtInfinity { .. } => None,
+    };
+    let slope = |p: Position| match p {
+        Position::Finite { .. } => None,
+        Position::AtInfinity { slope } => Some(slope),
+    };
+    let (x, y) = (&cam.x, &cam.y);
+    let dof = &cam.depth_of_field;
+    match c {
+        C::Camera => out.u64(cam.index),
+        C::LensI => opt_i64(out, cam.lens.map(|l| l.i)),
+        C::LensJ => opt_i64(out, cam.lens.map(|l| l.j)),
+        C::OffsetU => opt_i64(out, cam.offset.map(|o| o.0)),
+        C::OffsetV => opt_i64(out, cam.offset.map(|o| o.1)),
+        C::LensType => out.u64(u64::from(cam.lens_type)),
+        C::CenterX => out.opt_f64(finite(x.centre)),
+        C::CenterY => out.opt_f64(finite(y.centre)),
+        C::CenterZ => out.f64(x.centre.plane().to_f64()),
+        C::CenterSlope => out.opt_f64(slope(x.centre)),
+        C::CenterSlopeY => out.opt_f64(slope(y.centre)),
+        C::SensorZ => out.f64(x.sensor.plane.to_f64()),
+        C::SensorCenterX => out.f64(x.sensor.centre),
+        C::SensorCenterY => out.f64(y.sensor.centre),
+        C::SensorMinX => out.f64(x.sensor.min),
+        C::SensorMaxX => out.f64(x.sensor.max),
+        C::SensorMinY => out.f64(y.sensor.min),
+        C::SensorMaxY => out.f64(y.sensor.max),
+        C::PixelPitch => out.f64(x.sensor.pixel_pitch),
+        C::PixelPitchY => out.f64(y.sensor.pixel_pitch),
+        C::Pixels => out.u64(cam.pixels),
+        C::ViewDirection => out.f64(x.view_direction.to_degrees()),
+        C::ViewDirectionY => out.f64(y.view_direction.to_degrees()),
+        C::ViewAngleFromAxis => out.f64(cam.angle_from_axis().to_degrees()),
+        C::AngleOfView => out.f64(x.angle_of_view.to_degrees()),
+        C::AngleOfViewY => out.f64(y.angle_of_view.to_degrees()),
+        C::SolidAngle => out.f64(cam.solid_angle),
+        C::DofNear => out.ext(dof.near),
+        C::DofFar => out.ext(dof.far),
+        C::Dof => out.ext(dof.total),
+        C::DofStatus => out.str(dof.status.as_str()),
+    }
+}
+
+fn opt_i64(out: &mut CsvOut<'_>, v: Option<i64>) -> Result<()> {
+    match v {
+        Some(v) => out.i64(v),
+        None => out.empty(),
+    }
+}

@@ -93,20 +93,20 @@ fn parse_depth(s: &str, what: &str) -> Result<Option<f64>> {
 /// The depths of a command: a list (`--at`, `--at-file`; `None` is the
 /// point at infinity) or an even range computed as it is written (memory
 /// O(1) whatever `--steps`).
-enum Depths {
+pub(super) enum Depths {
     List(Vec<Option<f64>>),
     Range { from: f64, to: f64, steps: u64 },
 }
 
 impl Depths {
-    fn len(&self) -> u64 {
+    pub(super) fn len(&self) -> u64 {
         match self {
             Depths::List(v) => v.len() as u64,
             Depths::Range { steps, .. } => *steps,
         }
     }
 
-    fn iter(&self) -> Box<dyn Iterator<Item = Option<f64>> + '_> {
+    pub(super) fn iter(&self) -> Box<dyn Iterator<Item = Option<f64>> + '_> {
         match self {
             Depths::List(v) => Box::new(v.iter().copied()),
             &Depths::Range { from, to, steps } => Box::new(
@@ -118,30 +118,39 @@ impl Depths {
 
 /// The depths of the command, in order.
 fn depths(args: &AxisArgs) -> Result<Depths> {
-    let given = [
-        args.at.is_some(),
-        args.at_file.is_some(),
-        args.from.is_some(),
-    ]
-    .iter()
-    .filter(|&&b| b)
-    .count();
+    depths_of(
+        args.at.as_deref(),
+        args.at_file.as_deref(),
+        (args.from, args.to, args.steps),
+    )
+}
+
+/// The depths from `--at`, `--at-file` or `--from/--to/--steps`.
+pub(super) fn depths_of(
+    at: Option<&str>,
+    at_file: Option<&Path>,
+    (from, to, steps): (Option<f64>, Option<f64>, Option<u64>),
+) -> Result<Depths> {
+    let given = [at.is_some(), at_file.is_some(), from.is_some()]
+        .iter()
+        .filter(|&&b| b)
+        .count();
     if given != 1 {
         return Err(CliError::input(
             "depths: give exactly one of --from/--to/--steps, --at Z1,Z2,... or --at-file FILE",
         ));
     }
-    if let Some(list) = &args.at {
+    if let Some(list) = at {
         return list
             .split(',')
             .map(|s| parse_depth(s, "--at"))
             .collect::<Result<Vec<_>>>()
             .map(Depths::List);
     }
-    if let Some(path) = &args.at_file {
+    if let Some(path) = at_file {
         return read_depth_file(path).map(Depths::List);
     }
-    let (Some(from), Some(to), Some(steps)) = (args.from, args.to, args.steps) else {
+    let (Some(from), Some(to), Some(steps)) = (from, to, steps) else {
         return Err(CliError::input(
             "depths: --from, --to and --steps go together (e.g. --from 150 --to 1000 --steps 851)",
         ));

@@ -8,7 +8,7 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-pub use eca_io::tables::{CameraColumn, camera_cell as cell};
+pub use eca_io::tables::{CameraColumn, LatticeColumn, camera_cell as cell, lattice_cell};
 
 /// A value written before each camera row (the varied value of a sweep).
 #[derive(Clone, Copy, Debug)]
@@ -132,9 +132,46 @@ fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()
     })
 }
 
+fn lattice_rows(args: &CamerasArgs, l: &eca_core::lattice_eca::LatticeEca) -> Result<()> {
+    let cols = columns::select::<LatticeColumn>(args.columns.columns.as_deref(), "cameras", &[])?;
+    let types = l.types().len();
+    if let Some(t) = args.lens_type
+        && usize::from(t) >= types
+    {
+        return Err(CliError::input(format!(
+            "--lens-type {t} is out of range: this array has lens types 0 to {}",
+            types - 1
+        )));
+    }
+    write_table(&args.output, |out, to_terminal| {
+        out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
+        let progress = Progress::new(l.len() as u64, 1 << 18, to_terminal, "cameras");
+        for (k, cam) in l.cameras().enumerate() {
+            if args.lens_type.is_none_or(|t| t == cam.lens_type) {
+                for &c in &cols {
+                    lattice_cell(out, c, &cam)?;
+                }
+                out.end_row()?;
+            }
+            if k % 4096 == 4095 {
+                progress.inc(4096);
+            }
+        }
+        progress.finish();
+        Ok(())
+    })
+}
+
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
     let (_, model) = load_model(&args.source)?;
     let eca = match model {
+        AnyEca::Lattice(l) => return lattice_rows(&args, &l),
+        _ if args.lens_type.is_some_and(|t| t != 0) => {
+            return Err(CliError::input(format!(
+                "--lens-type {}: this camera has one lens type, 0",
+                args.lens_type.unwrap_or(0)
+            )));
+        }
         AnyEca::MicroLens(eca) => eca,
         AnyEca::Design(d) => return design_rows(&args, &d),
     };

@@ -67,6 +67,7 @@ fn write_row(out: &mut CsvOut<'_>, cols: &[ElementColumn], r: &Row) -> Result<()
 }
 
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
+    super::no_lens_type(&args, "elements")?;
     let cols = columns::select::<ElementColumn>(args.columns.columns.as_deref(), "elements", &[])?;
     let need_geo = cols.iter().any(|c| {
         matches!(
@@ -78,6 +79,9 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
         )
     });
     let (_, model) = load_model(&args.source)?;
+    if matches!(model, AnyEca::Lattice(_)) {
+        return Err(super::not_for_lattice("elements"));
+    }
     write_table(&args.output, |out, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
@@ -115,6 +119,7 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
                     }
                 }
             }
+            AnyEca::Lattice(_) => unreachable!("rejected above"),
         }
         Ok(())
     })

@@ -39,8 +39,12 @@ fn no_y() -> CliError {
 }
 
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
+    super::no_lens_type(&args, "grid")?;
     let cols = columns::select::<GridColumn>(args.columns.columns.as_deref(), "grid", &[])?;
     let (validated, model) = load_model(&args.source)?;
+    if matches!(model, AnyEca::Lattice(_)) {
+        return Err(super::not_for_lattice("grid"));
+    }
     // The micro-lens sections are lazy (a camera in O(1), nothing stored);
     // a design's are stored by the general path anyway.
     let (ex, ey, dx, dy): (

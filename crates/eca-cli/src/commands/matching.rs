@@ -41,8 +41,12 @@ eca_io::columns! {
 }
 
 pub(super) fn run(args: CamerasArgs) -> Result<()> {
+    super::no_lens_type(&args, "matching")?;
     let cols = columns::select::<MatchingColumn>(args.columns.columns.as_deref(), "matching", &[])?;
     let (validated, model) = load_model(&args.source)?;
+    if matches!(model, AnyEca::Lattice(_)) {
+        return Err(super::not_for_lattice("matching"));
+    }
     // Everything through the general path, so that the micro-lens camera
     // gets its pupil check too.
     let design = match &validated {
@@ -58,6 +62,7 @@ pub(super) fn run(args: CamerasArgs) -> Result<()> {
     };
     let eca = match model {
         AnyEca::Design(d) => d,
+        AnyEca::Lattice(_) => unreachable!("rejected above"),
         AnyEca::MicroLens(_) => {
             budget(&design)?;
             DesignEca::new(&design)

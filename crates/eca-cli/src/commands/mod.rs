@@ -8,8 +8,10 @@
 mod axis;
 mod cameras;
 mod compare;
+mod depth;
 mod elements;
 mod fit;
+mod focus;
 mod grid;
 mod map;
 mod matching;
@@ -33,6 +35,8 @@ use crate::error::Result;
 
 pub use axis::AxisColumn;
 pub use cameras::CameraColumn;
+pub use depth::DepthColumn;
+pub use focus::{FocusColumn, TypeColumn};
 pub use map::MapColumn;
 pub use phase_space::CellColumn;
 pub use physical::PhysicalColumn;
@@ -58,6 +62,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Matching(a) => matching::run(a),
         Command::Grid(a) => grid::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::Focus(a) => focus::run(a),
+        Command::Depth(a) => depth::run(a),
     }
 }
 
@@ -95,6 +101,25 @@ fn load_model(source: &CameraSource) -> Result<(config::Validated, AnyEca)> {
         .map_err(|e| crate::error::CliError::input(e.to_string()))?;
     warn_existence(&m);
     Ok((v, m))
+}
+
+/// The error of a command that does not cover two-dimensional lattices
+/// yet.
+fn not_for_lattice(command: &str) -> crate::error::CliError {
+    crate::error::CliError::input(format!(
+        "`eca {command}` works on section models; this camera has a two-dimensional lattice \
+         (use `eca cameras`, `eca focus` or `eca depth`)"
+    ))
+}
+
+/// Rejects `--lens-type` on commands without a type filter.
+fn no_lens_type(args: &crate::args::CamerasArgs, command: &str) -> Result<()> {
+    match args.lens_type {
+        Some(_) => Err(crate::error::CliError::input(format!(
+            "--lens-type applies to `eca cameras`, not to `eca {command}`"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// Loads the camera description of a command, with its overrides.

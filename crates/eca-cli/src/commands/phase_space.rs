@@ -36,12 +36,16 @@ eca_io::columns! {
 pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
     let cols = columns::select::<CellColumn>(args.columns.columns.as_deref(), "phase-space", &[])?;
     let (_, model) = load_model(&args.source)?;
+    if matches!(model, AnyEca::Lattice(_)) {
+        return Err(super::not_for_lattice("phase-space"));
+    }
     let (p_w, q_w) = match &model {
         AnyEca::MicroLens(eca) => (eca.planes().p_w.z, eca.planes().q_w.z),
         AnyEca::Design(d) => match d.cameras().first() {
             Some(c) => (c.camera.centre.plane(), c.camera.sensor.plane),
             None => (eca_core::PlaneZ::Infinity, eca_core::PlaneZ::Infinity),
         },
+        AnyEca::Lattice(_) => unreachable!("rejected above"),
     };
     let z = match (args.plane_z, args.plane) {
         (Some(z), None) => {
@@ -93,6 +97,7 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
                     )
                 })
             })),
+            AnyEca::Lattice(_) => Box::new(std::iter::empty()),
             AnyEca::Design(d) => {
                 Box::new(d.cameras().iter().enumerate().flat_map(move |(i, cam)| {
                     d.elements()[cam.elements.0..cam.elements.1]
@@ -112,10 +117,7 @@ pub(super) fn run(args: PhaseSpaceArgs) -> Result<()> {
                 }))
             }
         };
-        let n_cams = match &model {
-            AnyEca::MicroLens(eca) => eca.len(),
-            AnyEca::Design(d) => d.cameras().len(),
-        };
+        let n_cams = model.len();
         let progress = Progress::new(n_cams as u64, 1 << 16, to_terminal, "cells");
         let mut last = usize::MAX;
         for (i, k, c) in rows {

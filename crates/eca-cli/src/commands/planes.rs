@@ -35,36 +35,58 @@ eca_io::columns! {
 }
 
 enum Row {
-    Image(&'static str, PlaneInfo),
+    Image(PlaneInfo),
     FrontFocal(Option<f64>),
 }
 
 pub(super) fn run(args: PlanesArgs) -> Result<()> {
     let cols = columns::select::<PlaneColumn>(args.columns.columns.as_deref(), "planes", &[])?;
     let (_, model) = load_model(&args.source)?;
-    let eca = match model {
-        AnyEca::MicroLens(eca) => eca,
-        AnyEca::Design(d) => return design_planes(&args, &cols, &d),
+    // One report per lens type (one for a section model).
+    let reports: Vec<(Option<u8>, eca_core::PlaneReport)> = match &model {
+        AnyEca::MicroLens(eca) => vec![(None, eca.planes())],
+        AnyEca::Design(d) => return design_planes(&args, &cols, d),
+        AnyEca::Lattice(l) => {
+            let n = l.types().len() as u8;
+            (0..n)
+                .filter_map(|t| l.planes(t).map(|r| ((n > 1).then_some(t), r)))
+                .collect()
+        }
     };
-    let report = eca.planes();
-    let rows = [
-        Row::Image("pw", report.p_w),
-        Row::Image("qw", report.q_w),
-        Row::FrontFocal(report.front_focal_plane),
-    ];
+    let names: Vec<[String; 3]> = reports
+        .iter()
+        .map(|(t, _)| {
+            let suffix = t.map(|t| format!(":{t}")).unwrap_or_default();
+            [
+                format!("pw{suffix}"),
+                format!("qw{suffix}"),
+                format!("front_focal{suffix}"),
+            ]
+        })
+        .collect();
+    let rows: Vec<(&str, Row, &eca_core::PlaneReport)> = reports
+        .iter()
+        .zip(&names)
+        .flat_map(|((_, r), n)| {
+            [
+                (n[0].as_str(), Row::Image(r.p_w), r),
+                (n[1].as_str(), Row::Image(r.q_w), r),
+                (n[2].as_str(), Row::FrontFocal(r.front_focal_plane), r),
+            ]
+        })
+        .collect();
     write_table(&args.output, |out: &mut CsvOut<'_>, _| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
         out.header(&names)?;
-        for row in &rows {
+        for (name, row, report) in &rows {
             for &c in &cols {
                 match (c, row) {
-                    (PlaneColumn::Plane, Row::Image(name, _)) => out.str(name)?,
-                    (PlaneColumn::Plane, Row::FrontFocal(_)) => out.str("front_focal")?,
-                    (PlaneColumn::Z, Row::Image(_, p)) => out.f64(p.z.to_f64())?,
+                    (PlaneColumn::Plane, _) => out.str(name)?,
+                    (PlaneColumn::Z, Row::Image(p)) => out.f64(p.z.to_f64())?,
                     (PlaneColumn::Z, Row::FrontFocal(z)) => out.opt_f64(*z)?,
-                    (PlaneColumn::Nature, Row::Image(_, p)) => out.str(p.nature.as_str())?,
+                    (PlaneColumn::Nature, Row::Image(p)) => out.str(p.nature.as_str())?,
                     (PlaneColumn::Nature, Row::FrontFocal(_)) => out.empty()?,
-                    (PlaneColumn::TableII, Row::Image(_, p)) => out.str(p.table_ii_letter())?,
+                    (PlaneColumn::TableII, Row::Image(p)) => out.str(p.table_ii_letter())?,
                     (PlaneColumn::TableII, Row::FrontFocal(z)) => {
                         if z.is_some() {
                             out.str("F")?

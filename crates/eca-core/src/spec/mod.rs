@@ -29,10 +29,13 @@ pub const MAX_LENGTH: f64 = 1e9;
 /// Largest pixel or lens count.
 pub const MAX_COUNT: i64 = 1 << 30;
 
+pub mod lattice;
 pub(crate) mod pairing;
 
 pub use crate::keys::{NUMERIC_KEYS, closest_key};
 pub use crate::options::AfocalCentre;
+use crate::options::{ApertureShape, LatticeKind, RowAxis};
+use lattice::{Lattice, LatticeGeometry, LensType, LensTypes, Sensor2d};
 
 /// Sensor description (`[sensor]`).
 #[derive(Clone, Debug, PartialEq)]
@@ -61,7 +64,7 @@ pub struct SensorSpec {
 
 /// Micro-lens array description (`[mla]`), the directional multiplexing
 /// unit at `z = 0`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MlaSpec {
@@ -91,6 +94,70 @@ pub struct MlaSpec {
     /// Shift of the array along y (mm).
     #[cfg_attr(feature = "serde", serde(default))]
     pub shift_y: f64,
+    /// The lattice of a two-dimensional array (default rectangular).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_default"))]
+    pub lattice: crate::options::LatticeKind,
+    /// The axis the rows of a hexagonal lattice run along (default x).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub rows: Option<crate::options::RowAxis>,
+    /// Distance between the rows of a hexagonal lattice (mm; default
+    /// `pitch·√3/2`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub row_pitch: Option<f64>,
+    /// Rotation of the array against the sensor (rad, counter-clockwise).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_default"))]
+    pub rotation: f64,
+    /// The lens aperture: the lattice cell (default) or a circle.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_default"))]
+    pub aperture: crate::options::ApertureShape,
+    /// Diameter of a circular lens aperture (mm).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub aperture_diameter: Option<f64>,
+    /// Further lens types of a multi-focus array (types 1, 2, …; type 0 is
+    /// the lens described by `focal_length` and the aperture above).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub types: Vec<LensTypeSpec>,
+    /// The layout of the types: a tile of type numbers, one list per row,
+    /// repeated over the lattice (default: the interleaved pattern, see
+    /// [`crate::lattice::LensTypes`]).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    pub type_tile: Vec<Vec<i64>>,
+}
+
+/// A further lens type of a multi-focus micro-lens array (`[[mla.types]]`).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct LensTypeSpec {
+    /// Focal length `f_p` of this type (mm).
+    pub focal_length: f64,
+    /// Diameter of its circular aperture (mm), when it differs from the
+    /// array's.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub aperture_diameter: Option<f64>,
+}
+
+#[cfg(feature = "serde")]
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// Main lens description (`[main_lens]`), a thick lens.
@@ -388,6 +455,7 @@ impl CameraSpec {
                 pitch_y: None,
                 lenses_y: None,
                 shift_y: 0.0,
+                ..MlaSpec::default()
             },
             main_lens: Some(MainLensSpec {
                 focal_length: 80.0,
@@ -414,6 +482,13 @@ impl CameraSpec {
     /// Reads a numeric parameter by key (see [`NUMERIC_KEYS`]). `None` for a
     /// main-lens key when there is no main lens.
     pub fn get(&self, key: &str) -> Result<Option<f64>, SpecError> {
+        if let Some((n, k)) = crate::keys::lens_type_key(key) {
+            let t = self.mla.types.get(n - 1).ok_or_else(|| no_type(key, n))?;
+            return Ok(match k {
+                "focal_length" => Some(t.focal_length),
+                _ => t.aperture_diameter,
+            });
+        }
         let ml = self.main_lens.as_ref();
         Ok(match key {
             "sensor.pixel_pitch" => Some(self.sensor.pixel_pitch),
@@ -433,6 +508,9 @@ impl CameraSpec {
             "mla.lenses_y" => self.mla.lenses_y.map(|v| v as f64),
             "mla.shift_y" => Some(self.mla.shift_y),
             "main_lens.exit_pupil_position" => ml.and_then(|m| m.exit_pupil_position),
+            "mla.row_pitch" => self.mla.row_pitch,
+            "mla.rotation" => Some(self.mla.rotation),
+            "mla.aperture_diameter" => self.mla.aperture_diameter,
             _ => return Err(unknown(key)),
         })
     }
@@ -453,6 +531,18 @@ impl CameraSpec {
                 })
             }
         };
+        if let Some((n, k)) = crate::keys::lens_type_key(key) {
+            let t = self
+                .mla
+                .types
+                .get_mut(n - 1)
+                .ok_or_else(|| no_type(key, n))?;
+            match k {
+                "focal_length" => t.focal_length = value,
+                _ => t.aperture_diameter = Some(value),
+            }
+            return Ok(());
+        }
         let key_static = NUMERIC_KEYS
             .iter()
             .copied()
@@ -478,6 +568,9 @@ impl CameraSpec {
             "mla.pitch_y" => self.mla.pitch_y = Some(value),
             "mla.lenses_y" => self.mla.lenses_y = Some(as_count("mla.lenses_y")?),
             "mla.shift_y" => self.mla.shift_y = value,
+            "mla.row_pitch" => self.mla.row_pitch = Some(value),
+            "mla.rotation" => self.mla.rotation = value,
+            "mla.aperture_diameter" => self.mla.aperture_diameter = Some(value),
             _ => {
                 if let Some(m) = self.main_lens.as_mut() {
                     match key_static {
@@ -608,7 +701,14 @@ impl CameraSpec {
             y,
             pairing: self.eca.pairing,
             vignetting: self.eca.vignetting,
+            lattice: None,
         };
+        let mut camera = camera;
+        camera.lattice = self.validate_lattice(&camera)?.map(alloc::boxed::Box::new);
+        if camera.lattice.is_some() {
+            self.check_assumed()?;
+            return Ok(camera);
+        }
         if let Some(ys) = camera.y_camera() {
             if ys.paired_lens_range().is_none() {
                 return Err(SpecError::Inconsistent {
@@ -634,12 +734,178 @@ impl CameraSpec {
                     .into(),
             });
         }
+        self.check_assumed()?;
+        Ok(camera)
+    }
+}
+
+impl CameraSpec {
+    /// The `assumed` keys name parameters of the format.
+    fn check_assumed(&self) -> Result<(), SpecError> {
         for key in &self.assumed {
-            if !NUMERIC_KEYS.contains(&key.as_str()) {
+            let k = key.as_str();
+            let known = NUMERIC_KEYS.contains(&k)
+                || crate::keys::lens_type_key(k).is_some()
+                || matches!(
+                    k,
+                    "mla.lattice" | "mla.rows" | "mla.aperture" | "mla.type_tile"
+                );
+            if !known {
                 return Err(unknown(key));
             }
         }
-        Ok(camera)
+        Ok(())
+    }
+
+    /// Whether the description uses a lattice feature beyond a product of
+    /// sections.
+    fn uses_lattice(&self) -> bool {
+        let m = &self.mla;
+        m.lattice != LatticeKind::Rectangular
+            || m.rows.is_some()
+            || m.row_pitch.is_some()
+            || m.rotation != 0.0
+            || m.aperture != ApertureShape::Cell
+            || m.aperture_diameter.is_some()
+            || !m.types.is_empty()
+            || !m.type_tile.is_empty()
+    }
+
+    /// The lattice and its lens types, when the description asks for one.
+    fn validate_lattice(&self, c: &Camera) -> Result<Option<(Lattice, LensTypes)>, SpecError> {
+        if !self.uses_lattice() {
+            return Ok(None);
+        }
+        let m = &self.mla;
+        if c.main.is_none() {
+            return Err(SpecError::Inconsistent {
+                parameter: "mla.lattice",
+                value: f64::NAN,
+                reason: "a two-dimensional lattice needs a [main_lens] section".into(),
+            });
+        }
+        let Some(y) = c.y else {
+            return Err(SpecError::Inconsistent {
+                parameter: "mla.lattice",
+                value: f64::NAN,
+                reason: "a lattice (hexagonal, rotated, circular apertures or lens types) needs                          a two-dimensional camera: sensor.pixels_y and mla.lenses_y"
+                    .into(),
+            });
+        };
+        if c.vignetting {
+            return Err(SpecError::Inconsistent {
+                parameter: "eca.vignetting",
+                value: 1.0,
+                reason: "vignetting is not modelled for two-dimensional lattices".into(),
+            });
+        }
+        if !matches!(
+            c.pairing,
+            crate::options::Pairing::StraightBehind | crate::options::Pairing::MicroImageCentre
+        ) {
+            return Err(SpecError::Inconsistent {
+                parameter: "eca.pairing",
+                value: f64::NAN,
+                reason: "a two-dimensional lattice pairs pixels straight-behind or by                          micro-image centres"
+                    .into(),
+            });
+        }
+        let hex = m.lattice == LatticeKind::Hexagonal;
+        if !hex {
+            if let Some(h) = m.row_pitch {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.row_pitch",
+                    value: h,
+                    reason: "a rectangular lattice's rows are mla.pitch_y apart".into(),
+                });
+            }
+            if m.rows == Some(RowAxis::Y) {
+                return Err(SpecError::Inconsistent {
+                    parameter: "mla.rows",
+                    value: f64::NAN,
+                    reason: "the row axis applies to hexagonal lattices".into(),
+                });
+            }
+        } else if let Some(py) = m.pitch_y {
+            return Err(SpecError::Inconsistent {
+                parameter: "mla.pitch_y",
+                value: py,
+                reason: "a hexagonal lattice has one pitch; the rows are mla.row_pitch apart"
+                    .into(),
+            });
+        }
+        let rows = m.rows.unwrap_or_default();
+        let (pitch, row_pitch, lenses) = match (hex, rows) {
+            (false, _) => (c.pitch, Some(y.pitch), (c.lenses, y.lenses)),
+            (true, RowAxis::X) => (c.pitch, m.row_pitch, (c.lenses, y.lenses)),
+            (true, RowAxis::Y) => (c.pitch, m.row_pitch, (y.lenses, c.lenses)),
+        };
+        if let Some(h) = row_pitch {
+            length("mla.row_pitch", h)?;
+        }
+        let lattice = Lattice::new(
+            LatticeGeometry {
+                kind: m.lattice,
+                rows,
+                pitch,
+                row_pitch,
+                rotation: m.rotation,
+                offset: (c.shift, y.shift),
+                lenses,
+                aperture: m.aperture,
+                aperture_diameter: m.aperture_diameter,
+            },
+            Sensor2d {
+                pitch: (c.pixel_pitch, y.pixel_pitch),
+                pixels: (c.pixels, y.pixels),
+            },
+        )?;
+        let inscribed = lattice.inscribed_diameter();
+        let mut types = alloc::vec![LensType {
+            focal_length: c.mla_focal,
+            aperture_diameter: None,
+        }];
+        for t in &m.types {
+            let focal_length = length("mla.types.N.focal_length", t.focal_length)?;
+            if let Some(d) = t.aperture_diameter
+                && !(d.is_finite() && d > 0.0 && d <= inscribed)
+            {
+                return Err(SpecError::OutOfRange {
+                    parameter: "mla.types.N.aperture_diameter",
+                    value: d,
+                    allowed: "a circle inside the lens cell (at most its inscribed diameter)",
+                });
+            }
+            types.push(LensType {
+                focal_length,
+                aperture_diameter: t.aperture_diameter,
+            });
+        }
+        let types = LensTypes::new(types, &m.type_tile)?;
+        if c.pairing == crate::options::Pairing::MicroImageCentre {
+            let pupil = c
+                .main
+                .map(|ml| ml.exit_pupil_position.unwrap_or(ml.position));
+            if !pupil.is_some_and(|e| e > 0.0) {
+                return Err(SpecError::Inconsistent {
+                    parameter: "main_lens.exit_pupil_position",
+                    value: pupil.unwrap_or(f64::NAN),
+                    reason: "micro-image centres need an exit pupil in front of the MLA (> 0 mm)"
+                        .into(),
+                });
+            }
+        }
+        Ok(Some((lattice, types)))
+    }
+}
+
+fn no_type(key: &str, n: usize) -> SpecError {
+    SpecError::Inconsistent {
+        parameter: "mla.types",
+        value: n as f64,
+        reason: alloc::format!(
+            "{key}: this array has no lens type {n} (types 1.. are the [[mla.types]] entries)"
+        ),
     }
 }
 
@@ -696,6 +962,9 @@ pub struct Camera {
     y: Option<YSection>,
     pairing: crate::options::Pairing,
     vignetting: bool,
+    /// The two-dimensional lattice, when the description asks for more
+    /// than a product of an x and a y section.
+    lattice: Option<alloc::boxed::Box<(Lattice, LensTypes)>>,
 }
 
 /// The y extent of a two-dimensional micro-lens camera.
@@ -772,7 +1041,8 @@ impl Camera {
     /// [`crate::design::DesignSpec::from_camera`].
     #[inline]
     pub fn needs_general_path(&self) -> bool {
-        self.pairing != crate::options::Pairing::StraightBehind || self.vignetting
+        self.lattice.is_none()
+            && (self.pairing != crate::options::Pairing::StraightBehind || self.vignetting)
     }
     /// Whether the camera declares a y extent (a two-dimensional grid).
     #[inline]
@@ -844,6 +1114,65 @@ impl Camera {
         }
     }
 
+    /// The two-dimensional lattice and its lens types, when the camera has
+    /// one (a hexagonal or rotated lattice, circular apertures or several
+    /// lens types): its ECA is [`crate::eca2d::LatticeEca`].
+    pub fn lattice(&self) -> Option<(&Lattice, &LensTypes)> {
+        self.lattice.as_deref().map(|(l, t)| (l, t))
+    }
+
+    /// The lattice keys of the description (defaults without a lattice).
+    fn lattice_spec(&self) -> MlaSpec {
+        let Some((l, t)) = self.lattice() else {
+            return MlaSpec::default();
+        };
+        let hex = l.kind() == LatticeKind::Hexagonal;
+        MlaSpec {
+            lattice: l.kind(),
+            rows: hex.then_some(l.rows()),
+            row_pitch: hex.then_some(l.row_pitch()),
+            rotation: l.rotation(),
+            aperture: l.aperture(),
+            aperture_diameter: (l.aperture() == ApertureShape::Circle)
+                .then(|| l.aperture_widths().0),
+            types: t.types()[1..]
+                .iter()
+                .map(|t| LensTypeSpec {
+                    focal_length: t.focal_length,
+                    aperture_diameter: t.aperture_diameter,
+                })
+                .collect(),
+            type_tile: t.tile_rows(),
+            pitch_y: if hex { None } else { self.y.map(|y| y.pitch) },
+            ..MlaSpec::default()
+        }
+    }
+
+    /// A section of this camera for the closed forms: the given pixel and
+    /// lens grids along one axis, the focal length `fp`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn section(
+        &self,
+        pixel_pitch: f64,
+        pixels: u32,
+        pitch: f64,
+        lenses: u32,
+        shift: f64,
+        fp: f64,
+    ) -> Camera {
+        let mut c = self.clone();
+        c.pixel_pitch = pixel_pitch;
+        c.pixels = pixels;
+        c.pitch = pitch;
+        c.lenses = lenses;
+        c.shift = shift;
+        c.mla_focal = fp;
+        c.y = None;
+        c.lattice = None;
+        c.pairing = crate::options::Pairing::StraightBehind;
+        c
+    }
+
     /// The description this camera was validated from (round trip).
     pub fn to_spec(&self) -> CameraSpec {
         CameraSpec {
@@ -866,6 +1195,7 @@ impl Camera {
                 pitch_y: self.y.map(|y| y.pitch),
                 lenses_y: self.y.map(|y| y.lenses as i64),
                 shift_y: self.y.map_or(0.0, |y| y.shift),
+                ..self.lattice_spec()
             },
             main_lens: self.main.map(|m| MainLensSpec {
                 focal_length: m.focal_length,

@@ -51,6 +51,9 @@ pub(crate) struct Terms {
     ds: f64,
     dp: f64,
     tp: f64,
+    /// Width of a lens aperture along this section (mm; `d_p` unless the
+    /// lattice says otherwise): the focused cameras' aperture in the DOF.
+    ap: f64,
     /// `(n_s - 1) / 2` and `(n_p - 1) / 2`.
     c_s: f64,
     c_p: f64,
@@ -203,6 +206,7 @@ impl Terms {
             ds: c.pixel_pitch(),
             dp: c.mla_pitch(),
             tp: c.shift(),
+            ap: c.mla_pitch(),
             c_s: (c.pixels() as f64 - 1.0) * 0.5,
             c_p: (c.lenses() as f64 - 1.0) * 0.5,
             g,
@@ -221,6 +225,23 @@ impl Terms {
         terms.d_p = terms.compute_d_p();
         terms.d_s = terms.compute_d_s();
         terms
+    }
+
+    /// The focused cameras' aperture in object space: the image of the lens
+    /// aperture on P_W (mm; a slope width when P_W is at infinity).
+    pub(crate) fn aperture_width(&self) -> f64 {
+        if self.p_at_infinity() {
+            (self.ap / self.f).abs_()
+        } else {
+            Dd::prod(self.f, self.ap).div(self.g).abs().to_f64()
+        }
+    }
+
+    /// The same terms with the lens aperture `width` (mm) along this
+    /// section (a circular aperture or a hexagonal cell's extent).
+    pub(crate) fn with_aperture(mut self, width: f64) -> Terms {
+        self.ap = width;
+        self
     }
 
     fn p_at_infinity(&self) -> bool {
@@ -298,11 +319,16 @@ impl Terms {
         } else {
             1.0
         };
-        // |D_p| (length, or slope width at infinity).
+        // |D_p| (length, or slope width at infinity): the image of the lens
+        // aperture (focused) or of the lens pitch (afocal Q_W pixels).
+        let lens_width = match kind {
+            EcaKind::Focused | EcaKind::AfocalPw => self.ap,
+            EcaKind::AfocalQw => self.dp,
+        };
         let dp_width = if self.p_at_infinity() {
-            Dd::from_f64(self.dp).div(Dd::from_f64(self.f))
+            Dd::from_f64(lens_width).div(Dd::from_f64(self.f))
         } else {
-            Dd::prod(self.f, self.dp).div(g_abs)
+            Dd::prod(self.f, lens_width).div(g_abs)
         };
         let ds_width = if self.q_at_infinity() {
             Dd::prod(self.fp, self.ds).div(self.q_inf_den.abs())
@@ -324,7 +350,7 @@ impl Terms {
                 let mut wt = TermList::new();
                 w_q_terms(&mut wt, self.g, e, self.b, self.fp);
                 for &w in wt.as_slice() {
-                    push_prod(&mut t, ws * self.dp, w);
+                    push_prod(&mut t, ws * self.ap, w);
                 }
                 let (p1, p2) = crate::numeric::two_prod(self.fp, self.ds);
                 for pk in [p1, p2] {
@@ -470,104 +496,171 @@ impl Terms {
     /// One virtual camera from its layout.
     pub(crate) fn camera(&self, eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
         let dof = eca.main.dof;
-        let k = &self.k;
         match layout {
             Layout::MicroLens { t, v_lo, v_hi } => {
-                let x_t = self.lens_x(t as f64);
-                let centre_v = k.kp.mul(x_t).to_f64();
-                let centre = match self.z_p {
-                    None => Position::AtInfinity { slope: centre_v },
-                    Some(z) => Position::Finite {
-                        x: centre_v,
-                        z: z.to_f64(),
-                    },
-                };
-                let b_x = x_t.mul_f64(self.b);
-                let s_x = k.s_b.mul(x_t);
-                // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
-                // The Q_W numerator `f_p d_s a - b x_t` first, then the
-                // singular factor: a near-zero value keeps its digits.
-                let at = |a: f64| {
-                    let q = k.fp_ds.mul_f64(a).sub(b_x).mul(k.kq).to_f64();
-                    let s = k.s_a.mul_f64(a).sub(s_x).to_f64();
-                    (q, s)
-                };
-                let (q_lo, s_lo) = at(v_lo as f64 - self.c_s - 0.5);
-                let (q_hi, s_hi) = at(v_hi as f64 - self.c_s + 0.5);
-                let (q_mid, s_mid) = at((v_lo as f64 + v_hi as f64) * 0.5 - self.c_s);
-                let n = v_hi - v_lo + 1;
-                let span = k.s_a.mul_f64(n as f64).to_f64();
-                VirtualCamera {
+                let a_lo = v_lo as f64 - self.c_s - 0.5;
+                let a_hi = v_hi as f64 - self.c_s + 0.5;
+                let a_mid = (v_lo as f64 + v_hi as f64) * 0.5 - self.c_s;
+                self.lens_camera(
+                    dof,
                     index,
-                    aperture: CameraAperture::MicroLens(t),
-                    centre,
-                    centre_nature: self.p_nature,
-                    aperture_pitch: self.d_p,
-                    sensor: VirtualSensor {
-                        plane: self.q_plane(),
-                        nature: self.q_nature,
-                        centre: q_mid,
-                        min: q_lo.min(q_hi),
-                        max: q_lo.max(q_hi),
-                        pixel_pitch: self.d_s,
-                        pixels: n,
-                        first_element: v_lo,
-                    },
-                    view_direction: s_mid.atan_(),
-                    angle_of_view: angle_between(span, s_lo, s_hi),
-                    depth_of_field: dof,
-                }
+                    t,
+                    self.lens_x(t as f64),
+                    [a_lo, a_hi, a_mid],
+                    v_hi - v_lo + 1,
+                    v_lo,
+                )
+                .0
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
                 let a_r = (m * t_lo as i64 + j) as f64 - self.c_s;
                 // o = x_t - x_v of the representative element.
                 let o = self.lens_x(t_lo as f64).sub(Dd::prod(self.ds, a_r));
-                let g_o = self.g.mul(o);
-                // P_W value and chief-ray slope of lens-plane point t (fractional).
-                let at = |t: f64| {
-                    let x = self.lens_x(t);
-                    let p = k.kp.mul(x).to_f64();
-                    let s = g_o.add(x.mul_f64(self.fp)).mul(k.inv_fpf).to_f64();
-                    (p, s)
-                };
-                let (p_lo, s_lo) = at(t_lo as f64 - 0.5);
-                let (p_hi, s_hi) = at(t_hi as f64 + 0.5);
-                let (p_mid, s_mid) = at((t_lo as f64 + t_hi as f64) * 0.5);
                 let n = t_hi - t_lo + 1;
-                // s_hi - s_lo = -n d_p / f.
-                let span = -(Dd::prod(self.dp, n as f64)
-                    .div(Dd::from_f64(self.f))
-                    .to_f64());
-                let zf = self.front_focal.to_f64();
-                let centre_nature = if zf >= self.h + self.l {
-                    Nature::Real
-                } else {
-                    Nature::Virtual
-                };
-                VirtualCamera {
+                self.offset_camera(
+                    dof,
                     index,
-                    aperture: CameraAperture::PixelOffset(j),
-                    centre: Position::Finite {
-                        x: k.fo.mul(o).to_f64(),
-                        z: zf,
-                    },
-                    centre_nature,
-                    aperture_pitch: -(k.fo.mul_f64(self.ds).to_f64()),
-                    sensor: VirtualSensor {
-                        plane: self.p_plane(),
-                        nature: self.p_nature,
-                        centre: p_mid,
-                        min: p_lo.min(p_hi),
-                        max: p_lo.max(p_hi),
-                        pixel_pitch: self.d_p,
-                        pixels: n,
-                        first_element: t_lo,
-                    },
-                    view_direction: s_mid.atan_(),
-                    angle_of_view: angle_between(span, s_lo, s_hi),
-                    depth_of_field: dof,
-                }
+                    j,
+                    o,
+                    [
+                        self.lens_x(t_lo as f64 - 0.5),
+                        self.lens_x(t_hi as f64 + 0.5),
+                        self.lens_x((t_lo as f64 + t_hi as f64) * 0.5),
+                    ],
+                    Dd::prod(self.dp, n as f64),
+                    n,
+                    t_lo,
+                )
+                .0
             }
         }
+    }
+
+    /// The camera of the lens centred at `x_t` (lens-plane x, mm) whose
+    /// paired pixels span the pixel-plane coordinates `[a_lo, a_hi]` (pixel
+    /// units from the sensor centre, outer pixel edges) with the middle
+    /// `a_mid`; also the chief-ray slopes of the two edges.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn lens_camera(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        t: u32,
+        x_t: Dd,
+        [a_lo, a_hi, a_mid]: [f64; 3],
+        n: u32,
+        first: u32,
+    ) -> (VirtualCamera, f64, f64) {
+        let k = &self.k;
+        let centre_v = k.kp.mul(x_t).to_f64();
+        let centre = match self.z_p {
+            None => Position::AtInfinity { slope: centre_v },
+            Some(z) => Position::Finite {
+                x: centre_v,
+                z: z.to_f64(),
+            },
+        };
+        let b_x = x_t.mul_f64(self.b);
+        let s_x = k.s_b.mul(x_t);
+        // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
+        // The Q_W numerator `f_p d_s a - b x_t` first, then the singular
+        // factor: a near-zero value keeps its digits.
+        let at = |a: f64| {
+            let q = k.fp_ds.mul_f64(a).sub(b_x).mul(k.kq).to_f64();
+            let s = k.s_a.mul_f64(a).sub(s_x).to_f64();
+            (q, s)
+        };
+        let (q_lo, s_lo) = at(a_lo);
+        let (q_hi, s_hi) = at(a_hi);
+        let (q_mid, s_mid) = at(a_mid);
+        let span = k.s_a.mul_f64(a_hi - a_lo).to_f64();
+        let cam = VirtualCamera {
+            index,
+            aperture: CameraAperture::MicroLens(t),
+            centre,
+            centre_nature: self.p_nature,
+            aperture_pitch: self.d_p,
+            sensor: VirtualSensor {
+                plane: self.q_plane(),
+                nature: self.q_nature,
+                centre: q_mid,
+                min: q_lo.min(q_hi),
+                max: q_lo.max(q_hi),
+                pixel_pitch: self.d_s,
+                pixels: n,
+                first_element: first,
+            },
+            view_direction: s_mid.atan_(),
+            angle_of_view: angle_between(span, s_lo, s_hi),
+            depth_of_field: dof,
+        };
+        (cam, s_lo, s_hi)
+    }
+
+    /// The chief-ray slope through lens `x_t` and pixel-plane coordinate
+    /// `a` (pixel units) of a focused camera.
+    pub(crate) fn lens_slope(&self, x_t: Dd, a: f64) -> f64 {
+        self.k.s_a.mul_f64(a).sub(self.k.s_b.mul(x_t)).to_f64()
+    }
+
+    /// The afocal camera of element offset `o = x_t - x_v` (mm) whose
+    /// lenses span the lens-plane points `[x_lo, x_hi]` (outer edges) with
+    /// the middle `x_mid`, `width = x_hi - x_lo`; also the chief-ray slopes
+    /// of the two edges.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn offset_camera(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        j: i64,
+        o: Dd,
+        [x_lo, x_hi, x_mid]: [Dd; 3],
+        width: Dd,
+        n: u32,
+        first: u32,
+    ) -> (VirtualCamera, f64, f64) {
+        let k = &self.k;
+        let g_o = self.g.mul(o);
+        // P_W value and chief-ray slope of lens-plane point x.
+        let at = |x: Dd| {
+            let p = k.kp.mul(x).to_f64();
+            let s = g_o.add(x.mul_f64(self.fp)).mul(k.inv_fpf).to_f64();
+            (p, s)
+        };
+        let (p_lo, s_lo) = at(x_lo);
+        let (p_hi, s_hi) = at(x_hi);
+        let (p_mid, s_mid) = at(x_mid);
+        // s_hi - s_lo = -width / f.
+        let span = -(width.div(Dd::from_f64(self.f)).to_f64());
+        let zf = self.front_focal.to_f64();
+        let centre_nature = if zf >= self.h + self.l {
+            Nature::Real
+        } else {
+            Nature::Virtual
+        };
+        let cam = VirtualCamera {
+            index,
+            aperture: CameraAperture::PixelOffset(j),
+            centre: Position::Finite {
+                x: k.fo.mul(o).to_f64(),
+                z: zf,
+            },
+            centre_nature,
+            aperture_pitch: -(k.fo.mul_f64(self.ds).to_f64()),
+            sensor: VirtualSensor {
+                plane: self.p_plane(),
+                nature: self.p_nature,
+                centre: p_mid,
+                min: p_lo.min(p_hi),
+                max: p_lo.max(p_hi),
+                pixel_pitch: self.d_p,
+                pixels: n,
+                first_element: first,
+            },
+            view_direction: s_mid.atan_(),
+            angle_of_view: angle_between(span, s_lo, s_hi),
+            depth_of_field: dof,
+        };
+        (cam, s_lo, s_hi)
     }
 }

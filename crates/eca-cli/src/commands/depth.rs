@@ -1,0 +1,147 @@
+//! `eca depth`: depth from disparity between two cameras of a
+//! two-dimensional lattice ECA (docs/model.md, "Depth from disparity").
+
+use eca_core::ExtReal;
+
+use super::{load_model, write_table};
+use crate::args::DepthArgs;
+use crate::columns::{self, Column};
+use crate::csvout::CsvOut;
+use crate::error::{CliError, Result};
+
+eca_io::columns! {
+    /// The columns of the depth table.
+    ///
+    /// With `--disparity`: one row per measured disparity `(dx, dy)`
+    /// (virtual pixels, `u_i − u_j`), the depth `z_mm` and its standard
+    /// uncertainty `sigma_z_mm`. With `--from/--to/--steps` (depths): the
+    /// forward disparity at each depth and `depth_per_px_mm`, the depth
+    /// change per virtual pixel of disparity along the baseline.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum DepthColumn {
+        DisparityX => "disparity_x_px",
+        DisparityY => "disparity_y_px",
+        Z => "z_mm",
+        SigmaZ => "sigma_z_mm",
+        DepthPerPx => "depth_per_px_mm",
+    }
+}
+
+fn parse_pair(s: &str) -> Option<(f64, f64)> {
+    let mut it = s.split(',').map(|v| v.trim().parse::<f64>());
+    let x = it.next()?.ok()?;
+    let y = match it.next() {
+        Some(v) => v.ok()?,
+        None => 0.0,
+    };
+    (it.next().is_none() && x.is_finite() && y.is_finite()).then_some((x, y))
+}
+
+pub(super) fn run(args: DepthArgs) -> Result<()> {
+    let cols = columns::select::<DepthColumn>(args.columns.columns.as_deref(), "depth", &[])?;
+    let (i, j) = args
+        .cameras
+        .split_once(',')
+        .and_then(|(a, b)| Some((a.trim().parse::<usize>().ok()?, b.trim().parse::<usize>().ok()?)))
+        .ok_or_else(|| {
+            CliError::input(format!(
+                "--cameras {}: allowed two camera indices I,J (the `camera` column of `eca cameras`)",
+                args.cameras
+            ))
+        })?;
+    if !(args.sigma.is_finite() && args.sigma >= 0.0) {
+        return Err(CliError::input(format!(
+            "--sigma {}: allowed a finite uncertainty >= 0 virtual pixels",
+            args.sigma
+        )));
+    }
+    let (_, model) = load_model(&args.source)?;
+    let l = model.as_lattice().ok_or_else(|| {
+        CliError::input(
+            "`eca depth` needs a two-dimensional lattice camera; for a section model see the \
+             disparity of `eca axis`",
+        )
+    })?;
+    for k in [i, j] {
+        if l.camera(k).is_none() {
+            return Err(CliError::input(format!(
+                "--cameras: camera {k} does not exist (indices 0 to {}; a lens without paired \
+                 pixels has no camera)",
+                l.len().saturating_sub(1)
+            )));
+        }
+    }
+    let no_depth = || {
+        CliError::input(format!(
+            "--cameras {i},{j}: no depth from disparity: the cameras share a centre, or a \
+             centre or sensor plane is at infinity"
+        ))
+    };
+    if let Some(list) = &args.disparity {
+        let ds: Vec<(f64, f64)> = list
+            .split(';')
+            .map(|s| {
+                parse_pair(s).ok_or_else(|| {
+                    CliError::input(format!(
+                        "--disparity `{s}`: allowed DX or DX,DY in virtual pixels (finite), \
+                         measurements separated by `;`"
+                    ))
+                })
+            })
+            .collect::<Result<_>>()?;
+        return write_table(&args.output, |out: &mut CsvOut<'_>, _| {
+            out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
+            for d in ds {
+                let e = l
+                    .depth_from_disparity(i, j, d, args.sigma)
+                    .ok_or_else(no_depth)?;
+                for &c in &cols {
+                    match c {
+                        DepthColumn::DisparityX => out.f64(d.0)?,
+                        DepthColumn::DisparityY => out.f64(d.1)?,
+                        DepthColumn::Z => out.ext(e.z)?,
+                        DepthColumn::SigmaZ => out.f64(e.sigma)?,
+                        DepthColumn::DepthPerPx => match e.z {
+                            ExtReal::Finite(z) => out.opt_f64(l.depth_resolution(i, j, z))?,
+                            _ => out.ext(ExtReal::PosInfinity)?,
+                        },
+                    }
+                }
+                out.end_row()?;
+            }
+            Ok(())
+        });
+    }
+    let (Some(from), Some(to), Some(steps)) = (args.from, args.to, args.steps) else {
+        return Err(CliError::input(
+            "give --disparity DX[,DY] or a depth range --from Z --to Z --steps N",
+        ));
+    };
+    if !(from.is_finite() && to.is_finite()) || steps == 0 || steps > 10_000_000 {
+        return Err(CliError::input(format!(
+            "--from {from} --to {to} --steps {steps}: allowed finite depths (mm) and 1 to \
+             10000000 steps"
+        )));
+    }
+    write_table(&args.output, |out: &mut CsvOut<'_>, _| {
+        out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
+        for k in 0..steps {
+            let z = eca_core::field::sample_at(from, to, steps, k);
+            let d = l.disparity(i, j, (0.0, 0.0, z)).ok_or_else(no_depth)?;
+            for &c in &cols {
+                match c {
+                    DepthColumn::DisparityX => out.f64(d.0)?,
+                    DepthColumn::DisparityY => out.f64(d.1)?,
+                    DepthColumn::Z => out.f64(z)?,
+                    DepthColumn::SigmaZ => {
+                        out.opt_f64(l.depth_resolution(i, j, z).map(|r| r * args.sigma))?
+                    }
+                    DepthColumn::DepthPerPx => out.opt_f64(l.depth_resolution(i, j, z))?,
+                }
+            }
+            out.end_row()?;
+        }
+        Ok(())
+    })
+}

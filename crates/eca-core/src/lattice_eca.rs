@@ -1,0 +1,842 @@
+//! The ECA of a two-dimensional micro-lens camera: a hexagonal, rotated or
+//! multi-focus lattice over a 2D sensor (docs/model.md, "Two-dimensional
+//! cameras").
+//!
+//! The main lens is rotationally symmetric, so the first-order imaging of
+//! a point `(x, y, z)` acts on `(x, z)` and `(y, z)` through the same
+//! matrices: every 2D camera is a pair of section cameras (its x and y
+//! views, [`LatticeCamera::x`] and [`LatticeCamera::y`]) on common planes,
+//! each computed by the compensated closed forms of the section model with
+//! the lens's own centre and pixel block.
+//!
+//! * **Per lens** (focused cameras, and afocal cameras asking for the
+//!   P_W-centred ECA or having several lens types): one camera per lens with
+//!   paired pixels. Its virtual sensor is the image of the paired pixels:
+//!   their bounding box per axis, and the solid angle of their union.
+//! * **Sub-aperture** (afocal, one lens type, the Q_W-centred ECA under the
+//!   straight-behind rule): one camera per pixel offset `(u, v)` from the
+//!   pixel under each lens centre. Where the lattice makes that offset
+//!   differ from lens to lens (hexagonal, rotated, non-integer pixels per
+//!   lens) the element offsets are grouped by nearest offset, as a
+//!   light-field decoder does; [`LatticeEca::spread`] reports how far the
+//!   grouped elements' centres and view directions are from the camera's,
+//!   and [`LatticeEca::existence`] says whether the grouping is exact.
+//!
+//! ```
+//! use eca_core::model::{AnyEca, Description, ElementBudget};
+//! use eca_core::CameraSpec;
+//! use eca_core::options::LatticeKind;
+//! let mut spec = CameraSpec::table_i_focused();
+//! spec.sensor.pixels_y = Some(1365);
+//! spec.mla.lenses_y = Some(105);
+//! spec.mla.lattice = LatticeKind::Hexagonal;
+//! let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+//! let AnyEca::Lattice(lattice) = &eca else { unreachable!() };
+//! let cam = lattice.camera(lattice.len() / 2).expect("a central lens");
+//! assert!(cam.solid_angle > 0.0);
+//! # Ok::<(), eca_core::SpecError>(())
+//! ```
+
+use alloc::vec::Vec;
+
+use crate::eca::EcaKind;
+use crate::eca::closed_form::Terms;
+use crate::existence::Existence;
+use crate::float::Float;
+use crate::homogeneous::{ExtReal, PlaneZ, Position};
+use crate::lattice::{Lattice, LensId, LensTypes};
+use crate::numeric::Dd;
+use core::ops::{Div, Sub};
+
+use crate::PlaneReport;
+use crate::options::{AfocalCentre, Pairing};
+use crate::properties::{DepthOfField, VirtualCamera};
+use crate::spec::{Camera, MainLens, SpecError};
+
+/// How the cameras of a lattice ECA are formed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LatticeMode {
+    /// One camera per micro-lens.
+    PerLens,
+    /// One camera per pixel offset within the micro-images.
+    SubAperture,
+}
+
+/// The section terms of one lens type.
+#[derive(Clone, Debug)]
+struct TypeTerms {
+    x: Terms,
+    y: Terms,
+    dof_x: DepthOfField,
+    dof_y: DepthOfField,
+    /// Whether the y section is the stricter (larger aperture/pixel ratio).
+    y_stricter: bool,
+    planes: PlaneReport,
+    /// Aperture and pixel widths in object space for the blur ratio.
+    aperture: f64,
+    pixel: f64,
+    focal_length: f64,
+}
+
+/// The ECA of a two-dimensional lattice camera.
+#[derive(Clone, Debug)]
+pub struct LatticeEca {
+    camera: Camera,
+    main: MainLens,
+    /// The lattice the pixels are paired by (the micro-lens lattice, or the
+    /// lattice of micro-image centres).
+    pairing: Lattice,
+    lattice: Lattice,
+    types: LensTypes,
+    terms: Vec<TypeTerms>,
+    mode: LatticeMode,
+    /// Sub-aperture: the offset range `|u| ≤ ru`, `|v| ≤ rv`, the reference
+    /// lens and its residual (lens centre − anchor pixel centre, mm).
+    ru: i64,
+    rv: i64,
+    reference: LensId,
+    residual: (Dd, Dd),
+    /// The paired array's lens-plane extent per axis (mm).
+    extent: [(f64, f64); 2],
+}
+
+/// One camera of a lattice ECA.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LatticeCamera {
+    /// Index in the ECA (per lens: the lens index `j·n_along + i`;
+    /// sub-aperture: the offset index).
+    pub index: u64,
+    /// The lens (per lens).
+    pub lens: Option<LensId>,
+    /// The pixel offset `(u, v)` (sub-aperture).
+    pub offset: Option<(i64, i64)>,
+    /// The lens type (0 for single-type arrays).
+    pub lens_type: u8,
+    /// The x view: centre x, virtual sensor along x, view direction and
+    /// angle of view in the xz plane.
+    pub x: VirtualCamera,
+    /// The y view (the same in the yz plane).
+    pub y: VirtualCamera,
+    /// Paired pixels (per lens) or lenses in the array's extent
+    /// (sub-aperture).
+    pub pixels: u64,
+    /// Solid angle of the field of view (sr): the virtual sensor's paired
+    /// pixels (per lens) or the array's extent (sub-aperture) seen from
+    /// the centre; 0 for a centre at infinity.
+    pub solid_angle: f64,
+    /// The depth of field (the stricter of the two sections: in focus where
+    /// the blur is within a virtual pixel along both axes).
+    pub depth_of_field: DepthOfField,
+}
+
+impl LatticeCamera {
+    /// Unit view direction `(x, y, z)` from the two view angles.
+    pub fn direction(&self) -> [f64; 3] {
+        let (tx, ty) = (self.x.view_direction.tan_(), self.y.view_direction.tan_());
+        let n = (tx * tx + ty * ty + 1.0).sqrt_();
+        [tx / n, ty / n, 1.0 / n]
+    }
+    /// Angle of the view direction from the optical axis (rad).
+    pub fn angle_from_axis(&self) -> f64 {
+        let (tx, ty) = (self.x.view_direction.tan_(), self.y.view_direction.tan_());
+        (tx * tx + ty * ty).sqrt_().atan_()
+    }
+    /// The centre `(x, y)` on its plane (mm), or the direction slopes
+    /// `(dx/dz, dy/dz)` when the plane is at infinity, and the plane.
+    pub fn centre(&self) -> ((f64, f64), PlaneZ) {
+        (
+            (self.x.centre.on_plane(), self.y.centre.on_plane()),
+            self.x.centre.plane(),
+        )
+    }
+}
+
+/// How far the elements grouped into a sub-aperture camera are from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spread {
+    /// Largest element-offset deviation per axis (mm on the sensor).
+    pub offset: (f64, f64),
+    /// Largest centre deviation per axis (mm on the centre plane).
+    pub centre: (f64, f64),
+    /// Largest view-direction deviation per axis (rad).
+    pub view_direction: (f64, f64),
+    /// Whether every element's offset equals its camera's exactly.
+    pub exact: bool,
+}
+
+/// What a lens type does with a point at depth z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TypeFocus {
+    /// The type.
+    pub lens_type: u8,
+    /// Blur of the point on the type's virtual sensor, in virtual pixels
+    /// (≤ 1: in focus).
+    pub blur: ExtReal,
+    /// Whether `z` is in the type's depth of field.
+    pub in_focus: bool,
+}
+
+/// The focus of a multi-focus array at depth z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Focus {
+    /// The depth (mm).
+    pub z: f64,
+    /// The lens type with the least blur.
+    pub best_type: u8,
+    /// Its blur in virtual pixels.
+    pub best_blur: ExtReal,
+    /// Bit `t` set when type `t` is in focus.
+    pub in_focus: u32,
+    /// Virtual depth `v = a / B` (Perwass & Wietzke): the main lens' image
+    /// of the point at `a` mm in front of the MLA, over the sensor distance
+    /// `B = b`; positive in front of the MLA.
+    pub virtual_depth: ExtReal,
+    /// Effective resolution ratio (linear): `min(1, 1/|v|) / max(1, blur)`.
+    pub resolution_ratio: f64,
+}
+
+/// Depth from a disparity between two cameras.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthEstimate {
+    /// The depth (mm), or infinity.
+    pub z: ExtReal,
+    /// Its standard uncertainty from the disparity's (mm; infinite where
+    /// the depth is).
+    pub sigma: f64,
+}
+
+fn main_of(c: &Camera) -> Result<MainLens, SpecError> {
+    c.main_lens().copied().ok_or(SpecError::Inconsistent {
+        parameter: "mla.lattice",
+        value: f64::NAN,
+        reason: "a two-dimensional lattice needs a [main_lens] section".into(),
+    })
+}
+
+/// Solid angle of the rectangle `[x0, x1] × [y0, y1]` on the plane at unit
+/// distance.
+fn rect_solid_angle(x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
+    let f = |x: f64, y: f64| (x * y).atan2_((1.0 + x * x + y * y).sqrt_());
+    (f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0)).abs_()
+}
+
+impl LatticeEca {
+    /// The ECA of `camera`, which must have a lattice
+    /// ([`Camera::lattice`]) and a main lens.
+    pub fn new(camera: &Camera) -> Result<LatticeEca, SpecError> {
+        let (lattice, types) = camera.lattice().ok_or(SpecError::Inconsistent {
+            parameter: "mla.lattice",
+            value: f64::NAN,
+            reason: "the camera has no two-dimensional lattice".into(),
+        })?;
+        let main = main_of(camera)?;
+        let (lattice, types) = (lattice.clone(), types.clone());
+        let b = camera.sensor_distance();
+        let pairing = if camera.pairing() == Pairing::MicroImageCentre {
+            let e = main.exit_pupil_position.unwrap_or(main.position);
+            lattice.scaled((e + b) / e)
+        } else {
+            lattice.clone()
+        };
+        let sensor = *lattice.sensor();
+        let (sx, sy) = lattice.spacing();
+        let mut terms = Vec::with_capacity(types.len());
+        for t in types.types() {
+            let (ax, ay) = match t.aperture_diameter {
+                Some(d) => (d, d),
+                None => lattice.aperture_widths(),
+            };
+            let cx = camera.section(
+                sensor.pitch.0,
+                sensor.pixels.0,
+                sx,
+                1,
+                lattice.offset().0,
+                t.focal_length,
+            );
+            let cy = camera.section(
+                sensor.pitch.1,
+                sensor.pixels.1,
+                sy,
+                1,
+                lattice.offset().1,
+                t.focal_length,
+            );
+            let x = Terms::new(&cx, &main).with_aperture(ax);
+            let y = Terms::new(&cy, &main).with_aperture(ay);
+            let kind = if b == t.focal_length {
+                EcaKind::AfocalPw
+            } else {
+                EcaKind::Focused
+            };
+            let (dof_x, dof_y) = (x.depth_of_field(kind), y.depth_of_field(kind));
+            let y_stricter = ay * sensor.pitch.0 > ax * sensor.pitch.1;
+            let planes = x.plane_report(&cx);
+            let (ap, px) = if y_stricter {
+                (y.aperture_width(), y.d_s().abs_())
+            } else {
+                (x.aperture_width(), x.d_s().abs_())
+            };
+            terms.push(TypeTerms {
+                x,
+                y,
+                dof_x,
+                dof_y,
+                y_stricter,
+                planes,
+                aperture: ap,
+                pixel: px,
+                focal_length: t.focal_length,
+            });
+        }
+        let afocal = types.len() == 1 && b == types.types()[0].focal_length;
+        let mode = if afocal
+            && camera.afocal_centre() == AfocalCentre::Qw
+            && camera.pairing() == Pairing::StraightBehind
+        {
+            LatticeMode::SubAperture
+        } else {
+            LatticeMode::PerLens
+        };
+        let (na, nr) = lattice.lenses();
+        let reference = LensId {
+            i: i64::from(na) / 2,
+            j: i64::from(nr) / 2,
+        };
+        let mut eca = LatticeEca {
+            camera: camera.clone(),
+            main,
+            pairing,
+            lattice,
+            types,
+            terms,
+            mode,
+            ru: 0,
+            rv: 0,
+            reference,
+            residual: (Dd::from_f64(0.0), Dd::from_f64(0.0)),
+            extent: [(0.0, 0.0); 2],
+        };
+        eca.extent = eca.paired_extent();
+        if mode == LatticeMode::SubAperture {
+            let (wx, wy) = eca.lattice.aperture_widths();
+            let cell = eca.lattice.cell_outline();
+            let ex = cell.iter().fold(wx * 0.5, |m, v| m.max(v.0.abs_()));
+            let ey = cell.iter().fold(wy * 0.5, |m, v| m.max(v.1.abs_()));
+            eca.ru = (ex / sensor.pitch.0).floor_() as i64 + 1;
+            eca.rv = (ey / sensor.pitch.1).floor_() as i64 + 1;
+            eca.residual = eca.residual_of(reference);
+        }
+        Ok(eca)
+    }
+
+    /// The camera description.
+    pub fn camera_spec(&self) -> &Camera {
+        &self.camera
+    }
+    /// The micro-lens lattice.
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+    /// The lens types.
+    pub fn types(&self) -> &LensTypes {
+        &self.types
+    }
+    /// How the cameras are formed.
+    pub fn mode(&self) -> LatticeMode {
+        self.mode
+    }
+
+    /// Camera slots: lenses (per lens) or offsets in the range
+    /// (sub-aperture); a slot without paired pixels has no camera.
+    pub fn len(&self) -> usize {
+        match self.mode {
+            LatticeMode::PerLens => self.lattice.len() as usize,
+            LatticeMode::SubAperture => ((2 * self.ru + 1) * (2 * self.rv + 1)) as usize,
+        }
+    }
+    /// Whether there is no slot (never).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The lens-plane extent of the lenses over the sensor, per axis.
+    fn paired_extent(&self) -> [(f64, f64); 2] {
+        let s = self.lattice.sensor();
+        let half = (
+            s.pitch.0 * s.pixels.0 as f64 * 0.5,
+            s.pitch.1 * s.pixels.1 as f64 * 0.5,
+        );
+        let (na, nr) = self.lattice.lenses();
+        let (mut lo, mut hi) = (
+            (f64::INFINITY, f64::INFINITY),
+            (-f64::INFINITY, -f64::INFINITY),
+        );
+        for id in [
+            LensId { i: 0, j: 0 },
+            LensId {
+                i: i64::from(na) - 1,
+                j: 0,
+            },
+            LensId {
+                i: 0,
+                j: i64::from(nr) - 1,
+            },
+            LensId {
+                i: i64::from(na) - 1,
+                j: i64::from(nr) - 1,
+            },
+            LensId {
+                i: 0,
+                j: (i64::from(nr) - 1).min(1),
+            },
+            LensId {
+                i: i64::from(na) - 1,
+                j: (i64::from(nr) - 1).min(1),
+            },
+        ] {
+            let c = self.lattice.lens_centre(id);
+            for v in self.lattice.cell_outline() {
+                lo = (lo.0.min(c.0 + v.0), lo.1.min(c.1 + v.1));
+                hi = (hi.0.max(c.0 + v.0), hi.1.max(c.1 + v.1));
+            }
+        }
+        [
+            (lo.0.max(-half.0), hi.0.min(half.0)),
+            (lo.1.max(-half.1), hi.1.min(half.1)),
+        ]
+    }
+
+    /// The lens centre per axis in double-double (exact products where
+    /// the lattice is not rotated).
+    fn centre_dd(&self, id: LensId) -> (Dd, Dd) {
+        let c = self.lattice.lens_centre(id);
+        if !self.lattice.is_exact() {
+            return (Dd::from_f64(c.0), Dd::from_f64(c.1));
+        }
+        let [(ox, px, kx), (oy, py, ky)] = self.lattice.exact_axes_of(id);
+        (Dd::prod(px, kx).add_f64(ox), Dd::prod(py, ky).add_f64(oy))
+    }
+
+    /// Lens centre minus the centre of the pixel under it (the pixel whose
+    /// cell of the pixel grid holds the lens centre), per axis (mm).
+    fn residual_of(&self, id: LensId) -> (Dd, Dd) {
+        let (a, b) = self.anchor(id);
+        let (cx, cy) = self.centre_dd(id);
+        let s = self.lattice.sensor();
+        let qa = a as f64 - (s.pixels.0 as f64 - 1.0) * 0.5;
+        let qb = b as f64 - (s.pixels.1 as f64 - 1.0) * 0.5;
+        (
+            cx.sub(Dd::prod(s.pitch.0, qa)),
+            cy.sub(Dd::prod(s.pitch.1, qb)),
+        )
+    }
+
+    /// The pixel under lens `id`'s centre (ties to the later pixel).
+    fn anchor(&self, id: LensId) -> (i64, i64) {
+        self.lattice.pixel_under(id)
+    }
+
+    /// Camera `index`, or `None` for an empty slot (O(rows of a cell)).
+    pub fn camera(&self, index: usize) -> Option<LatticeCamera> {
+        match self.mode {
+            LatticeMode::PerLens => self.lens_camera(index as u64),
+            LatticeMode::SubAperture => self.offset_camera(index as u64),
+        }
+    }
+
+    /// Every camera, in index order (computed one at a time).
+    pub fn cameras(&self) -> impl Iterator<Item = LatticeCamera> + '_ {
+        (0..self.len()).filter_map(|i| self.camera(i))
+    }
+
+    fn lens_camera(&self, k: u64) -> Option<LatticeCamera> {
+        let id = self.lattice.lens(k)?;
+        let s = *self.lattice.sensor();
+        let (csx, csy) = (
+            (s.pixels.0 as f64 - 1.0) * 0.5,
+            (s.pixels.1 as f64 - 1.0) * 0.5,
+        );
+        let lens_type = self.types.type_of(self.lattice.kind(), id);
+        let t = &self.terms[usize::from(lens_type)];
+        let (x_t, y_t) = self.centre_dd(id);
+        let (mut a_lo, mut a_hi, mut b_lo, mut b_hi, mut n) =
+            (i64::MAX, i64::MIN, i64::MAX, 0, 0u64);
+        let mut omega = 0.0;
+        self.pairing.for_each_row(id, |b, lo, hi| {
+            a_lo = a_lo.min(lo);
+            a_hi = a_hi.max(hi);
+            b_lo = b_lo.min(b);
+            b_hi = b;
+            n += (hi - lo + 1) as u64;
+            let sx0 = t.x.lens_slope(x_t, lo as f64 - csx - 0.5);
+            let sx1 = t.x.lens_slope(x_t, hi as f64 - csx + 0.5);
+            let sy0 = t.y.lens_slope(y_t, b as f64 - csy - 0.5);
+            let sy1 = t.y.lens_slope(y_t, b as f64 - csy + 0.5);
+            omega += rect_solid_angle(sx0, sx1, sy0, sy1);
+        });
+        if n == 0 {
+            return None;
+        }
+        let ax = [
+            a_lo as f64 - csx - 0.5,
+            a_hi as f64 - csx + 0.5,
+            (a_lo as f64 + a_hi as f64) * 0.5 - csx,
+        ];
+        let ay = [
+            b_lo as f64 - csy - 0.5,
+            b_hi as f64 - csy + 0.5,
+            (b_lo as f64 + b_hi as f64) * 0.5 - csy,
+        ];
+        let (cx, _, _) = t.x.lens_camera(
+            t.dof_x,
+            k as u32,
+            id.i as u32,
+            x_t,
+            ax,
+            (a_hi - a_lo + 1) as u32,
+            a_lo as u32,
+        );
+        let (cy, _, _) = t.y.lens_camera(
+            t.dof_y,
+            k as u32,
+            id.j as u32,
+            y_t,
+            ay,
+            (b_hi - b_lo + 1) as u32,
+            b_lo as u32,
+        );
+        let at_infinity = matches!(cx.centre, Position::AtInfinity { .. });
+        Some(LatticeCamera {
+            index: k,
+            lens: Some(id),
+            offset: None,
+            lens_type,
+            x: cx,
+            y: cy,
+            pixels: n,
+            solid_angle: if at_infinity { 0.0 } else { omega },
+            depth_of_field: if t.y_stricter { t.dof_y } else { t.dof_x },
+        })
+    }
+
+    fn offset_camera(&self, k: u64) -> Option<LatticeCamera> {
+        let w = (2 * self.ru + 1) as u64;
+        if k >= w * (2 * self.rv + 1) as u64 {
+            return None;
+        }
+        let u = (k % w) as i64 - self.ru;
+        let v = (k / w) as i64 - self.rv;
+        // The offset exists where the reference lens's pixel at (u, v) from
+        // its anchor lies in its cell (decided on the ideal lattice, not per
+        // lens).
+        let (a0, b0) = self.anchor(self.reference);
+        if !self.lattice.in_cell(a0 + u, b0 + v, self.reference) {
+            return None;
+        }
+        let s = *self.lattice.sensor();
+        let t = &self.terms[0];
+        let o = (
+            self.residual.0.sub(Dd::prod(s.pitch.0, u as f64)),
+            self.residual.1.sub(Dd::prod(s.pitch.1, v as f64)),
+        );
+        let dof = t.x.depth_of_field(EcaKind::AfocalQw);
+        let dof_y = t.y.depth_of_field(EcaKind::AfocalQw);
+        let [(x0, x1), (y0, y1)] = self.extent;
+        let (sx, sy) = self.lattice.spacing();
+        let nx = ((x1 - x0) / sx).floor_().max(1.0) as u32;
+        let ny = ((y1 - y0) / sy).floor_().max(1.0) as u32;
+        let span = |lo: f64, hi: f64| {
+            [
+                Dd::from_f64(lo),
+                Dd::from_f64(hi),
+                Dd::from_f64(0.5 * (lo + hi)),
+            ]
+        };
+        let (cx, sx0, sx1) =
+            t.x.offset_camera(dof, k as u32, u, o.0, span(x0, x1), Dd::diff(x1, x0), nx, 0);
+        let (cy, sy0, sy1) = t.y.offset_camera(
+            dof_y,
+            k as u32,
+            v,
+            o.1,
+            span(y0, y1),
+            Dd::diff(y1, y0),
+            ny,
+            0,
+        );
+        let y_stricter = t.y_stricter;
+        Some(LatticeCamera {
+            index: k,
+            lens: None,
+            offset: Some((u, v)),
+            lens_type: 0,
+            x: cx,
+            y: cy,
+            pixels: u64::from(nx) * u64::from(ny),
+            solid_angle: rect_solid_angle(sx0, sx1, sy0, sy1),
+            depth_of_field: if y_stricter { dof_y } else { dof },
+        })
+    }
+
+    /// The spread of the sub-aperture grouping over every lens of the
+    /// array (O(lenses); `None` per lens). The offsets count as equal, and
+    /// the grouping as exact, where every lens's deviation is within the
+    /// section model's tolerance on the pitch ratio
+    /// ([`crate::numeric`]'s `PITCH_RATIO`, 1e-9 relative to the offset's
+    /// pixel distance from the reference lens).
+    pub fn spread(&self) -> Option<Spread> {
+        if self.mode != LatticeMode::SubAperture {
+            return None;
+        }
+        let s = *self.lattice.sensor();
+        let tol = crate::numeric::tol::PITCH_RATIO;
+        let (ra, rb) = self.anchor(self.reference);
+        let ref_axes = self.lattice.exact_axes_of(self.reference);
+        let (mut dx, mut dy) = (0.0f64, 0.0f64);
+        let mut exact = true;
+        for k in 0..self.lattice.len() {
+            let id = self.lattice.lens(k)?;
+            let (a, b) = self.anchor(id);
+            let dev = if self.lattice.is_exact() {
+                // p (k − k_ref) − d_s (a − a_ref), per axis, in double-double.
+                let axes = self.lattice.exact_axes_of(id);
+                let d = |axis: usize, da: i64| {
+                    let (_, p, kk) = axes[axis];
+                    Dd::prod(p, kk - ref_axes[axis].2)
+                        .sub(Dd::prod(s.pitch_of_axis(axis), da as f64))
+                        .to_f64()
+                };
+                (d(0, a - ra), d(1, b - rb))
+            } else {
+                let r = self.residual_of(id);
+                (
+                    r.0.sub(self.residual.0).to_f64(),
+                    r.1.sub(self.residual.1).to_f64(),
+                )
+            };
+            dx = dx.max(dev.0.abs_());
+            dy = dy.max(dev.1.abs_());
+            if exact {
+                let lim_x = tol * (s.pitch.0 * (a - ra) as f64).abs_();
+                let lim_y = tol * (s.pitch.1 * (b - rb) as f64).abs_();
+                exact = dev.0.abs_() <= lim_x && dev.1.abs_() <= lim_y;
+            }
+        }
+        let f = self.main.focal_length;
+        let fp = self.types.types()[0].focal_length;
+        let g = (self.main.position - f).abs_();
+        Some(Spread {
+            offset: (dx, dy),
+            centre: (f / fp * dx, f / fp * dy),
+            view_direction: ((g * dx / (fp * f)).atan_(), (g * dy / (fp * f)).atan_()),
+            exact,
+        })
+    }
+
+    /// Whether an exact ECA exists: always per lens; for sub-aperture
+    /// cameras, when every lens's element offsets equal its cameras'
+    /// (O(lenses)).
+    pub fn existence(&self) -> Existence {
+        match self.spread() {
+            Some(s) if !s.exact => Existence {
+                exact: false,
+                conflicting_pixels: 0,
+                unpaired_pixels: 0,
+                issue: Some(crate::existence::ExistenceIssue::UnequalOffsets {
+                    spread: s.offset.0.max(s.offset.1),
+                }),
+            },
+            _ => Existence {
+                exact: true,
+                conflicting_pixels: 0,
+                unpaired_pixels: 0,
+                issue: None,
+            },
+        }
+    }
+
+    /// The plane report (Table II) of lens type `t`.
+    pub fn planes(&self, t: u8) -> Option<PlaneReport> {
+        self.terms.get(usize::from(t)).map(|t| t.planes)
+    }
+
+    /// The depth of field of lens type `t` (the stricter section).
+    pub fn depth_of_field(&self, t: u8) -> Option<DepthOfField> {
+        self.terms
+            .get(usize::from(t))
+            .map(|t| if t.y_stricter { t.dof_y } else { t.dof_x })
+    }
+
+    /// The blur of a point at depth `z` on type `t`'s virtual sensor, in
+    /// virtual pixels: `A |z − z_s| / (P |z − z_c|)` with the aperture `A`
+    /// on the centre plane `z_c` and the pixel `P` on the sensor plane
+    /// `z_s` (slope widths where a plane is at infinity).
+    pub fn blur(&self, t: u8, z: f64) -> Option<ExtReal> {
+        let tt = self.terms.get(usize::from(t))?;
+        let zc = tt.planes.p_w.z;
+        let zs = tt.planes.q_w.z;
+        let (a, p) = (tt.aperture, tt.pixel);
+        let ratio = |num: f64, den: f64| {
+            if den == 0.0 {
+                if num == 0.0 {
+                    ExtReal::Finite(0.0)
+                } else {
+                    ExtReal::PosInfinity
+                }
+            } else {
+                ExtReal::Finite(num / den)
+            }
+        };
+        Some(match (zc, zs) {
+            (PlaneZ::Finite(zc), PlaneZ::Finite(zs)) => {
+                ratio(a * (z - zs).abs_(), p * (z - zc).abs_())
+            }
+            (PlaneZ::Infinity, PlaneZ::Finite(zs)) => ratio(a * (z - zs).abs_(), p),
+            (PlaneZ::Finite(zc), PlaneZ::Infinity) => ratio(a, p * (z - zc).abs_()),
+            (PlaneZ::Infinity, PlaneZ::Infinity) => ratio(a, p),
+        })
+    }
+
+    /// The virtual depth of a point at depth `z`: where the main lens images
+    /// it, `a` mm in front of the MLA, over `B = b`.
+    pub fn virtual_depth(&self, z: f64) -> ExtReal {
+        let m = self.main;
+        // Object distance from the front principal plane, image distance
+        // behind the back one: 1/s_i = 1/f − 1/s_o.
+        let s_o = Dd::diff(z, m.position + m.principal_plane_separation);
+        let den = s_o.sub(Dd::from_f64(m.focal_length));
+        let b = self.camera.sensor_distance();
+        if den.hi == 0.0 {
+            return ExtReal::infinity_toward(-s_o.to_f64());
+        }
+        let s_i = s_o.mul_f64(m.focal_length).div(den);
+        ExtReal::Finite(Dd::from_f64(m.position).sub(s_i).to_f64() / b)
+    }
+
+    /// The focus of the array at depth `z` (mm): the best lens type, the
+    /// types in focus, the virtual depth and the effective resolution
+    /// ratio.
+    pub fn focus(&self, z: f64) -> Focus {
+        let mut best = (0u8, ExtReal::PosInfinity);
+        let mut mask = 0u32;
+        for t in 0..self.terms.len() as u8 {
+            let b = self.blur(t, z).unwrap_or(ExtReal::PosInfinity);
+            if b.to_f64() < best.1.to_f64() || t == 0 {
+                best = (t, b);
+            }
+            if self.depth_of_field(t).is_some_and(|d| d.contains(z)) {
+                mask |= 1 << t;
+            }
+        }
+        let v = self.virtual_depth(z);
+        let lin = match v {
+            ExtReal::Finite(v) if v.abs_() > 1.0 => 1.0 / v.abs_(),
+            ExtReal::Finite(_) => 1.0,
+            _ => 0.0,
+        };
+        let blur = best.1.to_f64().max(1.0);
+        Focus {
+            z,
+            best_type: best.0,
+            best_blur: best.1,
+            in_focus: mask,
+            virtual_depth: v,
+            resolution_ratio: if blur.is_finite() { lin / blur } else { 0.0 },
+        }
+    }
+
+    /// The types' focal lengths (mm).
+    pub fn type_focal_length(&self, t: u8) -> Option<f64> {
+        self.terms.get(usize::from(t)).map(|t| t.focal_length)
+    }
+
+    /// Disparity of the point `(x, y, z)` between cameras `i` and `j`, in
+    /// virtual pixels per axis: `u_i − u_j` with `u` the projection's offset
+    /// from the camera's virtual-sensor centre over its pixel pitch (the
+    /// section model's definition). `None` for an empty slot or a plane at
+    /// infinity.
+    pub fn disparity(&self, i: usize, j: usize, p: (f64, f64, f64)) -> Option<(f64, f64)> {
+        let (ci, cj) = (self.camera(i)?, self.camera(j)?);
+        let u = |c: &VirtualCamera, x: f64| -> Option<f64> {
+            let (cx, zc) = c.centre.cartesian()?;
+            let zs = c.sensor.plane.finite()?;
+            let m = (zs - zc) / (p.2 - zc);
+            Some((cx + (x - cx) * m - c.sensor.centre) / c.sensor.pixel_pitch)
+        };
+        Some((
+            u(&ci.x, p.0)? - u(&cj.x, p.0)?,
+            u(&ci.y, p.1)? - u(&cj.y, p.1)?,
+        ))
+    }
+
+    /// The depth resolution at depth `z` between cameras `i` and `j`: the
+    /// depth change per virtual pixel of disparity along the baseline (mm),
+    /// `(z − z_c)² / (|z_s − z_c| · |(B_x/P_x, B_y/P_y)|)`. `None` for an
+    /// empty slot, a plane at infinity or a zero baseline.
+    pub fn depth_resolution(&self, i: usize, j: usize, z: f64) -> Option<f64> {
+        let (ci, cj) = (self.camera(i)?, self.camera(j)?);
+        let (xi, zc) = ci.x.centre.cartesian()?;
+        let (xj, _) = cj.x.centre.cartesian()?;
+        let (yi, _) = ci.y.centre.cartesian()?;
+        let (yj, _) = cj.y.centre.cartesian()?;
+        let zs = ci.x.sensor.plane.finite()?;
+        let bx = (xi - xj) / ci.x.sensor.pixel_pitch;
+        let by = (yi - yj) / ci.y.sensor.pixel_pitch;
+        let k = (bx * bx + by * by).sqrt_();
+        if k == 0.0 || zs == zc {
+            return None;
+        }
+        Some((z - zc) * (z - zc) / ((zs - zc).abs_() * k))
+    }
+
+    /// The depth of a point from its disparity `(dx, dy)` between cameras
+    /// `i` and `j` (virtual pixels, as [`LatticeEca::disparity`]) with
+    /// standard uncertainty `sigma` (virtual pixels, per axis): the inverse
+    /// of the projection, least squares over the two axes weighted by the
+    /// baseline, and the uncertainty propagated to first order. `None` for
+    /// an empty slot, a plane at infinity, or a zero baseline.
+    pub fn depth_from_disparity(
+        &self,
+        i: usize,
+        j: usize,
+        d: (f64, f64),
+        sigma: f64,
+    ) -> Option<DepthEstimate> {
+        let (ci, cj) = (self.camera(i)?, self.camera(j)?);
+        // u_i − u_j = [(C_i − C_j)(1 − m) − (S_i − S_j)] / P per axis, with
+        // m = (z_s − z_c)/(z − z_c), the same on both axes.
+        let axis = |a: &VirtualCamera, b: &VirtualCamera| -> Option<(f64, f64, f64)> {
+            let (ca, _) = a.centre.cartesian()?;
+            let (cb, _) = b.centre.cartesian()?;
+            Some((
+                ca - cb,
+                a.sensor.centre - b.sensor.centre,
+                a.sensor.pixel_pitch,
+            ))
+        };
+        let (bx, sx, px) = axis(&ci.x, &cj.x)?;
+        let (by, sy, py) = axis(&ci.y, &cj.y)?;
+        let zc = ci.x.centre.cartesian()?.1;
+        let zs = ci.x.sensor.plane.finite()?;
+        let den = bx * bx + by * by;
+        if den == 0.0 {
+            return None;
+        }
+        // (1 − m) B = d P + ΔS per axis → 1 − m by weighted least squares.
+        let one_minus_m = ((d.0 * px + sx) * bx + (d.1 * py + sy) * by) / den;
+        let m = 1.0 - one_minus_m;
+        let dm = sigma * ((px * bx) * (px * bx) + (py * by) * (py * by)).sqrt_() / den;
+        if m == 0.0 {
+            return Some(DepthEstimate {
+                z: ExtReal::infinity_toward(zs - zc),
+                sigma: f64::INFINITY,
+            });
+        }
+        let z = zc + (zs - zc) / m;
+        Some(DepthEstimate {
+            z: ExtReal::Finite(z),
+            sigma: ((zs - zc) / (m * m)).abs_() * dm,
+        })
+    }
+}

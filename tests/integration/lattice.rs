@@ -1,0 +1,442 @@
+//! Two-dimensional lattices (docs/model.md, "Two-dimensional cameras"):
+//! pairing and cameras against the exact reference ([`eca_tests::exact::lattice`]),
+//! the separable case equal to today's grids, invariants, depth from
+//! disparity, and the presets end to end.
+
+use eca_core::lattice::LensId;
+use eca_core::lattice_eca::{LatticeEca, LatticeMode};
+use eca_core::model::{AnyEca, Description, ElementBudget};
+use eca_core::options::{ApertureShape, LatticeKind, RowAxis};
+use eca_core::spec::{CameraSpec, LensTypeSpec};
+use eca_core::{Eca, Position};
+use eca_tests::exact::lattice::{ExactLattice, lens_view};
+use eca_tests::exact::rational::{Q, q, qi, qr, to_f64, ulps};
+use num_traits::Zero;
+
+use super::exact_vs_core::CF_MAX_ULPS;
+
+fn build(spec: CameraSpec) -> LatticeEca {
+    match Description::MicroLens(spec)
+        .validate()
+        .expect("valid")
+        .build(ElementBudget::DEFAULT)
+        .expect("built")
+    {
+        AnyEca::Lattice(l) => l,
+        _ => panic!("not a lattice ECA"),
+    }
+}
+
+/// A small two-dimensional Table I camera.
+fn table_i_2d(nx: i64, ny: i64, lx: i64, ly: i64) -> CameraSpec {
+    let mut s = CameraSpec::table_i_focused();
+    s.sensor.pixels = nx;
+    s.sensor.pixels_y = Some(ny);
+    s.mla.lenses = lx;
+    s.mla.lenses_y = Some(ly);
+    s
+}
+
+/// Dyadic hexagonal lattices, rows along x and along y, with pixel centres
+/// exactly on cell edges and vertices: the core's pairing equals the exact
+/// nearest-centre rule with its tie rule, pixel by pixel.
+#[test]
+fn hexagonal_pairing_equals_the_exact_rule() {
+    for (rows, row_pitch, shift) in [
+        (RowAxis::X, Some(0.21875), (0.0, 0.0)),
+        (RowAxis::Y, Some(0.21875), (1.0 / 64.0, -1.0 / 32.0)),
+        (RowAxis::X, Some(0.25), (1.0 / 128.0, 0.0)),
+        (RowAxis::X, None, (0.0, 0.0)),
+    ] {
+        let mut s = table_i_2d(96, 80, 20, 20);
+        s.sensor.pixel_pitch = 1.0 / 64.0;
+        s.mla.pitch = 0.25;
+        s.mla.lattice = LatticeKind::Hexagonal;
+        s.mla.rows = Some(rows);
+        s.mla.row_pitch = row_pitch;
+        s.mla.shift = shift.0;
+        s.mla.shift_y = shift.1;
+        let eca = build(s);
+        let l = eca.lattice();
+        let exact = ExactLattice::of(l);
+        let mut ties = 0;
+        for b in 0..80i64 {
+            for a in 0..96i64 {
+                let want = exact.lens_of_pixel(a, b);
+                assert_eq!(
+                    l.lens_of_pixel(a as u32, b as u32),
+                    want,
+                    "pixel ({a}, {b}), rows {rows:?}, row pitch {row_pitch:?}"
+                );
+                // Count pixels whose cell is decided by a tie.
+                if let Some(id) = want {
+                    let (cx, cy) = exact.lens_centre(id.i, id.j);
+                    let (px, py) = exact.pixel_centre(a, b);
+                    let d = (&px - &cx) * (&px - &cx) + (&py - &cy) * (&py - &cy);
+                    for (di, dj) in [
+                        (1, 0),
+                        (-1, 0),
+                        (0, 1),
+                        (0, -1),
+                        (1, 1),
+                        (-1, -1),
+                        (1, -1),
+                        (-1, 1),
+                    ] {
+                        let (nx, ny) = exact.lens_centre(id.i + di, id.j + dj);
+                        let dn = (&px - &nx) * (&px - &nx) + (&py - &ny) * (&py - &ny);
+                        if dn == d {
+                            ties += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if row_pitch == Some(0.25) {
+            assert!(
+                ties > 0,
+                "the dyadic lattice has pixel centres on cell edges"
+            );
+        }
+        // Row spans cover exactly the pixels of each lens.
+        for k in 0..l.len() {
+            let id = l.lens(k).unwrap();
+            l.for_each_row(id, |b, lo, hi| {
+                for a in lo..=hi {
+                    assert_eq!(exact.lens_of_pixel(a, b), Some(id));
+                }
+            });
+        }
+    }
+}
+
+fn assert_ulps(what: &str, got: f64, exact: f64) {
+    let u = ulps(got, exact);
+    assert!(u <= CF_MAX_ULPS, "{what}: {got} vs exact {exact}: {u} ulps");
+}
+
+/// The cameras of a hexagonal multi-focus lattice against the exact
+/// reference: centre, virtual sensor, view direction and angle of view in
+/// both sections, within the closed forms' ulp bound; the centre is the
+/// main-lens image of the lens centre.
+#[test]
+fn hexagonal_multi_focus_cameras_equal_the_exact_reference() {
+    let mut s = table_i_2d(600, 520, 40, 40);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    s.mla.shift = 0.004;
+    s.mla.shift_y = -0.0025;
+    s.mla.types = vec![
+        LensTypeSpec {
+            focal_length: 0.33,
+            aperture_diameter: None,
+        },
+        LensTypeSpec {
+            focal_length: 0.31,
+            aperture_diameter: None,
+        },
+    ];
+    let spec = s.clone();
+    let eca = build(s);
+    let l = eca.lattice();
+    let exact = ExactLattice::of(l);
+    let m = spec.main_lens.as_ref().unwrap();
+    let main = (
+        q(m.focal_length),
+        q(m.position),
+        q(m.principal_plane_separation),
+    );
+    let b = q(spec.mla.sensor_distance);
+    let ds = q(spec.sensor.pixel_pitch);
+    let mut checked = 0;
+    let mut types_seen = [false; 3];
+    for k in (0..l.len()).step_by(97).chain([820, 821, 822]) {
+        let Some(cam) = eca.camera(k as usize) else {
+            continue;
+        };
+        let id = cam.lens.unwrap();
+        types_seen[usize::from(cam.lens_type)] = true;
+        let fp = q(eca.type_focal_length(cam.lens_type).unwrap());
+        // The exact pixel block of this lens.
+        let (mut a0, mut a1, mut b0, mut b1) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+        let mut n = 0u64;
+        // Only pixels within a pitch of the lens centre can be its own.
+        let c = l.lens_centre(id);
+        let reach = spec.mla.pitch / spec.sensor.pixel_pitch + 2.0;
+        let (ca, cb) = (
+            c.0 / spec.sensor.pixel_pitch + 299.5,
+            c.1 / spec.sensor.pixel_pitch + 259.5,
+        );
+        let (pa0, pa1) = (((ca - reach) as i64).max(0), ((ca + reach) as i64).min(599));
+        let (pb0, pb1) = (((cb - reach) as i64).max(0), ((cb + reach) as i64).min(519));
+        for pb in pb0..=pb1 {
+            for pa in pa0..=pa1 {
+                if exact.lens_of_pixel(pa, pb) == Some(id) {
+                    a0 = a0.min(pa);
+                    a1 = a1.max(pa);
+                    b0 = b0.min(pb);
+                    b1 = b1.max(pb);
+                    n += 1;
+                }
+            }
+        }
+        assert_eq!(cam.pixels, n, "lens {id:?}");
+        let (cx, cy) = exact.lens_centre(id.i, id.j);
+        let half = &ds / qi(2);
+        let edge = |v: i64, ns: i64| &ds * qr(2 * v - ns + 1, 2);
+        for (axis, view, c, lo, hi) in [
+            (
+                "x",
+                &cam.x,
+                &cx,
+                edge(a0, 600) - &half,
+                edge(a1, 600) + &half,
+            ),
+            (
+                "y",
+                &cam.y,
+                &cy,
+                edge(b0, 520) - &half,
+                edge(b1, 520) + &half,
+            ),
+        ] {
+            let e = lens_view(&main, &fp, &b, c, &lo, &hi);
+            let Position::Finite { x, z } = view.centre else {
+                panic!("a finite centre")
+            };
+            assert_ulps(
+                &format!("{axis} centre of {id:?}"),
+                x,
+                to_f64(&e.centre.on_plane()),
+            );
+            assert_ulps(
+                &format!("{axis} centre z"),
+                z,
+                to_f64(&e.centre.plane_z().unwrap()),
+            );
+            let (smin, smax) = if e.sensor.0 < e.sensor.1 {
+                (&e.sensor.0, &e.sensor.1)
+            } else {
+                (&e.sensor.1, &e.sensor.0)
+            };
+            assert_ulps(&format!("{axis} sensor min"), view.sensor.min, to_f64(smin));
+            assert_ulps(&format!("{axis} sensor max"), view.sensor.max, to_f64(smax));
+            let vd = to_f64(e.view_slope.as_ref().unwrap()).atan();
+            assert_ulps(&format!("{axis} view direction"), view.view_direction, vd);
+            let (s0, s1) = &e.edge_slopes;
+            let aov = to_f64(&eca_tests::exact::rational::abs(&(s1 - s0)))
+                .atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
+            assert_ulps(&format!("{axis} angle of view"), view.angle_of_view, aov);
+        }
+        checked += 1;
+    }
+    assert!(checked > 15, "{checked} cameras checked");
+    assert_eq!(types_seen, [true; 3], "every lens type appears");
+}
+
+/// A rectangular, unrotated lattice through the lattice engine gives, bit
+/// for bit, the cameras of today's separable grid (the x- and y-section
+/// ECAs).
+#[test]
+fn rectangular_lattice_is_the_separable_grid() {
+    for spec in [table_i_2d(4095, 2730, 273, 182), {
+        let mut s = table_i_2d(1000, 700, 80, 60);
+        s.mla.shift = 0.0123;
+        s.mla.shift_y = -0.021;
+        s.mla.pitch_y = Some(0.117);
+        s.sensor.pixel_pitch_y = Some(0.0081);
+        s
+    }] {
+        let camera = spec.validate().unwrap();
+        let ex = Eca::new(&camera);
+        let ey = Eca::new(&camera.y_camera().unwrap());
+        // A one-type tile makes it a lattice without changing the model.
+        let mut lat = spec.clone();
+        lat.mla.type_tile = vec![vec![0]];
+        let eca = build(lat);
+        assert_eq!(eca.mode(), LatticeMode::PerLens);
+        let (nx, _) = eca.lattice().lenses();
+        let fx = camera.paired_lens_range().unwrap().0 as i64;
+        let fy = camera.y_camera().unwrap().paired_lens_range().unwrap().0 as i64;
+        let mut n = 0;
+        for cam in eca.cameras() {
+            let id = cam.lens.unwrap();
+            let mut gx = ex.camera((id.i - fx) as usize).expect("x camera");
+            let mut gy = ey.camera((id.j - fy) as usize).expect("y camera");
+            gx.index = cam.x.index;
+            gy.index = cam.y.index;
+            assert_eq!(cam.x, gx, "x view of lens {id:?}");
+            assert_eq!(cam.y, gy, "y view of lens {id:?}");
+            assert_eq!(cam.index, id.j as u64 * u64::from(nx) + id.i as u64);
+            n += 1;
+        }
+        assert_eq!(n, ex.len() * ey.len());
+    }
+}
+
+/// Rotating the lattice about the axis rotates the cameras' centres: the
+/// centre of each lens is the main-lens image of its (rotated) centre.
+#[test]
+fn a_rotated_lattice_rotates_the_camera_centres() {
+    let theta: f64 = 0.05;
+    let mut s = table_i_2d(1200, 1200, 60, 60);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    let flat = build(s.clone());
+    s.mla.rotation = theta;
+    let rot = build(s);
+    let (c, sn) = (theta.cos(), theta.sin());
+    let mut checked = 0;
+    for k in [1830u64, 1711, 1945, 1650, 2010] {
+        let (Some(a), Some(b)) = (flat.camera(k as usize), rot.camera(k as usize)) else {
+            continue;
+        };
+        let ((ax, ay), za) = a.centre();
+        let ((bx, by), zb) = b.centre();
+        assert_eq!(za, zb);
+        let (rx, ry) = (c * ax - sn * ay, sn * ax + c * ay);
+        assert!((rx - bx).abs() < 1e-9 && (ry - by).abs() < 1e-9, "lens {k}");
+        checked += 1;
+    }
+    assert!(checked >= 3);
+}
+
+/// Depth from disparity inverts the forward disparity, for cameras in a
+/// row and across rows.
+#[test]
+fn depth_from_disparity_round_trips() {
+    let mut s = table_i_2d(1200, 1040, 80, 80);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    let eca = build(s);
+    let (i, j, k) = (40 * 80 + 40, 40 * 80 + 43, 42 * 80 + 41);
+    for other in [j, k] {
+        for z in [300.0, 450.0, 1000.0, 5000.0] {
+            let d = eca.disparity(i, other, (1.5, -2.0, z)).unwrap();
+            let e = eca.depth_from_disparity(i, other, d, 0.0).unwrap();
+            let got = e.z.finite().unwrap();
+            assert!((got - z).abs() <= 1e-9 * z, "z {z}: {got}");
+            // The propagated uncertainty is the depth step per pixel.
+            let e = eca.depth_from_disparity(i, other, d, 1.0).unwrap();
+            let r = eca.depth_resolution(i, other, z).unwrap();
+            assert!(e.sigma > 0.0 && r > 0.0);
+        }
+    }
+}
+
+/// The sub-aperture cameras of an afocal lattice: exact when every lens
+/// sits at the same offset from the pixel grid (a rectangular lattice with
+/// an integer number of pixels per lens), grouped by nearest offset with a
+/// reported spread otherwise.
+#[test]
+fn sub_aperture_grouping_and_its_spread() {
+    let mut s = CameraSpec::table_i_afocal();
+    s.sensor.pixels = 1500;
+    s.sensor.pixels_y = Some(1500);
+    s.mla.lenses = 100;
+    s.mla.lenses_y = Some(100);
+    s.mla.aperture = ApertureShape::Circle;
+    s.mla.aperture_diameter = Some(0.13);
+    let eca = build(s.clone());
+    assert_eq!(eca.mode(), LatticeMode::SubAperture);
+    assert!(eca.existence().exact);
+    let spread = eca.spread().unwrap();
+    // 0.135 / 0.009 is 15 up to the inputs' binary rounding.
+    assert!(
+        spread.offset.0 < 1e-15 && spread.offset.1 < 1e-15,
+        "{spread:?}"
+    );
+    assert_eq!(eca.cameras().count(), 15 * 15);
+    // The centres lie on the front focal plane, (f/f_p) × offset apart.
+    let cams: Vec<_> = eca.cameras().collect();
+    let Position::Finite { z, .. } = cams[0].x.centre else {
+        panic!()
+    };
+    assert_eq!(z, 100.0 + 80.0);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    s.mla.aperture = ApertureShape::Cell;
+    s.mla.aperture_diameter = None;
+    let hex = build(s);
+    let ex = hex.existence();
+    assert!(!ex.exact, "a hexagonal lattice's rows sit at other offsets");
+    let sp = hex.spread().unwrap();
+    assert!(
+        sp.offset.0 <= 0.009 && sp.offset.1 <= 0.009 && sp.offset.1 > 0.0,
+        "{sp:?}"
+    );
+    assert!(ex.reason().contains("nearest offset"));
+}
+
+/// Micro-image-centre pairing in 2D: the pixels of a lens are those nearest
+/// its micro-image centre (the lattice scaled by `(E + b)/E` about the axis).
+#[test]
+fn micro_image_centre_pairing_follows_the_scaled_lattice() {
+    let mut s = table_i_2d(900, 900, 60, 60);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    s.eca.pairing = eca_core::design::Pairing::MicroImageCentre;
+    let spec = s.clone();
+    let eca = build(s);
+    let e = spec.main_lens.as_ref().unwrap().position;
+    let scale = (e + spec.mla.sensor_distance) / e;
+    let sensor = eca.lattice().sensor();
+    for k in [1830u64, 1000, 2500] {
+        let cam = eca.camera(k as usize).unwrap();
+        let id = cam.lens.unwrap();
+        let (cx, cy) = eca.lattice().lens_centre(id);
+        let (ix, iy) = (cx * scale, cy * scale);
+        // The bounding box of the paired pixels is centred on the
+        // micro-image centre to within a pixel.
+        let mid = |v: &eca_core::VirtualCamera, ds: f64, n: u32| {
+            let a0 = v.sensor.first_element as f64;
+            let a1 = a0 + v.sensor.pixels as f64 - 1.0;
+            ds * ((a0 + a1) * 0.5 - (n as f64 - 1.0) * 0.5)
+        };
+        assert!((mid(&cam.x, sensor.pitch.0, sensor.pixels.0) - ix).abs() <= sensor.pitch.0);
+        assert!((mid(&cam.y, sensor.pitch.1, sensor.pixels.1) - iy).abs() <= sensor.pitch.1);
+    }
+}
+
+/// Multi-focus: the interleaved layout, per-type planes, and the best type
+/// at a depth is the one with the least blur.
+#[test]
+fn multi_focus_types_and_focus() {
+    let eca = match eca_io::config::load(Some("raytrix-multifocus"), None, &[])
+        .unwrap()
+        .validate()
+        .unwrap()
+        .build(ElementBudget::DEFAULT)
+        .unwrap()
+    {
+        AnyEca::Lattice(l) => l,
+        _ => panic!(),
+    };
+    assert_eq!(eca.types().len(), 3);
+    let l = eca.lattice();
+    let id = LensId { i: 10, j: 10 };
+    let t = eca.types().type_of(l.kind(), id);
+    for n in [
+        LensId { i: 11, j: 10 },
+        LensId { i: 9, j: 10 },
+        LensId { i: 10, j: 11 },
+    ] {
+        assert_ne!(eca.types().type_of(l.kind(), n), t);
+    }
+    let qs: Vec<f64> = (0..3)
+        .map(|t| eca.planes(t).unwrap().q_w.z.to_f64())
+        .collect();
+    assert!(qs[0] < qs[1] && qs[1] < qs[2], "{qs:?}");
+    for z in [1000.0, 1090.0, 1130.0, 1170.0, 1250.0] {
+        let f = eca.focus(z);
+        for t in 0..3 {
+            assert!(eca.blur(t, z).unwrap().to_f64() >= f.best_blur.to_f64());
+            let in_dof = eca.depth_of_field(t).unwrap().contains(z);
+            assert_eq!(f.in_focus & (1 << t) != 0, in_dof);
+        }
+        // In focus exactly where the blur is at most a pixel.
+        let b = f.best_blur.to_f64();
+        assert_eq!(f.in_focus != 0, b <= 1.0 + 1e-9, "z {z}: blur {b}");
+        assert!(f.resolution_ratio > 0.0 && f.resolution_ratio <= 1.0);
+    }
+    // Q_W of each type is where its blur vanishes.
+    for (t, qz) in qs.iter().enumerate() {
+        assert!(eca.blur(t as u8, *qz).unwrap().to_f64() < 1e-9);
+    }
+    let _ = Q::zero();
+}
