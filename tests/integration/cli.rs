@@ -415,9 +415,19 @@ fn presets_list_and_validate() {
         let out = ok(&["validate", "--preset", name]);
         assert!(out.starts_with(&format!("valid: preset `{name}`")), "{out}");
         assert!(out.contains("virtual cameras"), "{out}");
-        // Every preset also runs through every table command.
-        ok(&["cameras", "--preset", name]);
-        ok(&["planes", "--preset", name]);
+        // Every preset also runs through every table command; the only
+        // message is the existence warning of a preset without an exact ECA.
+        for cmd in ["cameras", "planes"] {
+            let o = eca(&[cmd, "--preset", name]);
+            assert!(o.status.success(), "{cmd} {name}: {}", stderr(&o));
+            let err = stderr(&o);
+            if name == "lytro-illum" {
+                assert!(err.contains("no exact sub-aperture ECA"), "{err}");
+                assert_eq!(err.lines().count(), 1, "{err}");
+            } else {
+                assert_eq!(err, "", "{cmd} {name} wrote to stderr");
+            }
+        }
     }
     let lytro = ok(&["validate", "--preset", "lytro-f01"]);
     assert!(

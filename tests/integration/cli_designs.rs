@@ -265,7 +265,7 @@ fn design_errors_name_the_parameter() {
 #[test]
 fn compare_covers_every_preset() {
     let t = rows(&ok(&["compare"]));
-    assert_eq!(t.len() - 1, 9);
+    assert_eq!(t.len() - 1, eca_io::config::preset_names().len());
     let k = t.iter().position(|r| r[0] == "kaleidocamera").unwrap();
     assert_eq!(t[k][col(&t, "cameras_x")], "3");
     assert_eq!(t[k][col(&t, "baseline_mm")], "20.0");
@@ -312,6 +312,10 @@ fn designs_doc_table_is_current() {
             .iter()
             .position(|c| *c == name)
             .unwrap();
+            if want.is_empty() {
+                assert_eq!(cells[k], "—", "{} {name}: undefined", r[0]);
+                continue;
+            }
             let got: f64 = cells[k].parse().unwrap();
             let want: f64 = want.parse().unwrap();
             assert!(

@@ -583,7 +583,7 @@ impl LatticeEca {
     /// array (O(lenses); `None` per lens). The offsets count as equal, and
     /// the grouping as exact, where every lens's deviation is within the
     /// section model's tolerance on the pitch ratio
-    /// ([`crate::numeric`]'s `PITCH_RATIO`, 1e-9 relative to the offset's
+    /// (`PITCH_RATIO`, 1e-9 relative to the offset's
     /// pixel distance from the reference lens).
     pub fn spread(&self) -> Option<Spread> {
         if self.mode != LatticeMode::SubAperture {

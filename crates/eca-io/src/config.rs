@@ -1012,10 +1012,26 @@ mod tests {
         spec.mla.lenses_y = Some(1);
         spec.mla.pitch_y = Some(0.135);
         spec.main_lens.as_mut().unwrap().exit_pupil_position = Some(90.0);
+        spec.mla.lattice = LatticeKind::Hexagonal;
+        spec.mla.rows = Some(RowAxis::Y);
+        spec.mla.row_pitch = Some(0.12);
+        spec.mla.rotation = 0.01;
+        spec.mla.aperture = ApertureShape::Circle;
+        spec.mla.aperture_diameter = Some(0.1);
+        spec.mla.types = vec![eca_core::spec::LensTypeSpec {
+            focal_length: 0.3,
+            aperture_diameter: Some(0.09),
+        }];
+        spec.mla.type_tile = vec![vec![0, 1]];
         let value = toml::Value::try_from(&spec).unwrap();
         check(&Node::from_toml(&value)).unwrap();
         let mut seen = Vec::new();
         fn walk(n: &Node, prefix: &str, seen: &mut Vec<String>) {
+            if let Node::Array(items) = n {
+                for item in items {
+                    walk(item, prefix, seen);
+                }
+            }
             if let Node::Table(t) = n {
                 for (k, v) in t {
                     let p = if prefix.is_empty() {

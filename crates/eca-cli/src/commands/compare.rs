@@ -51,7 +51,7 @@ struct Row {
     central: VirtualCamera,
     spread: f64,
     z: f64,
-    point: eca_core::field::PointProperties,
+    point: Option<eca_core::field::PointProperties>,
 }
 
 fn row(name: &str, distance: f64) -> Result<Row> {
@@ -61,6 +61,21 @@ fn row(name: &str, distance: f64) -> Result<Row> {
         .build(eca_core::ElementBudget::DEFAULT)
         .map_err(|e| CliError::input(format!("preset `{name}`: {e}")))?;
     let (design, ny, front) = match &v {
+        Validated::MicroLens(c) if c.lattice().is_some() => {
+            let (l, t) = c.lattice().expect("checked");
+            let front = c
+                .main_lens()
+                .map_or(0.0, |m| m.position + m.principal_plane_separation);
+            (
+                format!(
+                    "micro-lens, {} lattice, {} lens type(s)",
+                    l.kind().as_str(),
+                    t.len()
+                ),
+                None,
+                front,
+            )
+        }
         Validated::MicroLens(c) => {
             let kind = model
                 .as_micro_lens()
@@ -101,8 +116,14 @@ fn row(name: &str, distance: f64) -> Result<Row> {
             (a.min(c.view_direction), b.max(c.view_direction))
         });
     let z = front + distance;
-    let field = super::field_of(&model)?;
-    let point = field.query(ObjectPoint::Finite { x: 0.0, z }, Quantities::ALL);
+    // A two-dimensional lattice has no section field (its point columns are
+    // empty).
+    let point = match model.as_lattice() {
+        Some(_) => None,
+        None => {
+            Some(super::field_of(&model)?.query(ObjectPoint::Finite { x: 0.0, z }, Quantities::ALL))
+        }
+    };
     Ok(Row {
         preset: name.to_owned(),
         design,
@@ -160,10 +181,19 @@ pub(super) fn run(args: CompareArgs) -> Result<()> {
                     CompareColumn::DofFar => out.ext(dof.far)?,
                     CompareColumn::Dof => out.ext(dof.total)?,
                     CompareColumn::PointZ => out.f64(r.z)?,
-                    CompareColumn::CamerasSeeing => out.u64(u64::from(r.point.cameras_seeing))?,
-                    CompareColumn::BaselineAtPoint => opt(out, r.point.baseline)?,
-                    CompareColumn::TransAccuracy => opt(out, r.point.trans_accuracy)?,
-                    CompareColumn::LongAccuracy => opt(out, r.point.long_accuracy)?,
+                    CompareColumn::CamerasSeeing => match &r.point {
+                        Some(p) => out.u64(u64::from(p.cameras_seeing))?,
+                        None => out.empty()?,
+                    },
+                    CompareColumn::BaselineAtPoint => {
+                        opt(out, r.point.as_ref().and_then(|p| p.baseline))?
+                    }
+                    CompareColumn::TransAccuracy => {
+                        opt(out, r.point.as_ref().and_then(|p| p.trans_accuracy))?
+                    }
+                    CompareColumn::LongAccuracy => {
+                        opt(out, r.point.as_ref().and_then(|p| p.long_accuracy))?
+                    }
                 }
             }
             out.end_row()?;

@@ -346,11 +346,77 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
             }
         ),
     );
+    let lattice = camera.lattice().is_some();
+    if let Some((l, types)) = camera.lattice() {
+        let (na, nr) = l.lenses();
+        add(
+            "lattice",
+            format!(
+                "{}, rows along {}, {} × {} lenses, pitch {} mm, row pitch {} mm, rotation {} \
+                 rad, aperture {}",
+                l.kind().as_str(),
+                l.rows().as_str(),
+                na,
+                nr,
+                human(l.pitch()),
+                human(l.row_pitch()),
+                human(l.rotation()),
+                match l.aperture() {
+                    eca_core::options::ApertureShape::Cell => "the cell".to_owned(),
+                    eca_core::options::ApertureShape::Circle =>
+                        format!("a circle of {} mm", human(l.aperture_widths().0)),
+                }
+            ),
+        );
+        add(
+            "lens types",
+            types
+                .types()
+                .iter()
+                .enumerate()
+                .map(|(t, ty)| format!("{t}: f_p = {} mm", human(ty.focal_length)))
+                .collect::<Vec<_>>()
+                .join("; "),
+        );
+        let l2 = eca_core::lattice_eca::LatticeEca::new(&camera)
+            .map_err(|e| CliError::input(e.to_string()))?;
+        let count = l2.cameras().count();
+        add(
+            "2D ECA",
+            format!(
+                "{}, {} virtual cameras",
+                match l2.mode() {
+                    eca_core::lattice_eca::LatticeMode::PerLens => "one camera per lens",
+                    eca_core::lattice_eca::LatticeMode::SubAperture =>
+                        "sub-aperture cameras (one per pixel offset)",
+                },
+                count
+            ),
+        );
+        if let Some(sp) = l2.spread() {
+            add(
+                "grouping spread",
+                format!(
+                    "offsets up to ({}, {}) mm, centres up to ({}, {}) mm, view directions up \
+                     to ({}°, {}°)",
+                    human(sp.offset.0),
+                    human(sp.offset.1),
+                    human(sp.centre.0),
+                    human(sp.centre.1),
+                    human(sp.view_direction.0.to_degrees()),
+                    human(sp.view_direction.1.to_degrees())
+                ),
+            );
+            if !sp.exact {
+                warnings.push(l2.existence().reason());
+            }
+        }
+    }
     let paired: u64 = (0..eca.len())
         .map(|i| eca.camera_elements(i).size_hint().0 as u64)
         .sum();
     add(
-        "ECA",
+        if lattice { "ECA (x section)" } else { "ECA" },
         format!(
             "{}, {} virtual cameras, {} of {} pixels paired",
             eca.kind().as_str(),
@@ -359,14 +425,14 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
             camera.pixels()
         ),
     );
-    if paired < u64::from(camera.pixels()) {
+    if !lattice && paired < u64::from(camera.pixels()) {
         warnings.push(format!(
             "{} of {} pixels are paired with no micro-lens and are not used",
             u64::from(camera.pixels()) - paired,
             camera.pixels()
         ));
     }
-    if let Some((lo, hi)) = camera.paired_lens_range() {
+    if let Some((lo, hi)) = camera.paired_lens_range().filter(|_| !lattice) {
         let used = hi - lo + 1;
         if used < camera.lenses() {
             warnings.push(format!(
@@ -447,8 +513,9 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
         }
     }
 
+    // A lattice camera's existence is its 2D ECA's (reported above).
     let ex = eca.existence();
-    if !ex.exact {
+    if !ex.exact && !lattice {
         warnings.push(ex.reason());
     }
     write_report(&args, &loaded.origin, &lines, &warnings)

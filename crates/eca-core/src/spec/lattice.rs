@@ -123,6 +123,10 @@ pub struct LatticeGeometry {
     pub aperture_diameter: Option<f64>,
 }
 
+/// The pixels of a lens: the bounding box's first `(column, row)`, last
+/// `(column, row)` (inclusive), and how many pixels.
+pub type PixelBlock = ((i64, i64), (i64, i64), u64);
+
 /// A lens of a lattice: `i` along its row, `j` the row.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct LensId {
@@ -743,8 +747,8 @@ impl Lattice {
     /// The bounding box of the pixels paired with lens `id` (`(a_lo, b_lo)`,
     /// `(a_hi, b_hi)`, inclusive) and their number; `None` when it has none.
     /// Costs O(rows of the cell).
-    pub fn pixel_block(&self, id: LensId) -> Option<((i64, i64), (i64, i64), u64)> {
-        let mut out: Option<((i64, i64), (i64, i64), u64)> = None;
+    pub fn pixel_block(&self, id: LensId) -> Option<PixelBlock> {
+        let mut out: Option<PixelBlock> = None;
         self.for_each_row(id, |b, a_lo, a_hi| {
             let n = (a_hi - a_lo + 1) as u64;
             out = Some(match out {

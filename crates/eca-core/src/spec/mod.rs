@@ -1116,7 +1116,7 @@ impl Camera {
 
     /// The two-dimensional lattice and its lens types, when the camera has
     /// one (a hexagonal or rotated lattice, circular apertures or several
-    /// lens types): its ECA is [`crate::eca2d::LatticeEca`].
+    /// lens types): its ECA is [`crate::lattice_eca::LatticeEca`].
     pub fn lattice(&self) -> Option<(&Lattice, &LensTypes)> {
         self.lattice.as_deref().map(|(l, t)| (l, t))
     }

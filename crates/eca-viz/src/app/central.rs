@@ -62,6 +62,21 @@ impl ExplorerApp {
                 format!("invalid design: {e} — showing the last valid one"),
             );
         }
+        if let Some(m) = self.model()
+            && let Some((l, t)) = m.eca.camera_spec().lattice()
+        {
+            ui.colored_label(
+                Color32::from_rgb(170, 100, 0),
+                format!(
+                    "{} lattice ({} × {} lenses, {} lens type(s)): the views show its x section \
+                     (lens type 0); the two-dimensional cameras are in `eca cameras`",
+                    l.kind().as_str(),
+                    l.lenses().0,
+                    l.lenses().1,
+                    t.len()
+                ),
+            );
+        }
         if let Some(g) = self.derived.general() {
             if let Some(w) = g.existence_warning() {
                 ui.colored_label(Color32::from_rgb(190, 40, 0), format!("warning: {w}"));
