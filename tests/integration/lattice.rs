@@ -440,3 +440,181 @@ fn multi_focus_types_and_focus() {
     }
     let _ = Q::zero();
 }
+
+mod cli {
+    use crate::cli::{column, eca, fails, num, ok, parse_csv};
+
+    /// Both presets end to end: cameras, the type filter, focus, depth.
+    #[test]
+    fn the_lattice_presets_run_from_the_cli() {
+        let o = eca(&["cameras", "--preset", "lytro-illum"]);
+        assert!(o.status.success());
+        let t = parse_csv(&String::from_utf8(o.stdout).unwrap());
+        assert_eq!(
+            t.1.len(),
+            176,
+            "sub-aperture cameras of the Illum-like preset"
+        );
+        assert!(column(&t, "lens_i").iter().all(|v| v.is_empty()));
+        assert!(column(&t, "offset_u").iter().all(|v| !v.is_empty()));
+        assert!(column(&t, "solid_angle_sr").iter().all(|v| num(v) > 0.0));
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(err.contains("grouped by nearest offset"), "{err}");
+
+        let all = parse_csv(&ok(&[
+            "cameras",
+            "--preset",
+            "raytrix-multifocus",
+            "--columns",
+            "camera,lens_type",
+        ]));
+        let one = parse_csv(&ok(&[
+            "cameras",
+            "--preset",
+            "raytrix-multifocus",
+            "--lens-type",
+            "1",
+            "--columns",
+            "camera,lens_type,center_y_mm",
+        ]));
+        assert!(column(&one, "lens_type").iter().all(|v| *v == "1"));
+        let n = one.1.len() as f64;
+        assert!(
+            (n - all.1.len() as f64 / 3.0).abs() < 200.0,
+            "{n} of {}",
+            all.1.len()
+        );
+        fails(
+            &[
+                "cameras",
+                "--preset",
+                "raytrix-multifocus",
+                "--lens-type",
+                "3",
+            ],
+            2,
+            &["--lens-type 3", "0 to 2"],
+        );
+        fails(
+            &["cameras", "--preset", "bishop-focused", "--lens-type", "1"],
+            2,
+            &["one lens type"],
+        );
+
+        let types = parse_csv(&ok(&["focus", "--preset", "raytrix-multifocus", "--types"]));
+        assert_eq!(types.1.len(), 3);
+        let f = parse_csv(&ok(&[
+            "focus",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            "1080,1120,1160",
+        ]));
+        assert_eq!(column(&f, "best_type"), ["0", "1", "2"]);
+        fails(
+            &["focus", "--preset", "bishop-focused", "--at", "500"],
+            2,
+            &["two-dimensional lattice"],
+        );
+
+        // Depth from the forward disparity round-trips through the CLI.
+        let fwd = parse_csv(&ok(&[
+            "depth",
+            "--preset",
+            "raytrix-multifocus",
+            "--cameras",
+            "12600,12603",
+            "--from",
+            "1100",
+            "--to",
+            "1100",
+            "--steps",
+            "1",
+        ]));
+        let d = column(&fwd, "disparity_x_px")[0].to_owned();
+        let back = parse_csv(&ok(&[
+            "depth",
+            "--preset",
+            "raytrix-multifocus",
+            "--cameras",
+            "12600,12603",
+            "--disparity",
+            &d,
+        ]));
+        let z = num(column(&back, "z_mm")[0]);
+        assert!((z - 1100.0).abs() < 1e-6, "{z}");
+        fails(
+            &[
+                "depth",
+                "--preset",
+                "raytrix-multifocus",
+                "--cameras",
+                "0,99999999",
+                "--disparity",
+                "1",
+            ],
+            2,
+            &["camera 99999999"],
+        );
+    }
+
+    /// Lattice keys: errors name the key, `--set` reaches the lens types,
+    /// and section-only commands refuse a lattice with a message.
+    #[test]
+    fn lattice_keys_and_refusals() {
+        fails(
+            &[
+                "cameras",
+                "--preset",
+                "bishop-focused",
+                "--set",
+                "mla.rotation=0.1",
+            ],
+            2,
+            &["mla.lattice", "two-dimensional"],
+        );
+        fails(
+            &[
+                "cameras",
+                "--preset",
+                "lytro-illum",
+                "--set",
+                "mla.rotation=1",
+            ],
+            2,
+            &["mla.rotation", "π/4"],
+        );
+        fails(
+            &[
+                "cameras",
+                "--preset",
+                "raytrix-multifocus",
+                "--set",
+                "mla.types.3.focal_length=0.4",
+            ],
+            2,
+            &["no lens type 3"],
+        );
+        let a = parse_csv(&ok(&[
+            "focus",
+            "--preset",
+            "raytrix-multifocus",
+            "--types",
+            "--set",
+            "mla.types.2.focal_length=0.45",
+        ]));
+        assert_eq!(column(&a, "focal_length_mm")[2], "0.45");
+        fails(
+            &["axis", "--preset", "raytrix-multifocus", "--at", "1000"],
+            2,
+            &["two-dimensional"],
+        );
+        fails(
+            &["elements", "--preset", "raytrix-multifocus"],
+            2,
+            &["two-dimensional lattice"],
+        );
+        let p = parse_csv(&ok(&["planes", "--preset", "raytrix-multifocus"]));
+        assert_eq!(column(&p, "plane")[..3], ["pw:0", "qw:0", "front_focal:0"]);
+    }
+}
