@@ -232,8 +232,9 @@ fn map_csv_and_png() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[1..4], b"PNG");
-    // Width is the number of z samples, height the number of x samples.
+    // A figure: the map (at least 480 × 320 pixels) with axes, a colour bar
+    // and a title around it.
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
-    assert_eq!((w, h), (80, 40));
+    assert!(w > 480 + 100 && h > 320 + 50, "{w} x {h}");
 }

@@ -181,8 +181,34 @@ fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
     field.map(xr, zr, nx, nz, want, |_, _, _, _, p| {
         values.push(value(quantity, p));
     });
-    let image = crate::heatmap::render(&values, nx, nz, args.log);
+    let camera = match (&args.source.preset, &args.source.config) {
+        (Some(p), _) => format!("preset {p}"),
+        (None, Some(c)) => c.file_name().map_or_else(
+            || c.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        ),
+        (None, None) => "camera".to_owned(),
+    };
+    let label = match name.strip_suffix("_mm") {
+        Some(base) => format!("{} (mm)", base.replace('_', " ")),
+        None if name == "in_dof" => "in depth of field (1 yes, 0 no)".to_owned(),
+        None => name.replace('_', " "),
+    };
+    let label = if args.log {
+        format!("{label}, log scale")
+    } else {
+        label
+    };
+    let title = format!("{label} — {camera}");
+    let fig = crate::heatmap::Figure {
+        title: &title,
+        label: &label,
+        x: xr,
+        z: zr,
+        log: args.log,
+    };
+    let (rgb, w, h) = crate::heatmap::figure(&values, nx, nz, &fig)?;
     let mut sink = Sink::open(args.output.output.as_deref())?;
-    crate::heatmap::write_png(&mut sink.writer(), &image, nx, nz)?;
+    crate::heatmap::write_figure_png(&mut sink.writer(), &rgb, w, h)?;
     sink.commit()
 }
