@@ -614,7 +614,81 @@ mod cli {
             2,
             &["two-dimensional lattice"],
         );
+        let seen = parse_csv(&ok(&[
+            "see",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            "0,0,1100;0,0,1200",
+            "--columns",
+            "z_mm,cameras_seeing,baseline_mm,camera_list",
+        ]));
+        let n: Vec<f64> = column(&seen, "cameras_seeing")
+            .iter()
+            .map(|v| num(v))
+            .collect();
+        assert!(n[0] > 1.0 && n[1] > n[0], "{n:?}");
+        let listed = column(&seen, "camera_list")[0].split(';').count();
+        assert_eq!(listed as f64, n[0]);
+        fails(
+            &["see", "--preset", "bishop-focused", "--at", "0,0,500"],
+            2,
+            &["two-dimensional"],
+        );
+        fails(
+            &["see", "--preset", "raytrix-multifocus", "--at", "0,0"],
+            2,
+            &["X,Y,Z"],
+        );
         let p = parse_csv(&ok(&["planes", "--preset", "raytrix-multifocus"]));
         assert_eq!(column(&p, "plane")[..3], ["pw:0", "qw:0", "front_focal:0"]);
     }
+}
+
+/// The cameras seeing a 3D point: the pruned search equals the brute-force
+/// test of every camera; the baseline is the largest distance between
+/// their centres; a point on the axis far away is seen by many lenses.
+#[test]
+fn cameras_seeing_a_point_in_3d() {
+    let mut s = table_i_2d(900, 780, 60, 60);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    s.mla.rotation = 0.02;
+    s.mla.types = vec![LensTypeSpec {
+        focal_length: 0.32,
+        aperture_diameter: None,
+    }];
+    let eca = build(s);
+    let cams: Vec<_> = eca.cameras().collect();
+    for p in [
+        (0.0, 0.0, 1000.0),
+        (3.0, -2.0, 700.0),
+        (10.0, 5.0, 2000.0),
+        (0.0, 0.0, 540.0),
+    ] {
+        for t in [None, Some(1u8)] {
+            let got = eca.sight(p, t);
+            let want: Vec<u64> = cams
+                .iter()
+                .filter(|c| t.is_none_or(|t| t == c.lens_type) && eca.sees(c, p))
+                .map(|c| c.index)
+                .collect();
+            assert_eq!(got.cameras, want, "point {p:?}, type {t:?}");
+            if want.len() >= 2 {
+                let cs: Vec<(f64, f64)> = cams
+                    .iter()
+                    .filter(|c| want.contains(&c.index))
+                    .map(|c| c.centre().0)
+                    .collect();
+                let mut best = 0.0f64;
+                for a in &cs {
+                    for b in &cs {
+                        best = best.max(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
+                    }
+                }
+                let b = got.baseline.unwrap().finite().unwrap();
+                assert!((b - best).abs() <= 1e-9 * best, "{b} vs {best}");
+            }
+        }
+    }
+    assert!(eca.sight((0.0, 0.0, 1000.0), None).cameras.len() > 10);
 }

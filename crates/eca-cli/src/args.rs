@@ -75,6 +75,9 @@ pub enum Command {
     /// lattice ECA: the depth and its uncertainty for a measured disparity,
     /// or the table of depth per disparity step.
     Depth(DepthArgs),
+    /// Two-dimensional lattices: which cameras see points in 3D, and their
+    /// real baseline.
+    See(SeeArgs),
     /// A comparison of designs (paper Sec. V in spirit): number of cameras,
     /// baseline, angle of view, depth of field, and the field properties on
     /// the axis at a common distance in front of each camera.
@@ -265,6 +268,26 @@ pub struct FocusArgs {
     /// Depths from a file, one z (mm) per line (`#` comments).
     #[arg(long, value_name = "FILE")]
     pub at_file: Option<PathBuf>,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca see`.
+#[derive(Debug, Args)]
+pub struct SeeArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// Points `X,Y,Z` (mm), separated by `;`.
+    #[arg(long, value_name = "X,Y,Z;...", allow_hyphen_values = true)]
+    pub at: String,
+    /// Only the cameras of this lens type.
+    #[arg(long, value_name = "T")]
+    pub lens_type: Option<u8>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

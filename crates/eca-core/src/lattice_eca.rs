@@ -220,6 +220,80 @@ fn rect_solid_angle(x0: f64, x1: f64, y0: f64, y1: f64) -> f64 {
     (f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0)).abs_()
 }
 
+/// What the cameras of a lattice ECA see of a point in 3D.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointSight {
+    /// The cameras whose field of view holds the point, in index order.
+    pub cameras: Vec<u64>,
+    /// The real baseline: the largest distance between the centres of
+    /// those cameras (mm on their plane; `None` for fewer than one, 0 for
+    /// one; `PosInfinity` for centres at infinity).
+    pub baseline: Option<ExtReal>,
+    /// The extent of those centres along x and y (mm).
+    pub extent: Option<(f64, f64)>,
+}
+
+/// Whether the section view `v` sees the transversal value `x` at depth
+/// `z` (`margin`: widening of the sensor extent, in its units).
+fn view_sees(v: &VirtualCamera, x: f64, z: f64, margin: f64) -> bool {
+    let (lo, hi) = (v.sensor.min - margin, v.sensor.max + margin);
+    let at = match (v.centre, v.sensor.plane) {
+        (Position::Finite { x: c, z: zc }, PlaneZ::Finite(zs)) => {
+            if z == zc {
+                return x == c;
+            }
+            c + (x - c) * (zs - zc) / (z - zc)
+        }
+        // Orthographic camera: the line of slope `slope` through the point.
+        (Position::AtInfinity { slope }, PlaneZ::Finite(zs)) => x + slope * (zs - z),
+        // Sensor at infinity: the direction from the centre to the point.
+        (Position::Finite { x: c, z: zc }, PlaneZ::Infinity) => {
+            if z == zc {
+                return false;
+            }
+            (x - c) / (z - zc)
+        }
+        (Position::AtInfinity { .. }, PlaneZ::Infinity) => return false,
+    };
+    lo <= at && at <= hi
+}
+
+/// The largest distance between two of `pts` (convex hull, then pairs).
+fn diameter(pts: &mut [(f64, f64)]) -> f64 {
+    pts.sort_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(pts.len() * 2);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: alloc::boxed::Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 {
+            alloc::boxed::Box::new(pts.iter())
+        } else {
+            alloc::boxed::Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    if hull.is_empty() {
+        hull.extend(pts.first().copied());
+    }
+    let mut best = 0.0f64;
+    for (k, a) in hull.iter().enumerate() {
+        for b in &hull[k + 1..] {
+            best = best.max(((a.0 - b.0) * (a.0 - b.0) + (a.1 - b.1) * (a.1 - b.1)).sqrt_());
+        }
+    }
+    best
+}
+
 impl LatticeEca {
     /// The ECA of `camera`, which must have a lattice
     /// ([`Camera::lattice`]) and a main lens.
@@ -743,6 +817,111 @@ impl LatticeEca {
             in_focus: mask,
             virtual_depth: v,
             resolution_ratio: if blur.is_finite() { lin / blur } else { 0.0 },
+        }
+    }
+
+    /// Whether camera `cam` sees the point `p = (x, y, z)`: the line from
+    /// its centre through the point meets its virtual sensor's bounding
+    /// rectangle (both sections; a closed cone, as the section model's).
+    pub fn sees(&self, cam: &LatticeCamera, p: (f64, f64, f64)) -> bool {
+        view_sees(&cam.x, p.0, p.2, 0.0) && view_sees(&cam.y, p.1, p.2, 0.0)
+    }
+
+    /// The ideal camera of a lens of type `t` centred at `(x, y)` (mm): a
+    /// pixel block of the cell's extent centred under the lens (or its
+    /// micro-image centre), for pruning.
+    fn ideal_views(&self, t: &TypeTerms, c: (f64, f64)) -> (VirtualCamera, VirtualCamera) {
+        let s = *self.lattice.sensor();
+        let scale = self.pairing.pitch() / self.lattice.pitch();
+        let cell = self.lattice.cell_outline();
+        let ex = cell.iter().fold(0.0f64, |m, v| m.max(v.0.abs_())) * scale;
+        let ey = cell.iter().fold(0.0f64, |m, v| m.max(v.1.abs_())) * scale;
+        let view = |terms: &Terms, x: f64, e: f64, ds: f64, dof: DepthOfField| {
+            let a = x * scale / ds;
+            let r = e / ds;
+            terms
+                .lens_camera(dof, 0, 0, Dd::from_f64(x), [a - r, a + r, a], 1, 0)
+                .0
+        };
+        (
+            view(&t.x, c.0, ex, s.pitch.0, t.dof_x),
+            view(&t.y, c.1, ey, s.pitch.1, t.dof_y),
+        )
+    }
+
+    /// The cameras that see the point `p = (x, y, z)` (mm), optionally of
+    /// lens type `lens_type` only, and their real baseline. Per-lens
+    /// cameras are pruned by the ideal camera of each lens (widened by two
+    /// virtual pixels), then tested exactly: O(lenses) cheap tests and one
+    /// camera per candidate.
+    pub fn sight(&self, p: (f64, f64, f64), lens_type: Option<u8>) -> PointSight {
+        let mut cams = Vec::new();
+        let mut centres = Vec::new();
+        let mut at_infinity = false;
+        let mut keep = |cam: &LatticeCamera| {
+            if lens_type.is_some_and(|t| t != cam.lens_type) || !self.sees(cam, p) {
+                return;
+            }
+            cams.push(cam.index);
+            match (cam.x.centre, cam.y.centre) {
+                (Position::Finite { x, .. }, Position::Finite { x: y, .. }) => centres.push((x, y)),
+                _ => at_infinity = true,
+            }
+        };
+        match self.mode {
+            LatticeMode::SubAperture => {
+                for cam in self.cameras() {
+                    keep(&cam);
+                }
+            }
+            LatticeMode::PerLens => {
+                for k in 0..self.lattice.len() {
+                    let Some(id) = self.lattice.lens(k) else {
+                        break;
+                    };
+                    let ty = self.types.type_of(self.lattice.kind(), id);
+                    if lens_type.is_some_and(|t| t != ty) {
+                        continue;
+                    }
+                    let t = &self.terms[usize::from(ty)];
+                    let (vx, vy) = self.ideal_views(t, self.lattice.lens_centre(id));
+                    let mx = 2.0 * vx.sensor.pixel_pitch.abs_();
+                    let my = 2.0 * vy.sensor.pixel_pitch.abs_();
+                    if !(view_sees(&vx, p.0, p.2, mx) && view_sees(&vy, p.1, p.2, my)) {
+                        continue;
+                    }
+                    if let Some(cam) = self.lens_camera(k) {
+                        keep(&cam);
+                    }
+                }
+            }
+        }
+        let (baseline, extent) = if cams.is_empty() {
+            (None, None)
+        } else if at_infinity {
+            (Some(ExtReal::PosInfinity), None)
+        } else {
+            let (mut x0, mut x1, mut y0, mut y1) = (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            );
+            for &(x, y) in &centres {
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+            (
+                Some(ExtReal::Finite(diameter(&mut centres))),
+                Some((x1 - x0, y1 - y0)),
+            )
+        };
+        PointSight {
+            cameras: cams,
+            baseline,
+            extent,
         }
     }
 

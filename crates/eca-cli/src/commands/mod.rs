@@ -19,6 +19,7 @@ mod phase_space;
 mod physical;
 mod planes;
 mod presets;
+mod see;
 mod simulate_rays;
 mod sweep;
 mod validate;
@@ -42,6 +43,7 @@ pub use phase_space::CellColumn;
 pub use physical::PhysicalColumn;
 pub use planes::PlaneColumn;
 pub use presets::PresetColumn;
+pub use see::SeeColumn;
 pub use sweep::{SummaryColumn, Vary};
 
 /// Runs a parsed command line.
@@ -64,6 +66,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Focus(a) => focus::run(a),
         Command::Depth(a) => depth::run(a),
+        Command::See(a) => see::run(a),
     }
 }
 
