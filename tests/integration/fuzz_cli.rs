@@ -27,6 +27,8 @@ const PRESETS: &[&str] = &[
     "programmable-aperture",
     "external-lens-array",
     "kaleidocamera",
+    "lytro-illum",
+    "raytrix-multifocus",
 ];
 
 /// Commands whose output is a CSV table, with arguments they need.
@@ -40,6 +42,8 @@ const COMMANDS: &[&[&str]] = &[
     &["phase-space"],
     &["sweep", "--vary", "sensor.pixels=100:400:3", "--summary"],
     &["validate"],
+    &["focus", "--types"],
+    &["see", "--at", "0,0,1000;1,-1,500"],
 ];
 
 const KEYS: &[&str] = &[
@@ -55,6 +59,10 @@ const KEYS: &[&str] = &[
     "main_lens.principal_plane_separation",
     "eca.pairing",
     "eca.vignetting",
+    "mla.rotation",
+    "mla.row_pitch",
+    "mla.lenses_y",
+    "sensor.pixels_y",
     "dmu.count",
     "dmu.pitch",
     "dmu.aperture",

@@ -519,9 +519,19 @@ impl LatticeEca {
         }
     }
 
-    /// Every camera, in index order (computed one at a time).
-    pub fn cameras(&self) -> impl Iterator<Item = LatticeCamera> + '_ {
-        (0..self.len()).filter_map(|i| self.camera(i))
+    /// Every camera, in index order (computed one at a time; per lens, only
+    /// the lenses whose cells reach the sensor are visited).
+    pub fn cameras(&self) -> alloc::boxed::Box<dyn Iterator<Item = LatticeCamera> + '_> {
+        match self.mode {
+            LatticeMode::PerLens => alloc::boxed::Box::new(
+                self.lattice
+                    .window_lenses()
+                    .filter_map(|k| self.lens_camera(k)),
+            ),
+            LatticeMode::SubAperture => {
+                alloc::boxed::Box::new((0..self.len()).filter_map(|i| self.camera(i)))
+            }
+        }
     }
 
     fn lens_camera(&self, k: u64) -> Option<LatticeCamera> {
@@ -669,9 +679,15 @@ impl LatticeEca {
         let ref_axes = self.lattice.exact_axes_of(self.reference);
         let (mut dx, mut dy) = (0.0f64, 0.0f64);
         let mut exact = true;
-        for k in 0..self.lattice.len() {
+        for k in self.lattice.window_lenses() {
             let id = self.lattice.lens(k)?;
+            // Lenses whose centre is off the sensor have no micro-image
+            // centre there (their pixels, if any, are at the border).
             let (a, b) = self.anchor(id);
+            if !(0..i64::from(s.pixels.0)).contains(&a) || !(0..i64::from(s.pixels.1)).contains(&b)
+            {
+                continue;
+            }
             let dev = if self.lattice.is_exact() {
                 // p (k − k_ref) − d_s (a − a_ref), per axis, in double-double.
                 let axes = self.lattice.exact_axes_of(id);
@@ -875,7 +891,7 @@ impl LatticeEca {
                 }
             }
             LatticeMode::PerLens => {
-                for k in 0..self.lattice.len() {
+                for k in self.lattice.window_lenses() {
                     let Some(id) = self.lattice.lens(k) else {
                         break;
                     };

@@ -136,6 +136,10 @@ pub struct LensId {
     pub j: i64,
 }
 
+/// Most pixels across a lens cell along either axis (a camera costs
+/// O(rows of its cell), the sub-aperture ECA has that many offsets per axis).
+pub const MAX_PIXELS_PER_LENS: u64 = 4096;
+
 /// A validated micro-lens lattice over a 2D sensor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lattice {
@@ -237,6 +241,32 @@ impl Lattice {
             float_only: false,
         };
         l.cell_len = l.compute_cell();
+        if l.len() > u64::from(u32::MAX) {
+            return Err(SpecError::TooLarge {
+                parameter: "mla.lenses",
+                value: f64::from(g.lenses.0),
+                size: l.len(),
+                what: "lenses in the two-dimensional array",
+                limit: u64::from(u32::MAX),
+                hint: "fewer lenses along x or y",
+            });
+        }
+        for (axis, key) in [(0usize, "mla.pitch"), (1, "mla.row_pitch")] {
+            let ext = l.cell_outline().iter().fold(0.0f64, |m, v| {
+                m.max(if axis == 0 { v.0 } else { v.1 }.abs_())
+            });
+            let per_lens = 2.0 * ext / sensor.pitch_of(axis);
+            if per_lens > MAX_PIXELS_PER_LENS as f64 {
+                return Err(SpecError::TooLarge {
+                    parameter: key,
+                    value: if axis == 0 { l.pitch } else { l.row_pitch },
+                    size: per_lens as u64,
+                    what: "pixels across a lens cell",
+                    limit: MAX_PIXELS_PER_LENS,
+                    hint: "a smaller lens pitch or larger pixels",
+                });
+            }
+        }
         let inscribed = l.inscribed_diameter();
         l.aperture_diameter = match (g.aperture, g.aperture_diameter) {
             (ApertureShape::Cell, None) => 0.0,
@@ -346,6 +376,56 @@ impl Lattice {
     /// offset + pitch·k`, exact inputs) for an unrotated lattice.
     pub(crate) fn exact_axes_of(&self, id: LensId) -> [(f64, f64, f64); 2] {
         self.exact_axes(id)
+    }
+
+    /// The lenses whose cells can reach the sensor: ranges of `i` and `j`
+    /// (inclusive, conservative: a lens outside has no paired pixel).
+    pub fn lens_window(&self) -> ((i64, i64), (i64, i64)) {
+        let s = &self.sensor;
+        let (hx, hy) = (
+            s.pitch.0 * s.pixels.0 as f64 * 0.5,
+            s.pitch.1 * s.pixels.1 as f64 * 0.5,
+        );
+        // The sensor's corners in lattice coordinates.
+        let (mut u0, mut u1, mut w0, mut w1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (x, y) in [(-hx, -hy), (hx, -hy), (-hx, hy), (hx, hy)] {
+            let (dx, dy) = (x - self.offset.0, y - self.offset.1);
+            let (x0, y0) = (
+                self.cos * dx + self.sin * dy,
+                -self.sin * dx + self.cos * dy,
+            );
+            let (u, w) = match self.rows {
+                RowAxis::X => (x0, y0),
+                RowAxis::Y => (y0, x0),
+            };
+            u0 = u0.min(u);
+            u1 = u1.max(u);
+            w0 = w0.min(w);
+            w1 = w1.max(w);
+        }
+        let ci = (self.n_along as f64 - 1.0) * 0.5;
+        let cj = (self.n_rows as f64 - 1.0) * 0.5;
+        let clamp = |v: f64, n: u32| v.max(-1.0).min(n as f64) as i64;
+        let i0 = clamp((u0 / self.pitch + ci).floor_() - 2.0, self.n_along);
+        let i1 = clamp((u1 / self.pitch + ci).floor_() + 2.0, self.n_along);
+        let j0 = clamp((w0 / self.row_pitch + cj).floor_() - 2.0, self.n_rows);
+        let j1 = clamp((w1 / self.row_pitch + cj).floor_() + 2.0, self.n_rows);
+        (
+            (i0.max(0), i1.min(i64::from(self.n_along) - 1)),
+            (j0.max(0), j1.min(i64::from(self.n_rows) - 1)),
+        )
+    }
+
+    /// The lenses of [`Lattice::lens_window`], by linear index in order.
+    pub fn window_lenses(&self) -> impl Iterator<Item = u64> + '_ {
+        let ((i0, i1), (j0, j1)) = self.lens_window();
+        let n = u64::from(self.n_along);
+        (j0..=j1).flat_map(move |j| (i0..=i1).map(move |i| j as u64 * n + i as u64))
     }
 
     /// The lens of linear index `k` (`None` past the end).
