@@ -11,7 +11,6 @@ use eca_core::spec::{CameraSpec, LensTypeSpec};
 use eca_core::{Eca, Position};
 use eca_tests::exact::lattice::{ExactLattice, lens_view};
 use eca_tests::exact::rational::{Q, q, qi, qr, to_f64, ulps};
-use num_traits::Zero;
 
 use super::exact_vs_core::CF_MAX_ULPS;
 
@@ -438,7 +437,6 @@ fn multi_focus_types_and_focus() {
     for (t, qz) in qs.iter().enumerate() {
         assert!(eca.blur(t as u8, *qz).unwrap().to_f64() < 1e-9);
     }
-    let _ = Q::zero();
 }
 
 mod cli {

@@ -224,17 +224,6 @@ pub fn write_figure_png(out: &mut dyn Write, rgb: &[u8], w: u32, h: u32) -> Resu
         .map_err(|e| CliError::failure(format!("writing the PNG map: {e}")))
 }
 
-/// Encodes RGBA pixels (`nz` wide, `nx` high) as PNG into `out`.
-pub fn write_png(out: &mut dyn Write, rgba: &[u8], nx: usize, nz: usize) -> Result<()> {
-    let (w, h) = (
-        u32::try_from(nz).map_err(|_| CliError::input("--nz is too large for a PNG"))?,
-        u32::try_from(nx).map_err(|_| CliError::input("--nx is too large for a PNG"))?,
-    );
-    PngEncoder::new(out)
-        .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
-        .map_err(|e| CliError::failure(format!("writing the PNG map: {e}")))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -488,7 +488,7 @@ impl LatticeEca {
         if !self.lattice.is_exact() {
             return (Dd::from_f64(c.0), Dd::from_f64(c.1));
         }
-        let [(ox, px, kx), (oy, py, ky)] = self.lattice.exact_axes_of(id);
+        let [(ox, px, kx), (oy, py, ky)] = self.lattice.exact_axes(id);
         (Dd::prod(px, kx).add_f64(ox), Dd::prod(py, ky).add_f64(oy))
     }
 
@@ -676,7 +676,7 @@ impl LatticeEca {
         let s = *self.lattice.sensor();
         let tol = crate::numeric::tol::PITCH_RATIO;
         let (ra, rb) = self.anchor(self.reference);
-        let ref_axes = self.lattice.exact_axes_of(self.reference);
+        let ref_axes = self.lattice.exact_axes(self.reference);
         let (mut dx, mut dy) = (0.0f64, 0.0f64);
         let mut exact = true;
         for k in self.lattice.window_lenses() {
@@ -690,11 +690,11 @@ impl LatticeEca {
             }
             let dev = if self.lattice.is_exact() {
                 // p (k − k_ref) − d_s (a − a_ref), per axis, in double-double.
-                let axes = self.lattice.exact_axes_of(id);
+                let axes = self.lattice.exact_axes(id);
                 let d = |axis: usize, da: i64| {
                     let (_, p, kk) = axes[axis];
                     Dd::prod(p, kk - ref_axes[axis].2)
-                        .sub(Dd::prod(s.pitch_of_axis(axis), da as f64))
+                        .sub(Dd::prod(s.pitch_of(axis), da as f64))
                         .to_f64()
                 };
                 (d(0, a - ra), d(1, b - rb))

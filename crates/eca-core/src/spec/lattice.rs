@@ -85,11 +85,7 @@ impl Sensor2d {
     }
     /// Pixel pitch along axis 0 (x) or 1 (y).
     #[inline]
-    pub fn pitch_of_axis(&self, axis: usize) -> f64 {
-        self.pitch_of(axis)
-    }
-    #[inline]
-    fn pitch_of(&self, axis: usize) -> f64 {
+    pub fn pitch_of(&self, axis: usize) -> f64 {
         if axis == 0 {
             self.pitch.0
         } else {
@@ -372,12 +368,6 @@ impl Lattice {
         l
     }
 
-    /// The lens centre as `(offset, pitch, k)` per sensor axis (`x =
-    /// offset + pitch·k`, exact inputs) for an unrotated lattice.
-    pub(crate) fn exact_axes_of(&self, id: LensId) -> [(f64, f64, f64); 2] {
-        self.exact_axes(id)
-    }
-
     /// The lenses whose cells can reach the sensor: ranges of `i` and `j`
     /// (inclusive, conservative: a lens outside has no paired pixel).
     pub fn lens_window(&self) -> ((i64, i64), (i64, i64)) {
@@ -488,7 +478,7 @@ impl Lattice {
     /// The lens centre as sums of exact products, per sensor axis, for an
     /// unrotated lattice: `(offset, pitch, k)` with `x = offset + pitch·k`.
     #[inline]
-    fn exact_axes(&self, id: LensId) -> [(f64, f64, f64); 2] {
+    pub(crate) fn exact_axes(&self, id: LensId) -> [(f64, f64, f64); 2] {
         let (ku, kw) = self.k_of(id);
         match self.rows {
             RowAxis::X => [
@@ -638,20 +628,18 @@ impl Lattice {
         let ea = self.exact_axes(a);
         let en = self.exact_axes(n);
         // Per axis: Δ = pitch·(k_n − k_a) (exact: a multiple of 1/2 of the
-        // pitch) times (2 q − 2 offset − pitch (k_a + k_n)).
-        let mut approx = 0.0f64;
-        let mut bound = 0.0f64;
-        for axis in 0..2 {
+        // pitch) times (2 q − 2 offset − pitch (k_a + k_n)), with
+        // 2 q = d_s · q2 (q2 an integer).
+        let axes = [0usize, 1].map(|axis| {
             let (o, p, ka) = ea[axis];
             let kn = en[axis].2;
-            let delta = p * (kn - ka);
-            if delta == 0.0 {
-                continue;
-            }
             let q2 = 2.0 * self.sensor.coord(axis, if axis == 0 { pa } else { pb });
-            let ds = self.sensor.pitch_of(axis);
-            let t1 = ds * q2;
-            let t2 = p * (ka + kn);
+            (p * (kn - ka), self.sensor.pitch_of(axis), q2, o, p, ka + kn)
+        });
+        let mut approx = 0.0f64;
+        let mut bound = 0.0f64;
+        for &(delta, ds, q2, o, p, ks) in &axes {
+            let (t1, t2) = (ds * q2, p * ks);
             approx += delta * (t1 - 2.0 * o - t2);
             bound += delta.abs_() * (t1.abs_() + 2.0 * o.abs_() + t2.abs_());
         }
@@ -659,19 +647,12 @@ impl Lattice {
             return approx.partial_cmp(&0.0).unwrap_or(Ordering::Equal);
         }
         let mut terms = TermList::new();
-        for axis in 0..2 {
-            let (o, p, ka) = ea[axis];
-            let kn = en[axis].2;
-            let delta = p * (kn - ka);
-            if delta == 0.0 {
-                continue;
-            }
-            let q2 = 2.0 * self.sensor.coord(axis, if axis == 0 { pa } else { pb });
-            let (h1, l1) = two_prod(self.sensor.pitch_of(axis), q2);
+        for &(delta, ds, q2, o, p, ks) in axes.iter().filter(|a| a.0 != 0.0) {
+            let (h1, l1) = two_prod(ds, q2);
             push_prod(&mut terms, delta, h1);
             push_prod(&mut terms, delta, l1);
             push_prod(&mut terms, delta, -2.0 * o);
-            let (h2, l2) = two_prod(p, ka + kn);
+            let (h2, l2) = two_prod(p, ks);
             push_prod(&mut terms, -delta, h2);
             push_prod(&mut terms, -delta, l2);
         }
@@ -918,13 +899,6 @@ pub struct LensTypes {
 pub const MAX_LENS_TYPES: usize = 16;
 
 impl LensTypes {
-    /// One type.
-    pub fn single(t: LensType) -> LensTypes {
-        LensTypes {
-            types: alloc::vec![t],
-            tile: alloc::vec::Vec::new(),
-        }
-    }
     /// Types with a tile (empty: the interleaved pattern). Checked: at most
     /// [`MAX_LENS_TYPES`] types, tile entries name types, no empty row.
     pub fn new(
