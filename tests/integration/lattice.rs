@@ -554,6 +554,24 @@ mod cli {
             2,
             &["camera 99999999"],
         );
+        // The depth table through the centre plane: undefined disparity
+        // there (empty cells), never NaN.
+        let planes = parse_csv(&ok(&["planes", "--preset", "raytrix-multifocus"]));
+        let zc = column(&planes, "z_mm")[0].to_owned();
+        let t = parse_csv(&ok(&[
+            "depth",
+            "--preset",
+            "raytrix-multifocus",
+            "--cameras",
+            "12600,12603",
+            "--from",
+            &zc,
+            "--to",
+            &zc,
+            "--steps",
+            "1",
+        ]));
+        assert_eq!(column(&t, "disparity_x_px"), [""]);
     }
 
     /// Lattice keys: errors name the key, `--set` reaches the lens types,

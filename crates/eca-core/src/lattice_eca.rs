@@ -949,13 +949,17 @@ impl LatticeEca {
     /// Disparity of the point `(x, y, z)` between cameras `i` and `j`, in
     /// virtual pixels per axis: `u_i − u_j` with `u` the projection's offset
     /// from the camera's virtual-sensor centre over its pixel pitch (the
-    /// section model's definition). `None` for an empty slot or a plane at
-    /// infinity.
+    /// section model's definition). `None` for an empty slot, a plane at
+    /// infinity or a point on the centre plane.
     pub fn disparity(&self, i: usize, j: usize, p: (f64, f64, f64)) -> Option<(f64, f64)> {
         let (ci, cj) = (self.camera(i)?, self.camera(j)?);
         let u = |c: &VirtualCamera, x: f64| -> Option<f64> {
             let (cx, zc) = c.centre.cartesian()?;
             let zs = c.sensor.plane.finite()?;
+            // A point on the centre plane has no projection.
+            if p.2 == zc {
+                return None;
+            }
             let m = (zs - zc) / (p.2 - zc);
             Some((cx + (x - cx) * m - c.sensor.centre) / c.sensor.pixel_pitch)
         };

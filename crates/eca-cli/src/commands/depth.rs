@@ -128,11 +128,12 @@ pub(super) fn run(args: DepthArgs) -> Result<()> {
         out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
         for k in 0..steps {
             let z = eca_core::field::sample_at(from, to, steps, k);
-            let d = l.disparity(i, j, (0.0, 0.0, z)).ok_or_else(no_depth)?;
+            // No disparity on the centre plane: empty cells there.
+            let d = l.disparity(i, j, (0.0, 0.0, z));
             for &c in &cols {
                 match c {
-                    DepthColumn::DisparityX => out.f64(d.0)?,
-                    DepthColumn::DisparityY => out.f64(d.1)?,
+                    DepthColumn::DisparityX => out.opt_f64(d.map(|d| d.0))?,
+                    DepthColumn::DisparityY => out.opt_f64(d.map(|d| d.1))?,
                     DepthColumn::Z => out.f64(z)?,
                     DepthColumn::SigmaZ => {
                         out.opt_f64(l.depth_resolution(i, j, z).map(|r| r * args.sigma))?
