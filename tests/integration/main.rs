@@ -13,4 +13,5 @@ mod invariants;
 mod lattice;
 mod paper_facts;
 mod stress;
+mod sub_aperture;
 mod validation;

@@ -24,15 +24,19 @@ pub enum ExistenceIssue {
         /// How many pixels.
         count: u32,
     },
-    /// A two-dimensional afocal camera asked for its sub-aperture (Q_W-
-    /// centred) cameras, but the lattice puts the lens centres at different
-    /// offsets from the pixel grid (hexagonal or rotated lattices,
-    /// non-integer pixels per lens): elements are grouped by nearest offset.
+    /// Sub-aperture cameras (one per pixel offset) were asked for, but the
+    /// micro-image centres lie at different offsets from the pixel grid
+    /// (hexagonal or rotated lattices, a micro-image pitch that is not a
+    /// whole number of pixels): elements are grouped by nearest offset.
     UnequalOffsets {
         /// The largest deviation of an element's offset from its camera's
         /// (mm on the sensor).
         spread: f64,
     },
+    /// Pixel-offset cameras were asked for, but the relay optics image the
+    /// sensor to infinity, where pixel offsets from the micro-image centres
+    /// are undefined: one camera per DMU element is built instead.
+    OffsetsUndefined,
 }
 
 impl fmt::Display for ExistenceIssue {
@@ -54,10 +58,15 @@ impl fmt::Display for ExistenceIssue {
             ),
             ExistenceIssue::UnequalOffsets { spread } => write!(
                 f,
-                "no exact sub-aperture ECA: the lattice puts the lens centres at different \
+                "no exact sub-aperture ECA: the micro-image centres lie at different \
                  offsets from the pixel grid (up to {spread} mm from the cameras' offsets); \
                  the elements are grouped by nearest offset, as a light-field decoder \
                  resamples them"
+            ),
+            ExistenceIssue::OffsetsUndefined => f.write_str(
+                "no pixel-offset cameras: the relay optics image the sensor to infinity, \
+                 where offsets from the micro-image centres are undefined; one camera per \
+                 DMU element is reported instead",
             ),
         }
     }

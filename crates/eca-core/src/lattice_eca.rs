@@ -46,7 +46,7 @@ use crate::float::Float;
 use crate::homogeneous::{ExtReal, PlaneZ, Position};
 use crate::lattice::{Lattice, LensId, LensTypes};
 use crate::numeric::Dd;
-use core::ops::{Div, Sub};
+use core::ops::{Div, Mul, Sub};
 
 use crate::PlaneReport;
 use crate::options::{AfocalCentre, Pairing};
@@ -96,6 +96,10 @@ pub struct LatticeEca {
     rv: i64,
     reference: LensId,
     residual: (Dd, Dd),
+    /// Sub-aperture cameras grouped by offset from the micro-image centres
+    /// (micro-image-centre pairing): the exit pupil's distance in front of
+    /// the lens plane (mm). `None`: offsets from the lens centres.
+    exit_pupil: Option<f64>,
     /// The paired array's lens-plane extent per axis (mm).
     extent: [(f64, f64); 2],
 }
@@ -306,9 +310,10 @@ impl LatticeEca {
         let main = main_of(camera)?;
         let (lattice, types) = (lattice.clone(), types.clone());
         let b = camera.sensor_distance();
-        let pairing = if camera.pairing() == Pairing::MicroImageCentre {
-            let e = main.exit_pupil_position.unwrap_or(main.position);
-            lattice.scaled((e + b) / e)
+        let exit = main.exit_pupil_position.unwrap_or(main.position);
+        let mic = camera.pairing() == Pairing::MicroImageCentre;
+        let pairing = if mic {
+            lattice.scaled((exit + b) / exit)
         } else {
             lattice.clone()
         };
@@ -366,8 +371,10 @@ impl LatticeEca {
         let afocal = types.len() == 1 && b == types.types()[0].focal_length;
         let mode = if afocal
             && camera.afocal_centre() == AfocalCentre::Qw
-            && camera.pairing() == Pairing::StraightBehind
-        {
+            && matches!(
+                camera.pairing(),
+                Pairing::StraightBehind | Pairing::MicroImageCentre
+            ) {
             LatticeMode::SubAperture
         } else {
             LatticeMode::PerLens
@@ -389,12 +396,13 @@ impl LatticeEca {
             rv: 0,
             reference,
             residual: (Dd::from_f64(0.0), Dd::from_f64(0.0)),
+            exit_pupil: (mic && mode == LatticeMode::SubAperture).then_some(exit),
             extent: [(0.0, 0.0); 2],
         };
         eca.extent = eca.paired_extent();
         if mode == LatticeMode::SubAperture {
-            let (wx, wy) = eca.lattice.aperture_widths();
-            let cell = eca.lattice.cell_outline();
+            let (wx, wy) = eca.pairing.aperture_widths();
+            let cell = eca.pairing.cell_outline();
             let ex = cell.iter().fold(wx * 0.5, |m, v| m.max(v.0.abs_()));
             let ey = cell.iter().fold(wy * 0.5, |m, v| m.max(v.1.abs_()));
             eca.ru = (ex / sensor.pitch.0).floor_() as i64 + 1;
@@ -492,11 +500,26 @@ impl LatticeEca {
         (Dd::prod(px, kx).add_f64(ox), Dd::prod(py, ky).add_f64(oy))
     }
 
-    /// Lens centre minus the centre of the pixel under it (the pixel whose
-    /// cell of the pixel grid holds the lens centre), per axis (mm).
+    /// The point the sub-aperture offsets of lens `id` count from, per
+    /// axis: its centre (straight-behind), or its micro-image centre, the
+    /// projection of the exit-pupil centre through it, `c (E + b) / E`.
+    fn micro_image_centre_dd(&self, id: LensId) -> (Dd, Dd) {
+        let (cx, cy) = self.centre_dd(id);
+        match self.exit_pupil {
+            None => (cx, cy),
+            Some(e) => {
+                let k = Dd::sum(e, self.camera.sensor_distance()).div(Dd::from_f64(e));
+                (cx.mul(k), cy.mul(k))
+            }
+        }
+    }
+
+    /// Micro-image centre (the lens centre under straight-behind pairing)
+    /// minus the centre of the pixel under it (the pixel whose cell of the
+    /// pixel grid holds it), per axis (mm).
     fn residual_of(&self, id: LensId) -> (Dd, Dd) {
         let (a, b) = self.anchor(id);
-        let (cx, cy) = self.centre_dd(id);
+        let (cx, cy) = self.micro_image_centre_dd(id);
         let s = self.lattice.sensor();
         let qa = a as f64 - (s.pixels.0 as f64 - 1.0) * 0.5;
         let qb = b as f64 - (s.pixels.1 as f64 - 1.0) * 0.5;
@@ -506,9 +529,10 @@ impl LatticeEca {
         )
     }
 
-    /// The pixel under lens `id`'s centre (ties to the later pixel).
+    /// The pixel under lens `id`'s micro-image centre (its centre under
+    /// straight-behind pairing; ties to the later pixel).
     fn anchor(&self, id: LensId) -> (i64, i64) {
-        self.lattice.pixel_under(id)
+        self.pairing.pixel_under(id)
     }
 
     /// Camera `index`, or `None` for an empty slot (O(rows of a cell)).
@@ -615,7 +639,7 @@ impl LatticeEca {
         // its anchor lies in its cell (decided on the ideal lattice, not per
         // lens).
         let (a0, b0) = self.anchor(self.reference);
-        if !self.lattice.in_cell(a0 + u, b0 + v, self.reference) {
+        if !self.pairing.in_cell(a0 + u, b0 + v, self.reference) {
             return None;
         }
         let s = *self.lattice.sensor();
@@ -637,18 +661,14 @@ impl LatticeEca {
                 Dd::from_f64(0.5 * (lo + hi)),
             ]
         };
-        let (cx, sx0, sx1) =
-            t.x.offset_camera(dof, k as u32, u, o.0, span(x0, x1), Dd::diff(x1, x0), nx, 0);
-        let (cy, sy0, sy1) = t.y.offset_camera(
-            dof_y,
-            k as u32,
-            v,
-            o.1,
-            span(y0, y1),
-            Dd::diff(y1, y0),
-            ny,
-            0,
-        );
+        let view = |terms: &Terms, dof, j, o, lo: f64, hi: f64, n| match self.exit_pupil {
+            None => terms.offset_camera(dof, k as u32, j, o, span(lo, hi), Dd::diff(hi, lo), n, 0),
+            Some(e) => {
+                terms.pupil_camera(dof, k as u32, j, o, e, span(lo, hi), Dd::diff(hi, lo), n, 0)
+            }
+        };
+        let (cx, sx0, sx1) = view(&t.x, dof, u, o.0, x0, x1, nx);
+        let (cy, sy0, sy1) = view(&t.y, dof_y, v, o.1, y0, y1, ny);
         let y_stricter = t.y_stricter;
         Some(LatticeCamera {
             index: k,
@@ -688,7 +708,7 @@ impl LatticeEca {
             {
                 continue;
             }
-            let dev = if self.lattice.is_exact() {
+            let dev = if self.exit_pupil.is_none() && self.lattice.is_exact() {
                 // p (k − k_ref) − d_s (a − a_ref), per axis, in double-double.
                 let axes = self.lattice.exact_axes(id);
                 let d = |axis: usize, da: i64| {
@@ -716,9 +736,26 @@ impl LatticeEca {
         let f = self.main.focal_length;
         let fp = self.types.types()[0].focal_length;
         let g = (self.main.position - f).abs_();
+        // The centre moves by f/f_p per mm of offset on Q_W, by
+        // f E / (b |g_E|) on the entrance pupil (a slope E / (b f) at
+        // infinity), g_E = H - E - f.
+        let k = match self.exit_pupil {
+            None => f / fp,
+            Some(e) => {
+                let b = self.camera.sensor_distance();
+                let g_e = Dd::diff(self.main.position, e)
+                    .sub(Dd::from_f64(f))
+                    .to_f64();
+                if g_e == 0.0 {
+                    e / (b * f)
+                } else {
+                    f * e / (b * g_e.abs_())
+                }
+            }
+        };
         Some(Spread {
             offset: (dx, dy),
-            centre: (f / fp * dx, f / fp * dy),
+            centre: (k * dx, k * dy),
             view_direction: ((g * dx / (fp * f)).atan_(), (g * dy / (fp * f)).atan_()),
             exact,
         })

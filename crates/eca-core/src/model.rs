@@ -138,22 +138,29 @@ impl Description {
     }
 
     /// What a user should know about the routing of this description, if
-    /// anything: an afocal micro-lens camera that asks for the Q_W-centred
-    /// ECA but also for another pairing rule or vignetting gets the general
-    /// path's P_W-centred cameras (one per micro-lens).
+    /// anything: an afocal micro-lens camera that asks for its sub-aperture
+    /// (Q_W-centred) ECA but also for another pairing rule or vignetting is
+    /// built by the general path, which groups the elements by pixel offset
+    /// from the micro-image centres; under a pupil rule those cameras are
+    /// centred on the entrance pupil, not on Q_W.
     pub fn routing_note(&self) -> Option<String> {
         let Description::MicroLens(spec) = self else {
             return None;
         };
         let general = spec.eca.pairing != Pairing::StraightBehind || spec.eca.vignetting;
         let afocal = spec.mla.sensor_distance == spec.mla.focal_length;
-        if !(general && afocal && spec.eca.afocal_centre == AfocalCentre::Qw) {
+        if !(general && afocal && spec.eca.afocal_centre == AfocalCentre::Qw) || spec.uses_lattice()
+        {
             return None;
         }
+        let centred = if spec.eca.pairing == Pairing::StraightBehind {
+            "Q_W"
+        } else {
+            "the entrance pupil (the image of the exit pupil)"
+        };
         Some(format!(
-            "with eca.pairing = \"{}\"{} the general path builds the P_W-centred cameras (one \
-             per micro-lens); the Q_W-centred afocal ECA is built under the paper's \
-             straight-behind rule without vignetting only",
+            "with eca.pairing = \"{}\"{} the general path builds the sub-aperture cameras: one \
+             per pixel offset from the micro-image centres, centred on {centred}",
             spec.eca.pairing.as_str(),
             if spec.eca.vignetting {
                 " and vignetting"

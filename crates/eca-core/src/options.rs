@@ -98,6 +98,32 @@ impl Choice for AfocalCentre {
 }
 from_str_by_choice!(AfocalCentre);
 
+/// How a general design's two-aperture elements are grouped into virtual
+/// cameras (docs/model.md, "Sub-aperture cameras").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum Grouping {
+    /// One camera per DMU element, centred on the element's image (P_W for
+    /// a micro-lens array). The default.
+    #[default]
+    Element,
+    /// One camera per pixel offset from each element's micro-image centre
+    /// (the sub-aperture cameras of an afocal array, as light-field decoders
+    /// form them): under straight-behind pairing the centre is the lens
+    /// centre projected along the axis and the cameras are centred on Q_W;
+    /// under the pupil rules it is the projection of the pupil centre and
+    /// the cameras are centred on the entrance pupil.
+    PixelOffset,
+}
+
+impl Choice for Grouping {
+    const KEY: &'static str = "eca.grouping";
+    const ALL: &'static [Grouping] = &[Grouping::Element, Grouping::PixelOffset];
+    const NAMES: &'static [&'static str] = &["element", "pixel-offset"];
+}
+from_str_by_choice!(Grouping);
+
 /// How pixels are paired with DMU elements (docs/model.md, "Pairing").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -259,6 +285,7 @@ mod tests {
     fn names_round_trip() {
         round_trip::<Pairing>();
         round_trip::<AfocalCentre>();
+        round_trip::<Grouping>();
         round_trip::<DmuKind>();
         round_trip::<LatticeKind>();
         round_trip::<RowAxis>();

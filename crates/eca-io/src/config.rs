@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use eca_core::design::{DESIGN_KEYS, DesignSpec};
 use eca_core::options::{
-    AfocalCentre, ApertureShape, Choice, DmuKind, LatticeKind, Pairing, RowAxis,
+    AfocalCentre, ApertureShape, Choice, DmuKind, Grouping, LatticeKind, Pairing, RowAxis,
 };
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
@@ -445,6 +445,7 @@ pub const DESIGN_SCHEMA: &[Field] = &[
     field("eca.vignetting", Kind::Bool, false),
     field("eca.pupil_position", Kind::Number, false),
     field("eca.pupil_diameter", Kind::Number, false),
+    field("eca.grouping", Kind::Choice(Grouping::NAMES), false),
 ];
 
 fn kind_of(path: &str) -> Kind {
@@ -927,7 +928,7 @@ fn bad_pairing(arg: &str, value: &str) -> Error {
 
 /// Applies one `--set key=value` to a general design (numeric keys of
 /// [`DESIGN_KEYS`], `relay.N.key`, `main.N.key`, `eca.pairing`,
-/// `eca.vignetting`).
+/// `eca.vignetting`, `eca.grouping`).
 fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
         return Err(Error::input(format!(
@@ -940,6 +941,14 @@ fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
             d.eca.pairing = Pairing::parse(value).map_err(|_| bad_pairing(arg, value))?;
         }
         "eca.vignetting" => d.eca.vignetting = parse_bool(arg, key, value)?,
+        "eca.grouping" => {
+            d.eca.grouping = Grouping::parse(value).map_err(|_| {
+                Error::input(format!(
+                    "--set {arg}: eca.grouping = `{value}` is not allowed; allowed: {}",
+                    Grouping::NAMES.join(", ")
+                ))
+            })?;
+        }
         _ => {
             let v = set_number(arg, key, value)?;
             d.set(key, v)

@@ -78,6 +78,9 @@ pub const DESIGN_COLUMNS: &[&str] = &[
     "aperture_fraction_min",
     "aperture_fraction_max",
     "effective_aperture_mm",
+    "offset",
+    "centre_spread_mm",
+    "direction_spread_rad",
 ];
 
 fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()> {
@@ -123,7 +126,13 @@ fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()
                     Col::Extra(2) => out.u64(u64::from(dc.paired))?,
                     Col::Extra(3) => out.f64(dc.fraction_min)?,
                     Col::Extra(4) => out.f64(dc.fraction_max)?,
-                    Col::Extra(_) => out.f64(dc.effective_aperture)?,
+                    Col::Extra(5) => out.f64(dc.effective_aperture)?,
+                    Col::Extra(6) => match dc.offset {
+                        Some(u) => out.i64(u)?,
+                        None => out.empty()?,
+                    },
+                    Col::Extra(7) => out.f64(dc.centre_spread)?,
+                    Col::Extra(_) => out.f64(dc.direction_spread)?,
                 }
             }
             out.end_row()?;

@@ -174,6 +174,20 @@ fn run_design(
             }
         ),
     );
+    if design.grouping() == eca_core::options::Grouping::PixelOffset {
+        let worst = eca.cameras().iter().fold((0.0f64, 0.0f64), |(c, d), k| {
+            (c.max(k.centre_spread), d.max(k.direction_spread))
+        });
+        add(
+            "grouping",
+            format!(
+                "one camera per pixel offset from the micro-image centres (spread: centre {} mm, \
+                 direction {} rad)",
+                human(worst.0),
+                human(worst.1)
+            ),
+        );
+    }
     let ex = eca.existence();
     add(
         "ECA",

@@ -34,11 +34,12 @@
 //! # Ok::<(), eca_core::SpecError>(())
 //! ```
 
+mod offsets;
 mod spec;
 
 pub use spec::{
     DESIGN_KEYS, Design, DesignEcaSpec, DesignSensorSpec, DesignSpec, DmuElement, DmuKind, DmuSpec,
-    Optic, OpticSpec, Pairing, Pupil, Section,
+    Grouping, Optic, OpticSpec, Pairing, Pupil, Section,
 };
 
 use alloc::vec::Vec;
@@ -90,6 +91,18 @@ pub struct DesignCamera {
     pub effective_aperture: f64,
     /// Range of this camera's elements in [`DesignEca::elements`].
     pub elements: (usize, usize),
+    /// The pixel offset from the micro-image centres of a pixel-offset
+    /// camera ([`Grouping::PixelOffset`]); `None` for one camera per element.
+    pub offset: Option<i64>,
+    /// Pixel-offset cameras: the largest distance, on the camera's centre
+    /// plane, between the centre and one element's own centre (where its
+    /// chief ray crosses the grouping plane); mm, or a slope when that plane
+    /// is at infinity. 0 for one camera per element.
+    pub centre_spread: f64,
+    /// Pixel-offset cameras: the largest angle between an element's chief
+    /// ray and the ray from the camera centre to the element's lens (rad).
+    /// 0 for one camera per element.
+    pub direction_spread: f64,
 }
 
 /// The f-number matching check of Sec. IV-C.
@@ -214,7 +227,8 @@ impl DesignEca {
     pub fn design(&self) -> &Design {
         &self.design
     }
-    /// The virtual cameras, ascending by DMU element.
+    /// The virtual cameras, ascending by DMU element (or by pixel offset,
+    /// for [`Grouping::PixelOffset`]).
     pub fn cameras(&self) -> &[DesignCamera] {
         &self.cameras
     }
@@ -492,6 +506,35 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
             unpaired += 1;
         }
     }
+    let mut existence = Existence {
+        exact: conflicting == 0,
+        conflicting_pixels: conflicting,
+        unpaired_pixels: unpaired,
+        issue: (conflicting > 0)
+            .then_some(ExistenceIssue::ConflictingPixels { count: conflicting }),
+    };
+    if d.grouping == Grouping::PixelOffset {
+        match offsets::group(d, sec, &relay, &main, &per_element) {
+            Some(g) => {
+                if g.spread > g.tolerance && existence.issue.is_none() {
+                    existence.exact = false;
+                    existence.issue = Some(ExistenceIssue::UnequalOffsets { spread: g.spread });
+                }
+                return DesignEca {
+                    design: d.clone(),
+                    relay,
+                    main,
+                    cameras: g.cameras,
+                    elements: g.elements,
+                    existence,
+                };
+            }
+            None => {
+                existence.exact = false;
+                existence.issue = Some(ExistenceIssue::OffsetsUndefined);
+            }
+        }
+    }
     let mut cameras = Vec::new();
     let mut elements = Vec::new();
     for (i, list) in per_element.into_iter().enumerate() {
@@ -518,13 +561,7 @@ fn build(design: &Design, sec: &Section) -> DesignEca {
         main,
         cameras,
         elements,
-        existence: Existence {
-            exact: conflicting == 0,
-            conflicting_pixels: conflicting,
-            unpaired_pixels: unpaired,
-            issue: (conflicting > 0)
-                .then_some(ExistenceIssue::ConflictingPixels { count: conflicting }),
-        },
+        existence,
     }
 }
 
@@ -703,6 +740,9 @@ fn camera(
         fraction_max,
         effective_aperture,
         elements: range,
+        offset: None,
+        centre_spread: 0.0,
+        direction_spread: 0.0,
     }
 }
 

@@ -23,7 +23,7 @@ pub use crate::keys::{DESIGN_KEYS, OPTIC_KEYS};
 /// thousand; a regular micro-lens array of more lenses is a micro-lens
 /// camera (`[mla]`), built lazily without this limit.
 pub const MAX_DMU_ELEMENTS: u64 = 1_000_000;
-pub use crate::options::{DmuKind, Pairing};
+pub use crate::options::{DmuKind, Grouping, Pairing};
 
 /// The sensor (`[sensor]`).
 #[derive(Clone, Debug, PartialEq)]
@@ -133,6 +133,10 @@ pub struct DesignEcaSpec {
     /// Pupil diameter (mm). Default: that optic's diameter.
     #[cfg_attr(feature = "serde", serde(default))]
     pub pupil_diameter: Option<f64>,
+    /// How elements are grouped into cameras: one per DMU element (the
+    /// default) or one per pixel offset from the micro-image centres.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub grouping: Grouping,
 }
 
 /// A general light-field camera description (paper Sec. IV-A, Figs. 3–4):
@@ -245,6 +249,7 @@ pub struct Design {
     pub(crate) kind: DmuKind,
     pub(crate) pairing: Pairing,
     pub(crate) vignetting: bool,
+    pub(crate) grouping: Grouping,
     pub(crate) pupil: Option<Pupil>,
     pub(crate) regular: Option<(f64, f64)>,
 }
@@ -285,6 +290,10 @@ impl Design {
     /// Whether vignetting crops the elements.
     pub fn vignetting(&self) -> bool {
         self.vignetting
+    }
+    /// How the elements are grouped into cameras.
+    pub fn grouping(&self) -> Grouping {
+        self.grouping
     }
     /// The pupil of the pupil-aware rules, if one is defined.
     pub fn pupil(&self) -> Option<Pupil> {
@@ -420,6 +429,13 @@ impl DesignSpec {
                 vignetting: c.eca.vignetting,
                 pupil_position,
                 pupil_diameter,
+                grouping: if c.mla.sensor_distance == c.mla.focal_length
+                    && c.eca.afocal_centre == crate::options::AfocalCentre::Qw
+                {
+                    Grouping::PixelOffset
+                } else {
+                    Grouping::Element
+                },
             },
         }
     }
@@ -689,6 +705,7 @@ impl DesignSpec {
             kind,
             pairing,
             vignetting: self.eca.vignetting,
+            grouping: self.eca.grouping,
             pupil,
             regular,
         })
@@ -700,7 +717,7 @@ impl DesignSpec {
 fn is_descriptive_key(key: &str) -> bool {
     matches!(
         key,
-        "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing"
+        "dmu.kind" | "dmu.centres" | "dmu.centres_y" | "eca.pairing" | "eca.grouping"
     ) || key.starts_with("relay.")
         || key.starts_with("main.")
 }

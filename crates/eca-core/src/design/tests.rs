@@ -239,3 +239,45 @@ fn prisms_turn_the_views() {
         assert!((b.camera.view_direction - want).abs() < 1e-12, "{k}");
     }
 }
+
+/// Grouped by pixel offset under straight-behind pairing, the general path
+/// reproduces the Q_W-centred afocal ECA camera by camera.
+#[test]
+fn pixel_offset_cameras_are_the_qw_cameras() {
+    let spec = CameraSpec::table_i_afocal();
+    let core = Eca::new(&spec.validate().unwrap());
+    let ds = DesignSpec::from_camera(&spec);
+    assert_eq!(ds.eca.grouping, Grouping::PixelOffset);
+    let d = DesignEca::new(&ds.validate().unwrap());
+    assert!(d.existence().exact, "{:?}", d.existence());
+    assert_eq!(d.cameras().len(), core.len());
+    // The section labels offsets from the lens's first pixel, the general
+    // path from the pixel nearest the micro-image centre: a constant shift.
+    let label = |c: &VirtualCamera| match c.aperture {
+        CameraAperture::PixelOffset(j) => j,
+        _ => panic!("not a pixel-offset camera"),
+    };
+    let shift = label(&d.cameras()[0].camera) - label(&core.camera(0).unwrap());
+    for (a, b) in d.cameras().iter().zip(core.cameras()) {
+        let a = a.camera;
+        assert_eq!(label(&a) - label(&b), shift);
+        assert_eq!(a.sensor.pixels, b.sensor.pixels, "{}", a.index);
+        assert_eq!(a.sensor.first_element, b.sensor.first_element);
+        assert!(close(a.view_direction, b.view_direction, 1e-11));
+        assert!(close(a.angle_of_view, b.angle_of_view, 1e-11));
+        assert!(close(a.centre.on_plane(), b.centre.on_plane(), 1e-11));
+        assert!(close(
+            a.centre.plane().finite().unwrap(),
+            b.centre.plane().finite().unwrap(),
+            1e-12
+        ));
+        assert!(close(a.sensor.min, b.sensor.min, 1e-10));
+        assert!(close(a.sensor.max, b.sensor.max, 1e-10));
+        assert_eq!(a.depth_of_field.status, b.depth_of_field.status);
+        assert!(close(
+            a.depth_of_field.near.finite().unwrap(),
+            b.depth_of_field.near.finite().unwrap(),
+            1e-10
+        ));
+    }
+}

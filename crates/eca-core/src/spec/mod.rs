@@ -759,7 +759,7 @@ impl CameraSpec {
 
     /// Whether the description uses a lattice feature beyond a product of
     /// sections.
-    fn uses_lattice(&self) -> bool {
+    pub(crate) fn uses_lattice(&self) -> bool {
         let m = &self.mla;
         m.lattice != LatticeKind::Rectangular
             || m.rows.is_some()

@@ -172,7 +172,13 @@ impl Scene for DesignModel {
 /// One line about what the general path adds to camera `i`.
 pub fn design_camera_summary(m: &DesignModel, i: usize) -> Option<String> {
     let dc = m.design_camera(i)?;
-    let copy = if m.design.dmu_kind() == DmuKind::LightPipe {
+    let copy = if let Some(u) = dc.offset {
+        format!(
+            "pixel offset {u} (centre spread {}, direction spread {} rad)",
+            fmt_len(dc.centre_spread),
+            fmt_num(dc.direction_spread)
+        )
+    } else if m.design.dmu_kind() == DmuKind::LightPipe {
         if dc.label == 0 {
             "pickup lens".to_owned()
         } else {

@@ -663,4 +663,100 @@ impl Terms {
         };
         (cam, s_lo, s_hi)
     }
+
+    /// The sub-aperture camera grouped by offset from the micro-image
+    /// centres (projections of the exit-pupil centre at `e` mm in front of
+    /// the lens plane through the lens centres) of an afocal array: `o` is
+    /// the micro-image centre minus the pixel (mm, the same for every lens
+    /// where the offsets are equal), the lenses span the lens-plane points
+    /// `[x_lo, x_hi]` with the middle `x_mid`, `width = x_hi - x_lo`.
+    ///
+    /// With `b = f_p`, every chief ray of offset `o` crosses the exit-pupil
+    /// plane at `X = e o / b`, whatever its lens: the camera's centre is
+    /// the main lens's image of that point, on the entrance pupil, with
+    /// `u_E = H - e`, `g_E = u_E - f`: `z = H + L + f u_E / g_E`,
+    /// `x = -f X / g_E` (the slope `-X / f` at infinity when `g_E = 0`).
+    /// The object-space chief-ray slope through lens-plane `x` is
+    /// `-g o / (b f) + g_E x / (e f)`. The depth of field is the elements'
+    /// (`dof`, the same as the Q_W grouping's).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn pupil_camera(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        j: i64,
+        o: Dd,
+        e: f64,
+        [x_lo, x_hi, x_mid]: [Dd; 3],
+        width: Dd,
+        n: u32,
+        first: u32,
+    ) -> (VirtualCamera, f64, f64) {
+        let u_e = Dd::diff(self.h, e);
+        let g_e = u_e.sub(Dd::from_f64(self.f));
+        let inv_bf = Dd::from_f64(1.0).div(Dd::prod(self.b, self.f));
+        let k_x = g_e.div(Dd::prod(e, self.f));
+        let g_o = self.g.mul(o).mul(inv_bf);
+        let at = |x: Dd| {
+            let p = self.k.kp.mul(x).to_f64();
+            let s = k_x.mul(x).sub(g_o).to_f64();
+            (p, s)
+        };
+        let (p_lo, s_lo) = at(x_lo);
+        let (p_hi, s_hi) = at(x_hi);
+        let (p_mid, s_mid) = at(x_mid);
+        let span = k_x.mul(width).to_f64();
+        // X = e o / b on the exit-pupil plane.
+        let big_x = o.mul_f64(e).div(Dd::from_f64(self.b));
+        let (centre, centre_nature, pitch) = if g_e.hi == 0.0 {
+            (
+                Position::AtInfinity {
+                    slope: big_x.div(Dd::from_f64(self.f)).neg().to_f64(),
+                },
+                Nature::AtInfinity,
+                -(Dd::prod(e, self.ds).div(Dd::prod(self.b, self.f)).to_f64()),
+            )
+        } else {
+            let v = Dd::from_f64(self.f).mul(u_e).div(g_e);
+            let k_c = Dd::from_f64(self.f).div(g_e).neg();
+            let nature = if v.signum_ordering() == Ordering::Less {
+                Nature::Virtual
+            } else {
+                Nature::Real
+            };
+            (
+                Position::Finite {
+                    x: k_c.mul(big_x).to_f64(),
+                    z: Dd::sum(self.h, self.l).add(v).to_f64(),
+                },
+                nature,
+                // o falls by d_s per offset step.
+                k_c.mul(Dd::prod(e, self.ds))
+                    .div(Dd::from_f64(self.b))
+                    .neg()
+                    .to_f64(),
+            )
+        };
+        let cam = VirtualCamera {
+            index,
+            aperture: CameraAperture::PixelOffset(j),
+            centre,
+            centre_nature,
+            aperture_pitch: pitch,
+            sensor: VirtualSensor {
+                plane: self.p_plane(),
+                nature: self.p_nature,
+                centre: p_mid,
+                min: p_lo.min(p_hi),
+                max: p_lo.max(p_hi),
+                pixel_pitch: self.d_p,
+                pixels: n,
+                first_element: first,
+            },
+            view_direction: s_mid.atan_(),
+            angle_of_view: angle_between(span, s_lo, s_hi),
+            depth_of_field: dof,
+        };
+        (cam, s_lo, s_hi)
+    }
 }
