@@ -110,6 +110,8 @@ pub struct ExactView {
     pub centre: HP,
     /// The virtual sensor's outer edges (on-plane values).
     pub sensor: (Q, Q),
+    /// The virtual sensor's plane z (`None` at infinity).
+    pub sensor_z: Option<Q>,
     /// Slope from the centre to the middle of the sensor extent.
     pub view_slope: Option<Q>,
     /// Slopes to the two edges.
@@ -142,6 +144,7 @@ pub fn lens_view(main: &(Q, Q, Q), fp: &Q, b: &Q, x_t: &Q, lo: &Q, hi: &Q) -> Ex
             line_slope(&centre, &s_hi).expect("edge slope"),
         ),
         sensor: (s_lo.on_plane(), s_hi.on_plane()),
+        sensor_z: s_lo.plane_z(),
         centre,
     }
 }

@@ -44,6 +44,17 @@ const COMMANDS: &[&[&str]] = &[
     &["validate"],
     &["focus", "--types"],
     &["see", "--at", "0,0,1000;1,-1,500"],
+    &[
+        "map",
+        "--x-range",
+        "-2:2",
+        "--z-range",
+        "200:2000",
+        "--nx",
+        "3",
+        "--nz",
+        "3",
+    ],
 ];
 
 const KEYS: &[&str] = &[
@@ -58,6 +69,7 @@ const KEYS: &[&str] = &[
     "main_lens.focal_length",
     "main_lens.principal_plane_separation",
     "eca.pairing",
+    "eca.grouping",
     "eca.vignetting",
     "mla.rotation",
     "mla.row_pitch",

@@ -442,6 +442,237 @@ fn multi_focus_types_and_focus() {
 mod cli {
     use crate::cli::{column, eca, fails, num, ok, parse_csv};
 
+    /// `eca map` of a lattice camera in its three planes: the rows are
+    /// `eca see`'s at the same points, the PNG is a figure, and the
+    /// arguments each plane needs are checked.
+    #[test]
+    fn lattice_maps_in_every_plane() {
+        let base = ["map", "--preset", "raytrix-multifocus"];
+        let with = |extra: &[&str]| -> Vec<String> {
+            base.iter().chain(extra).map(|s| s.to_string()).collect()
+        };
+        let run = |extra: &[&str]| {
+            let a = with(extra);
+            parse_csv(&ok(&a.iter().map(String::as_str).collect::<Vec<_>>()))
+        };
+        let xy = run(&[
+            "--plane",
+            "xy",
+            "--at",
+            "800",
+            "--x-range",
+            "-3:3",
+            "--y-range",
+            "-2:2",
+            "--nx",
+            "3",
+            "--ny",
+            "2",
+        ]);
+        assert_eq!(xy.1.len(), 6);
+        assert_eq!(column(&xy, "z_mm"), vec!["800.0"; 6]);
+        let yz = run(&[
+            "--plane",
+            "yz",
+            "--at",
+            "1.5",
+            "--y-range",
+            "-2:2",
+            "--z-range",
+            "500:900",
+            "--ny",
+            "2",
+            "--nz",
+            "2",
+        ]);
+        assert_eq!(column(&yz, "x_mm"), vec!["1.5"; 4]);
+        let xz = run(&[
+            "--x-range",
+            "-3:3",
+            "--z-range",
+            "800:800",
+            "--nx",
+            "3",
+            "--nz",
+            "1",
+            "--lens-type",
+            "1",
+        ]);
+        assert_eq!(column(&xz, "y_mm"), vec!["0.0"; 3]);
+        // Row by row equal to `eca see` at the same points.
+        let points: Vec<String> = (0..xy.1.len())
+            .map(|i| {
+                format!(
+                    "{},{},{}",
+                    column(&xy, "x_mm")[i],
+                    column(&xy, "y_mm")[i],
+                    column(&xy, "z_mm")[i]
+                )
+            })
+            .collect();
+        let see = parse_csv(&ok(&[
+            "see",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            &points.join(";"),
+        ]));
+        for name in [
+            "cameras_seeing",
+            "baseline_mm",
+            "trans_accuracy_x_mm",
+            "long_accuracy_mm",
+            "in_dof",
+        ] {
+            assert_eq!(column(&xy, name), column(&see, name), "{name}");
+        }
+        assert!(column(&xy, "cameras_seeing").iter().all(|n| num(n) >= 2.0));
+        assert!(column(&xy, "long_accuracy_mm").iter().all(|v| num(v) > 0.0));
+        // A PNG figure.
+        let dir = std::env::temp_dir().join(format!("eca-map-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let png = dir.join("xy.png");
+        ok(&with(&[
+            "--plane",
+            "xy",
+            "--at",
+            "800",
+            "--x-range",
+            "-3:3",
+            "--y-range",
+            "-2:2",
+            "--nx",
+            "4",
+            "--ny",
+            "3",
+            "--quantity",
+            "long_accuracy_mm",
+            "-o",
+            png.to_str().unwrap(),
+        ])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+        std::fs::remove_dir_all(&dir).unwrap();
+        // What each plane needs, and what sections refuse.
+        fails(
+            &[
+                "map",
+                "--preset",
+                "raytrix-multifocus",
+                "--plane",
+                "xy",
+                "--x-range",
+                "0:1",
+                "--y-range",
+                "0:1",
+            ],
+            2,
+            &["--at is required", "depth"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "raytrix-multifocus",
+                "--plane",
+                "yz",
+                "--z-range",
+                "500:900",
+            ],
+            2,
+            &["--y-range is required"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "raytrix-multifocus",
+                "--plane",
+                "xy",
+                "--at",
+                "800",
+                "--x-range",
+                "0:1",
+                "--y-range",
+                "0:1",
+                "--z-range",
+                "1:2",
+            ],
+            2,
+            &["--z-range does not apply"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "raytrix-multifocus",
+                "--x-range",
+                "0:1",
+                "--z-range",
+                "500:900",
+                "--lens-type",
+                "3",
+            ],
+            2,
+            &["--lens-type 3", "0 to 2"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "raytrix-multifocus",
+                "--x-range",
+                "0:1",
+                "--z-range",
+                "500:900",
+                "--quantity",
+                "baseline_theory_mm",
+                "-o",
+                "x.png",
+            ],
+            2,
+            &["--quantity", "allowed"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "bishop-focused",
+                "--plane",
+                "yz",
+                "--y-range",
+                "0:1",
+                "--z-range",
+                "500:900",
+            ],
+            2,
+            &["two-dimensional lattice"],
+        );
+        fails(
+            &[
+                "map",
+                "--preset",
+                "bishop-focused",
+                "--x-range",
+                "0:1",
+                "--z-range",
+                "500:900",
+                "--at",
+                "1",
+            ],
+            2,
+            &["--at needs a two-dimensional lattice"],
+        );
+        fails(
+            &["map", "--preset", "bishop-focused", "--z-range", "500:900"],
+            2,
+            &["--x-range is required"],
+        );
+    }
+
     /// Both presets end to end: cameras, the type filter, focus, depth.
     #[test]
     fn the_lattice_presets_run_from_the_cli() {
@@ -666,45 +897,270 @@ mod cli {
 /// their centres; a point on the axis far away is seen by many lenses.
 #[test]
 fn cameras_seeing_a_point_in_3d() {
-    let mut s = table_i_2d(900, 780, 60, 60);
-    s.mla.lattice = LatticeKind::Hexagonal;
-    s.mla.rotation = 0.02;
-    s.mla.types = vec![LensTypeSpec {
+    let mut base = table_i_2d(900, 780, 60, 60);
+    base.mla.lattice = LatticeKind::Hexagonal;
+    base.mla.rotation = 0.02;
+    base.mla.types = vec![LensTypeSpec {
         focal_length: 0.32,
         aperture_diameter: None,
     }];
-    let eca = build(s);
-    let cams: Vec<_> = eca.cameras().collect();
-    for p in [
-        (0.0, 0.0, 1000.0),
-        (3.0, -2.0, 700.0),
-        (10.0, 5.0, 2000.0),
-        (0.0, 0.0, 540.0),
-    ] {
-        for t in [None, Some(1u8)] {
-            let got = eca.sight(p, t);
-            let want: Vec<u64> = cams
-                .iter()
-                .filter(|c| t.is_none_or(|t| t == c.lens_type) && eca.sees(c, p))
-                .map(|c| c.index)
-                .collect();
-            assert_eq!(got.cameras, want, "point {p:?}, type {t:?}");
-            if want.len() >= 2 {
-                let cs: Vec<(f64, f64)> = cams
+    let mut mic = base.clone();
+    mic.eca.pairing = eca_core::options::Pairing::MicroImageCentre;
+    mic.main_lens.as_mut().unwrap().exit_pupil_position = Some(60.0);
+    for s in [base, mic] {
+        let eca = build(s);
+        let cams: Vec<_> = eca.cameras().collect();
+        // Points in front of and beyond the front focal plane (z = 180), at
+        // it, inside the focal length (a virtual image) and off the axis.
+        for p in [
+            (0.0, 0.0, 1000.0),
+            (3.0, -2.0, 700.0),
+            (10.0, 5.0, 2000.0),
+            (0.0, 0.0, 540.0),
+            (-1.0, 0.5, 180.0),
+            (0.3, -0.2, 179.0),
+            (0.3, 0.4, 181.0),
+            (0.1, 0.1, 150.0),
+            (25.0, -20.0, 5000.0),
+        ] {
+            for t in [None, Some(1u8)] {
+                let got = eca.sight(p, t);
+                let want: Vec<u64> = cams
                     .iter()
-                    .filter(|c| want.contains(&c.index))
-                    .map(|c| c.centre().0)
+                    .filter(|c| t.is_none_or(|t| t == c.lens_type) && eca.sees(c, p))
+                    .map(|c| c.index)
                     .collect();
-                let mut best = 0.0f64;
-                for a in &cs {
-                    for b in &cs {
-                        best = best.max(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
+                assert_eq!(got.cameras, want, "point {p:?}, type {t:?}");
+                if want.len() >= 2 {
+                    let cs: Vec<(f64, f64)> = cams
+                        .iter()
+                        .filter(|c| want.contains(&c.index))
+                        .map(|c| c.centre().0)
+                        .collect();
+                    let mut best = 0.0f64;
+                    for a in &cs {
+                        for b in &cs {
+                            best = best.max(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
+                        }
+                    }
+                    let b = got.baseline.unwrap().finite().unwrap();
+                    assert!((b - best).abs() <= 1e-9 * best, "{b} vs {best}");
+                }
+            }
+        }
+        assert!(eca.sight((0.0, 0.0, 1000.0), None).cameras.len() > 10);
+    }
+}
+
+/// A per-lens camera of a hexagonal lattice sees a point exactly when the
+/// point's projection falls in one of its paired pixels' exact images: the
+/// field of view is the polygonal cone of the paired pixels, not their
+/// bounding box. Points are spread over (and a little beyond) each
+/// camera's bounding box at three depths, so that the box's corners (which
+/// a hexagonal cell leaves out) are covered.
+#[test]
+fn per_lens_field_of_view_is_the_paired_pixels_polygon() {
+    let mut s = table_i_2d(240, 200, 16, 16);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    s.mla.shift = 0.004;
+    let spec = s.clone();
+    let eca = build(s);
+    let l = eca.lattice();
+    let exact = ExactLattice::of(l);
+    let m = spec.main_lens.as_ref().unwrap();
+    let main = (
+        q(m.focal_length),
+        q(m.position),
+        q(m.principal_plane_separation),
+    );
+    let (b, fp, ds) = (
+        q(spec.mla.sensor_distance),
+        q(spec.mla.focal_length),
+        q(spec.sensor.pixel_pitch),
+    );
+    let half = &ds / qi(2);
+    let edge = |v: i64, ns: i64| &ds * qr(2 * v - ns + 1, 2);
+    let (mut inside, mut outside_box, mut cut_corners) = (0, 0, 0);
+    for k in [73u64, 136, 200] {
+        let Some(cam) = eca.camera(k as usize) else {
+            continue;
+        };
+        let id = cam.lens.unwrap();
+        let (cx, cy) = exact.lens_centre(id.i, id.j);
+        // The exact images of every paired pixel: (x range, y range) on Q_W.
+        // Only pixels within a pitch of the lens centre can be its own.
+        let c = l.lens_centre(id);
+        let reach = spec.mla.pitch / spec.sensor.pixel_pitch + 2.0;
+        let (ca, cb) = (
+            c.0 / spec.sensor.pixel_pitch + 119.5,
+            c.1 / spec.sensor.pixel_pitch + 99.5,
+        );
+        let mut squares = Vec::new();
+        for pb in ((cb - reach) as i64).max(0)..=((cb + reach) as i64).min(199) {
+            for pa in ((ca - reach) as i64).max(0)..=((ca + reach) as i64).min(239) {
+                if exact.lens_of_pixel(pa, pb) != Some(id) {
+                    continue;
+                }
+                let vx = lens_view(
+                    &main,
+                    &fp,
+                    &b,
+                    &cx,
+                    &(edge(pa, 240) - &half),
+                    &(edge(pa, 240) + &half),
+                );
+                let vy = lens_view(
+                    &main,
+                    &fp,
+                    &b,
+                    &cy,
+                    &(edge(pb, 200) - &half),
+                    &(edge(pb, 200) + &half),
+                );
+                squares.push((vx, vy));
+            }
+        }
+        assert_eq!(squares.len() as u64, cam.pixels);
+        let (ex, ey) = (&squares[0].0, &squares[0].1);
+        let (czx, czs) = (ex.centre.plane_z().unwrap(), ex.sensor_z.clone().unwrap());
+        for z in [450.0, 2500.0] {
+            let zq = q(z);
+            // Back-project sensor values at depth z through the centre.
+            let back = |c: &Q, v: f64| -> f64 {
+                let t = (&zq - &czx) / (&czs - &czx);
+                to_f64(&(c + (q(v) - c) * t))
+            };
+            let (ox, oy) = (ex.centre.on_plane(), ey.centre.on_plane());
+            let n = 23;
+            for i in 0..n {
+                for j in 0..n {
+                    let fx = -0.1 + 1.2 * (i as f64 + 0.37) / n as f64;
+                    let fy = -0.1 + 1.2 * (j as f64 + 0.61) / n as f64;
+                    let sx = cam.x.sensor.min + fx * (cam.x.sensor.max - cam.x.sensor.min);
+                    let sy = cam.y.sensor.min + fy * (cam.y.sensor.max - cam.y.sensor.min);
+                    let p = (back(&ox, sx), back(&oy, sy), z);
+                    // Exact projection of the (rounded) point.
+                    let t = (&czs - &czx) / (q(p.2) - &czx);
+                    let px = &ox + (q(p.0) - &ox) * &t;
+                    let py = &oy + (q(p.1) - &oy) * &t;
+                    let within = |r: &(Q, Q), v: &Q| {
+                        let (lo, hi) = if r.0 < r.1 {
+                            (&r.0, &r.1)
+                        } else {
+                            (&r.1, &r.0)
+                        };
+                        lo <= v && v <= hi
+                    };
+                    let want = squares
+                        .iter()
+                        .any(|(vx, vy)| within(&vx.sensor, &px) && within(&vy.sensor, &py));
+                    assert_eq!(eca.sees(&cam, p), want, "lens {id:?}, point {p:?}");
+                    let in_box = (0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy);
+                    match (want, in_box) {
+                        (true, _) => inside += 1,
+                        (false, true) => cut_corners += 1,
+                        (false, false) => outside_box += 1,
                     }
                 }
-                let b = got.baseline.unwrap().finite().unwrap();
-                assert!((b - best).abs() <= 1e-9 * best, "{b} vs {best}");
             }
         }
     }
-    assert!(eca.sight((0.0, 0.0, 1000.0), None).cameras.len() > 10);
+    // The polygon, not the box: points inside the box but outside every
+    // paired pixel exist and are refused.
+    assert!(
+        inside > 500 && cut_corners > 50 && outside_box > 50,
+        "{inside} {cut_corners} {outside_box}"
+    );
+}
+
+/// On a rectangular, unrotated lattice the 3D field is the separable one:
+/// the cameras that see `(x, y, z)` are the x-section cameras that see
+/// `(x, z)` times the y-section ones that see `(y, z)`, the transversal
+/// accuracy along each axis is that section's, and the longitudinal one the
+/// better of the two sections'.
+#[test]
+fn lattice_field_is_the_sections_field_on_a_separable_grid() {
+    use eca_core::field::{Field, ObjectPoint, Quantities, lattice_point};
+    let mut spec = table_i_2d(600, 450, 40, 30);
+    spec.mla.shift = 0.0123;
+    spec.sensor.pixel_pitch_y = Some(0.0081);
+    spec.mla.pitch_y = Some(0.117);
+    let camera = spec.validate().unwrap();
+    let (ex, ey) = (Eca::new(&camera), Eca::new(&camera.y_camera().unwrap()));
+    let (fx, fy) = (Field::new(&ex), Field::new(&ey));
+    let mut lat = spec.clone();
+    lat.mla.type_tile = vec![vec![0]];
+    let eca = build(lat);
+    let close = |a: Option<eca_core::ExtReal>, b: Option<eca_core::ExtReal>| match (a, b) {
+        (Some(a), Some(b)) => {
+            let (a, b) = (a.to_f64(), b.to_f64());
+            a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+        }
+        (a, b) => a == b,
+    };
+    let mut compared = 0;
+    for z in [420.0, 600.0, 900.0, 3000.0] {
+        for (x, y) in [(0.0, 0.0), (1.3, -0.7), (-4.0, 2.5), (7.5, 6.0)] {
+            let p = lattice_point(&eca, (x, y, z), None);
+            let sx = fx.query(ObjectPoint::Finite { x, z }, Quantities::ALL);
+            let sy = fy.query(ObjectPoint::Finite { x: y, z }, Quantities::ALL);
+            assert_eq!(
+                p.cameras_seeing,
+                (sx.cameras_seeing * sy.cameras_seeing) as usize,
+                "({x}, {y}, {z})"
+            );
+            if p.cameras_seeing < 2 || sx.cameras_seeing < 2 || sy.cameras_seeing < 2 {
+                continue;
+            }
+            assert!(
+                close(p.trans_accuracy_x, sx.trans_accuracy),
+                "({x}, {y}, {z}) x"
+            );
+            assert!(
+                close(p.trans_accuracy_y, sy.trans_accuracy),
+                "({x}, {y}, {z}) y"
+            );
+            let best = if sx.long_accuracy.unwrap().to_f64() <= sy.long_accuracy.unwrap().to_f64() {
+                sx.long_accuracy
+            } else {
+                sy.long_accuracy
+            };
+            assert!(close(p.long_accuracy, best), "({x}, {y}, {z}) long");
+            assert_eq!(p.in_dof, sx.in_dof);
+            compared += 1;
+        }
+    }
+    assert!(compared >= 8, "{compared}");
+}
+
+/// The pruned search on the multi-focus preset (a Keplerian array whose
+/// cameras' fields barely overlap near the main lens's image of the array)
+/// finds exactly the cameras that testing every camera finds.
+#[test]
+fn pruned_sight_on_the_multi_focus_preset() {
+    let (d, _) = eca_io::config::load_preset("raytrix-multifocus").expect("preset");
+    let eca = match d
+        .validate()
+        .expect("valid")
+        .build(ElementBudget::DEFAULT)
+        .expect("built")
+    {
+        AnyEca::Lattice(l) => l,
+        _ => panic!("a lattice"),
+    };
+    let cams: Vec<_> = eca.cameras().collect();
+    for p in [
+        (0.0, 0.0, 950.0),
+        (0.0, 0.0, 1000.0),
+        (0.4, -0.3, 1100.0),
+        (1.0, 2.0, 3000.0),
+        (-3.0, 1.0, 800.0),
+    ] {
+        let want: Vec<u64> = cams
+            .iter()
+            .filter(|c| eca.sees(c, p))
+            .map(|c| c.index)
+            .collect();
+        assert_eq!(eca.sight(p, None).cameras, want, "{p:?}");
+    }
 }

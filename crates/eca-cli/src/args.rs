@@ -355,18 +355,36 @@ pub struct MapArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub source: CameraSource,
-    /// Transversal range START:STOP (mm), inclusive.
+    /// The plane of the map: `xz` (the section; any camera), or for a
+    /// two-dimensional lattice camera also `yz` and `xy` (at a depth).
+    #[arg(long, value_name = "PLANE", default_value = "xz")]
+    pub plane: MapPlane,
+    /// The plane's position (mm): y of an `xz` map, x of a `yz` map (both
+    /// default 0, lattice cameras only), the depth z of an `xy` map
+    /// (required there).
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    pub at: Option<f64>,
+    /// Range along x START:STOP (mm), inclusive (`xz` and `xy` maps).
     #[arg(long, value_name = "X0:X1", allow_hyphen_values = true)]
-    pub x_range: String,
-    /// Axial range START:STOP (mm), inclusive.
+    pub x_range: Option<String>,
+    /// Range along y START:STOP (mm), inclusive (`yz` and `xy` maps).
+    #[arg(long, value_name = "Y0:Y1", allow_hyphen_values = true)]
+    pub y_range: Option<String>,
+    /// Axial range START:STOP (mm), inclusive (`xz` and `yz` maps).
     #[arg(long, value_name = "Z0:Z1", allow_hyphen_values = true)]
-    pub z_range: String,
+    pub z_range: Option<String>,
     /// Grid points along x.
     #[arg(long, value_name = "N", default_value_t = 200, allow_hyphen_values = true, value_parser = whole_usize)]
     pub nx: usize,
+    /// Grid points along y.
+    #[arg(long, value_name = "N", default_value_t = 200, allow_hyphen_values = true, value_parser = whole_usize)]
+    pub ny: usize,
     /// Grid points along z.
     #[arg(long, value_name = "N", default_value_t = 200, allow_hyphen_values = true, value_parser = whole_usize)]
     pub nz: usize,
+    /// Lattice cameras: only the cameras of this lens type.
+    #[arg(long, value_name = "T")]
+    pub lens_type: Option<u8>,
     /// Output format (default: png when -o ends in .png, else csv).
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<MapFormat>,
@@ -383,6 +401,17 @@ pub struct MapArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub columns: ColumnArgs,
+}
+
+/// The plane of an `eca map`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MapPlane {
+    /// The x–z plane (at y = `--at`, default 0).
+    Xz,
+    /// The y–z plane (at x = `--at`, default 0).
+    Yz,
+    /// The x–y plane at the depth z = `--at`.
+    Xy,
 }
 
 /// A named evaluation plane.

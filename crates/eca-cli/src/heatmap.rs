@@ -73,10 +73,13 @@ pub struct Figure<'a> {
     pub title: &'a str,
     /// The colour bar's label, with the unit.
     pub label: &'a str,
-    /// x range of the map (mm, vertical axis).
+    /// Range of the vertical axis (mm; x of an x–z map).
     pub x: (f64, f64),
-    /// z range of the map (mm, horizontal axis).
+    /// Range of the horizontal axis (mm; z of an x–z map).
     pub z: (f64, f64),
+    /// The axes' names with their unit: `(horizontal, vertical)`, e.g.
+    /// `("z (mm)", "x (mm)")`.
+    pub axes: (&'a str, &'a str),
     /// Logarithmic colours.
     pub log: bool,
 }
@@ -136,8 +139,8 @@ pub fn figure(
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("z (mm)")
-            .y_desc("x (mm)")
+            .x_desc(fig.axes.0)
+            .y_desc(fig.axes.1)
             .label_style(("sans-serif", 12))
             .draw()
             .map_err(|e| err(&e))?;
@@ -238,6 +241,7 @@ mod tests {
             label: "baseline (mm)",
             x: (-1.0, 1.0),
             z: (0.0, 10.0),
+            axes: ("z (mm)", "x (mm)"),
             log: false,
         };
         let (rgb, w, h) = figure(&v, 40, 60, &fig).unwrap();

@@ -964,6 +964,144 @@ fn region_extent(w: &[Wedge; 2]) -> (ExtReal, ExtReal) {
     )
 }
 
+// ---------------------------------------------------------------------------
+// Two-dimensional lattices: a 3D point.
+
+/// What the cameras of a two-dimensional lattice camera do together at a
+/// 3D point (docs/model.md, "Fields in three dimensions"). `None` means
+/// undefined; infinite values are `Some(ExtReal::PosInfinity)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LatticePoint {
+    /// Cameras whose field of view holds the point.
+    pub cameras_seeing: usize,
+    /// Real baseline: the largest distance between their centres (0 for
+    /// one camera, undefined for none, infinite for centres at infinity).
+    pub baseline: Option<ExtReal>,
+    /// Transversal accuracy along x: the x-extent of the intersection of
+    /// the pixel cones (x sections) of the two seeing cameras with the
+    /// extreme x centres; undefined with fewer than two cameras.
+    pub trans_accuracy_x: Option<ExtReal>,
+    /// The same along y, from the cameras with the extreme y centres.
+    pub trans_accuracy_y: Option<ExtReal>,
+    /// Longitudinal accuracy: the smaller z-extent of the two axes'
+    /// regions (depth is resolved by the better axis).
+    pub long_accuracy: Option<ExtReal>,
+    /// Whether the point's depth is in the depth of field of a lens type
+    /// considered (the filtered one, or any).
+    pub in_dof: bool,
+}
+
+/// The smaller of two optional extended reals (`None` is ignored).
+fn best(a: Option<ExtReal>, b: Option<ExtReal>) -> Option<ExtReal> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(if x.to_f64() <= y.to_f64() { x } else { y }),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+/// The section accuracies `(transversal, longitudinal)` of the two views
+/// `a`, `b` at the section point `(x, z)`.
+fn pair_accuracy(
+    a: &crate::properties::VirtualCamera,
+    b: &crate::properties::VirtualCamera,
+    x: f64,
+    z: f64,
+) -> (Option<ExtReal>, Option<ExtReal>) {
+    let Some(field) = Field::from_cameras(&[*a, *b], a.depth_of_field) else {
+        return (None, None);
+    };
+    let p = field.query(
+        ObjectPoint::Finite { x, z },
+        Quantities {
+            accuracy: true,
+            ..Quantities::NONE
+        },
+    );
+    (p.trans_accuracy, p.long_accuracy)
+}
+
+/// The field of a two-dimensional lattice camera at the point
+/// `p = (x, y, z)` (mm), over every camera or the lens type `lens_type`.
+///
+/// The accuracies are those of the section model, per axis: along x, the
+/// two seeing cameras with the extreme x centres and their x views (pixel
+/// cones); along y the same with y. In 3D the two cameras' region of
+/// indistinguishable points is also bounded by the other axis's cones, so
+/// these are upper bounds on its extents. Cameras of different lens types
+/// have different pixel planes: without a type filter, each type's
+/// accuracies are computed and the best (smallest) reported.
+///
+/// Cost: [`LatticeEca::sight`](crate::lattice_eca::LatticeEca::sight), and two section
+/// queries per lens type.
+///
+/// ```
+/// use eca_core::field::lattice_point;
+/// use eca_core::lattice_eca::LatticeEca;
+/// let mut spec = eca_core::CameraSpec::table_i_focused();
+/// spec.sensor.pixels = 300;
+/// spec.sensor.pixels_y = Some(300);
+/// spec.mla.lenses = 20;
+/// spec.mla.lenses_y = Some(20);
+/// spec.mla.lattice = eca_core::options::LatticeKind::Hexagonal;
+/// let eca = LatticeEca::new(&spec.validate()?)?;
+/// let p = lattice_point(&eca, (0.0, 0.0, 700.0), None);
+/// assert!(p.cameras_seeing >= 2);
+/// assert!(p.long_accuracy.unwrap().finite().unwrap() > 0.0);
+/// # Ok::<(), eca_core::SpecError>(())
+/// ```
+pub fn lattice_point(
+    eca: &crate::lattice_eca::LatticeEca,
+    p: (f64, f64, f64),
+    lens_type: Option<u8>,
+) -> LatticePoint {
+    let (sight, cams) = eca.sight_with_cameras(p, lens_type);
+    let n_types = eca.types().len() as u8;
+    let types: Vec<u8> = match lens_type {
+        Some(t) => alloc::vec![t],
+        None => (0..n_types).collect(),
+    };
+    let (mut tx, mut ty, mut long) = (None, None, None);
+    for &t in &types {
+        let of_type: Vec<_> = cams.iter().filter(|c| c.lens_type == t).collect();
+        if of_type.len() < 2 {
+            continue;
+        }
+        let extreme = |key: &dyn Fn(&crate::lattice_eca::LatticeCamera) -> f64| {
+            let lo = of_type
+                .iter()
+                .min_by(|a, b| key(a).total_cmp(&key(b)))
+                .copied();
+            let hi = of_type
+                .iter()
+                .max_by(|a, b| key(a).total_cmp(&key(b)))
+                .copied();
+            lo.zip(hi)
+        };
+        if let Some((a, b)) = extreme(&|c| c.x.centre.on_plane()) {
+            let (t_x, l_x) = pair_accuracy(&a.x, &b.x, p.0, p.2);
+            tx = best(tx, t_x);
+            long = best(long, l_x);
+        }
+        if let Some((a, b)) = extreme(&|c| c.y.centre.on_plane()) {
+            let (t_y, l_y) = pair_accuracy(&a.y, &b.y, p.1, p.2);
+            ty = best(ty, t_y);
+            long = best(long, l_y);
+        }
+    }
+    let in_dof = types
+        .iter()
+        .any(|&t| eca.depth_of_field(t).is_some_and(|d| d.contains(p.2)));
+    LatticePoint {
+        cameras_seeing: sight.cameras.len(),
+        baseline: sight.baseline,
+        trans_accuracy_x: tx,
+        trans_accuracy_y: ty,
+        long_accuracy: long,
+        in_dof,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -104,6 +104,9 @@ pub struct LatticeEca {
     extent: [(f64, f64); 2],
 }
 
+/// Ranges of lens indices `(i0, i1), (j0, j1)`, inclusive.
+type LensWindow = ((i64, i64), (i64, i64));
+
 /// One camera of a lattice ECA.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatticeCamera {
@@ -235,6 +238,28 @@ pub struct PointSight {
     pub baseline: Option<ExtReal>,
     /// The extent of those centres along x and y (mm).
     pub extent: Option<(f64, f64)>,
+}
+
+/// The (real-valued) pixel index along one axis of the projection of the
+/// transversal value `x` at depth `z` through a per-lens section view: the
+/// pixel `k` covers `[k - 1/2, k + 1/2)`. `None` when a plane is at infinity
+/// or the point is on the centre plane.
+fn pixel_index(v: &VirtualCamera, x: f64, z: f64) -> Option<f64> {
+    let (Position::Finite { x: c, z: zc }, PlaneZ::Finite(zs)) = (v.centre, v.sensor.plane) else {
+        return None;
+    };
+    if z == zc || v.sensor.pixel_pitch == 0.0 {
+        return None;
+    }
+    let q = c + (x - c) * (zs - zc) / (z - zc);
+    // The lower edge of the first pixel is the sensor's min for a positive
+    // pitch, its max for a negative one.
+    let edge = if v.sensor.pixel_pitch > 0.0 {
+        v.sensor.min
+    } else {
+        v.sensor.max
+    };
+    Some(f64::from(v.sensor.first_element) - 0.5 + (q - edge) / v.sensor.pixel_pitch)
 }
 
 /// Whether the section view `v` sees the transversal value `x` at depth
@@ -874,10 +899,107 @@ impl LatticeEca {
     }
 
     /// Whether camera `cam` sees the point `p = (x, y, z)`: the line from
-    /// its centre through the point meets its virtual sensor's bounding
-    /// rectangle (both sections; a closed cone, as the section model's).
+    /// its centre through the point meets its virtual sensor (a closed
+    /// double cone, as the section model's). A per-lens camera's sensor is
+    /// the union of its paired pixels' images, a polygon: the projection
+    /// must fall in a paired pixel (edges within 1e-9 pixel count). A
+    /// sub-aperture camera's, and any camera's with a plane at infinity, is
+    /// its bounding rectangle.
     pub fn sees(&self, cam: &LatticeCamera, p: (f64, f64, f64)) -> bool {
-        view_sees(&cam.x, p.0, p.2, 0.0) && view_sees(&cam.y, p.1, p.2, 0.0)
+        if !(view_sees(&cam.x, p.0, p.2, 0.0) && view_sees(&cam.y, p.1, p.2, 0.0)) {
+            return false;
+        }
+        let Some(id) = cam.lens else {
+            // Sub-aperture cameras: the array's extent is their sensor.
+            return true;
+        };
+        // Per lens: the polygonal cone of the paired pixels. The point's
+        // projection on the virtual sensor, in pixel indices, must fall in
+        // a pixel paired with the lens (closed: within 1e-9 pixel of a
+        // paired pixel's edge counts).
+        let (Some(fa), Some(fb)) = (pixel_index(&cam.x, p.0, p.2), pixel_index(&cam.y, p.1, p.2))
+        else {
+            // A plane at infinity, or the point on the centre plane: the
+            // bounding rectangle decides.
+            return true;
+        };
+        const TOL: f64 = 1e-9;
+        let near = |f: f64| {
+            let r = (f + 0.5).floor_();
+            let t = f + 0.5 - r;
+            let other = if t < TOL {
+                r - 1.0
+            } else if t > 1.0 - TOL {
+                r + 1.0
+            } else {
+                r
+            };
+            [r, other]
+        };
+        let s = self.lattice.sensor();
+        let (nx, ny) = (f64::from(s.pixels.0), f64::from(s.pixels.1));
+        for a in near(fa) {
+            for b in near(fb) {
+                if (0.0..nx).contains(&a)
+                    && (0.0..ny).contains(&b)
+                    && self.pairing.lens_of_pixel(a as u32, b as u32) == Some(id)
+                {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// The lenses that can see the object point `p` (per-lens cameras):
+    /// those whose centre lies in a disk of the lens plane. The point's
+    /// image `P'` through the main lens is seen by the lens at `c` when the
+    /// chief ray from `P'` through `c` meets the sensor (`z = -b`) within
+    /// the paired pixels, so within `R + √2 d_s` of the pairing cell's
+    /// centre `c (1 + b/E)` (`R` the cell's circumradius; `E = ∞` for
+    /// straight-behind pairing): `|c α − P'/P'_z| ≤ (R + √2 d_s)/b` with
+    /// `α = 1/P'_z − 1/E`. Every lens over the sensor when the disk is
+    /// undefined (`P'` at infinity, on the lens plane, or `α = 0`).
+    fn candidate_window(&self, p: (f64, f64, f64)) -> (LensWindow, Option<(f64, f64, f64)>) {
+        let all = (self.lattice.lens_window(), None);
+        let m = &self.main;
+        let (f, h) = (m.focal_length, m.position);
+        let d_o = p.2 - (h + m.principal_plane_separation);
+        if d_o == f || d_o == 0.0 {
+            return all;
+        }
+        let d_i = f * d_o / (d_o - f);
+        let (mx, my) = (-d_i / d_o * p.0, -d_i / d_o * p.1);
+        let pz = h - d_i;
+        let inv_e = if self.camera.pairing() == Pairing::MicroImageCentre {
+            1.0 / m.exit_pupil_position.unwrap_or(h)
+        } else {
+            0.0
+        };
+        let alpha = 1.0 / pz - inv_e;
+        if pz == 0.0 || alpha == 0.0 || !alpha.is_finite() || !d_i.is_finite() {
+            return all;
+        }
+        let s = self.lattice.sensor();
+        let r = self
+            .pairing
+            .cell_outline()
+            .iter()
+            .fold(0.0f64, |a, v| a.max((v.0 * v.0 + v.1 * v.1).sqrt_()));
+        let b = self.camera.sensor_distance();
+        let rho = (r + 2.0 * s.pitch.0.max(s.pitch.1)) / (b * alpha.abs_()) * (1.0 + 1e-9);
+        let (dx, dy) = (mx / (pz * alpha), my / (pz * alpha));
+        if !(dx.is_finite() && dy.is_finite() && rho.is_finite()) {
+            return all;
+        }
+        let ((i0, i1), (j0, j1)) = self
+            .lattice
+            .lens_window_of((dx - rho, dx + rho), (dy - rho, dy + rho));
+        let ((a0, a1), (b0, b1)) = all.0;
+        (
+            ((i0.max(a0), i1.min(a1)), (j0.max(b0), j1.min(b1))),
+            Some((dx, dy, rho)),
+        )
     }
 
     /// The ideal camera of a lens of type `t` centred at `(x, y)` (mm): a
@@ -908,11 +1030,22 @@ impl LatticeEca {
     /// virtual pixels), then tested exactly: O(lenses) cheap tests and one
     /// camera per candidate.
     pub fn sight(&self, p: (f64, f64, f64), lens_type: Option<u8>) -> PointSight {
+        self.sight_with_cameras(p, lens_type).0
+    }
+
+    /// [`LatticeEca::sight`] with the seeing cameras themselves, in index
+    /// order.
+    pub fn sight_with_cameras(
+        &self,
+        p: (f64, f64, f64),
+        lens_type: Option<u8>,
+    ) -> (PointSight, Vec<LatticeCamera>) {
         let mut cams = Vec::new();
+        let mut seen = Vec::new();
         let mut centres = Vec::new();
         let mut at_infinity = false;
-        let mut keep = |cam: &LatticeCamera| {
-            if lens_type.is_some_and(|t| t != cam.lens_type) || !self.sees(cam, p) {
+        let mut keep = |cam: LatticeCamera| {
+            if lens_type.is_some_and(|t| t != cam.lens_type) || !self.sees(&cam, p) {
                 return;
             }
             cams.push(cam.index);
@@ -920,31 +1053,43 @@ impl LatticeEca {
                 (Position::Finite { x, .. }, Position::Finite { x: y, .. }) => centres.push((x, y)),
                 _ => at_infinity = true,
             }
+            seen.push(cam);
         };
         match self.mode {
             LatticeMode::SubAperture => {
                 for cam in self.cameras() {
-                    keep(&cam);
+                    keep(cam);
                 }
             }
             LatticeMode::PerLens => {
-                for k in self.lattice.window_lenses() {
-                    let Some(id) = self.lattice.lens(k) else {
-                        break;
-                    };
-                    let ty = self.types.type_of(self.lattice.kind(), id);
-                    if lens_type.is_some_and(|t| t != ty) {
-                        continue;
-                    }
-                    let t = &self.terms[usize::from(ty)];
-                    let (vx, vy) = self.ideal_views(t, self.lattice.lens_centre(id));
-                    let mx = 2.0 * vx.sensor.pixel_pitch.abs_();
-                    let my = 2.0 * vy.sensor.pixel_pitch.abs_();
-                    if !(view_sees(&vx, p.0, p.2, mx) && view_sees(&vy, p.1, p.2, my)) {
-                        continue;
-                    }
-                    if let Some(cam) = self.lens_camera(k) {
-                        keep(&cam);
+                let (((i0, i1), (j0, j1)), disk) = self.candidate_window(p);
+                let n = u64::from(self.lattice.lenses().0);
+                for j in j0..=j1 {
+                    for i in i0..=i1 {
+                        let k = j as u64 * n + i as u64;
+                        let Some(id) = self.lattice.lens(k) else {
+                            continue;
+                        };
+                        let ty = self.types.type_of(self.lattice.kind(), id);
+                        if lens_type.is_some_and(|t| t != ty) {
+                            continue;
+                        }
+                        let c = self.lattice.lens_centre(id);
+                        if let Some((dx, dy, rho)) = disk
+                            && (c.0 - dx) * (c.0 - dx) + (c.1 - dy) * (c.1 - dy) > rho * rho
+                        {
+                            continue;
+                        }
+                        let t = &self.terms[usize::from(ty)];
+                        let (vx, vy) = self.ideal_views(t, c);
+                        let mx = 2.0 * vx.sensor.pixel_pitch.abs_();
+                        let my = 2.0 * vy.sensor.pixel_pitch.abs_();
+                        if !(view_sees(&vx, p.0, p.2, mx) && view_sees(&vy, p.1, p.2, my)) {
+                            continue;
+                        }
+                        if let Some(cam) = self.lens_camera(k) {
+                            keep(cam);
+                        }
                     }
                 }
             }
@@ -971,11 +1116,14 @@ impl LatticeEca {
                 Some((x1 - x0, y1 - y0)),
             )
         };
-        PointSight {
-            cameras: cams,
-            baseline,
-            extent,
-        }
+        (
+            PointSight {
+                cameras: cams,
+                baseline,
+                extent,
+            },
+            seen,
+        )
     }
 
     /// The types' focal lengths (mm).

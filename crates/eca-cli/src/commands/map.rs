@@ -1,15 +1,18 @@
-//! `eca map`: field properties over a 2D `(x, z)` region — the paper's
-//! "baseline map of the whole object space" — as CSV or a PNG heat map.
+//! `eca map`: field properties over a 2D region — the paper's "baseline map
+//! of the whole object space" — as CSV or a PNG heat map: the `(x, z)`
+//! section of any camera, or for a two-dimensional lattice camera any of
+//! the planes x–z, y–z and x–y at a depth.
 
 use eca_core::ExtReal;
 use eca_core::field::PointProperties;
 
 use super::axis::{AxisColumn, quantities, write_point};
 use super::{Progress, load_model, write_table};
-use crate::args::{MapArgs, MapFormat};
+use crate::args::{MapArgs, MapFormat, MapPlane};
 use crate::columns::{self, Column};
 use crate::csvout::{CsvOut, Sink};
 use crate::error::{CliError, Result};
+use eca_core::model::AnyEca;
 
 /// The columns of the map table: `x_mm`, then the columns of `eca axis`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,7 +46,7 @@ impl Column for MapColumn {
 }
 
 /// Parses `A:B` into two finite numbers.
-fn range(s: &str, what: &str) -> Result<(f64, f64)> {
+pub(super) fn range(s: &str, what: &str) -> Result<(f64, f64)> {
     let bad = || {
         CliError::input(format!(
             "{what} = `{s}` is not a range: allowed START:STOP with finite numbers in mm"
@@ -58,7 +61,7 @@ fn range(s: &str, what: &str) -> Result<(f64, f64)> {
     Ok((a, b))
 }
 
-fn count(n: usize, what: &str) -> Result<usize> {
+pub(super) fn count(n: usize, what: &str) -> Result<usize> {
     if (1..=20_000).contains(&n) {
         Ok(n)
     } else {
@@ -68,11 +71,17 @@ fn count(n: usize, what: &str) -> Result<usize> {
     }
 }
 
+/// A required range argument.
+fn required(arg: &Option<String>, what: &str, plane: &str) -> Result<(f64, f64)> {
+    match arg {
+        Some(s) => range(s, what),
+        None => Err(CliError::input(format!(
+            "{what} is required for a {plane} map: allowed START:STOP with finite numbers in mm"
+        ))),
+    }
+}
+
 pub(super) fn run(args: MapArgs) -> Result<()> {
-    let xr = range(&args.x_range, "--x-range")?;
-    let zr = range(&args.z_range, "--z-range")?;
-    let nx = count(args.nx, "--nx")?;
-    let nz = count(args.nz, "--nz")?;
     let format = match args.format {
         Some(f) => f,
         None => match args.output.output.as_deref().and_then(|p| p.extension()) {
@@ -80,13 +89,46 @@ pub(super) fn run(args: MapArgs) -> Result<()> {
             _ => MapFormat::Csv,
         },
     };
+    let (_, model) = load_model(&args.source)?;
+    if let Some(l) = model.as_lattice() {
+        return super::map_lattice::run(&args, l, format);
+    }
+    if args.plane != MapPlane::Xz {
+        return Err(CliError::input(
+            "--plane yz and xy need a two-dimensional lattice camera; a section model maps \
+             its (x, z) plane (--plane xz)",
+        ));
+    }
+    for (given, what) in [
+        (args.at.is_some(), "--at"),
+        (args.y_range.is_some(), "--y-range"),
+        (args.lens_type.is_some(), "--lens-type"),
+    ] {
+        if given {
+            return Err(CliError::input(format!(
+                "{what} needs a two-dimensional lattice camera; a section model maps its (x, z) \
+                 plane"
+            )));
+        }
+    }
+    let xr = required(&args.x_range, "--x-range", "xz")?;
+    let zr = required(&args.z_range, "--z-range", "xz")?;
+    let nx = count(args.nx, "--nx")?;
+    let nz = count(args.nz, "--nz")?;
     match format {
-        MapFormat::Csv => run_csv(&args, xr, zr, nx, nz),
-        MapFormat::Png => run_png(&args, xr, zr, nx, nz),
+        MapFormat::Csv => run_csv(&args, &model, xr, zr, nx, nz),
+        MapFormat::Png => run_png(&args, &model, xr, zr, nx, nz),
     }
 }
 
-fn run_csv(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize) -> Result<()> {
+fn run_csv(
+    args: &MapArgs,
+    model: &AnyEca,
+    xr: (f64, f64),
+    zr: (f64, f64),
+    nx: usize,
+    nz: usize,
+) -> Result<()> {
     let cols = columns::select::<MapColumn>(args.columns.columns.as_deref(), "map", &[])?;
     let props: Vec<AxisColumn> = cols
         .iter()
@@ -95,8 +137,7 @@ fn run_csv(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
             MapColumn::X => None,
         })
         .collect();
-    let (_, model) = load_model(&args.source)?;
-    let field = super::field_of(&model)?;
+    let field = super::field_of(model)?;
     let want = quantities(&props);
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
@@ -145,14 +186,52 @@ fn value(c: AxisColumn, p: &PointProperties) -> Option<ExtReal> {
 /// 20 bytes a pixel with its values). CSV maps stream, whatever their size.
 pub const MAX_PNG_PIXELS: usize = 1 << 24;
 
-fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize) -> Result<()> {
-    if nx * nz > MAX_PNG_PIXELS {
+/// Refuses a PNG map of more than [`MAX_PNG_PIXELS`] pixels.
+pub(super) fn check_png_size(n: usize, what: &str) -> Result<()> {
+    if n > MAX_PNG_PIXELS {
         return Err(CliError::input(format!(
-            "--nx {nx} --nz {nz}: {} pixels for a PNG map; allowed: at most {MAX_PNG_PIXELS} \
-             (4096 x 4096; a CSV map has no such limit)",
-            nx * nz
+            "{what}: {n} pixels for a PNG map; allowed: at most {MAX_PNG_PIXELS} (4096 x 4096; a \
+             CSV map has no such limit)"
         )));
     }
+    Ok(())
+}
+
+/// The camera's name in a figure's title.
+pub(super) fn camera_name(args: &MapArgs) -> String {
+    match (&args.source.preset, &args.source.config) {
+        (Some(p), _) => format!("preset {p}"),
+        (None, Some(c)) => c.file_name().map_or_else(
+            || c.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        ),
+        (None, None) => "camera".to_owned(),
+    }
+}
+
+/// A column name as a colour-bar label with its unit.
+pub(super) fn quantity_label(name: &str, log: bool) -> String {
+    let label = match name.strip_suffix("_mm") {
+        Some(base) => format!("{} (mm)", base.replace('_', " ")),
+        None if name == "in_dof" => "in depth of field (1 yes, 0 no)".to_owned(),
+        None => name.replace('_', " "),
+    };
+    if log {
+        format!("{label}, log scale")
+    } else {
+        label
+    }
+}
+
+fn run_png(
+    args: &MapArgs,
+    model: &AnyEca,
+    xr: (f64, f64),
+    zr: (f64, f64),
+    nx: usize,
+    nz: usize,
+) -> Result<()> {
+    check_png_size(nx * nz, &format!("--nx {nx} --nz {nz}"))?;
     let name = args.quantity.as_deref().unwrap_or("baseline_mm");
     let quantity = AxisColumn::ALL
         .iter()
@@ -174,37 +253,21 @@ fn run_png(args: &MapArgs, xr: (f64, f64), zr: (f64, f64), nx: usize, nz: usize)
             "--columns applies to CSV maps; a PNG map shows one --quantity",
         ));
     }
-    let (_, model) = load_model(&args.source)?;
-    let field = super::field_of(&model)?;
+    let field = super::field_of(model)?;
     let want = quantities(&[quantity]);
     let mut values: Vec<Option<ExtReal>> = Vec::with_capacity(nx * nz);
     field.map(xr, zr, nx, nz, want, |_, _, _, _, p| {
         values.push(value(quantity, p));
     });
-    let camera = match (&args.source.preset, &args.source.config) {
-        (Some(p), _) => format!("preset {p}"),
-        (None, Some(c)) => c.file_name().map_or_else(
-            || c.display().to_string(),
-            |f| f.to_string_lossy().into_owned(),
-        ),
-        (None, None) => "camera".to_owned(),
-    };
-    let label = match name.strip_suffix("_mm") {
-        Some(base) => format!("{} (mm)", base.replace('_', " ")),
-        None if name == "in_dof" => "in depth of field (1 yes, 0 no)".to_owned(),
-        None => name.replace('_', " "),
-    };
-    let label = if args.log {
-        format!("{label}, log scale")
-    } else {
-        label
-    };
+    let camera = camera_name(args);
+    let label = quantity_label(name, args.log);
     let title = format!("{label} — {camera}");
     let fig = crate::heatmap::Figure {
         title: &title,
         label: &label,
         x: xr,
         z: zr,
+        axes: ("z (mm)", "x (mm)"),
         log: args.log,
     };
     let (rgb, w, h) = crate::heatmap::figure(&values, nx, nz, &fig)?;

@@ -14,6 +14,7 @@ mod fit;
 mod focus;
 mod grid;
 mod map;
+mod map_lattice;
 mod matching;
 mod phase_space;
 mod physical;

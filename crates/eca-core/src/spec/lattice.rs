@@ -376,14 +376,25 @@ impl Lattice {
             s.pitch.0 * s.pixels.0 as f64 * 0.5,
             s.pitch.1 * s.pixels.1 as f64 * 0.5,
         );
-        // The sensor's corners in lattice coordinates.
+        self.lens_window_of((-hx, hx), (-hy, hy))
+    }
+
+    /// The lenses whose centres can lie in the lens-plane rectangle
+    /// `[x0, x1] × [y0, y1]` (mm): ranges of `i` and `j` (inclusive,
+    /// conservative by two lenses; empty ranges have `lo > hi`).
+    pub fn lens_window_of(
+        &self,
+        (x_lo, x_hi): (f64, f64),
+        (y_lo, y_hi): (f64, f64),
+    ) -> ((i64, i64), (i64, i64)) {
+        // The rectangle's corners in lattice coordinates.
         let (mut u0, mut u1, mut w0, mut w1) = (
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::INFINITY,
             f64::NEG_INFINITY,
         );
-        for (x, y) in [(-hx, -hy), (hx, -hy), (-hx, hy), (hx, hy)] {
+        for (x, y) in [(x_lo, y_lo), (x_hi, y_lo), (x_lo, y_hi), (x_hi, y_hi)] {
             let (dx, dy) = (x - self.offset.0, y - self.offset.1);
             let (x0, y0) = (
                 self.cos * dx + self.sin * dy,
