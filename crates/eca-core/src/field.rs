@@ -1056,6 +1056,18 @@ pub fn lattice_point(
     lens_type: Option<u8>,
 ) -> LatticePoint {
     let (sight, cams) = eca.sight_with_cameras(p, lens_type);
+    lattice_point_of(eca, p, lens_type, &sight, &cams)
+}
+
+/// [`lattice_point`] from a sight already computed
+/// ([`LatticeEca::sight_with_cameras`](crate::lattice_eca::LatticeEca::sight_with_cameras)).
+pub fn lattice_point_of(
+    eca: &crate::lattice_eca::LatticeEca,
+    p: (f64, f64, f64),
+    lens_type: Option<u8>,
+    sight: &crate::lattice_eca::PointSight,
+    cams: &[crate::lattice_eca::LatticeCamera],
+) -> LatticePoint {
     let n_types = eca.types().len() as u8;
     let types: Vec<u8> = match lens_type {
         Some(t) => alloc::vec![t],

@@ -294,8 +294,10 @@ impl core::fmt::Display for FieldError {
                  not support"
             }
             FieldError::Lattice => {
-                "the section field (axis, map, baselines) is not available for two-dimensional \
-                 lattices yet; use `eca depth` for disparity and depth between two cameras"
+                "the section field (a point (x, z) of the section) is not defined for \
+                 two-dimensional lattices: their field is in 3D (`eca see`, `eca map --plane`, \
+                 `eca_core::field::lattice_point`), disparity and depth between two cameras in \
+                 `eca depth`"
             }
         })
     }

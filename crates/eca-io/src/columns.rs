@@ -50,6 +50,12 @@ macro_rules! columns {
             $( $(#[$vmeta])* $variant ),+
         }
 
+        impl $name {
+            /// The column names, in the order of `ALL`.
+            #[allow(dead_code)]
+            pub const NAMES: &'static [&'static str] = &[ $( $text ),+ ];
+        }
+
         impl $crate::columns::Column for $name {
             const ALL: &'static [$name] = &[ $( $name::$variant ),+ ];
 

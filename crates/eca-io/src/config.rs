@@ -16,7 +16,7 @@ use eca_core::options::{
 use eca_core::spec::{NUMERIC_KEYS, closest_key};
 use eca_core::{CameraSpec, SpecError};
 
-use crate::error::{Error, Result};
+use crate::error::{Detail, Error, Result};
 
 /// A preset embedded in the binary.
 #[derive(Clone, Copy, Debug)]
@@ -125,10 +125,60 @@ impl Loaded {
 
     fn spec_error(&self, e: SpecError) -> Error {
         let param = e.parameter().to_owned();
+        let detail = spec_detail(&e);
         match self.overrides.iter().rev().find(|(k, _)| *k == param) {
             Some((k, v)) => Error::input(format!("--set {k}={v}: {e}")),
             None => Error::input(format!("{}: {e}", self.origin)),
         }
+        .with_detail(detail)
+    }
+}
+
+/// What a validation error is about: its key, value, what is allowed and
+/// the closest key (for an unknown one).
+pub fn spec_detail(e: &SpecError) -> Detail {
+    let number = |v: f64| Some(v.to_string());
+    let key = Some(e.parameter().to_owned());
+    match e {
+        SpecError::OutOfRange { value, allowed, .. } => Detail {
+            key,
+            value: number(*value),
+            allowed: Some((*allowed).to_owned()),
+            closest: None,
+        },
+        SpecError::Inconsistent { value, reason, .. } => Detail {
+            key,
+            value: number(*value),
+            allowed: Some(reason.clone()),
+            closest: None,
+        },
+        SpecError::Invalid { reason, .. } => Detail {
+            key,
+            allowed: Some(reason.clone()),
+            ..Detail::default()
+        },
+        SpecError::UnknownDesignKey { suggestion, .. } => Detail {
+            key,
+            closest: suggestion.clone(),
+            ..Detail::default()
+        },
+        SpecError::UnknownKey { suggestion, .. } => Detail {
+            key,
+            closest: suggestion.map(str::to_owned),
+            ..Detail::default()
+        },
+        SpecError::TooLarge {
+            value, limit, what, ..
+        } => Detail {
+            key,
+            value: number(*value),
+            allowed: Some(format!("at most {limit} {what}")),
+            closest: None,
+        },
+        _ => Detail {
+            key,
+            ..Detail::default()
+        },
     }
 }
 
@@ -250,6 +300,12 @@ fn set_number(arg: &str, key: &str, value: &str) -> Result<f64> {
                 "--set {arg}: {key} = `{value}` is not a number; allowed: {}",
                 kind_of(key).describe()
             ))
+            .with_detail(Detail {
+                key: Some(key.to_owned()),
+                value: Some(value.to_owned()),
+                allowed: Some(kind_of(key).describe()),
+                closest: None,
+            })
         })
 }
 
@@ -280,17 +336,24 @@ fn apply_set_camera(spec: &mut CameraSpec, arg: &str) -> Result<(String, String)
     }
     if !NUMERIC_KEYS.contains(&key) && eca_core::keys::lens_type_key(key).is_none() {
         let keys = set_keys();
-        let hint = match closest_key(key, &keys) {
+        let closest = closest_key(key, &keys);
+        let hint = match closest {
             Some(s) => format!(" (did you mean `{s}`?)"),
             None => format!("; allowed keys: {}", keys.join(", ")),
         };
-        return Err(Error::input(format!(
-            "--set {arg}: unknown parameter `{key}`{hint}"
-        )));
+        return Err(
+            Error::input(format!("--set {arg}: unknown parameter `{key}`{hint}")).with_detail(
+                Detail {
+                    key: Some(key.to_owned()),
+                    closest: closest.map(str::to_owned),
+                    ..Detail::default()
+                },
+            ),
+        );
     }
     let v = set_number(arg, key, value)?;
     spec.set(key, v)
-        .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
+        .map_err(|e| Error::input(format!("--set {arg}: {}", e)).with_detail(spec_detail(&e)))?;
     Ok((key.to_owned(), value.to_owned()))
 }
 
@@ -586,19 +649,30 @@ fn unknown_key(path: &str, leaf: &str, prefix: &str, schema: &'static [Field]) -
         .map(|f| f.path)
         .collect();
     let leaves: Vec<&'static str> = siblings.iter().map(|p| self::leaf(p)).collect();
-    let hint = if let Some(s) = closest_key(leaf, &leaves) {
-        let full = siblings
-            .iter()
-            .find(|p| self::leaf(p) == s)
-            .copied()
-            .unwrap_or(s);
-        format!(" (did you mean `{full}`?)")
-    } else if let Some(f) = schema.iter().find(|f| self::leaf(f.path) == leaf) {
-        format!(" (did you mean `{}`?)", f.path)
+    let closest = if let Some(s) = closest_key(leaf, &leaves) {
+        Some(
+            siblings
+                .iter()
+                .find(|p| self::leaf(p) == s)
+                .copied()
+                .unwrap_or(s),
+        )
     } else {
-        format!("; allowed here: {}", siblings.join(", "))
+        schema
+            .iter()
+            .find(|f| self::leaf(f.path) == leaf)
+            .map(|f| f.path)
     };
-    Error::input(format!("unknown parameter `{path}`{hint}"))
+    let hint = match closest {
+        Some(c) => format!(" (did you mean `{c}`?)"),
+        None => format!("; allowed here: {}", siblings.join(", ")),
+    };
+    Error::input(format!("unknown parameter `{path}`{hint}")).with_detail(Detail {
+        key: Some(path.to_owned()),
+        closest: closest.map(str::to_owned),
+        allowed: closest.is_none().then(|| siblings.join(", ")),
+        ..Detail::default()
+    })
 }
 
 fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> {
@@ -681,7 +755,13 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
             f.path,
             value.show(),
             f.kind.describe()
-        )))
+        ))
+        .with_detail(Detail {
+            key: Some(f.path.to_owned()),
+            value: Some(value.show()),
+            allowed: Some(f.kind.describe()),
+            closest: None,
+        }))
     }
 }
 
@@ -951,8 +1031,9 @@ fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
         }
         _ => {
             let v = set_number(arg, key, value)?;
-            d.set(key, v)
-                .map_err(|e| Error::input(format!("--set {arg}: {}", e)))?;
+            d.set(key, v).map_err(|e| {
+                Error::input(format!("--set {arg}: {}", e)).with_detail(spec_detail(&e))
+            })?;
         }
     }
     Ok((key.to_owned(), value.to_owned()))
@@ -961,6 +1042,28 @@ fn apply_set_design(d: &mut DesignSpec, arg: &str) -> Result<(String, String)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Errors carry what they are about, as the message says it.
+    #[test]
+    fn errors_carry_their_key_value_and_closest_key() {
+        let e = parse_toml("[mla]\npitchh = 1\n").unwrap_err();
+        let d = e.detail().expect("detail");
+        assert_eq!(d.key.as_deref(), Some("mla.pitchh"));
+        assert_eq!(d.closest.as_deref(), Some("mla.pitch"));
+        assert!(e.message().contains("did you mean `mla.pitch`"));
+        let l = load(Some("bishop-focused"), None, &["mla.pitch=-1".to_owned()]).unwrap();
+        let e = l.validate().unwrap_err();
+        let d = e.detail().expect("detail");
+        assert_eq!(d.key.as_deref(), Some("mla.pitch"));
+        assert_eq!(d.value.as_deref(), Some("-1"));
+        assert!(
+            d.allowed
+                .as_deref()
+                .is_some_and(|a| e.message().contains(a))
+        );
+        let e = load(Some("bishop-focused"), None, &["mla.pich=1".to_owned()]).unwrap_err();
+        assert_eq!(e.detail().unwrap().closest.as_deref(), Some("mla.pitch"));
+    }
 
     #[test]
     fn presets_parse_and_validate() {

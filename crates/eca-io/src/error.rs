@@ -26,6 +26,22 @@ pub enum ErrorKind {
 pub struct Error {
     kind: ErrorKind,
     message: String,
+    detail: Option<Box<Detail>>,
+}
+
+/// What a bad-input error is about, where it is known, for front ends that
+/// show more than the message (the Python package's `ConfigError`
+/// attributes). The message says the same in words.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Detail {
+    /// The key (`mla.pitch`, `main.1.position`).
+    pub key: Option<String>,
+    /// The rejected value, as given or as the shortest text of the number.
+    pub value: Option<String>,
+    /// What is allowed, in words.
+    pub allowed: Option<String>,
+    /// The closest valid key, for an unknown one.
+    pub closest: Option<String>,
 }
 
 impl Error {
@@ -59,7 +75,22 @@ impl Error {
 
     fn new(kind: ErrorKind, message: String) -> Error {
         let message = one_line(&message);
-        Error { kind, message }
+        Error {
+            kind,
+            message,
+            detail: None,
+        }
+    }
+
+    /// The same error with what it is about.
+    pub fn with_detail(mut self, detail: Detail) -> Error {
+        self.detail = Some(Box::new(detail));
+        self
+    }
+
+    /// What the error is about, where known.
+    pub fn detail(&self) -> Option<&Detail> {
+        self.detail.as_deref()
     }
 
     /// The kind of error.

@@ -28,7 +28,7 @@ pub mod csv;
 pub mod error;
 pub mod tables;
 
-pub use error::{Error, ErrorKind, Result};
+pub use error::{Detail, Error, ErrorKind, Result};
 
 /// Most bytes of a text input read whole (a config file, a depth list):
 /// 16 MiB, far beyond any real description, so that `--config /dev/zero`

@@ -54,6 +54,109 @@ impl CameraColumn {
     }
 }
 
+/// One cell of a table as a value: what the CSV writes and what the Python
+/// package puts in its arrays (an empty CSV cell is [`Cell::Empty`], NaN in
+/// a float array).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cell {
+    /// A number (finite or infinite).
+    Number(f64),
+    /// A count or an index.
+    Count(u64),
+    /// A signed integer.
+    Int(i64),
+    /// A name (`dof_status`).
+    Text(&'static str),
+    /// A flag (`in_dof`): `true` or `false`.
+    Bool(bool),
+    /// Undefined: an empty CSV cell.
+    Empty,
+}
+
+impl Cell {
+    fn ext(v: eca_core::ExtReal) -> Cell {
+        Cell::Number(v.to_f64())
+    }
+
+    fn opt(v: Option<f64>) -> Cell {
+        v.map_or(Cell::Empty, Cell::Number)
+    }
+
+    fn opt_int(v: Option<i64>) -> Cell {
+        v.map_or(Cell::Empty, Cell::Int)
+    }
+
+    /// Writes the cell.
+    pub fn write(self, out: &mut CsvOut<'_>) -> Result<()> {
+        match self {
+            Cell::Number(v) => out.f64(v),
+            Cell::Count(v) => out.u64(v),
+            Cell::Int(v) => out.i64(v),
+            Cell::Text(t) => out.str(t),
+            Cell::Bool(b) => out.str(if b { "true" } else { "false" }),
+            Cell::Empty => out.empty(),
+        }
+    }
+
+    /// The cell as a float: NaN when undefined, `None` for a name.
+    pub fn as_f64(self) -> Option<f64> {
+        match self {
+            Cell::Number(v) => Some(v),
+            Cell::Count(v) => Some(v as f64),
+            Cell::Int(v) => Some(v as f64),
+            Cell::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
+            Cell::Empty => Some(f64::NAN),
+            Cell::Text(_) => None,
+        }
+    }
+}
+
+/// The value of column `c` for camera `index` (`cam`: its properties,
+/// when a column needs them; `dof`: the depth of field of the ECA).
+pub fn camera_value(
+    c: CameraColumn,
+    index: usize,
+    cam: Option<&VirtualCamera>,
+    dof: &DepthOfField,
+) -> Cell {
+    use CameraColumn as C;
+    match c {
+        C::Camera => return Cell::Count(index as u64),
+        C::DofNear => return Cell::ext(dof.near),
+        C::DofFar => return Cell::ext(dof.far),
+        C::Dof => return Cell::ext(dof.total),
+        C::DofStatus => return Cell::Text(dof.status.as_str()),
+        _ => {}
+    }
+    let Some(v) = cam else {
+        return Cell::Empty;
+    };
+    match c {
+        C::CenterX => Cell::opt(match v.centre {
+            Position::Finite { x, .. } => Some(x),
+            Position::AtInfinity { .. } => None,
+        }),
+        C::CenterZ => Cell::Number(v.centre.plane().to_f64()),
+        C::CenterSlope => Cell::opt(match v.centre {
+            Position::Finite { .. } => None,
+            Position::AtInfinity { slope } => Some(slope),
+        }),
+        C::SensorZ => Cell::Number(match v.sensor.plane {
+            PlaneZ::Finite(z) => z,
+            PlaneZ::Infinity => f64::INFINITY,
+        }),
+        C::SensorCenterX => Cell::Number(v.sensor.centre),
+        C::SensorMinX => Cell::Number(v.sensor.min),
+        C::SensorMaxX => Cell::Number(v.sensor.max),
+        C::AperturePitch => Cell::Number(v.aperture_pitch),
+        C::PixelPitch => Cell::Number(v.sensor.pixel_pitch),
+        C::Pixels => Cell::Count(u64::from(v.sensor.pixels)),
+        C::ViewDirection => Cell::Number(v.view_direction.to_degrees()),
+        C::AngleOfView => Cell::Number(v.angle_of_view.to_degrees()),
+        C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => Cell::Empty,
+    }
+}
+
 /// Writes the cell of column `c` for camera `index` (`cam`: its properties,
 /// when a column needs them; `dof`: the depth of field of the ECA).
 #[inline]
@@ -64,42 +167,7 @@ pub fn camera_cell(
     cam: Option<&VirtualCamera>,
     dof: &DepthOfField,
 ) -> Result<()> {
-    use CameraColumn as C;
-    match c {
-        C::Camera => return out.u64(index as u64),
-        C::DofNear => return out.ext(dof.near),
-        C::DofFar => return out.ext(dof.far),
-        C::Dof => return out.ext(dof.total),
-        C::DofStatus => return out.str(dof.status.as_str()),
-        _ => {}
-    }
-    let Some(v) = cam else {
-        return out.empty();
-    };
-    match c {
-        C::CenterX => out.opt_f64(match v.centre {
-            Position::Finite { x, .. } => Some(x),
-            Position::AtInfinity { .. } => None,
-        }),
-        C::CenterZ => out.f64(v.centre.plane().to_f64()),
-        C::CenterSlope => out.opt_f64(match v.centre {
-            Position::Finite { .. } => None,
-            Position::AtInfinity { slope } => Some(slope),
-        }),
-        C::SensorZ => out.f64(match v.sensor.plane {
-            PlaneZ::Finite(z) => z,
-            PlaneZ::Infinity => f64::INFINITY,
-        }),
-        C::SensorCenterX => out.f64(v.sensor.centre),
-        C::SensorMinX => out.f64(v.sensor.min),
-        C::SensorMaxX => out.f64(v.sensor.max),
-        C::AperturePitch => out.f64(v.aperture_pitch),
-        C::PixelPitch => out.f64(v.sensor.pixel_pitch),
-        C::Pixels => out.u64(u64::from(v.sensor.pixels)),
-        C::ViewDirection => out.f64(v.view_direction.to_degrees()),
-        C::AngleOfView => out.f64(v.angle_of_view.to_degrees()),
-        C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => out.empty(),
-    }
+    camera_value(c, index, cam, dof).write(out)
 }
 
 /// Writes a whole camera table (header and one row per camera) of
@@ -184,12 +252,8 @@ crate::columns! {
     }
 }
 
-/// Writes the cell of column `c` for the lattice camera `cam`.
-pub fn lattice_cell(
-    out: &mut CsvOut<'_>,
-    c: LatticeColumn,
-    cam: &eca_core::lattice_eca::LatticeCamera,
-) -> Result<()> {
+/// The value of column `c` for the lattice camera `cam`.
+pub fn lattice_value(c: LatticeColumn, cam: &eca_core::lattice_eca::LatticeCamera) -> Cell {
     use LatticeColumn as C;
     let finite = |p: Position| match p {
         Position::Finite { x, .. } => Some(x),
@@ -201,44 +265,243 @@ pub fn lattice_cell(
     };
     let (x, y) = (&cam.x, &cam.y);
     let dof = &cam.depth_of_field;
+    let n = Cell::Number;
     match c {
-        C::Camera => out.u64(cam.index),
-        C::LensI => opt_i64(out, cam.lens.map(|l| l.i)),
-        C::LensJ => opt_i64(out, cam.lens.map(|l| l.j)),
-        C::OffsetU => opt_i64(out, cam.offset.map(|o| o.0)),
-        C::OffsetV => opt_i64(out, cam.offset.map(|o| o.1)),
-        C::LensType => out.u64(u64::from(cam.lens_type)),
-        C::CenterX => out.opt_f64(finite(x.centre)),
-        C::CenterY => out.opt_f64(finite(y.centre)),
-        C::CenterZ => out.f64(x.centre.plane().to_f64()),
-        C::CenterSlope => out.opt_f64(slope(x.centre)),
-        C::CenterSlopeY => out.opt_f64(slope(y.centre)),
-        C::SensorZ => out.f64(x.sensor.plane.to_f64()),
-        C::SensorCenterX => out.f64(x.sensor.centre),
-        C::SensorCenterY => out.f64(y.sensor.centre),
-        C::SensorMinX => out.f64(x.sensor.min),
-        C::SensorMaxX => out.f64(x.sensor.max),
-        C::SensorMinY => out.f64(y.sensor.min),
-        C::SensorMaxY => out.f64(y.sensor.max),
-        C::PixelPitch => out.f64(x.sensor.pixel_pitch),
-        C::PixelPitchY => out.f64(y.sensor.pixel_pitch),
-        C::Pixels => out.u64(cam.pixels),
-        C::ViewDirection => out.f64(x.view_direction.to_degrees()),
-        C::ViewDirectionY => out.f64(y.view_direction.to_degrees()),
-        C::ViewAngleFromAxis => out.f64(cam.angle_from_axis().to_degrees()),
-        C::AngleOfView => out.f64(x.angle_of_view.to_degrees()),
-        C::AngleOfViewY => out.f64(y.angle_of_view.to_degrees()),
-        C::SolidAngle => out.f64(cam.solid_angle),
-        C::DofNear => out.ext(dof.near),
-        C::DofFar => out.ext(dof.far),
-        C::Dof => out.ext(dof.total),
-        C::DofStatus => out.str(dof.status.as_str()),
+        C::Camera => Cell::Count(cam.index),
+        C::LensI => Cell::opt_int(cam.lens.map(|l| l.i)),
+        C::LensJ => Cell::opt_int(cam.lens.map(|l| l.j)),
+        C::OffsetU => Cell::opt_int(cam.offset.map(|o| o.0)),
+        C::OffsetV => Cell::opt_int(cam.offset.map(|o| o.1)),
+        C::LensType => Cell::Count(u64::from(cam.lens_type)),
+        C::CenterX => Cell::opt(finite(x.centre)),
+        C::CenterY => Cell::opt(finite(y.centre)),
+        C::CenterZ => n(x.centre.plane().to_f64()),
+        C::CenterSlope => Cell::opt(slope(x.centre)),
+        C::CenterSlopeY => Cell::opt(slope(y.centre)),
+        C::SensorZ => n(x.sensor.plane.to_f64()),
+        C::SensorCenterX => n(x.sensor.centre),
+        C::SensorCenterY => n(y.sensor.centre),
+        C::SensorMinX => n(x.sensor.min),
+        C::SensorMaxX => n(x.sensor.max),
+        C::SensorMinY => n(y.sensor.min),
+        C::SensorMaxY => n(y.sensor.max),
+        C::PixelPitch => n(x.sensor.pixel_pitch),
+        C::PixelPitchY => n(y.sensor.pixel_pitch),
+        C::Pixels => Cell::Count(cam.pixels),
+        C::ViewDirection => n(x.view_direction.to_degrees()),
+        C::ViewDirectionY => n(y.view_direction.to_degrees()),
+        C::ViewAngleFromAxis => n(cam.angle_from_axis().to_degrees()),
+        C::AngleOfView => n(x.angle_of_view.to_degrees()),
+        C::AngleOfViewY => n(y.angle_of_view.to_degrees()),
+        C::SolidAngle => n(cam.solid_angle),
+        C::DofNear => Cell::ext(dof.near),
+        C::DofFar => Cell::ext(dof.far),
+        C::Dof => Cell::ext(dof.total),
+        C::DofStatus => Cell::Text(dof.status.as_str()),
     }
 }
 
-fn opt_i64(out: &mut CsvOut<'_>, v: Option<i64>) -> Result<()> {
-    match v {
-        Some(v) => out.i64(v),
-        None => out.empty(),
+/// Writes the cell of column `c` for the lattice camera `cam`.
+pub fn lattice_cell(
+    out: &mut CsvOut<'_>,
+    c: LatticeColumn,
+    cam: &eca_core::lattice_eca::LatticeCamera,
+) -> Result<()> {
+    lattice_value(c, cam).write(out)
+}
+
+crate::columns! {
+    /// The columns of the field at a point (`eca axis`, and `eca map` after
+    /// `x_mm`; docs/model.md, "Field properties").
+    ///
+    /// * `cameras_seeing`: how many virtual cameras' fields of view contain the
+    ///   point (closed cones).
+    /// * `baseline_mm`: the real baseline, the largest distance between the
+    ///   centres of the cameras that see the point (0 for one camera, empty for
+    ///   none, `inf` for cameras at infinity); `baseline_theory_mm`: the same for
+    ///   the continuous, unclamped camera family.
+    /// * `trans_accuracy_mm`, `long_accuracy_mm`: x- and z-extent of the
+    ///   intersection of the pixel cones of the two extreme cameras (empty with
+    ///   fewer than two cameras, `inf` when unbounded); `_theory_` variants:
+    ///   pixels centred on the point's projections in the theoretical end
+    ///   cameras.
+    /// * `in_dof`: `true` when the depth is inside the common depth of field.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum FieldColumn {
+        Z => "z_mm",
+        CamerasSeeing => "cameras_seeing",
+        Baseline => "baseline_mm",
+        BaselineTheory => "baseline_theory_mm",
+        TransAccuracy => "trans_accuracy_mm",
+        TransAccuracyTheory => "trans_accuracy_theory_mm",
+        LongAccuracy => "long_accuracy_mm",
+        LongAccuracyTheory => "long_accuracy_theory_mm",
+        InDof => "in_dof",
+    }
+}
+
+/// The quantities the columns `cols` need (nothing else is computed).
+pub fn field_quantities(cols: &[FieldColumn]) -> eca_core::field::Quantities {
+    let has = |c: FieldColumn| cols.contains(&c);
+    eca_core::field::Quantities {
+        baseline: has(FieldColumn::Baseline),
+        baseline_theory: has(FieldColumn::BaselineTheory),
+        accuracy: has(FieldColumn::TransAccuracy) || has(FieldColumn::LongAccuracy),
+        accuracy_theory: has(FieldColumn::TransAccuracyTheory)
+            || has(FieldColumn::LongAccuracyTheory),
+    }
+}
+
+/// The value of column `c` at a point of depth `z` (`None`: the point at
+/// infinity) with the properties `p`.
+pub fn field_value(c: FieldColumn, z: Option<f64>, p: &eca_core::field::PointProperties) -> Cell {
+    let ext = |v: Option<eca_core::ExtReal>| v.map_or(Cell::Empty, Cell::ext);
+    match c {
+        FieldColumn::Z => Cell::Number(z.unwrap_or(f64::INFINITY)),
+        FieldColumn::CamerasSeeing => Cell::Count(u64::from(p.cameras_seeing)),
+        FieldColumn::Baseline => ext(p.baseline),
+        FieldColumn::BaselineTheory => ext(p.baseline_theory),
+        FieldColumn::TransAccuracy => ext(p.trans_accuracy),
+        FieldColumn::TransAccuracyTheory => ext(p.trans_accuracy_theory),
+        FieldColumn::LongAccuracy => ext(p.long_accuracy),
+        FieldColumn::LongAccuracyTheory => ext(p.long_accuracy_theory),
+        FieldColumn::InDof => Cell::Bool(p.in_dof),
+    }
+}
+
+crate::columns! {
+    /// The columns only general designs have (`eca cameras` writes them
+    /// after the [`CameraColumn`]s; docs/model.md, "CSV output").
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum DesignColumn {
+        Element => "element",
+        Label => "label",
+        PairedPixels => "paired_pixels",
+        FractionMin => "aperture_fraction_min",
+        FractionMax => "aperture_fraction_max",
+        EffectiveAperture => "effective_aperture_mm",
+        Offset => "offset",
+        CentreSpread => "centre_spread_mm",
+        DirectionSpread => "direction_spread_rad",
+    }
+}
+
+/// The value of the design column `c` for the design camera `dc`.
+pub fn design_value(c: DesignColumn, dc: &eca_core::design::DesignCamera) -> Cell {
+    match c {
+        DesignColumn::Element => Cell::Count(u64::from(dc.element)),
+        DesignColumn::Label => Cell::Int(dc.label),
+        DesignColumn::PairedPixels => Cell::Count(u64::from(dc.paired)),
+        DesignColumn::FractionMin => Cell::Number(dc.fraction_min),
+        DesignColumn::FractionMax => Cell::Number(dc.fraction_max),
+        DesignColumn::EffectiveAperture => Cell::Number(dc.effective_aperture),
+        DesignColumn::Offset => Cell::opt_int(dc.offset),
+        DesignColumn::CentreSpread => Cell::Number(dc.centre_spread),
+        DesignColumn::DirectionSpread => Cell::Number(dc.direction_spread),
+    }
+}
+
+crate::columns! {
+    /// The columns of the field of a two-dimensional lattice camera at 3D points (`eca see`,
+    /// and a lattice's `eca map`).
+    ///
+    /// * `cameras_seeing`: how many cameras' fields of view (the cones of
+    ///   their virtual sensors: the paired pixels per lens, the array's
+    ///   extent per sub-aperture) hold the point;
+    /// * `baseline_mm`: the largest distance between their centres (0 for
+    ///   one, empty for none, `inf` for centres at infinity);
+    ///   `baseline_x_mm`, `baseline_y_mm`: the centres' extent along x and y;
+    /// * `trans_accuracy_x_mm`, `trans_accuracy_y_mm`, `long_accuracy_mm`:
+    ///   the accuracies per axis (docs/model.md, "Fields in three
+    ///   dimensions"; empty for fewer than two cameras, `inf` unbounded);
+    /// * `in_dof`: the depth is in a considered lens type's depth of field;
+    /// * `camera_list`: their indices, `;`-separated.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum SightColumn {
+        X => "x_mm",
+        Y => "y_mm",
+        Z => "z_mm",
+        CamerasSeeing => "cameras_seeing",
+        Baseline => "baseline_mm",
+        BaselineX => "baseline_x_mm",
+        BaselineY => "baseline_y_mm",
+        TransAccuracyX => "trans_accuracy_x_mm",
+        TransAccuracyY => "trans_accuracy_y_mm",
+        LongAccuracy => "long_accuracy_mm",
+        InDof => "in_dof",
+        CameraList => "camera_list",
+    }
+}
+
+/// What the point table needs at one point: the sight always, the
+/// accuracies only when a column asks for them.
+pub struct SightRow {
+    p: (f64, f64, f64),
+    sight: eca_core::lattice_eca::PointSight,
+    field: Option<eca_core::field::LatticePoint>,
+}
+
+impl SightRow {
+    /// Evaluates the point `p` (mm) for the columns `cols`, over every
+    /// camera or the lens type `lens_type`.
+    pub fn new(
+        l: &eca_core::lattice_eca::LatticeEca,
+        p: (f64, f64, f64),
+        lens_type: Option<u8>,
+        cols: &[SightColumn],
+    ) -> SightRow {
+        let wants_field = cols.iter().any(|c| {
+            matches!(
+                c,
+                SightColumn::TransAccuracyX
+                    | SightColumn::TransAccuracyY
+                    | SightColumn::LongAccuracy
+                    | SightColumn::InDof
+            )
+        });
+        if wants_field {
+            let (sight, cams) = l.sight_with_cameras(p, lens_type);
+            let field = eca_core::field::lattice_point_of(l, p, lens_type, &sight, &cams);
+            SightRow {
+                p,
+                sight,
+                field: Some(field),
+            }
+        } else {
+            SightRow {
+                p,
+                sight: l.sight(p, lens_type),
+                field: None,
+            }
+        }
+    }
+
+    /// The cell of column `c`; `None` for `camera_list` (see
+    /// [`SightRow::cameras`]).
+    pub fn cell(&self, c: SightColumn) -> Option<Cell> {
+        let f = self.field.as_ref();
+        let ext = |v: Option<eca_core::ExtReal>| v.map_or(Cell::Empty, Cell::ext);
+        Some(match c {
+            SightColumn::X => Cell::Number(self.p.0),
+            SightColumn::Y => Cell::Number(self.p.1),
+            SightColumn::Z => Cell::Number(self.p.2),
+            SightColumn::CamerasSeeing => Cell::Count(self.sight.cameras.len() as u64),
+            SightColumn::Baseline => ext(self.sight.baseline),
+            SightColumn::BaselineX => Cell::opt(self.sight.extent.map(|e| e.0)),
+            SightColumn::BaselineY => Cell::opt(self.sight.extent.map(|e| e.1)),
+            SightColumn::TransAccuracyX => ext(f.and_then(|f| f.trans_accuracy_x)),
+            SightColumn::TransAccuracyY => ext(f.and_then(|f| f.trans_accuracy_y)),
+            SightColumn::LongAccuracy => ext(f.and_then(|f| f.long_accuracy)),
+            SightColumn::InDof => Cell::Bool(f.is_some_and(|f| f.in_dof)),
+            SightColumn::CameraList => return None,
+        })
+    }
+
+    /// The indices of the cameras that see the point.
+    pub fn cameras(&self) -> &[u64] {
+        &self.sight.cameras
     }
 }

@@ -12,67 +12,20 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-eca_io::columns! {
-    /// The columns of the axis table (and of the map table after `x_mm`).
-    ///
-    /// * `cameras_seeing`: how many virtual cameras' fields of view contain the
-    ///   point (closed cones).
-    /// * `baseline_mm`: the real baseline, the largest distance between the
-    ///   centres of the cameras that see the point (0 for one camera, empty for
-    ///   none, `inf` for cameras at infinity); `baseline_theory_mm`: the same for
-    ///   the continuous, unclamped camera family.
-    /// * `trans_accuracy_mm`, `long_accuracy_mm`: x- and z-extent of the
-    ///   intersection of the pixel cones of the two extreme cameras (empty with
-    ///   fewer than two cameras, `inf` when unbounded); `_theory_` variants:
-    ///   pixels centred on the point's projections in the theoretical end
-    ///   cameras.
-    /// * `in_dof`: `true` when the depth is inside the common depth of field.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    #[allow(missing_docs)]
-    pub enum AxisColumn {
-        Z => "z_mm",
-        CamerasSeeing => "cameras_seeing",
-        Baseline => "baseline_mm",
-        BaselineTheory => "baseline_theory_mm",
-        TransAccuracy => "trans_accuracy_mm",
-        TransAccuracyTheory => "trans_accuracy_theory_mm",
-        LongAccuracy => "long_accuracy_mm",
-        LongAccuracyTheory => "long_accuracy_theory_mm",
-        InDof => "in_dof",
-    }
-}
+/// The columns of the axis table (and of the map table after `x_mm`),
+/// defined once in `eca-io` for every front end.
+pub use eca_io::tables::FieldColumn as AxisColumn;
 
 /// The quantities the chosen columns need (nothing else is computed).
 pub(super) fn quantities(cols: &[AxisColumn]) -> Quantities {
-    let has = |c: AxisColumn| cols.contains(&c);
-    Quantities {
-        baseline: has(AxisColumn::Baseline),
-        baseline_theory: has(AxisColumn::BaselineTheory),
-        accuracy: has(AxisColumn::TransAccuracy) || has(AxisColumn::LongAccuracy),
-        accuracy_theory: has(AxisColumn::TransAccuracyTheory)
-            || has(AxisColumn::LongAccuracyTheory),
-    }
-}
-
-fn opt_ext(out: &mut CsvOut<'_>, v: Option<ExtReal>) -> Result<()> {
-    match v {
-        Some(x) => out.ext(x),
-        None => out.empty(),
-    }
+    eca_io::tables::field_quantities(cols)
 }
 
 /// Writes the property cells of one point (every column but `z_mm`).
 pub(super) fn write_point(out: &mut CsvOut<'_>, c: AxisColumn, p: &PointProperties) -> Result<()> {
     match c {
         AxisColumn::Z => Ok(()),
-        AxisColumn::CamerasSeeing => out.u64(u64::from(p.cameras_seeing)),
-        AxisColumn::Baseline => opt_ext(out, p.baseline),
-        AxisColumn::BaselineTheory => opt_ext(out, p.baseline_theory),
-        AxisColumn::TransAccuracy => opt_ext(out, p.trans_accuracy),
-        AxisColumn::TransAccuracyTheory => opt_ext(out, p.trans_accuracy_theory),
-        AxisColumn::LongAccuracy => opt_ext(out, p.long_accuracy),
-        AxisColumn::LongAccuracyTheory => opt_ext(out, p.long_accuracy_theory),
-        AxisColumn::InDof => out.str(if p.in_dof { "true" } else { "false" }),
+        c => Ok(eca_io::tables::field_value(c, None, p).write(out)?),
     }
 }
 

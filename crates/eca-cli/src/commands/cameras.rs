@@ -70,18 +70,9 @@ pub(super) fn names(cols: &[CameraColumn]) -> Vec<&'static str> {
 }
 
 /// Columns only general designs have (DMU element, pixels paired,
-/// vignetting); written after the [`CameraColumn`]s by default.
-pub const DESIGN_COLUMNS: &[&str] = &[
-    "element",
-    "label",
-    "paired_pixels",
-    "aperture_fraction_min",
-    "aperture_fraction_max",
-    "effective_aperture_mm",
-    "offset",
-    "centre_spread_mm",
-    "direction_spread_rad",
-];
+/// vignetting, pixel-offset grouping); written after the [`CameraColumn`]s
+/// by default.
+pub const DESIGN_COLUMNS: &[&str] = eca_io::tables::DesignColumn::NAMES;
 
 fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()> {
     // Columns of both kinds, in the order asked for.
@@ -121,18 +112,11 @@ fn design_rows(args: &CamerasArgs, d: &eca_core::design::DesignEca) -> Result<()
             for c in &cols {
                 match c {
                     Col::Cam(c) => cell(out, *c, i, Some(&dc.camera), &dc.camera.depth_of_field)?,
-                    Col::Extra(0) => out.u64(u64::from(dc.element))?,
-                    Col::Extra(1) => out.i64(dc.label)?,
-                    Col::Extra(2) => out.u64(u64::from(dc.paired))?,
-                    Col::Extra(3) => out.f64(dc.fraction_min)?,
-                    Col::Extra(4) => out.f64(dc.fraction_max)?,
-                    Col::Extra(5) => out.f64(dc.effective_aperture)?,
-                    Col::Extra(6) => match dc.offset {
-                        Some(u) => out.i64(u)?,
-                        None => out.empty()?,
-                    },
-                    Col::Extra(7) => out.f64(dc.centre_spread)?,
-                    Col::Extra(_) => out.f64(dc.direction_spread)?,
+                    Col::Extra(k) => eca_io::tables::design_value(
+                        <eca_io::tables::DesignColumn as Column>::ALL[*k],
+                        dc,
+                    )
+                    .write(out)?,
                 }
             }
             out.end_row()?;

@@ -1,0 +1,84 @@
+"""Type stubs of the compiled module (see the package docstring)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+Table = Dict[str, Union[npt.NDArray[np.float64], npt.NDArray[np.bool_], List[Optional[str]]]]
+
+__version__: str
+
+class ConfigError(ValueError):
+    """An invalid description or value; the message is the ``eca`` command's."""
+
+    key: Optional[str]
+    """The key (``mla.pitch``), where known."""
+    value: Optional[str]
+    """The rejected value, as given."""
+    allowed: Optional[str]
+    """What is allowed, in words."""
+    closest: Optional[str]
+    """The closest valid key, for an unknown one."""
+
+class Description:
+    """A validated camera description (micro-lens camera or general design)."""
+
+    @staticmethod
+    def from_preset(name: str) -> "Description": ...
+    @staticmethod
+    def from_file(path: Union[str, "PathLike[str]"]) -> "Description": ...
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "Description": ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def with_values(self, mapping: Mapping[str, Union[float, int, bool, str]]) -> "Description": ...
+    def get(self, key: str) -> Optional[float]: ...
+    def build(self) -> "Eca": ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def format(self) -> str:
+        """``"micro-lens"`` or ``"design"``."""
+
+class Eca:
+    """The Equivalent Camera Array of a camera."""
+
+    def __len__(self) -> int: ...
+    @property
+    def engine(self) -> str:
+        """``"micro-lens"``, ``"design"`` or ``"lattice"``."""
+    @property
+    def kind(self) -> Optional[str]:
+        """``focused``, ``afocal-qw`` or ``afocal-pw`` for a micro-lens camera."""
+    @property
+    def columns(self) -> List[str]: ...
+    def cameras(self, columns: Optional[Sequence[str]] = None) -> Table: ...
+    def camera(self, index: int) -> Dict[str, Union[float, int, str, bool]]: ...
+    def existence(self) -> Dict[str, Union[bool, int, str]]: ...
+    def planes(self) -> Optional[Dict[str, Union[float, str]]]: ...
+    def sweep(
+        self, key: str, values: npt.NDArray[np.float64], columns: Optional[Sequence[str]] = None
+    ) -> Dict[str, Union[npt.NDArray[np.float64], List[List[Optional[str]]]]]: ...
+    def query(self, x: ArrayLike, z: ArrayLike, columns: Optional[Sequence[str]] = None) -> Table: ...
+    def axis(
+        self, z: ArrayLike, x: Optional[ArrayLike] = None, columns: Optional[Sequence[str]] = None
+    ) -> Table: ...
+    def see(
+        self,
+        x: ArrayLike,
+        y: ArrayLike,
+        z: ArrayLike,
+        lens_type: Optional[int] = None,
+        columns: Optional[Sequence[str]] = None,
+    ) -> Dict[str, Any]:
+        """The 3D field of a lattice camera (``eca see``'s columns)."""
+    def to_pandas(self, columns: Optional[Sequence[str]] = None) -> Any: ...
+
+def presets() -> List[str]: ...
+def keys() -> List[str]: ...

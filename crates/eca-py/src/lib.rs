@@ -1,0 +1,901 @@
+//! The Python package of the ECA toolkit (import name `eca`): the same
+//! descriptions, models and tables as the `eca` command, reached through
+//! `eca-core` and `eca-io`. The Python layer (`python/eca/__init__.py`)
+//! adds keyword defaults, broadcasting and `to_pandas`; every number comes
+//! from here.
+//!
+//! Arrays follow the CLI's columns: a column of `eca cameras` is a 1-D
+//! float64 array of the same name (a name column, `dof_status`, is a list of
+//! strings); an empty CSV cell (undefined) is NaN; infinities are `±inf`.
+
+use std::path::PathBuf;
+
+use eca_core::model::{AnyEca, Description as CoreDescription, ElementBudget};
+use eca_io::columns::Column;
+use eca_io::config;
+use eca_io::tables::{CameraColumn, Cell, DesignColumn, FieldColumn, LatticeColumn, SightColumn};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+create_exception!(
+    _eca,
+    ConfigError,
+    PyValueError,
+    "An invalid camera description or value: the message is the `eca` command's; `key`, \
+     `value`, `allowed` and `closest` say what it is about (None where unknown)."
+);
+
+/// A `ConfigError` from an `eca-io` error, with its details as attributes.
+fn config_error(py: Python<'_>, e: &eca_io::Error) -> PyErr {
+    let err = ConfigError::new_err(e.message().to_owned());
+    let d = e.detail().cloned().unwrap_or_default();
+    let v = err.value(py);
+    for (name, value) in [
+        ("key", d.key),
+        ("value", d.value),
+        ("allowed", d.allowed),
+        ("closest", d.closest),
+    ] {
+        // Setting attributes on a fresh exception instance cannot fail.
+        let _ = v.setattr(name, value);
+    }
+    err
+}
+
+/// A `ConfigError` from a core validation error under `origin`.
+fn spec_error(py: Python<'_>, origin: &str, e: &eca_core::SpecError) -> PyErr {
+    let io = eca_io::Error::input(format!("{origin}: {e}")).with_detail(config::spec_detail(e));
+    config_error(py, &io)
+}
+
+/// A validated camera description of either format (a micro-lens camera or
+/// a general design). Immutable: `with_values` returns a new one.
+#[pyclass(name = "Description", module = "eca", frozen)]
+#[derive(Clone)]
+struct Description {
+    desc: CoreDescription,
+    origin: String,
+}
+
+impl Description {
+    fn checked(py: Python<'_>, desc: CoreDescription, origin: String) -> PyResult<Description> {
+        desc.validate().map_err(|e| spec_error(py, &origin, &e))?;
+        Ok(Description { desc, origin })
+    }
+}
+
+#[pymethods]
+impl Description {
+    /// The description of the preset `name` (see `eca.presets()`).
+    #[staticmethod]
+    fn from_preset(py: Python<'_>, name: &str) -> PyResult<Description> {
+        let (desc, origin) = config::load_preset(name).map_err(|e| config_error(py, &e))?;
+        Description::checked(py, desc, origin.to_string())
+    }
+
+    /// The description in a TOML or JSON file (by its extension).
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Description> {
+        let (desc, origin) = config::load_file(&path).map_err(|e| config_error(py, &e))?;
+        Description::checked(py, desc, origin.to_string())
+    }
+
+    /// The description from a dict with the config file's structure
+    /// (sections as nested dicts), checked as a JSON config is.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Description> {
+        let json = py.import("json")?;
+        let text: String = json.call_method1("dumps", (d,))?.extract()?;
+        let desc = config::parse_json(&text).map_err(|e| config_error(py, &e))?;
+        Description::checked(py, desc, "dict".to_owned())
+    }
+
+    /// The description as a dict that `from_dict` reads back.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = match &self.desc {
+            CoreDescription::MicroLens(s) => serde_json::to_string(s),
+            CoreDescription::Design(d) => serde_json::to_string(d),
+        }
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// A new, validated description with the values of `mapping` (key →
+    /// number, or a name / bool for `eca.pairing`, `eca.afocal_centre`,
+    /// `eca.vignetting`, `eca.grouping`), applied as `eca --set` does.
+    fn with_values(&self, py: Python<'_>, mapping: &Bound<'_, PyDict>) -> PyResult<Description> {
+        let mut desc = self.desc.clone();
+        let mut origin = self.origin.clone();
+        for (k, v) in mapping.iter() {
+            let key: String = k.extract()?;
+            let is_int = v.is_instance_of::<pyo3::types::PyInt>();
+            let text = if let Ok(b) = v.extract::<bool>() {
+                b.to_string()
+            } else if let (true, Ok(i)) = (is_int, v.extract::<i64>()) {
+                i.to_string()
+            } else if let Ok(x) = v.extract::<f64>() {
+                if x.is_nan() {
+                    "NaN".to_owned()
+                } else {
+                    format!("{x:?}")
+                }
+            } else {
+                v.extract::<String>()?
+            };
+            let arg = format!("{key}={text}");
+            config::apply_set(&mut desc, &arg).map_err(|e| config_error(py, &e))?;
+            origin = format!("--set {arg}");
+        }
+        // Name the override in the error, as the command does.
+        desc.validate().map_err(|e| {
+            let param = e.parameter();
+            let origin = mapping
+                .iter()
+                .find_map(|(k, v)| {
+                    let k: String = k.extract().ok()?;
+                    (k == param).then(|| format!("--set {k}={v}"))
+                })
+                .unwrap_or(origin.clone());
+            spec_error(py, &origin, &e)
+        })?;
+        Ok(Description {
+            desc,
+            origin: self.origin.clone(),
+        })
+    }
+
+    /// The value of the numeric key `key` (None when it is unset).
+    fn get(&self, py: Python<'_>, key: &str) -> PyResult<Option<f64>> {
+        let r = match &self.desc {
+            CoreDescription::MicroLens(s) => s.get(key),
+            CoreDescription::Design(d) => d.get(key),
+        };
+        r.map_err(|e| spec_error(py, &self.origin, &e))
+    }
+
+    /// Builds the ECA (the element budget of the command: 16 M two-aperture
+    /// elements for the general path).
+    fn build(&self, py: Python<'_>) -> PyResult<Eca> {
+        let validated = self
+            .desc
+            .validate()
+            .map_err(|e| spec_error(py, &self.origin, &e))?;
+        let model = py
+            .detach(|| validated.build(ElementBudget::DEFAULT))
+            .map_err(|e| spec_error(py, &self.origin, &e))?;
+        Ok(Eca {
+            model,
+            desc: self.desc.clone(),
+            origin: self.origin.clone(),
+            count: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// The name of the preset or config.
+    #[getter]
+    fn name(&self) -> String {
+        self.desc.name().to_owned()
+    }
+
+    /// What the camera is, in words.
+    #[getter]
+    fn description(&self) -> String {
+        self.desc.description().to_owned()
+    }
+
+    /// Where its values come from.
+    #[getter]
+    fn source(&self) -> String {
+        self.desc.source().to_owned()
+    }
+
+    /// `"micro-lens"` or `"design"`.
+    #[getter]
+    fn format(&self) -> &'static str {
+        match self.desc {
+            CoreDescription::MicroLens(_) => "micro-lens",
+            CoreDescription::Design(_) => "design",
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<eca.Description {} ({}, from {})>",
+            self.desc.name(),
+            self.format(),
+            self.origin
+        )
+    }
+}
+
+/// The columns of a table: `columns` by name, or every column.
+fn select<C: Column>(what: &str, columns: Option<Vec<String>>) -> PyResult<Vec<C>> {
+    match columns {
+        None => Ok(C::ALL.to_vec()),
+        Some(names) => names
+            .iter()
+            .map(|n| {
+                C::ALL
+                    .iter()
+                    .copied()
+                    .find(|c| c.name() == n)
+                    .ok_or_else(|| {
+                        let all: Vec<&str> = C::ALL.iter().map(|c| c.name()).collect();
+                        let hint = eca_core::spec::closest_key(n, &all)
+                            .map(|s| format!(" (did you mean `{s}`?)"))
+                            .unwrap_or_default();
+                        PyValueError::new_err(format!(
+                            "{what}: unknown column `{n}`{hint}; allowed: {}",
+                            all.join(", ")
+                        ))
+                    })
+            })
+            .collect(),
+    }
+}
+
+/// Cells by column: a float64 array, or a list for a name column.
+fn columns_to_dict<'py>(
+    py: Python<'py>,
+    names: &[&'static str],
+    cells: Vec<Vec<Cell>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (name, col) in names.iter().zip(cells) {
+        if col.iter().any(|c| matches!(c, Cell::Text(_))) {
+            let texts: Vec<Option<&str>> = col
+                .iter()
+                .map(|c| match c {
+                    Cell::Text(t) => Some(*t),
+                    _ => None,
+                })
+                .collect();
+            out.set_item(name, PyList::new(py, texts)?)?;
+        } else if !col.is_empty()
+            && col
+                .iter()
+                .all(|c| matches!(c, Cell::Count(_) | Cell::Int(_)))
+        {
+            // Counts and indices, every one defined: an integer array.
+            let ints: Vec<i64> = col
+                .iter()
+                .map(|c| match *c {
+                    Cell::Count(v) => i64::try_from(v).unwrap_or(i64::MAX),
+                    Cell::Int(v) => v,
+                    _ => 0,
+                })
+                .collect();
+            out.set_item(name, PyArray1::from_vec(py, ints))?;
+        } else if !col.is_empty() && col.iter().all(|c| matches!(c, Cell::Bool(_))) {
+            let flags: Vec<bool> = col.iter().map(|c| matches!(c, Cell::Bool(true))).collect();
+            out.set_item(name, PyArray1::from_vec(py, flags))?;
+        } else {
+            let v: Vec<f64> = col.iter().map(|c| c.as_f64().unwrap_or(f64::NAN)).collect();
+            out.set_item(name, PyArray1::from_vec(py, v))?;
+        }
+    }
+    Ok(out)
+}
+
+/// A column of the camera table: the section table's, a general design's
+/// extras, or a lattice's.
+#[derive(Clone, Copy)]
+enum Col {
+    Cam(CameraColumn),
+    Design(DesignColumn),
+    Lattice(LatticeColumn),
+}
+
+impl Col {
+    fn name(self) -> &'static str {
+        match self {
+            Col::Cam(c) => c.name(),
+            Col::Design(c) => c.name(),
+            Col::Lattice(c) => c.name(),
+        }
+    }
+}
+
+/// Every column of `model`'s camera table, in the CLI's order.
+fn all_columns(model: &AnyEca) -> Vec<Col> {
+    match model {
+        AnyEca::Lattice(_) => LatticeColumn::ALL
+            .iter()
+            .map(|&c| Col::Lattice(c))
+            .collect(),
+        AnyEca::Design(_) => CameraColumn::ALL
+            .iter()
+            .map(|&c| Col::Cam(c))
+            .chain(DesignColumn::ALL.iter().map(|&c| Col::Design(c)))
+            .collect(),
+        _ => CameraColumn::ALL.iter().map(|&c| Col::Cam(c)).collect(),
+    }
+}
+
+/// The camera table of a model: its columns and, per column, the cells of
+/// every camera (computed without the GIL).
+struct Table {
+    cols: Vec<Col>,
+}
+
+impl Table {
+    fn of(model: &AnyEca, columns: Option<Vec<String>>) -> PyResult<Table> {
+        let all = all_columns(model);
+        let Some(names) = columns else {
+            return Ok(Table { cols: all });
+        };
+        let cols = names
+            .iter()
+            .map(|n| {
+                all.iter().copied().find(|c| c.name() == n).ok_or_else(|| {
+                    let names: Vec<&str> = all.iter().map(|c| c.name()).collect();
+                    let hint = eca_core::spec::closest_key(n, &names)
+                        .map(|s| format!(" (did you mean `{s}`?)"))
+                        .unwrap_or_default();
+                    PyValueError::new_err(format!(
+                        "cameras: unknown column `{n}`{hint}; allowed: {}",
+                        names.join(", ")
+                    ))
+                })
+            })
+            .collect::<PyResult<Vec<Col>>>()?;
+        Ok(Table { cols })
+    }
+
+    fn names(&self) -> Vec<&'static str> {
+        self.cols.iter().map(|c| c.name()).collect()
+    }
+
+    /// Cells by column for every camera of `model`.
+    fn cells(&self, model: &AnyEca) -> Vec<Vec<Cell>> {
+        let mut out = vec![Vec::with_capacity(model.len()); self.cols.len()];
+        let mut row = |cells: &mut dyn FnMut(Col) -> Cell| {
+            for (k, &c) in self.cols.iter().enumerate() {
+                out[k].push(cells(c));
+            }
+        };
+        match model {
+            AnyEca::Lattice(l) => {
+                for cam in l.cameras() {
+                    row(&mut |c| match c {
+                        Col::Lattice(c) => eca_io::tables::lattice_value(c, &cam),
+                        _ => Cell::Empty,
+                    });
+                }
+            }
+            AnyEca::Design(d) => {
+                for (i, dc) in d.cameras().iter().enumerate() {
+                    row(&mut |c| match c {
+                        Col::Cam(c) => eca_io::tables::camera_value(
+                            c,
+                            i,
+                            Some(&dc.camera),
+                            &dc.camera.depth_of_field,
+                        ),
+                        Col::Design(c) => eca_io::tables::design_value(c, dc),
+                        Col::Lattice(_) => Cell::Empty,
+                    });
+                }
+            }
+            m => {
+                for (i, cam) in m.cameras().enumerate() {
+                    row(&mut |c| match c {
+                        Col::Cam(c) => {
+                            eca_io::tables::camera_value(c, i, Some(&cam), &cam.depth_of_field)
+                        }
+                        _ => Cell::Empty,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The ECA of a camera: its virtual cameras, planes, existence, field and
+/// sweeps.
+#[pyclass(name = "Eca", module = "eca", frozen)]
+struct Eca {
+    model: AnyEca,
+    desc: CoreDescription,
+    origin: String,
+    /// The number of cameras, counted once (a lattice's slots may be empty).
+    count: std::sync::OnceLock<usize>,
+}
+
+#[pymethods]
+impl Eca {
+    /// The number of virtual cameras (the rows of `cameras()`).
+    fn __len__(&self, py: Python<'_>) -> usize {
+        *self.count.get_or_init(|| match &self.model {
+            AnyEca::Lattice(l) => py.detach(|| l.cameras().count()),
+            m => m.len(),
+        })
+    }
+
+    /// `"micro-lens"` (the paper's lazy model), `"design"` (the general
+    /// path) or `"lattice"` (a two-dimensional lattice).
+    #[getter]
+    fn engine(&self) -> &'static str {
+        match self.model {
+            AnyEca::MicroLens(_) => "micro-lens",
+            AnyEca::Design(_) => "design",
+            AnyEca::Lattice(_) => "lattice",
+        }
+    }
+
+    /// The ECA kind of a micro-lens camera (`focused`, `afocal-qw`,
+    /// `afocal-pw`), None otherwise.
+    #[getter]
+    fn kind(&self) -> Option<&'static str> {
+        self.model.as_micro_lens().map(|e| e.kind().as_str())
+    }
+
+    /// The column names of `cameras()` for this ECA.
+    #[getter]
+    fn columns(&self) -> Vec<&'static str> {
+        all_columns(&self.model).iter().map(|c| c.name()).collect()
+    }
+
+    /// Every camera as a dict of arrays keyed by the `eca cameras` column
+    /// names (`columns`: a list of names, default all).
+    #[pyo3(signature = (columns=None))]
+    fn cameras<'py>(
+        &self,
+        py: Python<'py>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let table = Table::of(&self.model, columns)?;
+        let names = table.names();
+        let cells = py.detach(|| table.cells(&self.model));
+        columns_to_dict(py, &names, cells)
+    }
+
+    /// Row `index` of `cameras()` (negative from the end) as a dict of
+    /// numbers (NaN undefined) and names.
+    fn camera<'py>(&self, py: Python<'py>, index: i64) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.__len__(py) as i64;
+        let i = if index < 0 { index + n } else { index };
+        let out = PyDict::new(py);
+        let bad = || PyIndexError::new_err(format!("camera {index} out of range: {n} cameras"));
+        if !(0..n).contains(&i) {
+            return Err(bad());
+        }
+        let table = Table {
+            cols: all_columns(&self.model),
+        };
+        let cells: Vec<(&'static str, Cell)> = match &self.model {
+            AnyEca::Lattice(l) => {
+                let cam = l.cameras().nth(i as usize).ok_or_else(bad)?;
+                table
+                    .cols
+                    .iter()
+                    .map(|&c| match c {
+                        Col::Lattice(c) => (c.name(), eca_io::tables::lattice_value(c, &cam)),
+                        c => (c.name(), Cell::Empty),
+                    })
+                    .collect()
+            }
+            AnyEca::Design(d) => {
+                let dc = d.cameras().get(i as usize).ok_or_else(bad)?;
+                table
+                    .cols
+                    .iter()
+                    .map(|&c| match c {
+                        Col::Cam(k) => (
+                            k.name(),
+                            eca_io::tables::camera_value(
+                                k,
+                                i as usize,
+                                Some(&dc.camera),
+                                &dc.camera.depth_of_field,
+                            ),
+                        ),
+                        Col::Design(k) => (k.name(), eca_io::tables::design_value(k, dc)),
+                        c => (c.name(), Cell::Empty),
+                    })
+                    .collect()
+            }
+            m => {
+                let cam = m.camera(i as usize).ok_or_else(bad)?;
+                CameraColumn::ALL
+                    .iter()
+                    .map(|&c| {
+                        (
+                            c.name(),
+                            eca_io::tables::camera_value(
+                                c,
+                                i as usize,
+                                Some(&cam),
+                                &cam.depth_of_field,
+                            ),
+                        )
+                    })
+                    .collect()
+            }
+        };
+        for (name, cell) in cells {
+            match cell {
+                Cell::Text(t) => out.set_item(name, t)?,
+                Cell::Bool(b) => out.set_item(name, b)?,
+                Cell::Count(c) => out.set_item(name, c)?,
+                Cell::Int(v) => out.set_item(name, v)?,
+                c => out.set_item(name, c.as_f64().unwrap_or(f64::NAN))?,
+            }
+        }
+        Ok(out)
+    }
+
+    /// Whether an exact ECA exists, as a dict: `exact`, `conflicting_pixels`,
+    /// `unpaired_pixels`, `reason` (empty when exact).
+    fn existence<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.model.existence();
+        let out = PyDict::new(py);
+        out.set_item("exact", e.exact)?;
+        out.set_item("conflicting_pixels", e.conflicting_pixels)?;
+        out.set_item("unpaired_pixels", e.unpaired_pixels)?;
+        out.set_item("reason", e.reason())?;
+        Ok(out)
+    }
+
+    /// The planes of a micro-lens ECA (Table II): a dict with `p_w_z_mm`,
+    /// `p_w_nature`, `q_w_z_mm`, `q_w_nature`, `front_focal_plane_z_mm`
+    /// (`inf` for a plane at infinity) and `lens_position`. None for the
+    /// other engines.
+    fn planes<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(e) = self.model.as_micro_lens() else {
+            return Ok(None);
+        };
+        let r = e.planes();
+        let out = PyDict::new(py);
+        out.set_item("p_w_z_mm", r.p_w.z.to_f64())?;
+        out.set_item("p_w_nature", r.p_w.nature.as_str())?;
+        out.set_item("q_w_z_mm", r.q_w.z.to_f64())?;
+        out.set_item("q_w_nature", r.q_w.nature.as_str())?;
+        out.set_item(
+            "front_focal_plane_z_mm",
+            r.front_focal_plane.unwrap_or(f64::NAN),
+        )?;
+        out.set_item("lens_position", r.lens_position.as_str())?;
+        Ok(Some(out))
+    }
+
+    /// The cameras at each value of `key` (`values`: a 1-D float array), as
+    /// a dict of 2-D arrays `(len(values), cameras)` keyed by column name
+    /// (NaN where a step has fewer cameras). Main-lens positions of a
+    /// micro-lens camera keep the sensor side and redo only the main lens;
+    /// any other key rebuilds the ECA per value. Computed without the GIL.
+    #[pyo3(signature = (key, values, columns=None))]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        key: &str,
+        values: PyReadonlyArray1<'py, f64>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let values: Vec<f64> = values.as_array().to_vec();
+        let table = Table::of(&self.model, columns)?;
+        let names = table.names();
+        let steps = py
+            .detach(|| self.sweep_columns(&table, key, &values))
+            .map_err(|(i, e)| {
+                spec_error(
+                    py,
+                    &format!("{}: sweep step {i} ({key} = {})", self.origin, values[i]),
+                    &e,
+                )
+            })?;
+        let out = PyDict::new(py);
+        let rows = values.len();
+        for (name, col) in names.iter().zip(steps.cols) {
+            match col {
+                SweepColumn::Numbers(v) => {
+                    let arr = numpy::ndarray::Array2::from_shape_vec((rows, steps.width), v)
+                        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+                    out.set_item(name, PyArray2::from_owned_array(py, arr))?;
+                }
+                SweepColumn::Texts(v) => {
+                    let lists: Vec<&[Option<&'static str>]> =
+                        v.chunks(steps.width.max(1)).collect();
+                    out.set_item(name, lists)?;
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The field at the points `(x[i], z[i])` (mm; `z = inf` for the point
+    /// at infinity along the direction of slope `x`), as a dict of arrays
+    /// keyed by the `eca axis` column names (`columns`: default all).
+    /// Only the quantities the columns need are computed.
+    #[pyo3(signature = (x, z, columns=None))]
+    fn query<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        z: &Bound<'py, PyAny>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let np = py.import("numpy")?;
+        let as_f64 = |a: &Bound<'py, PyAny>| np.call_method1("asarray", (a, "float64"));
+        let both = np.call_method1("broadcast_arrays", (as_f64(x)?, as_f64(z)?))?;
+        let (bx, bz) = (both.get_item(0)?, both.get_item(1)?);
+        let shape = bx.getattr("shape")?;
+        let flat = |a: &Bound<'py, PyAny>| -> PyResult<Bound<'py, PyAny>> {
+            np.call_method1("ascontiguousarray", (a.call_method0("ravel")?,))
+        };
+        let (fx, fz) = (flat(&bx)?, flat(&bz)?);
+        let out = self.query_flat(
+            py,
+            fx.extract::<PyReadonlyArray1<'py, f64>>()?,
+            fz.extract::<PyReadonlyArray1<'py, f64>>()?,
+            columns,
+        )?;
+        for (k, v) in out.iter() {
+            out.set_item(k, v.call_method1("reshape", (&shape,))?)?;
+        }
+        Ok(out)
+    }
+
+    /// The field along the line of constant `x` (default the axis) at the
+    /// depths `z` (mm; `inf` allowed): `query(x, z)` with `x` broadcast.
+    #[pyo3(signature = (z, x=None, columns=None))]
+    fn axis<'py>(
+        &self,
+        py: Python<'py>,
+        z: &Bound<'py, PyAny>,
+        x: Option<&Bound<'py, PyAny>>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let zero = 0.0f64.into_pyobject(py)?.into_any();
+        self.query(py, x.unwrap_or(&zero), z, columns)
+    }
+
+    /// The field of a two-dimensional lattice camera at the 3D points
+    /// `(x, y, z)` (mm, broadcast together), over every camera or one
+    /// `lens_type`: a dict keyed by `eca see`'s columns (default all but
+    /// `camera_list`, which is a list of index arrays when asked for).
+    #[pyo3(signature = (x, y, z, lens_type=None, columns=None))]
+    fn see<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        y: &Bound<'py, PyAny>,
+        z: &Bound<'py, PyAny>,
+        lens_type: Option<u8>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let AnyEca::Lattice(l) = &self.model else {
+            return Err(PyValueError::new_err(
+                "see: needs a two-dimensional lattice camera; a section model has query and axis",
+            ));
+        };
+        if let Some(t) = lens_type
+            && usize::from(t) >= l.types().len()
+        {
+            return Err(PyValueError::new_err(format!(
+                "lens_type {t} is out of range: this array has lens types 0 to {}",
+                l.types().len() - 1
+            )));
+        }
+        let cols: Vec<SightColumn> = match columns {
+            Some(c) => select("see", Some(c))?,
+            None => SightColumn::ALL
+                .iter()
+                .copied()
+                .filter(|c| *c != SightColumn::CameraList)
+                .collect(),
+        };
+        let np = py.import("numpy")?;
+        let as_f64 = |a: &Bound<'py, PyAny>| np.call_method1("asarray", (a, "float64"));
+        let all = np.call_method1("broadcast_arrays", (as_f64(x)?, as_f64(y)?, as_f64(z)?))?;
+        let shape = all.get_item(0)?.getattr("shape")?;
+        let flat = |k: usize| -> PyResult<Vec<f64>> {
+            let a = np.call_method1(
+                "ascontiguousarray",
+                (all.get_item(k)?.call_method0("ravel")?,),
+            )?;
+            Ok(a.extract::<PyReadonlyArray1<'py, f64>>()?
+                .as_array()
+                .to_vec())
+        };
+        let (xs, ys, zs) = (flat(0)?, flat(1)?, flat(2)?);
+        if let Some(bad) = xs.iter().chain(&ys).chain(&zs).find(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "see: {bad} is not a coordinate; allowed: finite numbers (mm)"
+            )));
+        }
+        let rows: Vec<eca_io::tables::SightRow> = py.detach(|| {
+            use rayon::prelude::*;
+            (0..xs.len())
+                .into_par_iter()
+                .map(|i| eca_io::tables::SightRow::new(l, (xs[i], ys[i], zs[i]), lens_type, &cols))
+                .collect()
+        });
+        let out = PyDict::new(py);
+        for &c in &cols {
+            if c == SightColumn::CameraList {
+                let lists: Vec<Bound<'py, PyArray1<u64>>> = rows
+                    .iter()
+                    .map(|r| PyArray1::from_slice(py, r.cameras()))
+                    .collect();
+                out.set_item(c.name(), lists)?;
+                continue;
+            }
+            let cells: Vec<Cell> = rows.iter().filter_map(|r| r.cell(c)).collect();
+            let one = columns_to_dict(py, &[c.name()], vec![cells])?;
+            let arr = one
+                .get_item(c.name())?
+                .ok_or_else(|| PyValueError::new_err("column"))?;
+            out.set_item(c.name(), arr.call_method1("reshape", (&shape,))?)?;
+        }
+        Ok(out)
+    }
+
+    /// `cameras(columns)` as a pandas DataFrame (pandas is an optional
+    /// dependency).
+    #[pyo3(signature = (columns=None))]
+    fn to_pandas<'py>(
+        &self,
+        py: Python<'py>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py.import("pandas").map_err(|_| {
+            pyo3::exceptions::PyImportError::new_err(
+                "to_pandas needs pandas: pip install pandas (or eca[pandas])",
+            )
+        })?;
+        pandas.call_method1("DataFrame", (self.cameras(py, columns)?,))
+    }
+}
+
+/// One column of a sweep: `rows × width` values, row-major (NaN, or None
+/// for a name, where a step has fewer cameras).
+enum SweepColumn {
+    Numbers(Vec<f64>),
+    Texts(Vec<Option<&'static str>>),
+}
+
+/// The columns of a sweep and its width (the most cameras of a step).
+struct SweepColumns {
+    cols: Vec<SweepColumn>,
+    width: usize,
+}
+
+type StepError = (usize, eca_core::SpecError);
+
+impl Eca {
+    /// The ECA at step `i` of a sweep of `key` (`fast`: a main-lens
+    /// position of a micro-lens camera, which keeps the sensor side).
+    fn step_model(&self, key: &str, i: usize, v: f64, fast: bool) -> Result<AnyEca, StepError> {
+        if fast && let Some(base) = self.model.as_micro_lens() {
+            return base
+                .with_main_lens_position(v)
+                .map(AnyEca::MicroLens)
+                .map_err(|e| (i, e));
+        }
+        let mut d = self.desc.clone();
+        d.set(key, v).map_err(|e| (i, e))?;
+        d.validate()
+            .and_then(|v| v.build(ElementBudget::DEFAULT))
+            .map_err(|e| (i, e))
+    }
+
+    /// Every step's cells, straight into the columns (steps in parallel on
+    /// rayon's pool, each writing its own rows; results in step order).
+    fn sweep_columns(
+        &self,
+        table: &Table,
+        key: &str,
+        values: &[f64],
+    ) -> Result<SweepColumns, StepError> {
+        use rayon::prelude::*;
+        let fast = key == "main_lens.position" && self.model.as_micro_lens().is_some();
+        let per_step: Vec<Vec<Vec<Cell>>> = values
+            .par_iter()
+            .enumerate()
+            .map(|(i, &v)| self.step_model(key, i, v, fast).map(|m| table.cells(&m)))
+            .collect::<Result<_, _>>()?;
+        let width = per_step
+            .iter()
+            .map(|s| s.first().map_or(0, Vec::len))
+            .max()
+            .unwrap_or(0);
+        let rows = values.len();
+        let cols = (0..table.cols.len())
+            .map(|k| {
+                let text = per_step
+                    .iter()
+                    .any(|s| s[k].iter().any(|c| matches!(c, Cell::Text(_))));
+                if text {
+                    let mut v = vec![None; rows * width];
+                    for (r, s) in per_step.iter().enumerate() {
+                        for (c, cell) in s[k].iter().enumerate() {
+                            if let Cell::Text(t) = cell {
+                                v[r * width + c] = Some(*t);
+                            }
+                        }
+                    }
+                    SweepColumn::Texts(v)
+                } else {
+                    let mut v = vec![f64::NAN; rows * width];
+                    for (r, s) in per_step.iter().enumerate() {
+                        for (c, cell) in s[k].iter().enumerate() {
+                            v[r * width + c] = cell.as_f64().unwrap_or(f64::NAN);
+                        }
+                    }
+                    SweepColumn::Numbers(v)
+                }
+            })
+            .collect();
+        Ok(SweepColumns { cols, width })
+    }
+
+    fn query_flat<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        z: PyReadonlyArray1<'py, f64>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let cols: Vec<FieldColumn> = select("query", columns)?;
+        let names: Vec<&'static str> = cols.iter().map(|c| c.name()).collect();
+        let field = self
+            .model
+            .field()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let (x, z) = (x.as_array().to_vec(), z.as_array().to_vec());
+        if x.len() != z.len() {
+            return Err(PyValueError::new_err("x and z must have one length"));
+        }
+        if let Some(bad) = x.iter().chain(&z).find(|v| v.is_nan()) {
+            return Err(PyValueError::new_err(format!(
+                "query: {bad} is not a coordinate; allowed: finite numbers (mm), or z = inf"
+            )));
+        }
+        let want = eca_io::tables::field_quantities(&cols);
+        let cells = py.detach(|| {
+            let mut out = vec![Vec::with_capacity(x.len()); cols.len()];
+            for (&xi, &zi) in x.iter().zip(&z) {
+                let point = if zi == f64::INFINITY {
+                    eca_core::field::ObjectPoint::AtInfinity { slope: xi }
+                } else {
+                    eca_core::field::ObjectPoint::Finite { x: xi, z: zi }
+                };
+                let p = field.query(point, want);
+                let depth = (zi != f64::INFINITY).then_some(zi);
+                for (k, &c) in cols.iter().enumerate() {
+                    out[k].push(eca_io::tables::field_value(c, depth, &p));
+                }
+            }
+            out
+        });
+        columns_to_dict(py, &names, cells)
+    }
+}
+
+/// The names of the presets.
+#[pyfunction]
+fn presets() -> Vec<&'static str> {
+    config::preset_names()
+}
+
+/// The keys `with_values` and `sweep` accept for micro-lens cameras.
+#[pyfunction]
+fn keys() -> Vec<&'static str> {
+    config::set_keys()
+}
+
+#[pymodule]
+fn _eca(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Description>()?;
+    m.add_class::<Eca>()?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(keys, m)?)?;
+    m.add("ConfigError", m.py().get_type::<ConfigError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,313 @@
+"""Tests of the Python package: every entry point, against the CLI's tables."""
+
+import csv
+import io
+import math
+import os
+import pathlib
+import shutil
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import eca
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+GOLDEN = ROOT / "tests" / "golden"
+
+
+def eca_binary():
+    """The `eca` command built by the workspace (ECA_BIN overrides); in CI
+    it must exist."""
+    path = os.environ.get("ECA_BIN") or str(ROOT / "target" / "debug" / "eca")
+    if os.path.exists(path):
+        return path
+    found = shutil.which("eca")
+    if found:
+        return found
+    if os.environ.get("CI"):
+        pytest.fail(f"the eca binary is missing at {path} (build the workspace first)")
+    pytest.skip("the eca binary is not built")
+
+
+def read_csv(text):
+    rows = list(csv.reader(io.StringIO(text)))
+    return rows[0], rows[1:]
+
+
+def assert_table_equals_csv(table, header, rows, what):
+    """Every column of the CSV equals the array: numbers exactly (the CSV
+    has the shortest round-trip text), empty cells are NaN, names equal."""
+    assert list(table) == header, what
+    for k, name in enumerate(header):
+        got = table[name]
+        assert len(got) == len(rows), f"{what}: {name}"
+        for i, row in enumerate(rows):
+            cell = row[k]
+            value = got[i]
+            if isinstance(got, list):
+                assert value == cell, f"{what}: {name}[{i}]"
+            elif cell == "":
+                assert math.isnan(value), f"{what}: {name}[{i}] is {value}, the CSV is empty"
+            elif cell in ("true", "false"):
+                assert bool(value) == (cell == "true"), f"{what}: {name}[{i}]"
+            else:
+                assert float(value) == float(cell), f"{what}: {name}[{i}]: {value} vs {cell}"
+                assert not math.isnan(float(value))
+
+
+# --- descriptions ------------------------------------------------------------
+
+
+def test_every_preset_builds_and_round_trips_through_a_dict():
+    names = eca.presets()
+    assert "bishop-focused" in names and "raytrix-multifocus" in names
+    for name in names:
+        d = eca.Description.from_preset(name)
+        assert d.name == name
+        assert d.format in ("micro-lens", "design")
+        back = eca.Description.from_dict(d.to_dict())
+        assert back.to_dict() == d.to_dict(), name
+        cams = back.build().cameras(columns=["camera"])
+        assert len(cams["camera"]) == len(d.build()), name
+
+
+def test_from_file_reads_toml_and_json(tmp_path):
+    d = eca.Description.from_preset("bishop-focused")
+    import json
+
+    p = tmp_path / "cam.json"
+    p.write_text(json.dumps(d.to_dict()))
+    assert eca.Description.from_file(p).to_dict() == d.to_dict()
+    t = tmp_path / "cam.toml"
+    t.write_text((ROOT / "assets" / "presets" / "bishop-focused.toml").read_text())
+    assert len(eca.Description.from_file(str(t)).build()) == 273
+
+
+def test_with_values_returns_a_new_validated_description():
+    d = eca.Description.from_preset("bishop-focused")
+    e = d.with_values({"main_lens.position": 150, "eca.pairing": "micro-image-centre"})
+    assert e.get("main_lens.position") == 150.0
+    assert d.get("main_lens.position") == 100.0
+    assert e.to_dict()["eca"]["pairing"] == "micro-image-centre"
+    assert e.build().engine == "design"
+
+
+# --- errors ------------------------------------------------------------------
+
+
+def test_errors_name_the_key_the_value_and_what_is_allowed():
+    d = eca.Description.from_preset("bishop-focused")
+    with pytest.raises(eca.ConfigError) as err:
+        d.with_values({"mla.pitch": -1})
+    e = err.value
+    assert isinstance(e, ValueError)
+    assert e.key == "mla.pitch" and e.value == "-1"
+    assert "allowed" in str(e) and e.allowed and e.allowed in str(e)
+    # The CLI's text.
+    out = subprocess.run(
+        [eca_binary(), "cameras", "--preset", "bishop-focused", "--set", "mla.pitch=-1"],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 2
+    assert str(e) in out.stderr
+    with pytest.raises(eca.ConfigError) as err:
+        d.with_values({"mla.pich": 1})
+    assert err.value.closest == "mla.pitch" and "did you mean" in str(err.value)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), "abc", None])
+def test_bad_values_are_config_errors(bad):
+    d = eca.Description.from_preset("bishop-focused")
+    with pytest.raises((eca.ConfigError, TypeError)) as err:
+        d.with_values({"mla.pitch": bad})
+    if isinstance(err.value, eca.ConfigError):
+        assert err.value.key == "mla.pitch"
+
+
+def test_wrong_types_and_unknown_keys_in_a_dict():
+    base = eca.Description.from_preset("bishop-focused").to_dict()
+    wrong = dict(base, mla=dict(base["mla"], pitch="thin"))
+    with pytest.raises(eca.ConfigError) as err:
+        eca.Description.from_dict(wrong)
+    assert err.value.key == "mla.pitch" and err.value.value == '"thin"'
+    unknown = dict(base, mla=dict(base["mla"], pitchh=0.1))
+    with pytest.raises(eca.ConfigError) as err:
+        eca.Description.from_dict(unknown)
+    assert err.value.closest == "mla.pitch"
+    with pytest.raises(eca.ConfigError):
+        eca.Description.from_preset("no-such-camera")
+
+
+# --- cameras -----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["bishop-focused", "bishop-afocal"])
+def test_cameras_equal_the_golden_csv(name):
+    header, rows = read_csv((GOLDEN / f"cameras-{name}.csv").read_text())
+    table = eca.Description.from_preset(name).build().cameras()
+    assert_table_equals_csv(table, header, rows, name)
+
+
+def test_cameras_equal_the_cli_for_every_preset():
+    binary = eca_binary()
+    for name in eca.presets():
+        out = subprocess.run(
+            [binary, "cameras", "--preset", name], capture_output=True, text=True, check=True
+        )
+        header, rows = read_csv(out.stdout)
+        table = eca.Description.from_preset(name).build().cameras()
+        assert_table_equals_csv(table, header, rows, name)
+
+
+def test_columns_camera_and_lattices():
+    m = eca.Description.from_preset("bishop-focused").build()
+    some = m.cameras(columns=["view_direction_deg", "camera"])
+    assert list(some) == ["view_direction_deg", "camera"]
+    assert some["camera"].dtype == np.int64
+    one = m.camera(5)
+    assert one["view_direction_deg"] == some["view_direction_deg"][5]
+    assert m.camera(-1)["camera"] == len(m) - 1
+    with pytest.raises(IndexError):
+        m.camera(len(m))
+    with pytest.raises(ValueError, match="did you mean `center_x_mm`"):
+        m.cameras(columns=["center_xmm"])
+    lat = eca.Description.from_preset("raytrix-multifocus").build()
+    assert lat.engine == "lattice"
+    t = lat.cameras(columns=["camera", "lens_type", "center_y_mm", "solid_angle_sr"])
+    assert set(np.unique(t["lens_type"])) == {0, 1, 2}
+    assert np.all(np.isfinite(t["center_y_mm"]))
+
+
+def test_existence_and_planes():
+    m = eca.Description.from_preset("bishop-focused").build()
+    assert m.existence() == {
+        "exact": True,
+        "conflicting_pixels": 0,
+        "unpaired_pixels": 0,
+        "reason": "",
+    }
+    p = m.planes()
+    assert p["p_w_z_mm"] == 500.0 and p["front_focal_plane_z_mm"] == 180.0
+    at_focus = eca.Description.from_preset("bishop-focused").with_values(
+        {"main_lens.position": 80}
+    )
+    assert at_focus.build().planes()["p_w_z_mm"] == math.inf
+    illum = eca.Description.from_preset("lytro-illum").build()
+    assert illum.existence()["exact"] is False
+    assert "micro-image centres" in illum.existence()["reason"]
+
+
+# --- sweeps ------------------------------------------------------------------
+
+
+def test_sweeps_equal_per_position_calls():
+    d = eca.Description.from_preset("bishop-focused")
+    m = d.build()
+    values = np.array([81.0, 100.0, 150.0, 400.0])
+    cols = ["center_x_mm", "view_direction_deg", "dof_mm", "dof_status"]
+    s = m.sweep("main_lens.position", values, columns=cols)
+    assert s["center_x_mm"].shape == (4, 273)
+    for i, v in enumerate(values):
+        one = d.with_values({"main_lens.position": v}).build().cameras(columns=cols)
+        for c in cols[:3]:
+            np.testing.assert_array_equal(s[c][i], one[c])
+        assert s["dof_status"][i] == one["dof_status"]
+    # Any other key rebuilds; camera counts may change (NaN padding).
+    p = m.sweep("sensor.pixels", np.array([2000.0, 4095.0]), columns=["camera"])
+    assert p["camera"].shape[0] == 2
+    assert np.isnan(p["camera"][0, -1]) and not np.isnan(p["camera"][1, -1])
+    with pytest.raises(eca.ConfigError, match="sweep step 1"):
+        m.sweep("main_lens.position", np.array([100.0, -5.0]))
+
+
+def test_a_long_sweep_releases_the_gil():
+    m = eca.Description.from_preset("bishop-focused").build()
+    values = np.linspace(81.0, 2000.0, 4000)
+    done = {}
+
+    def work():
+        t0 = time.perf_counter()
+        done["shape"] = m.sweep("main_lens.position", values, columns=["center_x_mm"])[
+            "center_x_mm"
+        ].shape
+        done["seconds"] = time.perf_counter() - t0
+
+    t = threading.Thread(target=work)
+    ticks = 0
+    t.start()
+    while t.is_alive():
+        ticks += 1
+        time.sleep(0)
+    t.join()
+    assert done["shape"] == (4000, 273)
+    # Holding the GIL would stop this thread for the whole sweep.
+    assert ticks > 1000, (ticks, done["seconds"])
+
+
+# --- field -------------------------------------------------------------------
+
+
+def test_query_broadcasts_and_axis_equals_the_cli():
+    m = eca.Description.from_preset("bishop-focused").build()
+    q = m.query(np.array([[0.0], [2.0]]), np.array([500.0, 1000.0, 2000.0]))
+    assert q["cameras_seeing"].shape == (2, 3)
+    a = m.axis([500.0, 1000.0, 2000.0])
+    np.testing.assert_array_equal(q["baseline_mm"][0], a["baseline_mm"])
+    out = subprocess.run(
+        [eca_binary(), "axis", "--preset", "bishop-focused", "--at", "500,1000,2000,inf"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    header, rows = read_csv(out.stdout)
+    table = m.axis([500.0, 1000.0, 2000.0, math.inf])
+    assert_table_equals_csv(table, header, rows, "axis")
+    with pytest.raises(ValueError, match="not a coordinate"):
+        m.axis([float("nan")])
+    with pytest.raises(ValueError, match="two-dimensional lattices"):
+        eca.Description.from_preset("raytrix-multifocus").build().axis([1000.0])
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    f = eca.Description.from_preset("bishop-afocal").build().to_pandas(
+        columns=["camera", "center_x_mm"]
+    )
+    assert isinstance(f, pd.DataFrame) and f.shape == (15, 2)
+
+
+def test_see_equals_the_cli_on_a_lattice():
+    m = eca.Description.from_preset("raytrix-multifocus").build()
+    xs, ys, zs = [0.0, 1.0, -2.0], [0.0, -0.5, 1.5], [800.0, 1100.0, 3000.0]
+    got = m.see(xs, ys, zs)
+    out = subprocess.run(
+        [
+            eca_binary(),
+            "see",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            ";".join(f"{x},{y},{z}" for x, y, z in zip(xs, ys, zs)),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    header, rows = read_csv(out.stdout)
+    listed = m.see(xs, ys, zs, columns=["camera_list"])["camera_list"]
+    assert [";".join(map(str, a)) for a in listed] == [r[header.index("camera_list")] for r in rows]
+    k = header.index("camera_list")
+    header = header[:k] + header[k + 1 :]
+    rows = [r[:k] + r[k + 1 :] for r in rows]
+    assert_table_equals_csv(got, header, rows, "see")
+    grid = m.see(np.zeros((2, 1)), 0.0, np.array([800.0, 1100.0]), lens_type=1)
+    assert grid["cameras_seeing"].shape == (2, 2)
+    with pytest.raises(ValueError, match="lens_type 3"):
+        m.see(0.0, 0.0, 800.0, lens_type=3)
+    with pytest.raises(ValueError, match="lattice"):
+        eca.Description.from_preset("bishop-focused").build().see(0.0, 0.0, 800.0)
