@@ -629,7 +629,7 @@ mod cli {
                 "--z-range",
                 "500:900",
                 "--quantity",
-                "baseline_theory_mm",
+                "trans_accuracy_mm",
                 "-o",
                 "x.png",
             ],
@@ -1127,10 +1127,71 @@ fn lattice_field_is_the_sections_field_on_a_separable_grid() {
             };
             assert!(close(p.long_accuracy, best), "({x}, {y}, {z}) long");
             assert_eq!(p.in_dof, sx.in_dof);
+            assert!(
+                close(
+                    p.baseline_theory,
+                    diagonal(sx.baseline_theory, sy.baseline_theory)
+                ),
+                "({x}, {y}, {z}) theoretical baseline {:?} vs {:?}, {:?}",
+                p.baseline_theory,
+                sx.baseline_theory,
+                sy.baseline_theory
+            );
             compared += 1;
         }
     }
     assert!(compared >= 8, "{compared}");
+    // The afocal sub-aperture cameras' family too, and the planes where
+    // the theoretical baseline is 0 and infinite.
+    // Lens array and sensor of one extent (the section family spans the
+    // whole array, the lattice's the lenses over the sensor), integer
+    // pixels per lens on both axes.
+    let mut afo = spec.clone();
+    afo.mla.sensor_distance = afo.mla.focal_length;
+    afo.mla.shift = 0.0;
+    afo.sensor.pixel_pitch_y = None;
+    afo.mla.pitch_y = None;
+    let camera = afo.validate().unwrap();
+    let (ex, ey) = (Eca::new(&camera), Eca::new(&camera.y_camera().unwrap()));
+    assert_eq!(ex.kind(), eca_core::EcaKind::AfocalQw);
+    let (fx, fy) = (Field::new(&ex), Field::new(&ey));
+    afo.mla.type_tile = vec![vec![0]];
+    let lat = build(afo);
+    assert_eq!(lat.mode(), LatticeMode::SubAperture);
+    for z in [300.0, 700.0, 2500.0] {
+        let p = lattice_point(&lat, (1.0, -2.0, z), None);
+        let sx = fx.query(ObjectPoint::Finite { x: 1.0, z }, Quantities::ALL);
+        let sy = fy.query(ObjectPoint::Finite { x: -2.0, z }, Quantities::ALL);
+        assert!(
+            close(
+                p.baseline_theory,
+                diagonal(sx.baseline_theory, sy.baseline_theory)
+            ),
+            "afocal z = {z}: {:?} vs {:?}, {:?}",
+            p.baseline_theory,
+            sx.baseline_theory,
+            sy.baseline_theory
+        );
+    }
+    let focused = lattice_point(&eca, (0.0, 0.0, 180.0), None);
+    assert_eq!(
+        focused.baseline_theory,
+        Some(eca_core::ExtReal::PosInfinity)
+    );
+}
+
+/// `√(a² + b²)` of two section baselines (infinite if either is).
+fn diagonal(
+    a: Option<eca_core::ExtReal>,
+    b: Option<eca_core::ExtReal>,
+) -> Option<eca_core::ExtReal> {
+    let (a, b) = (a?.to_f64(), b?.to_f64());
+    let d = a.hypot(b);
+    Some(if d.is_finite() {
+        eca_core::ExtReal::Finite(d)
+    } else {
+        eca_core::ExtReal::PosInfinity
+    })
 }
 
 /// The pruned search on the multi-focus preset (a Keplerian array whose

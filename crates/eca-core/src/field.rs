@@ -977,6 +977,9 @@ pub struct LatticePoint {
     /// Real baseline: the largest distance between their centres (0 for
     /// one camera, undefined for none, infinite for centres at infinity).
     pub baseline: Option<ExtReal>,
+    /// Theoretical baseline: the same for the continuous, unclamped camera
+    /// family ([`LatticeEca::baseline_theory`](crate::lattice_eca::LatticeEca::baseline_theory)).
+    pub baseline_theory: Option<ExtReal>,
     /// Transversal accuracy along x: the x-extent of the intersection of
     /// the pixel cones (x sections) of the two seeing cameras with the
     /// extreme x centres; undefined with fewer than two cameras.
@@ -1107,6 +1110,7 @@ pub fn lattice_point_of(
     LatticePoint {
         cameras_seeing: sight.cameras.len(),
         baseline: sight.baseline,
+        baseline_theory: eca.baseline_theory(p),
         trans_accuracy_x: tx,
         trans_accuracy_y: ty,
         long_accuracy: long,

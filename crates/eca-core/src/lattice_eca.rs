@@ -951,6 +951,96 @@ impl LatticeEca {
         false
     }
 
+    /// The theoretical baseline at the point `p = (x, y, z)` (mm): the
+    /// diameter of the centres of the continuous, unclamped camera family
+    /// that see it (docs/model.md, "Fields in three dimensions").
+    ///
+    /// * Per lens: every lens position of the plane with its full pairing
+    ///   cell. The point's image `P'` is seen through the lens at `c` when
+    ///   `c α − P'_xy/P'_z` lies in the cell over `b` (`α = 1/P'_z − 1/E`,
+    ///   `E = ∞` for straight-behind pairing), a copy of the cell scaled by
+    ///   `1/(b |α|)`: the baseline is `|f_H/g| · diam(cell) / (b |α|)`. It is
+    ///   `inf` where `α = 0` (the front focal plane, or the plane imaged to
+    ///   the exit pupil) and for centres at infinity, 0 on the centre plane.
+    /// * Sub-aperture: every pixel offset, each camera seeing the array's
+    ///   extent `w` per axis: the seeing centres span `w |z − z_c| /
+    ///   |z − z_s|` per axis (`inf` on the sensor plane P_W), and the
+    ///   baseline is the diagonal of that rectangle.
+    ///
+    /// The same for every lens type (the family does not depend on the
+    /// focal lengths).
+    pub fn baseline_theory(&self, p: (f64, f64, f64)) -> Option<ExtReal> {
+        match self.mode {
+            LatticeMode::PerLens => {
+                let m = &self.main;
+                let (f, h) = (m.focal_length, m.position);
+                if h == f {
+                    return Some(ExtReal::PosInfinity);
+                }
+                let d_o = p.2 - (h + m.principal_plane_separation);
+                let inv_pz = if d_o == f {
+                    0.0
+                } else {
+                    let d_i = f * d_o / (d_o - f);
+                    let pz = h - d_i;
+                    if pz == 0.0 {
+                        return Some(ExtReal::Finite(0.0));
+                    }
+                    1.0 / pz
+                };
+                let inv_e = if self.camera.pairing() == Pairing::MicroImageCentre {
+                    1.0 / m.exit_pupil_position.unwrap_or(h)
+                } else {
+                    0.0
+                };
+                let alpha = inv_pz - inv_e;
+                if alpha == 0.0 {
+                    return Some(ExtReal::PosInfinity);
+                }
+                let cell = self.pairing.cell_outline();
+                let mut diam = 0.0f64;
+                for (k, a) in cell.iter().enumerate() {
+                    for q in &cell[k + 1..] {
+                        diam = diam
+                            .max(((a.0 - q.0) * (a.0 - q.0) + (a.1 - q.1) * (a.1 - q.1)).sqrt_());
+                    }
+                }
+                let b = self.camera.sensor_distance();
+                let w = (f / (h - f)).abs_() * diam / (b * alpha.abs_());
+                Some(if w.is_finite() {
+                    ExtReal::Finite(w)
+                } else {
+                    ExtReal::PosInfinity
+                })
+            }
+            LatticeMode::SubAperture => {
+                let cam = self.cameras().next()?;
+                let width = |v: &VirtualCamera| -> Option<f64> {
+                    let w = v.sensor.max - v.sensor.min;
+                    match (v.centre, v.sensor.plane) {
+                        (Position::AtInfinity { .. }, _) => None,
+                        (Position::Finite { z: zc, .. }, PlaneZ::Finite(zs)) => {
+                            if p.2 == zs {
+                                None
+                            } else {
+                                Some(w * ((p.2 - zc) / (p.2 - zs)).abs_())
+                            }
+                        }
+                        (Position::Finite { z: zc, .. }, PlaneZ::Infinity) => {
+                            Some(w * (p.2 - zc).abs_())
+                        }
+                    }
+                };
+                Some(match (width(&cam.x), width(&cam.y)) {
+                    (Some(wx), Some(wy)) if (wx * wx + wy * wy).is_finite() => {
+                        ExtReal::Finite((wx * wx + wy * wy).sqrt_())
+                    }
+                    _ => ExtReal::PosInfinity,
+                })
+            }
+        }
+    }
+
     /// The lenses that can see the object point `p` (per-lens cameras):
     /// those whose centre lies in a disk of the lens plane. The point's
     /// image `P'` through the main lens is seen by the lens at `c` when the
@@ -1033,15 +1123,21 @@ impl LatticeEca {
         self.sight_with_cameras(p, lens_type).0
     }
 
-    /// [`LatticeEca::sight`] with the seeing cameras themselves, in index
-    /// order.
+    /// [`LatticeEca::sight`] with, of the seeing cameras, those with the
+    /// extreme x and y centres per lens type (the first minimum and the last
+    /// maximum in index order), in index order: what the accuracies need,
+    /// in memory O(types).
     pub fn sight_with_cameras(
         &self,
         p: (f64, f64, f64),
         lens_type: Option<u8>,
     ) -> (PointSight, Vec<LatticeCamera>) {
         let mut cams = Vec::new();
-        let mut seen = Vec::new();
+        // Per lens type, the seeing cameras with the extreme x and y centres
+        // (the first minimum and the last maximum in index order): memory
+        // O(types), whatever the number of seeing cameras.
+        let mut extremes: Vec<[Option<LatticeCamera>; 4]> =
+            alloc::vec![[None; 4]; self.types.len()];
         let mut centres = Vec::new();
         let mut at_infinity = false;
         let mut keep = |cam: LatticeCamera| {
@@ -1053,7 +1149,28 @@ impl LatticeEca {
                 (Position::Finite { x, .. }, Position::Finite { x: y, .. }) => centres.push((x, y)),
                 _ => at_infinity = true,
             }
-            seen.push(cam);
+            if let Some(e) = extremes.get_mut(usize::from(cam.lens_type)) {
+                let (cx, cy) = (cam.x.centre.on_plane(), cam.y.centre.on_plane());
+                let key = |c: &LatticeCamera, axis: usize| {
+                    if axis == 0 {
+                        c.x.centre.on_plane()
+                    } else {
+                        c.y.centre.on_plane()
+                    }
+                };
+                for (slot, (axis, v)) in
+                    [(0, cx), (0, cx), (1, cy), (1, cy)].into_iter().enumerate()
+                {
+                    let better = match &e[slot] {
+                        None => true,
+                        Some(old) if slot % 2 == 0 => v < key(old, axis),
+                        Some(old) => v >= key(old, axis),
+                    };
+                    if better {
+                        e[slot] = Some(cam);
+                    }
+                }
+            }
         };
         match self.mode {
             LatticeMode::SubAperture => {
@@ -1122,7 +1239,13 @@ impl LatticeEca {
                 baseline,
                 extent,
             },
-            seen,
+            {
+                let mut seen: Vec<LatticeCamera> =
+                    extremes.into_iter().flatten().flatten().collect();
+                seen.sort_by_key(|c| c.index);
+                seen.dedup_by_key(|c| c.index);
+                seen
+            },
         )
     }
 

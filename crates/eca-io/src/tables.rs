@@ -413,6 +413,8 @@ crate::columns! {
     /// * `baseline_mm`: the largest distance between their centres (0 for
     ///   one, empty for none, `inf` for centres at infinity);
     ///   `baseline_x_mm`, `baseline_y_mm`: the centres' extent along x and y;
+    /// * `baseline_theory_mm`: the same for the continuous, unclamped camera
+    ///   family (`inf` where its fields of view coincide);
     /// * `trans_accuracy_x_mm`, `trans_accuracy_y_mm`, `long_accuracy_mm`:
     ///   the accuracies per axis (docs/model.md, "Fields in three
     ///   dimensions"; empty for fewer than two cameras, `inf` unbounded);
@@ -428,6 +430,7 @@ crate::columns! {
         Baseline => "baseline_mm",
         BaselineX => "baseline_x_mm",
         BaselineY => "baseline_y_mm",
+        BaselineTheory => "baseline_theory_mm",
         TransAccuracyX => "trans_accuracy_x_mm",
         TransAccuracyY => "trans_accuracy_y_mm",
         LongAccuracy => "long_accuracy_mm",
@@ -456,7 +459,8 @@ impl SightRow {
         let wants_field = cols.iter().any(|c| {
             matches!(
                 c,
-                SightColumn::TransAccuracyX
+                SightColumn::BaselineTheory
+                    | SightColumn::TransAccuracyX
                     | SightColumn::TransAccuracyY
                     | SightColumn::LongAccuracy
                     | SightColumn::InDof
@@ -492,6 +496,7 @@ impl SightRow {
             SightColumn::Baseline => ext(self.sight.baseline),
             SightColumn::BaselineX => Cell::opt(self.sight.extent.map(|e| e.0)),
             SightColumn::BaselineY => Cell::opt(self.sight.extent.map(|e| e.1)),
+            SightColumn::BaselineTheory => ext(f.and_then(|f| f.baseline_theory)),
             SightColumn::TransAccuracyX => ext(f.and_then(|f| f.trans_accuracy_x)),
             SightColumn::TransAccuracyY => ext(f.and_then(|f| f.trans_accuracy_y)),
             SightColumn::LongAccuracy => ext(f.and_then(|f| f.long_accuracy)),

@@ -133,8 +133,9 @@ pub struct LensId {
 }
 
 /// Most pixels across a lens cell along either axis (a camera costs
-/// O(rows of its cell), the sub-aperture ECA has that many offsets per axis).
-pub const MAX_PIXELS_PER_LENS: u64 = 4096;
+/// O(rows of its cell); the sub-aperture ECA has that many offsets per
+/// axis, and a 3D query visits each of its up to 512² cameras).
+pub const MAX_PIXELS_PER_LENS: u64 = 512;
 
 /// A validated micro-lens lattice over a 2D sensor.
 #[derive(Clone, Debug, PartialEq)]
