@@ -72,7 +72,7 @@ pub(super) fn count(n: usize, what: &str) -> Result<usize> {
 }
 
 /// A required range argument.
-fn required(arg: &Option<String>, what: &str, plane: &str) -> Result<(f64, f64)> {
+pub(super) fn required(arg: &Option<String>, what: &str, plane: &str) -> Result<(f64, f64)> {
     match arg {
         Some(s) => range(s, what),
         None => Err(CliError::input(format!(

@@ -6,7 +6,7 @@ use eca_core::ExtReal;
 use eca_core::field::sample_at;
 use eca_core::lattice_eca::LatticeEca;
 
-use super::map::{camera_name, check_png_size, quantity_label, range};
+use super::map::{camera_name, check_png_size, quantity_label};
 use super::see::{PointRow, SeeColumn, check_lens_type};
 use super::{Progress, write_table};
 use crate::args::{MapArgs, MapFormat, MapPlane};
@@ -25,13 +25,7 @@ struct Grid {
 
 impl Grid {
     fn of(args: &MapArgs) -> Result<Grid> {
-        let need = |arg: &Option<String>, what: &str, plane: &str| match arg {
-            Some(s) => range(s, what),
-            None => Err(CliError::input(format!(
-                "{what} is required for a {plane} map: allowed START:STOP with finite numbers \
-                 in mm"
-            ))),
-        };
+        let need = super::map::required;
         let n = |n: usize, what: &str| super::map::count(n, what);
         let refuse = |given: bool, what: &str, plane: &str| {
             if given {
