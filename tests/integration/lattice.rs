@@ -312,10 +312,12 @@ fn depth_from_disparity_round_trips() {
             let e = eca.depth_from_disparity(i, other, d, 0.0).unwrap();
             let got = e.z.finite().unwrap();
             assert!((got - z).abs() <= 1e-9 * z, "z {z}: {got}");
-            // The propagated uncertainty is the depth step per pixel.
+            // The propagated uncertainty is the depth step per pixel (the
+            // row pitch differs from the column pitch on a hexagonal
+            // lattice, so the weighting matters).
             let e = eca.depth_from_disparity(i, other, d, 1.0).unwrap();
             let r = eca.depth_resolution(i, other, z).unwrap();
-            assert!(e.sigma > 0.0 && r > 0.0);
+            assert!(r > 0.0 && (e.sigma - r).abs() <= 1e-9 * r, "z {z}: {} vs {r}", e.sigma);
         }
     }
 }

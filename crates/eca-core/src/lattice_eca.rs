@@ -1299,10 +1299,13 @@ impl LatticeEca {
 
     /// The depth of a point from its disparity `(dx, dy)` between cameras
     /// `i` and `j` (virtual pixels, as [`LatticeEca::disparity`]) with
-    /// standard uncertainty `sigma` (virtual pixels, per axis): the inverse
-    /// of the projection, least squares over the two axes weighted by the
-    /// baseline, and the uncertainty propagated to first order. `None` for
-    /// an empty slot, a plane at infinity, or a zero baseline.
+    /// standard uncertainty `sigma` (virtual pixels, per axis,
+    /// independent): the inverse of the projection by least squares over
+    /// the two axes in pixel units (the maximum-likelihood estimate for
+    /// that noise, so that its uncertainty is `sigma` times
+    /// [`LatticeEca::depth_resolution`] at the depth found), propagated to
+    /// first order. `None` for an empty slot, a plane at infinity, or a zero
+    /// baseline.
     pub fn depth_from_disparity(
         &self,
         i: usize,
@@ -1313,27 +1316,25 @@ impl LatticeEca {
         let (ci, cj) = (self.camera(i)?, self.camera(j)?);
         // u_i − u_j = [(C_i − C_j)(1 − m) − (S_i − S_j)] / P per axis, with
         // m = (z_s − z_c)/(z − z_c), the same on both axes.
-        let axis = |a: &VirtualCamera, b: &VirtualCamera| -> Option<(f64, f64, f64)> {
+        let axis = |a: &VirtualCamera, b: &VirtualCamera| -> Option<(f64, f64)> {
             let (ca, _) = a.centre.cartesian()?;
             let (cb, _) = b.centre.cartesian()?;
-            Some((
-                ca - cb,
-                a.sensor.centre - b.sensor.centre,
-                a.sensor.pixel_pitch,
-            ))
+            let p = a.sensor.pixel_pitch;
+            // The baseline and the sensor offset in pixels.
+            Some(((ca - cb) / p, (a.sensor.centre - b.sensor.centre) / p))
         };
-        let (bx, sx, px) = axis(&ci.x, &cj.x)?;
-        let (by, sy, py) = axis(&ci.y, &cj.y)?;
+        let (kx, sx) = axis(&ci.x, &cj.x)?;
+        let (ky, sy) = axis(&ci.y, &cj.y)?;
         let zc = ci.x.centre.cartesian()?.1;
         let zs = ci.x.sensor.plane.finite()?;
-        let den = bx * bx + by * by;
+        let den = kx * kx + ky * ky;
         if den == 0.0 {
             return None;
         }
-        // (1 − m) B = d P + ΔS per axis → 1 − m by weighted least squares.
-        let one_minus_m = ((d.0 * px + sx) * bx + (d.1 * py + sy) * by) / den;
+        // (1 − m) K = d + ΔS/P per axis → 1 − m by least squares.
+        let one_minus_m = ((d.0 + sx) * kx + (d.1 + sy) * ky) / den;
         let m = 1.0 - one_minus_m;
-        let dm = sigma * ((px * bx) * (px * bx) + (py * by) * (py * by)).sqrt_() / den;
+        let dm = sigma / den.sqrt_();
         if m == 0.0 {
             return Some(DepthEstimate {
                 z: ExtReal::infinity_toward(zs - zc),

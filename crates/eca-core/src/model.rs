@@ -36,9 +36,11 @@ use alloc::format;
 use alloc::string::String;
 
 use crate::Eca;
+use crate::PlaneZ;
 use crate::design::{Design, DesignEca, DesignSpec, Existence, Pairing};
 use crate::field::Field;
 use crate::lattice_eca::LatticeEca;
+use crate::phase_space::{Cell as PhaseCell, cell as phase_cell};
 use crate::properties::VirtualCamera;
 use crate::spec::{AfocalCentre, Camera, CameraSpec, SpecError};
 
@@ -387,6 +389,87 @@ impl AnyEca {
                 Field::from_cameras(&cams, dof).ok_or(FieldError::NotCoplanar)
             }
             AnyEca::Lattice(_) => Err(FieldError::Lattice),
+        }
+    }
+
+    /// The section's planes of the camera centres and of the virtual
+    /// sensors, `(P_W, Q_W)`: those of the micro-lens ECA (Table II), or of
+    /// a general design's first camera (every camera of an exact ECA shares
+    /// them). These are the phase-space evaluation planes `pw` and `qw`.
+    /// `None` for a lattice (its sections are not element tables) and for a
+    /// design without cameras.
+    ///
+    /// ```
+    /// use eca_core::model::{Description, ElementBudget};
+    /// use eca_core::{CameraSpec, PlaneZ};
+    ///
+    /// let eca = Description::MicroLens(CameraSpec::table_i_focused())
+    ///     .validate()?
+    ///     .build(ElementBudget::DEFAULT)?;
+    /// let (p_w, q_w) = eca.section_planes().unwrap();
+    /// assert!(matches!(p_w, PlaneZ::Finite(_)) && matches!(q_w, PlaneZ::Finite(_)));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn section_planes(&self) -> Option<(PlaneZ, PlaneZ)> {
+        match self {
+            AnyEca::MicroLens(e) => Some((e.planes().p_w.z, e.planes().q_w.z)),
+            AnyEca::Design(d) => d
+                .cameras()
+                .first()
+                .map(|c| (c.camera.centre.plane(), c.camera.sensor.plane)),
+            AnyEca::Lattice(_) => None,
+        }
+    }
+
+    /// The phase-space cells of every two-aperture element (paper Sec. V-B,
+    /// Fig. 7), camera by camera: `(camera, element within the camera,
+    /// cell at z = plane)`, elements in ascending virtual pixel. With
+    /// `plane = None` only the indices are produced (the cell is `None`),
+    /// as when a table asks for no corner. `None` for a lattice.
+    ///
+    /// ```
+    /// use eca_core::model::{Description, ElementBudget};
+    /// use eca_core::CameraSpec;
+    ///
+    /// let eca = Description::MicroLens(CameraSpec::table_i_focused())
+    ///     .validate()?
+    ///     .build(ElementBudget::DEFAULT)?;
+    /// let z = eca.section_planes().unwrap().0.finite().unwrap();
+    /// let (camera, element, cell) = eca.phase_space_cells(Some(z)).unwrap().next().unwrap();
+    /// assert_eq!((camera, element), (0, 0));
+    /// assert!(cell.is_some());
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    #[allow(clippy::type_complexity)]
+    pub fn phase_space_cells(
+        &self,
+        plane: Option<f64>,
+    ) -> Option<Box<dyn Iterator<Item = (usize, usize, Option<PhaseCell>)> + '_>> {
+        match self {
+            AnyEca::MicroLens(eca) => Some(Box::new((0..eca.len()).flat_map(move |i| {
+                eca.camera_elements(i).enumerate().map(move |(k, (t, v))| {
+                    (
+                        i,
+                        k,
+                        plane.and_then(|z| phase_cell(&eca.element_of(t, v), z)),
+                    )
+                })
+            }))),
+            AnyEca::Design(d) => Some(Box::new(d.cameras().iter().enumerate().flat_map(
+                move |(i, cam)| {
+                    d.elements()[cam.elements.0..cam.elements.1]
+                        .iter()
+                        .enumerate()
+                        .map(move |(k, e)| {
+                            (
+                                i,
+                                k,
+                                plane.and_then(|z| phase_cell(&d.element_geometry(e), z)),
+                            )
+                        })
+                },
+            ))),
+            AnyEca::Lattice(_) => None,
         }
     }
 

@@ -510,3 +510,142 @@ impl SightRow {
         &self.sight.cameras
     }
 }
+
+crate::columns! {
+    /// The columns of the phase-space cell table (`eca phase-space`): the camera, the element's index within
+    /// it (ascending virtual pixel), and the four corner rays `(u, s)` in order
+    /// around the parallelogram (u = ray height at the plane in mm, s = slope
+    /// dx/dz). Corner 0 joins edge 0 of the micro-lens image (on P_W) to edge 0
+    /// of the pixel image (on Q_W), corner 1 P-edge 0 to Q-edge 1, corner 2
+    /// P-edge 1 to Q-edge 1, corner 3 P-edge 1 to Q-edge 0
+    /// ([`eca_core::phase_space::Cell`]). Empty cells for a corner ray
+    /// perpendicular to the axis (never for a paraxial system).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum CellColumn {
+        Camera => "camera",
+        Element => "element",
+        U0 => "u0_mm",
+        S0 => "s0",
+        U1 => "u1_mm",
+        S1 => "s1",
+        U2 => "u2_mm",
+        S2 => "s2",
+        U3 => "u3_mm",
+        S3 => "s3",
+    }
+}
+
+crate::columns! {
+    /// The columns of the depth table (`eca depth`; docs/model.md, "Depth from disparity").
+    ///
+    /// With `--disparity`: one row per measured disparity `(dx, dy)`
+    /// (virtual pixels, `u_i − u_j`), the depth `z_mm` and its standard
+    /// uncertainty `sigma_z_mm`. With `--from/--to/--steps` (depths): the
+    /// forward disparity at each depth and `depth_per_px_mm`, the depth
+    /// change per virtual pixel of disparity along the baseline.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum DepthColumn {
+        DisparityX => "disparity_x_px",
+        DisparityY => "disparity_y_px",
+        Z => "z_mm",
+        SigmaZ => "sigma_z_mm",
+        DepthPerPx => "depth_per_px_mm",
+    }
+}
+
+/// The value of column `c` of the phase-space table for element `element`
+/// of camera `camera` with its cell (`None`: not computed, or a corner ray
+/// perpendicular to the axis — an empty cell).
+pub fn cell_value(
+    c: CellColumn,
+    camera: usize,
+    element: usize,
+    cell: Option<&eca_core::phase_space::Cell>,
+) -> Cell {
+    let corner = |n: usize, k: usize| {
+        Cell::opt(cell.map(|c| {
+            let (u, s) = c.corners[n];
+            if k == 0 { u } else { s }
+        }))
+    };
+    match c {
+        CellColumn::Camera => Cell::Count(camera as u64),
+        CellColumn::Element => Cell::Count(element as u64),
+        CellColumn::U0 => corner(0, 0),
+        CellColumn::S0 => corner(0, 1),
+        CellColumn::U1 => corner(1, 0),
+        CellColumn::S1 => corner(1, 1),
+        CellColumn::U2 => corner(2, 0),
+        CellColumn::S2 => corner(2, 1),
+        CellColumn::U3 => corner(3, 0),
+        CellColumn::S3 => corner(3, 1),
+    }
+}
+
+/// One row of the depth table of two lattice cameras `i`, `j`
+/// ([`DepthColumn`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthRow {
+    disparity: Option<(f64, f64)>,
+    z: eca_core::ExtReal,
+    sigma: Option<f64>,
+    per_px: Option<eca_core::ExtReal>,
+}
+
+impl DepthRow {
+    /// The depth of a measured disparity `d = (dx, dy)` (virtual pixels)
+    /// with standard uncertainty `sigma` (virtual pixels); `None` when the
+    /// cameras give no depth (they share a centre, or a centre or sensor
+    /// plane is at infinity).
+    pub fn from_disparity(
+        l: &eca_core::lattice_eca::LatticeEca,
+        (i, j): (usize, usize),
+        d: (f64, f64),
+        sigma: f64,
+    ) -> Option<DepthRow> {
+        let e = l.depth_from_disparity(i, j, d, sigma)?;
+        let per_px = match e.z {
+            eca_core::ExtReal::Finite(z) => {
+                l.depth_resolution(i, j, z).map(eca_core::ExtReal::Finite)
+            }
+            _ => Some(eca_core::ExtReal::PosInfinity),
+        };
+        Some(DepthRow {
+            disparity: Some(d),
+            z: e.z,
+            sigma: Some(e.sigma),
+            per_px,
+        })
+    }
+
+    /// The forward disparity of the on-axis point at depth `z` (mm), the
+    /// depth change per pixel of disparity, and `sigma` (virtual pixels)
+    /// carried to depth. Undefined (empty) on the centre plane.
+    pub fn at_depth(
+        l: &eca_core::lattice_eca::LatticeEca,
+        (i, j): (usize, usize),
+        z: f64,
+        sigma: f64,
+    ) -> DepthRow {
+        let r = l.depth_resolution(i, j, z);
+        DepthRow {
+            disparity: l.disparity(i, j, (0.0, 0.0, z)),
+            z: eca_core::ExtReal::Finite(z),
+            sigma: r.map(|r| r * sigma),
+            per_px: r.map(eca_core::ExtReal::Finite),
+        }
+    }
+
+    /// The row's value in column `c`.
+    pub fn cell(&self, c: DepthColumn) -> Cell {
+        match c {
+            DepthColumn::DisparityX => Cell::opt(self.disparity.map(|d| d.0)),
+            DepthColumn::DisparityY => Cell::opt(self.disparity.map(|d| d.1)),
+            DepthColumn::Z => Cell::ext(self.z),
+            DepthColumn::SigmaZ => Cell::opt(self.sigma),
+            DepthColumn::DepthPerPx => self.per_px.map_or(Cell::Empty, Cell::ext),
+        }
+    }
+}

@@ -10,6 +10,8 @@
 
 use std::path::PathBuf;
 
+mod validation;
+
 use eca_core::model::{AnyEca, Description as CoreDescription, ElementBudget};
 use eca_io::columns::Column;
 use eca_io::config;
@@ -209,6 +211,33 @@ impl Description {
             self.origin
         )
     }
+}
+
+/// The arrays broadcast together: their common shape and each, flattened,
+/// as float64 values.
+fn broadcast_flat<'py>(
+    py: Python<'py>,
+    arrays: &[&Bound<'py, PyAny>],
+) -> PyResult<(Bound<'py, PyAny>, Vec<Vec<f64>>)> {
+    let np = py.import("numpy")?;
+    let as_f64: Vec<Bound<'py, PyAny>> = arrays
+        .iter()
+        .map(|a| np.call_method1("asarray", (a, "float64")))
+        .collect::<PyResult<_>>()?;
+    let all = np.call_method1("broadcast_arrays", pyo3::types::PyTuple::new(py, as_f64)?)?;
+    let shape = all.get_item(0)?.getattr("shape")?;
+    let flat = (0..arrays.len())
+        .map(|k| {
+            let a = np.call_method1(
+                "ascontiguousarray",
+                (all.get_item(k)?.call_method0("ravel")?,),
+            )?;
+            Ok(a.extract::<PyReadonlyArray1<'py, f64>>()?
+                .as_array()
+                .to_vec())
+        })
+        .collect::<PyResult<_>>()?;
+    Ok((shape, flat))
 }
 
 /// The columns of a table: `columns` by name, or every column.
@@ -573,10 +602,10 @@ impl Eca {
         &self,
         py: Python<'py>,
         key: &str,
-        values: PyReadonlyArray1<'py, f64>,
+        values: &Bound<'py, PyAny>,
         columns: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let values: Vec<f64> = values.as_array().to_vec();
+        let values: Vec<f64> = broadcast_flat(py, &[values])?.1.pop().unwrap_or_default();
         let table = Table::of(&self.model, columns)?;
         let names = table.names();
         let steps = py
@@ -619,21 +648,12 @@ impl Eca {
         z: &Bound<'py, PyAny>,
         columns: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let np = py.import("numpy")?;
-        let as_f64 = |a: &Bound<'py, PyAny>| np.call_method1("asarray", (a, "float64"));
-        let both = np.call_method1("broadcast_arrays", (as_f64(x)?, as_f64(z)?))?;
-        let (bx, bz) = (both.get_item(0)?, both.get_item(1)?);
-        let shape = bx.getattr("shape")?;
-        let flat = |a: &Bound<'py, PyAny>| -> PyResult<Bound<'py, PyAny>> {
-            np.call_method1("ascontiguousarray", (a.call_method0("ravel")?,))
-        };
-        let (fx, fz) = (flat(&bx)?, flat(&bz)?);
-        let out = self.query_flat(
-            py,
-            fx.extract::<PyReadonlyArray1<'py, f64>>()?,
-            fz.extract::<PyReadonlyArray1<'py, f64>>()?,
-            columns,
-        )?;
+        let (shape, mut flat) = broadcast_flat(py, &[x, z])?;
+        let (fz, fx) = (
+            flat.pop().unwrap_or_default(),
+            flat.pop().unwrap_or_default(),
+        );
+        let out = self.query_flat(py, fx, fz, columns)?;
         for (k, v) in out.iter() {
             out.set_item(k, v.call_method1("reshape", (&shape,))?)?;
         }
@@ -689,20 +709,10 @@ impl Eca {
                 .filter(|c| *c != SightColumn::CameraList)
                 .collect(),
         };
-        let np = py.import("numpy")?;
-        let as_f64 = |a: &Bound<'py, PyAny>| np.call_method1("asarray", (a, "float64"));
-        let all = np.call_method1("broadcast_arrays", (as_f64(x)?, as_f64(y)?, as_f64(z)?))?;
-        let shape = all.get_item(0)?.getattr("shape")?;
-        let flat = |k: usize| -> PyResult<Vec<f64>> {
-            let a = np.call_method1(
-                "ascontiguousarray",
-                (all.get_item(k)?.call_method0("ravel")?,),
-            )?;
-            Ok(a.extract::<PyReadonlyArray1<'py, f64>>()?
-                .as_array()
-                .to_vec())
-        };
-        let (xs, ys, zs) = (flat(0)?, flat(1)?, flat(2)?);
+        let (shape, flat) = broadcast_flat(py, &[x, y, z])?;
+        let [xs, ys, zs]: [Vec<f64>; 3] = flat
+            .try_into()
+            .map_err(|_| PyValueError::new_err("see: three coordinates"))?;
         if let Some(bad) = xs.iter().chain(&ys).chain(&zs).find(|v| !v.is_finite()) {
             return Err(PyValueError::new_err(format!(
                 "see: {bad} is not a coordinate; allowed: finite numbers (mm)"
@@ -732,6 +742,325 @@ impl Eca {
                 .ok_or_else(|| PyValueError::new_err("column"))?;
             out.set_item(c.name(), arr.call_method1("reshape", (&shape,))?)?;
         }
+        Ok(out)
+    }
+
+    /// The field over the grid `x_range × z_range` (mm, inclusive ends,
+    /// `nx × nz` samples; paper Sec. V-C's map of the object space), as
+    /// `eca map` computes it: a dict of 2-D arrays `(nz, nx)` keyed by
+    /// `x_mm` and the `eca axis` column names (`columns`: default all).
+    /// Section models; a lattice camera's field is `see` over a grid.
+    #[pyo3(signature = (x_range, z_range, nx=101, nz=101, columns=None))]
+    fn map<'py>(
+        &self,
+        py: Python<'py>,
+        x_range: (f64, f64),
+        z_range: (f64, f64),
+        nx: usize,
+        nz: usize,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        for (name, (a, b)) in [("x_range", x_range), ("z_range", z_range)] {
+            if !(a.is_finite() && b.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "map: {name} = ({a}, {b}); allowed: finite ends (mm)"
+                )));
+            }
+        }
+        for (name, n) in [("nx", nx), ("nz", nz)] {
+            if !(1..=20_000).contains(&n) {
+                return Err(PyValueError::new_err(format!(
+                    "map: {name} = {n} is out of range; allowed: 1 to 20000"
+                )));
+            }
+        }
+        let cols: Vec<FieldColumn> = select("map", columns)?;
+        let field = self.model.field().map_err(|e| {
+            PyValueError::new_err(format!("map: {e}; a lattice camera has see(x, y, z)"))
+        })?;
+        let want = eca_io::tables::field_quantities(&cols);
+        let (xs, cells) = py.detach(|| {
+            let mut xs = Vec::with_capacity(nx * nz);
+            let mut out = vec![Vec::with_capacity(nx * nz); cols.len()];
+            field.map(x_range, z_range, nx, nz, want, |_, _, x, z, p| {
+                xs.push(x);
+                for (k, &c) in cols.iter().enumerate() {
+                    out[k].push(eca_io::tables::field_value(c, Some(z), p));
+                }
+            });
+            (xs, out)
+        });
+        let mut names = vec!["x_mm"];
+        names.extend(cols.iter().map(|c| c.name()));
+        let mut all = vec![xs.into_iter().map(Cell::Number).collect::<Vec<_>>()];
+        all.extend(cells);
+        let out = columns_to_dict(py, &names, all)?;
+        for (k, v) in out.iter() {
+            out.set_item(k, v.call_method1("reshape", ((nz, nx),))?)?;
+        }
+        Ok(out)
+    }
+
+    /// The phase-space cells of every two-aperture element at the plane
+    /// `plane` (`"pw"`, the default, `"qw"` or a finite z in mm; paper
+    /// Sec. V-B, Fig. 7),
+    /// as `eca phase-space` writes them: a dict of 1-D arrays keyed by its
+    /// columns, one entry per element (`camera`, `element`, then the four
+    /// corner rays `u0_mm, s0, …, u3_mm, s3`; NaN for a corner ray
+    /// perpendicular to the axis). Section models.
+    #[pyo3(signature = (plane=None, columns=None))]
+    fn phase_space<'py>(
+        &self,
+        py: Python<'py>,
+        plane: Option<&Bound<'py, PyAny>>,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use eca_io::tables::CellColumn;
+        let pw = "pw".into_pyobject(py)?.into_any();
+        let plane = plane.unwrap_or(&pw);
+        let cols: Vec<CellColumn> = select("phase_space", columns)?;
+        let (p_w, q_w) = self.model.section_planes().ok_or_else(|| {
+            PyValueError::new_err(
+                "phase_space: needs a section model (a micro-lens camera or a general design \
+                 with cameras); a two-dimensional lattice has none",
+            )
+        })?;
+        let z = if let Ok(name) = plane.extract::<String>() {
+            let p = match name.as_str() {
+                "pw" => p_w,
+                "qw" => q_w,
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "phase_space: plane = {name:?}; allowed: \"pw\", \"qw\" or a finite z (mm)"
+                    )));
+                }
+            };
+            p.finite().ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "phase_space: plane {name} is at infinity for this camera (the main lens \
+                     images it to infinity); allowed: the other plane or a finite z (mm)"
+                ))
+            })?
+        } else {
+            let z: f64 = plane.extract()?;
+            if !z.is_finite() {
+                return Err(PyValueError::new_err(format!(
+                    "phase_space: plane = {z}; allowed: a finite z (mm), \"pw\" or \"qw\""
+                )));
+            }
+            z
+        };
+        let need = cols
+            .iter()
+            .any(|c| !matches!(c, CellColumn::Camera | CellColumn::Element));
+        let names: Vec<&'static str> = cols.iter().map(|c| c.name()).collect();
+        let cells = py.detach(|| {
+            let mut out: Vec<Vec<Cell>> = vec![Vec::new(); cols.len()];
+            if let Some(rows) = self.model.phase_space_cells(need.then_some(z)) {
+                for (i, k, cell) in rows {
+                    for (n, &c) in cols.iter().enumerate() {
+                        out[n].push(eca_io::tables::cell_value(c, i, k, cell.as_ref()));
+                    }
+                }
+            }
+            out
+        });
+        columns_to_dict(py, &names, cells)
+    }
+
+    /// Depth from disparity between the cameras `cameras = (i, j)` of a
+    /// two-dimensional lattice camera, as `eca depth` computes it: with
+    /// `disparity` (measured `u_i − u_j` in virtual pixels: an array of dx,
+    /// or of shape `(n, 2)` for (dx, dy)) the depth `z_mm` of each and its
+    /// standard uncertainty `sigma_z_mm` from `sigma` (virtual pixels); with
+    /// `z` (depths, mm) the forward disparity of the on-axis point at each.
+    /// A dict of 1-D arrays keyed by `eca depth`'s columns
+    /// (`depth_per_px_mm`: the depth change per pixel of disparity).
+    #[pyo3(signature = (cameras, *, disparity=None, z=None, sigma=0.0, columns=None))]
+    fn depth<'py>(
+        &self,
+        py: Python<'py>,
+        cameras: (usize, usize),
+        disparity: Option<&Bound<'py, PyAny>>,
+        z: Option<&Bound<'py, PyAny>>,
+        sigma: f64,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use eca_io::tables::{DepthColumn, DepthRow};
+        let cols: Vec<DepthColumn> = select("depth", columns)?;
+        let l = self.lattice("depth")?;
+        let (i, j) = cameras;
+        for k in [i, j] {
+            if l.camera(k).is_none() {
+                return Err(PyIndexError::new_err(format!(
+                    "depth: camera {k} does not exist (indices 0 to {}; a lens without paired \
+                     pixels has no camera)",
+                    l.len().saturating_sub(1)
+                )));
+            }
+        }
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "depth: sigma = {sigma}; allowed: a finite uncertainty >= 0 virtual pixels"
+            )));
+        }
+        let np = py.import("numpy")?;
+        let rows: Vec<DepthRow> = match (disparity, z) {
+            (Some(d), None) => {
+                let a = np.call_method1("asarray", (d, "float64"))?;
+                let a = match a.getattr("ndim")?.extract::<usize>()? {
+                    0 | 1 => {
+                        let dx = np.call_method1("atleast_1d", (a,))?;
+                        let dy = np.call_method1("zeros_like", (&dx,))?;
+                        np.call_method1("stack", ((dx, dy), -1))?
+                    }
+                    _ => a,
+                };
+                let shape: Vec<usize> = a.getattr("shape")?.extract()?;
+                if shape.len() != 2 || shape[1] != 2 {
+                    return Err(PyValueError::new_err(format!(
+                        "depth: disparity of shape {shape:?}; allowed: dx values, or (dx, dy) \
+                         pairs of shape (n, 2), in virtual pixels"
+                    )));
+                }
+                let flat = np.call_method1("ascontiguousarray", (a.call_method0("ravel")?,))?;
+                let v = flat
+                    .extract::<PyReadonlyArray1<'py, f64>>()?
+                    .as_array()
+                    .to_vec();
+                let pairs: Vec<(f64, f64)> = v.chunks(2).map(|p| (p[0], p[1])).collect();
+                if let Some(bad) = v.iter().find(|x| !x.is_finite()) {
+                    return Err(PyValueError::new_err(format!(
+                        "depth: disparity {bad}; allowed: finite values (virtual pixels)"
+                    )));
+                }
+                pairs
+                    .into_iter()
+                    .map(|d| {
+                        DepthRow::from_disparity(l, (i, j), d, sigma).ok_or_else(|| {
+                            PyValueError::new_err(format!(
+                                "depth: cameras ({i}, {j}) give no depth from disparity: they \
+                                 share a centre, or a centre or sensor plane is at infinity"
+                            ))
+                        })
+                    })
+                    .collect::<PyResult<_>>()?
+            }
+            (None, Some(z)) => {
+                let a =
+                    np.call_method1("atleast_1d", (np.call_method1("asarray", (z, "float64"))?,))?;
+                let flat = np.call_method1("ascontiguousarray", (a.call_method0("ravel")?,))?;
+                let zs = flat
+                    .extract::<PyReadonlyArray1<'py, f64>>()?
+                    .as_array()
+                    .to_vec();
+                if let Some(bad) = zs.iter().find(|x| !x.is_finite()) {
+                    return Err(PyValueError::new_err(format!(
+                        "depth: z = {bad}; allowed: finite depths (mm)"
+                    )));
+                }
+                zs.iter()
+                    .map(|&z| DepthRow::at_depth(l, (i, j), z, sigma))
+                    .collect()
+            }
+            _ => {
+                return Err(PyValueError::new_err(
+                    "depth: give disparity= (measured, virtual pixels) or z= (depths, mm), not \
+                     both",
+                ));
+            }
+        };
+        let names: Vec<&'static str> = cols.iter().map(|c| c.name()).collect();
+        let cells = cols
+            .iter()
+            .map(|&c| rows.iter().map(|r| r.cell(c)).collect())
+            .collect();
+        columns_to_dict(py, &names, cells)
+    }
+
+    /// The disparity of the points `(x, z)` (mm; `z = inf` for the point at
+    /// infinity of slope `x`) between the cameras `cameras = (i, j)`, in
+    /// virtual pixels: `u_i − u_j`, `u` the projection's offset from the
+    /// sensor centre in pixel pitches (docs/model.md, "Depth from
+    /// disparity"), broadcast over the arrays. A section model gives
+    /// `disparity_px`; a two-dimensional lattice camera, at the points
+    /// `(x, y, z)` (`y` default 0), `disparity_x_px` and `disparity_y_px`.
+    /// NaN where a point has no projection (on the centre plane).
+    #[pyo3(signature = (cameras, x, z, y=None))]
+    fn disparity<'py>(
+        &self,
+        py: Python<'py>,
+        cameras: (usize, usize),
+        x: &Bound<'py, PyAny>,
+        z: &Bound<'py, PyAny>,
+        y: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (i, j) = cameras;
+        let zero = 0.0f64.into_pyobject(py)?.into_any();
+        let (shape, flat) = broadcast_flat(py, &[x, y.unwrap_or(&zero), z])?;
+        let (xs, ys, zs) = (&flat[0], &flat[1], &flat[2]);
+        if let Some(bad) = xs.iter().chain(ys).chain(zs).find(|v| v.is_nan()) {
+            return Err(PyValueError::new_err(format!(
+                "disparity: {bad} is not a coordinate; allowed: finite numbers (mm), or z = inf"
+            )));
+        }
+        let out = PyDict::new(py);
+        let array = |v: Vec<f64>| -> PyResult<Bound<'py, PyAny>> {
+            PyArray1::from_vec(py, v).call_method1("reshape", (&shape,))
+        };
+        if let AnyEca::Lattice(l) = &self.model {
+            for k in [i, j] {
+                if l.camera(k).is_none() {
+                    return Err(PyIndexError::new_err(format!(
+                        "disparity: camera {k} does not exist (indices 0 to {}; a lens without \
+                         paired pixels has no camera)",
+                        l.len().saturating_sub(1)
+                    )));
+                }
+            }
+            if let Some(bad) = zs.iter().find(|v| !v.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "disparity: z = {bad}; allowed: finite depths (mm) for a lattice camera"
+                )));
+            }
+            let d: Vec<Option<(f64, f64)>> = py.detach(|| {
+                (0..xs.len())
+                    .map(|k| l.disparity(i, j, (xs[k], ys[k], zs[k])))
+                    .collect()
+            });
+            out.set_item(
+                "disparity_x_px",
+                array(d.iter().map(|d| d.map_or(f64::NAN, |d| d.0)).collect())?,
+            )?;
+            out.set_item(
+                "disparity_y_px",
+                array(d.iter().map(|d| d.map_or(f64::NAN, |d| d.1)).collect())?,
+            )?;
+            return Ok(out);
+        }
+        let n = self.model.len();
+        if let Some(k) = [i, j].into_iter().find(|&k| k >= n) {
+            return Err(PyIndexError::new_err(format!(
+                "disparity: camera {k} out of range: {n} cameras"
+            )));
+        }
+        let field = self
+            .model
+            .field()
+            .map_err(|e| PyValueError::new_err(format!("disparity: {e}")))?;
+        let d: Vec<f64> = py.detach(|| {
+            (0..xs.len())
+                .map(|k| {
+                    let point = if zs[k] == f64::INFINITY {
+                        eca_core::field::ObjectPoint::AtInfinity { slope: xs[k] }
+                    } else {
+                        eca_core::field::ObjectPoint::Finite { x: xs[k], z: zs[k] }
+                    };
+                    field.disparity(i, j, point).unwrap_or(f64::NAN)
+                })
+                .collect()
+        });
+        out.set_item("disparity_px", array(d)?)?;
         Ok(out)
     }
 
@@ -768,6 +1097,16 @@ struct SweepColumns {
 type StepError = (usize, eca_core::SpecError);
 
 impl Eca {
+    /// The lattice ECA, or an error naming `what` for a section model.
+    fn lattice(&self, what: &str) -> PyResult<&eca_core::lattice_eca::LatticeEca> {
+        self.model.as_lattice().ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "{what}: needs a two-dimensional lattice camera; a section model has query and \
+                 axis"
+            ))
+        })
+    }
+
     /// The ECA at step `i` of a sweep of `key` (`fast`: a main-lens
     /// position of a micro-lens camera, which keeps the sensor side).
     fn step_model(&self, key: &str, i: usize, v: f64, fast: bool) -> Result<AnyEca, StepError> {
@@ -837,8 +1176,8 @@ impl Eca {
     fn query_flat<'py>(
         &self,
         py: Python<'py>,
-        x: PyReadonlyArray1<'py, f64>,
-        z: PyReadonlyArray1<'py, f64>,
+        x: Vec<f64>,
+        z: Vec<f64>,
         columns: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let cols: Vec<FieldColumn> = select("query", columns)?;
@@ -847,10 +1186,6 @@ impl Eca {
             .model
             .field()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let (x, z) = (x.as_array().to_vec(), z.as_array().to_vec());
-        if x.len() != z.len() {
-            return Err(PyValueError::new_err("x and z must have one length"));
-        }
         if let Some(bad) = x.iter().chain(&z).find(|v| v.is_nan()) {
             return Err(PyValueError::new_err(format!(
                 "query: {bad} is not a coordinate; allowed: finite numbers (mm), or z = inf"
@@ -895,6 +1230,8 @@ fn _eca(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Eca>()?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add_function(wrap_pyfunction!(keys, m)?)?;
+    m.add_function(wrap_pyfunction!(validation::simulate_rays, m)?)?;
+    m.add_function(wrap_pyfunction!(validation::fit, m)?)?;
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -311,3 +311,149 @@ def test_see_equals_the_cli_on_a_lattice():
         m.see(0.0, 0.0, 800.0, lens_type=3)
     with pytest.raises(ValueError, match="lattice"):
         eca.Description.from_preset("bishop-focused").build().see(0.0, 0.0, 800.0)
+
+
+def cli_csv(*args):
+    out = subprocess.run([eca_binary(), *args], capture_output=True, text=True, check=True)
+    return read_csv(out.stdout)
+
+
+# --- maps, phase space, disparity --------------------------------------------
+
+
+def test_map_equals_the_cli():
+    m = eca.Description.from_preset("bishop-afocal").build()
+    cols = ["z_mm", "cameras_seeing", "baseline_mm", "trans_accuracy_mm", "in_dof"]
+    got = m.map((-40.0, 40.0), (150.0, 2000.0), nx=7, nz=5, columns=cols)
+    assert all(v.shape == (5, 7) for v in got.values())
+    header, rows = cli_csv(
+        "map", "--preset", "bishop-afocal", "--x-range", "-40:40", "--z-range", "150:2000",
+        "--nx", "7", "--nz", "5", "--columns", ",".join(["x_mm", *cols]),
+    )
+    flat = {k: v.ravel() for k, v in got.items()}
+    assert_table_equals_csv(flat, header, rows, "map")
+    with pytest.raises(ValueError, match="nx = 0"):
+        m.map((0.0, 1.0), (100.0, 200.0), nx=0)
+    with pytest.raises(ValueError, match="see"):
+        eca.Description.from_preset("lytro-illum").build().map((0.0, 1.0), (100.0, 200.0))
+
+
+@pytest.mark.parametrize("plane", ["pw", "qw", "612.5"])
+def test_phase_space_equals_the_cli(plane):
+    m = eca.Description.from_preset("bishop-focused").build()
+    got = m.phase_space(plane=float(plane) if plane[0].isdigit() else plane)
+    flag = ["--plane-z", plane] if plane[0].isdigit() else ["--plane", plane]
+    header, rows = cli_csv("phase-space", "--preset", "bishop-focused", *flag)
+    assert_table_equals_csv(got, header, rows, f"phase-space {plane}")
+    # Cells tile the phase space of a camera: consecutive elements of one
+    # camera share an edge (corner 1 of element k is corner 0 of k + 1 on Q_W).
+    q = m.phase_space(plane="qw")
+    same = q["camera"][1:] == q["camera"][:-1]
+    np.testing.assert_allclose(q["s1"][:-1][same], q["s0"][1:][same], rtol=1e-12, atol=1e-15)
+    ids = m.phase_space(columns=["camera", "element"])
+    assert list(ids) == ["camera", "element"] and ids["camera"].dtype == np.int64
+
+
+def test_section_disparity_vanishes_on_the_zero_disparity_plane():
+    # The paper (Sec. V-C): in the focused case the zero-disparity plane is
+    # the main lens' front focal plane.
+    m = eca.Description.from_preset("bishop-focused").build()
+    z0 = m.planes()["front_focal_plane_z_mm"]
+    d = m.disparity((0, 272), x=[0.0, 5.0, -5.0], z=z0)["disparity_px"]
+    np.testing.assert_allclose(d, 0.0, atol=1e-9)
+    far = m.disparity((0, 272), x=0.0, z=[2 * z0, math.inf])["disparity_px"]
+    assert np.all(np.isfinite(far)) and np.all(far != 0.0)
+    with pytest.raises(IndexError, match="camera 273"):
+        m.disparity((0, 273), x=0.0, z=z0)
+
+
+def test_depth_equals_the_cli_and_inverts_the_disparity():
+    m = eca.Description.from_preset("lytro-illum").build()
+    ids = m.cameras(columns=["camera"])["camera"]
+    i, j = int(ids[0]), int(ids[5])
+    header, rows = cli_csv(
+        "depth", "--preset", "lytro-illum", "--cameras", f"{i},{j}", "--from", "200",
+        "--to", "5000", "--steps", "6", "--sigma", "0.25",
+    )
+    zs = np.array([float(r[header.index("z_mm")]) for r in rows])
+    fwd = m.depth((i, j), z=zs, sigma=0.25)
+    assert_table_equals_csv(fwd, header, rows, "depth --from")
+    d = np.stack([fwd["disparity_x_px"], fwd["disparity_y_px"]], -1)
+    back = m.depth((i, j), disparity=d, sigma=0.25)
+    np.testing.assert_allclose(back["z_mm"], zs, rtol=1e-12)
+    np.testing.assert_allclose(back["sigma_z_mm"], fwd["sigma_z_mm"], rtol=1e-9)
+    lat = m.disparity((i, j), x=0.0, y=0.0, z=zs)
+    np.testing.assert_array_equal(lat["disparity_x_px"], fwd["disparity_x_px"])
+    text = ";".join(f"{float(a)!r},{float(b)!r}" for a, b in d[:3])
+    header, rows = cli_csv(
+        "depth", "--preset", "lytro-illum", "--cameras", f"{i},{j}", "--disparity", text,
+        "--sigma", "0.25",
+    )
+    assert_table_equals_csv(
+        {k: v[:3] for k, v in back.items()}, header, rows, "depth --disparity"
+    )
+    with pytest.raises(IndexError, match="does not exist"):
+        m.depth((0, j), z=[500.0])
+    with pytest.raises(ValueError, match="not both"):
+        m.depth((i, j))
+    with pytest.raises(ValueError, match="lattice"):
+        eca.Description.from_preset("bishop-focused").build().depth((0, 1), z=[500.0])
+
+
+# --- validation: simulated rays and the fit ----------------------------------
+
+
+def test_simulate_rays_equals_the_cli():
+    d = eca.Description.from_preset("lytro-f01")
+    got = eca.simulate_rays(d, np.linspace(0.0, 4.0, 3), noise=1e-3, seed=7)
+    header, rows = cli_csv(
+        "simulate-rays", "--preset", "lytro-f01", "--displacements", "0:4:3",
+        "--noise", "0.001", "--seed", "7",
+    )
+    assert_table_equals_csv(got, header, rows, "simulate-rays")
+    with pytest.raises(ValueError, match="tilt_deg"):
+        eca.simulate_rays(d, [0.0], tilt_deg=50.0)
+    with pytest.raises(ValueError, match="micro-lens camera"):
+        eca.simulate_rays(eca.Description.from_preset("camera-array"), [0.0])
+
+
+def test_fit_recovers_the_camera_from_its_rays(tmp_path):
+    truth = eca.Description.from_preset("lytro-f01")
+    rays = eca.simulate_rays(truth, [0.0, 2.0, 4.0])
+    start = truth.with_values({"main_lens.focal_length": 23.0})
+    res = eca.fit(start, rays)
+    for key, value in res["values"].items():
+        assert value == pytest.approx(truth.get(key), rel=1e-9, abs=1e-12), key
+        assert res["uncertainties"][key] >= 0.0
+    fitted = res["description"]
+    assert fitted.get("main_lens.focal_length") == res["values"]["main_lens.focal_length"]
+    assert set(res["residuals"]) == {
+        "centre_x_mm", "centre_z_mm", "view_direction_deg", "best_focus_z_mm"
+    }
+    data = res["data"]
+    assert len(data["measured"]) == len(data["fitted"]) == len(data["property"])
+    # The same fit through the command, from the same rays as a CSV file.
+    path = tmp_path / "rays.csv"
+    subprocess.run(
+        [eca_binary(), "simulate-rays", "--preset", "lytro-f01", "--displacements", "0:4:3",
+         "-o", str(path)],
+        check=True,
+    )
+    from_file = eca.fit(start, path)
+    assert from_file["values"] == res["values"]
+    out = subprocess.run(
+        [eca_binary(), "fit", "--preset", "lytro-f01", "--set", "main_lens.focal_length=23",
+         "--rays", str(path)],
+        capture_output=True, text=True, check=True,
+    ).stdout
+    for line in out.splitlines():
+        if not line.startswith("#") and "=" in line:
+            key, rest = line.split("=", 1)
+            assert float(rest.split("#")[0]) == res["values"][key.strip()], key
+    bad = dict(rays)
+    bad["x_mm"] = bad["x_mm"].copy()
+    bad["x_mm"][3] = np.nan
+    with pytest.raises(eca.ConfigError, match="row 4, column x_mm"):
+        eca.fit(start, bad)
+    with pytest.raises(eca.ConfigError, match="cannot open"):
+        eca.fit(start, tmp_path / "missing.csv")

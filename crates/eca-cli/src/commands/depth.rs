@@ -1,32 +1,13 @@
 //! `eca depth`: depth from disparity between two cameras of a
 //! two-dimensional lattice ECA (docs/model.md, "Depth from disparity").
 
-use eca_core::ExtReal;
-
 use super::{load_model, write_table};
 use crate::args::DepthArgs;
 use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-eca_io::columns! {
-    /// The columns of the depth table.
-    ///
-    /// With `--disparity`: one row per measured disparity `(dx, dy)`
-    /// (virtual pixels, `u_i − u_j`), the depth `z_mm` and its standard
-    /// uncertainty `sigma_z_mm`. With `--from/--to/--steps` (depths): the
-    /// forward disparity at each depth and `depth_per_px_mm`, the depth
-    /// change per virtual pixel of disparity along the baseline.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    #[allow(missing_docs)]
-    pub enum DepthColumn {
-        DisparityX => "disparity_x_px",
-        DisparityY => "disparity_y_px",
-        Z => "z_mm",
-        SigmaZ => "sigma_z_mm",
-        DepthPerPx => "depth_per_px_mm",
-    }
-}
+pub use eca_io::tables::DepthColumn;
 
 fn parse_pair(s: &str) -> Option<(f64, f64)> {
     let mut it = s.split(',').map(|v| v.trim().parse::<f64>());
@@ -93,20 +74,10 @@ pub(super) fn run(args: DepthArgs) -> Result<()> {
         return write_table(&args.output, |out: &mut CsvOut<'_>, _| {
             out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
             for d in ds {
-                let e = l
-                    .depth_from_disparity(i, j, d, args.sigma)
+                let row = eca_io::tables::DepthRow::from_disparity(l, (i, j), d, args.sigma)
                     .ok_or_else(no_depth)?;
                 for &c in &cols {
-                    match c {
-                        DepthColumn::DisparityX => out.f64(d.0)?,
-                        DepthColumn::DisparityY => out.f64(d.1)?,
-                        DepthColumn::Z => out.ext(e.z)?,
-                        DepthColumn::SigmaZ => out.f64(e.sigma)?,
-                        DepthColumn::DepthPerPx => match e.z {
-                            ExtReal::Finite(z) => out.opt_f64(l.depth_resolution(i, j, z))?,
-                            _ => out.ext(ExtReal::PosInfinity)?,
-                        },
-                    }
+                    row.cell(c).write(out)?;
                 }
                 out.end_row()?;
             }
@@ -128,18 +99,9 @@ pub(super) fn run(args: DepthArgs) -> Result<()> {
         out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
         for k in 0..steps {
             let z = eca_core::field::sample_at(from, to, steps, k);
-            // No disparity on the centre plane: empty cells there.
-            let d = l.disparity(i, j, (0.0, 0.0, z));
+            let row = eca_io::tables::DepthRow::at_depth(l, (i, j), z, args.sigma);
             for &c in &cols {
-                match c {
-                    DepthColumn::DisparityX => out.opt_f64(d.map(|d| d.0))?,
-                    DepthColumn::DisparityY => out.opt_f64(d.map(|d| d.1))?,
-                    DepthColumn::Z => out.f64(z)?,
-                    DepthColumn::SigmaZ => {
-                        out.opt_f64(l.depth_resolution(i, j, z).map(|r| r * args.sigma))?
-                    }
-                    DepthColumn::DepthPerPx => out.opt_f64(l.depth_resolution(i, j, z))?,
-                }
+                row.cell(c).write(out)?;
             }
             out.end_row()?;
         }

@@ -18,6 +18,24 @@ undefined value (an empty CSV cell) is NaN; infinities are ``±inf``.
 500.0
 """
 
-from ._eca import ConfigError, Description, Eca, __version__, keys, presets
+from ._eca import (
+    ConfigError,
+    Description,
+    Eca,
+    __version__,
+    fit,
+    keys,
+    presets,
+    simulate_rays,
+)
 
-__all__ = ["ConfigError", "Description", "Eca", "__version__", "keys", "presets"]
+__all__ = [
+    "ConfigError",
+    "Description",
+    "Eca",
+    "__version__",
+    "fit",
+    "keys",
+    "presets",
+    "simulate_rays",
+]
