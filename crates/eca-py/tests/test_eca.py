@@ -457,3 +457,30 @@ def test_fit_recovers_the_camera_from_its_rays(tmp_path):
         eca.fit(start, bad)
     with pytest.raises(eca.ConfigError, match="cannot open"):
         eca.fit(start, tmp_path / "missing.csv")
+
+
+# --- the examples --------------------------------------------------------------
+
+
+def test_the_paper_figure_examples_write_their_pngs(tmp_path):
+    pytest.importorskip("matplotlib")
+    import importlib.util
+
+    path = ROOT / "crates" / "eca-py" / "examples" / "paper_figures.py"
+    spec = importlib.util.spec_from_file_location("paper_figures", path)
+    figures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figures)
+    figures.main([str(tmp_path)])
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert pngs == [
+        "fig08_view_direction.png",
+        "fig09_angle_of_view.png",
+        "fig10_depth_of_field.png",
+        "fig11_baseline.png",
+        "fig12_accuracy.png",
+    ]
+    for p in tmp_path.glob("*.png"):
+        data = p.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, p.name
+    with pytest.raises(SystemExit):
+        figures.main([str(tmp_path), "--only", "fig13"])

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module (see the package docstring)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -63,8 +63,9 @@ class Eca:
     def existence(self) -> Dict[str, Union[bool, int, str]]: ...
     def planes(self) -> Optional[Dict[str, Union[float, str]]]: ...
     def sweep(
-        self, key: str, values: npt.NDArray[np.float64], columns: Optional[Sequence[str]] = None
-    ) -> Dict[str, Union[npt.NDArray[np.float64], List[List[Optional[str]]]]]: ...
+        self, key: str, values: ArrayLike, columns: Optional[Sequence[str]] = None
+    ) -> Dict[str, Union[npt.NDArray[np.float64], List[List[Optional[str]]]]]:
+        """The cameras at each value of ``key``: 2-D arrays ``(values, cameras)``."""
     def query(self, x: ArrayLike, z: ArrayLike, columns: Optional[Sequence[str]] = None) -> Table: ...
     def axis(
         self, z: ArrayLike, x: Optional[ArrayLike] = None, columns: Optional[Sequence[str]] = None
@@ -78,7 +79,55 @@ class Eca:
         columns: Optional[Sequence[str]] = None,
     ) -> Dict[str, Any]:
         """The 3D field of a lattice camera (``eca see``'s columns)."""
+    def map(
+        self,
+        x_range: Tuple[float, float],
+        z_range: Tuple[float, float],
+        nx: int = 101,
+        nz: int = 101,
+        columns: Optional[Sequence[str]] = None,
+    ) -> Table:
+        """The field over an ``(x, z)`` grid (``eca map``): 2-D arrays ``(nz, nx)``, mm."""
+    def phase_space(
+        self, plane: Union[str, float, None] = None, columns: Optional[Sequence[str]] = None
+    ) -> Table:
+        """Phase-space cells of every element at ``"pw"`` (default), ``"qw"`` or a z (mm)."""
+    def disparity(
+        self,
+        cameras: Tuple[int, int],
+        x: ArrayLike,
+        z: ArrayLike,
+        y: Optional[ArrayLike] = None,
+    ) -> Table:
+        """Disparity ``u_i - u_j`` (virtual pixels) of points between two cameras."""
+    def depth(
+        self,
+        cameras: Tuple[int, int],
+        *,
+        disparity: Optional[ArrayLike] = None,
+        z: Optional[ArrayLike] = None,
+        sigma: float = 0.0,
+        columns: Optional[Sequence[str]] = None,
+    ) -> Table:
+        """Depth from disparity, or disparity at depths, of a lattice camera (``eca depth``)."""
     def to_pandas(self, columns: Optional[Sequence[str]] = None) -> Any: ...
 
 def presets() -> List[str]: ...
 def keys() -> List[str]: ...
+def simulate_rays(
+    description: Description,
+    displacements: ArrayLike,
+    *,
+    noise: float = 0.0,
+    noise_angle_deg: Optional[float] = None,
+    seed: int = 0,
+    tilt_deg: float = 0.0,
+) -> Table:
+    """The first-order world ray of every pixel at each main-lens displacement (mm)."""
+def fit(
+    description: Description,
+    rays: Union[str, "PathLike[str]", Mapping[str, ArrayLike]],
+    *,
+    exclude: int = 0,
+) -> Dict[str, Any]:
+    """The paper's global fit of the main lens to ray data (Sec. VI-B)."""
