@@ -317,7 +317,11 @@ fn depth_from_disparity_round_trips() {
             // lattice, so the weighting matters).
             let e = eca.depth_from_disparity(i, other, d, 1.0).unwrap();
             let r = eca.depth_resolution(i, other, z).unwrap();
-            assert!(r > 0.0 && (e.sigma - r).abs() <= 1e-9 * r, "z {z}: {} vs {r}", e.sigma);
+            assert!(
+                r > 0.0 && (e.sigma - r).abs() <= 1e-9 * r,
+                "z {z}: {} vs {r}",
+                e.sigma
+            );
         }
     }
 }
