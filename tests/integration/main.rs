@@ -12,6 +12,7 @@ mod hardening;
 mod invariants;
 mod lattice;
 mod paper_facts;
+mod prescription;
 mod stress;
 mod sub_aperture;
 mod validation;

@@ -78,6 +78,9 @@ pub enum Command {
     /// Two-dimensional lattices: which cameras see points in 3D, and their
     /// real baseline.
     See(SeeArgs),
+    /// The first-order data of a lens prescription (Zemax .zmx or TOML):
+    /// focal length, focal points, principal planes, pupils, f-number.
+    Lens(LensArgs),
     /// A comparison of designs (paper Sec. V in spirit): number of cameras,
     /// baseline, angle of view, depth of field, and the field properties on
     /// the axis at a common distance in front of each camera.
@@ -136,6 +139,21 @@ pub struct ColumnArgs {
     /// Compute and print only these columns, in this order (comma-separated).
     #[arg(long, value_name = "A,B,...")]
     pub columns: Option<String>,
+}
+
+/// Arguments of `eca lens`.
+#[derive(Debug, Args)]
+pub struct LensArgs {
+    /// The lens: a Zemax sequential file (.zmx) or a TOML prescription
+    /// (.toml; docs/config.md, "Lens prescriptions").
+    #[arg(long, value_name = "FILE")]
+    pub prescription: std::path::PathBuf,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
 }
 
 /// Arguments of `eca cameras`.

@@ -73,6 +73,7 @@ mod numeric;
 pub mod optics;
 pub mod options;
 pub mod phase_space;
+pub mod prescription;
 pub mod properties;
 pub mod raytrace;
 pub mod spec;

@@ -26,6 +26,7 @@ pub mod columns;
 pub mod config;
 pub mod csv;
 pub mod error;
+pub mod prescription;
 pub mod tables;
 
 pub use error::{Detail, Error, ErrorKind, Result};
@@ -35,18 +36,10 @@ pub use error::{Detail, Error, ErrorKind, Result};
 /// is refused instead of filling memory.
 pub const MAX_TEXT_INPUT: u64 = 16 << 20;
 
-/// Reads the text file `path` given to option `option` (e.g. `--config`),
-/// at most [`MAX_TEXT_INPUT`] bytes. Every failure is bad input naming the
-/// option and the file: missing, unreadable, a directory, too large, not
-/// UTF-8.
-///
-/// ```
-/// let e = eca_io::read_text_file(std::path::Path::new("/nonexistent.toml"), "--config")
-///     .unwrap_err();
-/// assert_eq!(e.kind(), eca_io::ErrorKind::Input);
-/// assert!(e.message().starts_with("--config /nonexistent.toml: cannot read"));
-/// ```
-pub fn read_text_file(path: &std::path::Path, option: &str) -> Result<String> {
+/// Reads the file `path` given to option `option` whole, at most
+/// [`MAX_TEXT_INPUT`] bytes, with [`read_text_file`]'s errors (for inputs
+/// whose encoding is decided by their reader, as a Zemax file's).
+pub fn read_file_bytes(path: &std::path::Path, option: &str) -> Result<Vec<u8>> {
     use std::io::Read;
     let shown = path.display();
     let file = std::fs::File::open(path).map_err(|e| {
@@ -74,6 +67,23 @@ pub fn read_text_file(path: &std::path::Path, option: &str) -> Result<String> {
             MAX_TEXT_INPUT >> 20
         )));
     }
+    Ok(bytes)
+}
+
+/// Reads the text file `path` given to option `option` (e.g. `--config`),
+/// at most [`MAX_TEXT_INPUT`] bytes. Every failure is bad input naming the
+/// option and the file: missing, unreadable, a directory, too large, not
+/// UTF-8.
+///
+/// ```
+/// let e = eca_io::read_text_file(std::path::Path::new("/nonexistent.toml"), "--config")
+///     .unwrap_err();
+/// assert_eq!(e.kind(), eca_io::ErrorKind::Input);
+/// assert!(e.message().starts_with("--config /nonexistent.toml: cannot read"));
+/// ```
+pub fn read_text_file(path: &std::path::Path, option: &str) -> Result<String> {
+    let shown = path.display();
+    let bytes = read_file_bytes(path, option)?;
     String::from_utf8(bytes).map_err(|e| {
         Error::input(format!(
             "{option} {shown}: not UTF-8 text (invalid byte at offset {}); allowed: a UTF-8 text file",

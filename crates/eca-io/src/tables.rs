@@ -649,3 +649,46 @@ impl DepthRow {
         }
     }
 }
+
+crate::columns! {
+    /// The columns of the first-order table of a lens prescription (`eca
+    /// lens`; docs/model.md, "Lens prescriptions"). Positions are signed
+    /// distances along the light (object to image): `ffd_mm`,
+    /// `front_principal_plane_mm` and `entrance_pupil_mm` from the first
+    /// surface's vertex, `bfd_mm`, `back_principal_plane_mm` and
+    /// `exit_pupil_mm` from the last one's; `principal_plane_separation_mm`
+    /// is the model's `L_H`; `±inf` for a point at infinity (an afocal
+    /// lens).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum LensColumn {
+        Efl => "efl_mm",
+        Ffd => "ffd_mm",
+        Bfd => "bfd_mm",
+        FrontPrincipalPlane => "front_principal_plane_mm",
+        BackPrincipalPlane => "back_principal_plane_mm",
+        PrincipalPlaneSeparation => "principal_plane_separation_mm",
+        EntrancePupil => "entrance_pupil_mm",
+        EntrancePupilDiameter => "entrance_pupil_diameter_mm",
+        ExitPupil => "exit_pupil_mm",
+        ExitPupilDiameter => "exit_pupil_diameter_mm",
+        FNumber => "f_number",
+    }
+}
+
+/// The value of column `c` of a lens's first-order data.
+pub fn lens_value(c: LensColumn, d: &eca_core::prescription::FirstOrder) -> Cell {
+    Cell::ext(match c {
+        LensColumn::Efl => d.efl,
+        LensColumn::Ffd => d.ffd,
+        LensColumn::Bfd => d.bfd,
+        LensColumn::FrontPrincipalPlane => d.front_principal_plane,
+        LensColumn::BackPrincipalPlane => d.back_principal_plane,
+        LensColumn::PrincipalPlaneSeparation => d.principal_plane_separation,
+        LensColumn::EntrancePupil => d.entrance_pupil,
+        LensColumn::EntrancePupilDiameter => d.entrance_pupil_diameter,
+        LensColumn::ExitPupil => d.exit_pupil,
+        LensColumn::ExitPupilDiameter => d.exit_pupil_diameter,
+        LensColumn::FNumber => d.f_number,
+    })
+}

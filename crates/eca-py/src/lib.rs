@@ -266,6 +266,41 @@ fn select<C: Column>(what: &str, columns: Option<Vec<String>>) -> PyResult<Vec<C
     }
 }
 
+/// Python strings for the few distinct names of a name column, made once
+/// each: a list of a sweep's 10⁵ `dof_status` cells then holds references
+/// to them instead of as many new strings.
+#[derive(Default)]
+struct Names<'py> {
+    made: Vec<(&'static str, Bound<'py, PyAny>)>,
+}
+
+impl<'py> Names<'py> {
+    fn get(&mut self, py: Python<'py>, name: &'static str) -> Bound<'py, PyAny> {
+        if let Some((_, s)) = self.made.iter().find(|(n, _)| *n == name) {
+            return s.clone();
+        }
+        let s = pyo3::types::PyString::new(py, name).into_any();
+        self.made.push((name, s.clone()));
+        s
+    }
+
+    /// The names as a list (None where a cell has none).
+    fn list(
+        &mut self,
+        py: Python<'py>,
+        names: &[Option<&'static str>],
+    ) -> PyResult<Bound<'py, PyList>> {
+        let items: Vec<Bound<'py, PyAny>> = names
+            .iter()
+            .map(|n| match n {
+                Some(n) => self.get(py, n),
+                None => py.None().into_bound(py),
+            })
+            .collect();
+        PyList::new(py, items)
+    }
+}
+
 /// Cells by column: a float64 array, or a list for a name column.
 fn columns_to_dict<'py>(
     py: Python<'py>,
@@ -275,14 +310,14 @@ fn columns_to_dict<'py>(
     let out = PyDict::new(py);
     for (name, col) in names.iter().zip(cells) {
         if col.iter().any(|c| matches!(c, Cell::Text(_))) {
-            let texts: Vec<Option<&str>> = col
+            let texts: Vec<Option<&'static str>> = col
                 .iter()
                 .map(|c| match c {
                     Cell::Text(t) => Some(*t),
                     _ => None,
                 })
                 .collect();
-            out.set_item(name, PyList::new(py, texts)?)?;
+            out.set_item(name, Names::default().list(py, &texts)?)?;
         } else if !col.is_empty()
             && col
                 .iter()
@@ -627,8 +662,11 @@ impl Eca {
                     out.set_item(name, PyArray2::from_owned_array(py, arr))?;
                 }
                 SweepColumn::Texts(v) => {
-                    let lists: Vec<&[Option<&'static str>]> =
-                        v.chunks(steps.width.max(1)).collect();
+                    let mut names = Names::default();
+                    let lists = v
+                        .chunks(steps.width.max(1))
+                        .map(|row| names.list(py, row))
+                        .collect::<PyResult<Vec<_>>>()?;
                     out.set_item(name, lists)?;
                 }
             }

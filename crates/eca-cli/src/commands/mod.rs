@@ -13,6 +13,7 @@ mod elements;
 mod fit;
 mod focus;
 mod grid;
+mod lens;
 mod map;
 mod map_lattice;
 mod matching;
@@ -39,6 +40,7 @@ pub use axis::AxisColumn;
 pub use cameras::CameraColumn;
 pub use depth::DepthColumn;
 pub use focus::{FocusColumn, TypeColumn};
+pub use lens::LensColumn;
 pub use map::MapColumn;
 pub use phase_space::CellColumn;
 pub use physical::PhysicalColumn;
@@ -68,6 +70,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Focus(a) => focus::run(a),
         Command::Depth(a) => depth::run(a),
         Command::See(a) => see::run(a),
+        Command::Lens(a) => lens::run(a),
     }
 }
 

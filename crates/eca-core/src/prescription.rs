@@ -1,0 +1,456 @@
+//! Real main lenses: a sequential lens prescription (surfaces from the
+//! object side to the image side) and its first-order data from the
+//! surfaces' paraxial matrices — focal length, focal and principal points,
+//! pupils, f-number — in the form the ECA model's thick main lens takes
+//! (docs/model.md, "Lens prescriptions").
+//!
+//! Positions along the axis are signed distances in the direction light
+//! travels in the prescription (object to image): the front quantities from
+//! the first surface's vertex, the back quantities from the last surface's.
+//! Paraxial rays are `(y, ω)`, height and reduced angle `ω = n u`; a
+//! surface of curvature `c` between indices `n` and `n'` refracts
+//! `ω' = ω − y (n' − n) c`, and a gap of thickness `t` in index `n'`
+//! transfers `y' = y + ω t / n'`. The system matrix `[[A, B], [C, D]]` from
+//! the first vertex to the last has determinant 1; its power is `−C`.
+//!
+//! ```
+//! use eca_core::prescription::{Prescription, Surface};
+//!
+//! // A biconvex singlet: R = ±50 mm, 6 mm of glass of index 1.5.
+//! let lens = Prescription::new(
+//!     vec![
+//!         Surface { radius: 50.0, thickness: 6.0, index: 1.5, semi_diameter: 10.0, stop: true },
+//!         Surface { radius: -50.0, thickness: 0.0, index: 1.0, semi_diameter: 10.0, stop: false },
+//!     ],
+//!     None,
+//! )?;
+//! let d = lens.first_order();
+//! // Lensmaker: 1/f = (n − 1)(2/R − (n − 1) t / (n R²)).
+//! let f = 1.0 / (0.5 * (2.0 / 50.0 - 0.5 * 6.0 / (1.5 * 2500.0)));
+//! assert!((d.efl.to_f64() - f).abs() < 1e-12 * f);
+//! assert_eq!(d.entrance_pupil.to_f64(), 0.0); // the stop is the first surface
+//! # Ok::<(), eca_core::prescription::PrescriptionError>(())
+//! ```
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+
+use crate::ExtReal;
+use crate::numeric::Dd;
+
+/// Refractive indices a prescription accepts: those of real media (a
+/// mirror, index −1 by convention, is not a refracting surface).
+const INDEX_RANGE: (f64, f64) = (1.0, 4.0);
+
+/// One refracting surface of a sequential prescription.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surface {
+    /// Radius of curvature (mm): positive when the centre of curvature is
+    /// after the vertex (toward the image), `±inf` for a flat surface.
+    pub radius: f64,
+    /// Axial distance to the next surface's vertex (mm); the last
+    /// surface's is not part of the lens (it is ignored).
+    pub thickness: f64,
+    /// Refractive index of the medium after the surface, at the design
+    /// wavelength (1 for air).
+    pub index: f64,
+    /// Clear semi-diameter (mm): the aperture of the surface for real rays,
+    /// and the stop's size when the prescription sets no system aperture.
+    pub semi_diameter: f64,
+    /// Whether this surface is the aperture stop.
+    pub stop: bool,
+}
+
+impl Surface {
+    /// Curvature `1/R` (0 for a flat surface).
+    pub fn curvature(&self) -> f64 {
+        if self.radius.is_infinite() {
+            0.0
+        } else {
+            1.0 / self.radius
+        }
+    }
+}
+
+/// What sets the size of the pupils.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SystemAperture {
+    /// The entrance pupil's diameter (mm).
+    EntrancePupilDiameter(f64),
+    /// The f-number for an object at infinity, `f / D_EP` (air on both sides).
+    FNumber(f64),
+}
+
+/// An invalid prescription: which surface (0 = the first), which field, the
+/// value and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrescriptionError {
+    /// The surface, counted from 0; `None` for the whole lens.
+    pub surface: Option<usize>,
+    /// The field (`radius`, `thickness`, `index`, `semi_diameter`, `stop`,
+    /// `f_number`, `entrance_pupil_diameter`).
+    pub field: &'static str,
+    /// The rejected value, where there is one.
+    pub value: Option<f64>,
+    /// What is allowed, in words.
+    pub allowed: String,
+}
+
+impl fmt::Display for PrescriptionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(s) = self.surface {
+            write!(f, "surface {s}: ")?;
+        }
+        match self.value {
+            None => write!(f, "{}: {}", self.field, self.allowed),
+            Some(v) => write!(
+                f,
+                "{} = {v} is not allowed; allowed: {}",
+                self.field, self.allowed
+            ),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for PrescriptionError {}
+
+/// A validated sequential lens: at least one surface, exactly one stop, in
+/// air on the object side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prescription {
+    surfaces: Vec<Surface>,
+    aperture: Option<SystemAperture>,
+    stop: usize,
+}
+
+/// The first-order data of a prescription (mm; positions as in the module
+/// documentation; `±inf` where a point is at infinity, an afocal lens).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FirstOrder {
+    /// Effective focal length `n' / Φ` (image side).
+    pub efl: ExtReal,
+    /// Front focal point, from the first vertex.
+    pub ffd: ExtReal,
+    /// Back focal point, from the last vertex.
+    pub bfd: ExtReal,
+    /// Front principal plane, from the first vertex.
+    pub front_principal_plane: ExtReal,
+    /// Back principal plane, from the last vertex.
+    pub back_principal_plane: ExtReal,
+    /// From the front principal plane to the back one along the light:
+    /// the model's `L_H` (negative: crossed principal planes).
+    pub principal_plane_separation: ExtReal,
+    /// Entrance pupil (the stop imaged by the surfaces before it), from the
+    /// first vertex.
+    pub entrance_pupil: ExtReal,
+    /// Its diameter.
+    pub entrance_pupil_diameter: ExtReal,
+    /// Exit pupil (the stop imaged by the surfaces from it on), from the
+    /// last vertex.
+    pub exit_pupil: ExtReal,
+    /// Its diameter.
+    pub exit_pupil_diameter: ExtReal,
+    /// Working f-number for an object at infinity, `1 / (2 n' |u'|)` of the
+    /// marginal ray: `f / (n' D_EP)`.
+    pub f_number: ExtReal,
+    /// Sum of the thicknesses from the first vertex to the last.
+    pub length: f64,
+}
+
+/// A 2 × 2 paraxial matrix `[[a, b], [c, d]]` on `(y, ω)`, in
+/// double-double arithmetic (about 106 bits), so that the first-order data
+/// are correctly rounded but for rare cancellations below that.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct M2 {
+    a: Dd,
+    b: Dd,
+    c: Dd,
+    d: Dd,
+}
+
+impl M2 {
+    const I: M2 = M2 {
+        a: Dd::from_f64(1.0),
+        b: Dd::from_f64(0.0),
+        c: Dd::from_f64(0.0),
+        d: Dd::from_f64(1.0),
+    };
+
+    /// `self` after `m` (m applied first).
+    fn then(self, m: M2) -> M2 {
+        M2 {
+            a: m.a * self.a + m.b * self.c,
+            b: m.a * self.b + m.b * self.d,
+            c: m.c * self.a + m.d * self.c,
+            d: m.c * self.b + m.d * self.d,
+        }
+    }
+
+    fn refraction(power: Dd) -> M2 {
+        M2 { c: -power, ..M2::I }
+    }
+
+    fn transfer(reduced: Dd) -> M2 {
+        M2 {
+            b: reduced,
+            ..M2::I
+        }
+    }
+}
+
+/// `num / den` as an extended real: `±inf` (the sign of `num`, `+inf` for
+/// `0 / 0`) when `den` is 0. A zero denominator is a zero power (an afocal
+/// lens, whose focal points and principal planes are at infinity) or a
+/// pupil imaged to infinity.
+fn ratio(num: Dd, den: Dd) -> ExtReal {
+    if den.to_f64() == 0.0 {
+        if num.to_f64() < 0.0 {
+            ExtReal::NegInfinity
+        } else {
+            ExtReal::PosInfinity
+        }
+    } else {
+        ExtReal::Finite((num / den).to_f64())
+    }
+}
+
+impl Prescription {
+    /// Checks the surfaces and the system aperture (the stop's
+    /// semi-diameter sets the pupils without one).
+    pub fn new(
+        surfaces: Vec<Surface>,
+        aperture: Option<SystemAperture>,
+    ) -> Result<Prescription, PrescriptionError> {
+        let err = |surface, field, value, allowed: &str| PrescriptionError {
+            surface,
+            field,
+            value,
+            allowed: allowed.into(),
+        };
+        if surfaces.is_empty() {
+            return Err(err(
+                None,
+                "surfaces",
+                None,
+                "none given; allowed: one or more surfaces, object side first",
+            ));
+        }
+        let last = surfaces.len() - 1;
+        for (k, s) in surfaces.iter().enumerate() {
+            if s.radius.is_nan() || s.radius == 0.0 {
+                return Err(err(
+                    Some(k),
+                    "radius",
+                    Some(s.radius),
+                    "a non-zero radius of curvature in mm, or inf for a flat surface",
+                ));
+            }
+            if k < last && !(s.thickness.is_finite() && s.thickness >= 0.0) {
+                return Err(err(
+                    Some(k),
+                    "thickness",
+                    Some(s.thickness),
+                    "a finite distance >= 0 mm to the next surface",
+                ));
+            }
+            if !(s.index >= INDEX_RANGE.0 && s.index <= INDEX_RANGE.1) {
+                return Err(err(
+                    Some(k),
+                    "index",
+                    Some(s.index),
+                    "a refractive index from 1 to 4 (mirrors are not supported)",
+                ));
+            }
+            if !(s.semi_diameter.is_finite() && s.semi_diameter > 0.0) {
+                return Err(err(
+                    Some(k),
+                    "semi_diameter",
+                    Some(s.semi_diameter),
+                    "a finite clear semi-diameter > 0 mm",
+                ));
+            }
+        }
+        let stops: Vec<usize> = (0..surfaces.len()).filter(|&k| surfaces[k].stop).collect();
+        let stop = match stops.as_slice() {
+            [k] => *k,
+            [] => {
+                return Err(err(
+                    None,
+                    "stop",
+                    None,
+                    "no surface is the aperture stop; allowed: exactly one surface with stop = true",
+                ));
+            }
+            [_, k, ..] => {
+                return Err(err(
+                    Some(*k),
+                    "stop",
+                    None,
+                    "a second aperture stop; allowed: exactly one surface with stop = true",
+                ));
+            }
+        };
+        match aperture {
+            Some(SystemAperture::EntrancePupilDiameter(v)) if !(v.is_finite() && v > 0.0) => {
+                return Err(err(
+                    None,
+                    "entrance_pupil_diameter",
+                    Some(v),
+                    "a finite diameter > 0 mm",
+                ));
+            }
+            Some(SystemAperture::FNumber(v)) if !(v.is_finite() && v > 0.0) => {
+                return Err(err(None, "f_number", Some(v), "a finite f-number > 0"));
+            }
+            _ => {}
+        }
+        let p = Prescription {
+            surfaces,
+            aperture,
+            stop,
+        };
+        if matches!(aperture, Some(SystemAperture::FNumber(_))) && p.system().c.to_f64() == 0.0 {
+            return Err(err(
+                None,
+                "f_number",
+                None,
+                "an afocal lens has no f-number; allowed: entrance_pupil_diameter",
+            ));
+        }
+        Ok(p)
+    }
+
+    /// The surfaces, object side first.
+    pub fn surfaces(&self) -> &[Surface] {
+        &self.surfaces
+    }
+
+    /// The system aperture, if the prescription sets one.
+    pub fn aperture(&self) -> Option<SystemAperture> {
+        self.aperture
+    }
+
+    /// Index of the aperture stop.
+    pub fn stop(&self) -> usize {
+        self.stop
+    }
+
+    /// The index before surface `k` (air before the first).
+    fn index_before(&self, k: usize) -> f64 {
+        if k == 0 {
+            1.0
+        } else {
+            self.surfaces[k - 1].index
+        }
+    }
+
+    /// The reduced thickness `t / n` after surface `k`.
+    fn reduced_gap(&self, k: usize) -> Dd {
+        let s = &self.surfaces[k];
+        Dd::from_f64(s.thickness) / Dd::from_f64(s.index)
+    }
+
+    /// The power `(n' − n) / R` of surface `k`.
+    fn power(&self, k: usize) -> Dd {
+        let s = &self.surfaces[k];
+        if s.radius.is_infinite() {
+            return Dd::from_f64(0.0);
+        }
+        Dd::diff(s.index, self.index_before(k)) / Dd::from_f64(s.radius)
+    }
+
+    /// The matrix from just before surface `from`'s vertex to just after
+    /// surface `to - 1`'s refraction, transfers between them included.
+    fn span(&self, from: usize, to: usize) -> M2 {
+        let mut m = M2::I;
+        for k in from..to {
+            if k > from {
+                m = m.then(M2::transfer(self.reduced_gap(k - 1)));
+            }
+            m = m.then(M2::refraction(self.power(k)));
+        }
+        m
+    }
+
+    /// The matrix from the first vertex to the last.
+    fn system(&self) -> M2 {
+        self.span(0, self.surfaces.len())
+    }
+
+    /// The first-order data.
+    pub fn first_order(&self) -> FirstOrder {
+        let n = self.surfaces.len();
+        let m = self.system();
+        let one = Dd::from_f64(1.0);
+        let n_in = one;
+        let n_out = Dd::from_f64(self.surfaces[n - 1].index);
+        let (a, c, d) = (m.a, m.c, m.d);
+        let efl = ratio(-n_out, c);
+        let bfd = ratio(-(a * n_out), c);
+        let ffd = ratio(d * n_in, c);
+        let back_pp = ratio(n_out * (one - a), c);
+        let front_pp = ratio(n_in * (d - one), c);
+        let length = self.surfaces[..n - 1]
+            .iter()
+            .fold(Dd::from_f64(0.0), |acc, s| acc.add_f64(s.thickness));
+        // L_H: from the front principal plane to the back one, along the
+        // light: length + s_H' − s_H.
+        let separation = ratio(length * c + n_out * (one - a) - n_in * (d - one), c);
+        // The stop: imaged backwards by the surfaces before it (and the gap
+        // to it), forwards by the rest, its own refraction included.
+        let before = match self.stop {
+            0 => M2::I,
+            k => self.span(0, k).then(M2::transfer(self.reduced_gap(k - 1))),
+        };
+        let after = self.span(self.stop, n);
+        let entrance_pupil = ratio(before.b * n_in, before.a);
+        let exit_pupil = ratio(-(after.b * n_out), after.d);
+        // Pupil magnifications (stop over pupil): A of the part before the
+        // stop, D of the part after it.
+        let stop_semi = match self.aperture {
+            None => Dd::from_f64(self.surfaces[self.stop].semi_diameter),
+            Some(SystemAperture::EntrancePupilDiameter(dep)) => before.a.mul_f64(dep * 0.5),
+            // D_EP = f / (n' N) = −1 / (C N).
+            Some(SystemAperture::FNumber(nf)) => before.a / (c.mul_f64(nf).mul_f64(2.0)),
+        }
+        .abs();
+        let entrance_pupil_diameter = ratio(stop_semi.mul_f64(2.0), before.a.abs());
+        let exit_pupil_diameter = ratio(stop_semi.mul_f64(2.0), after.d.abs());
+        // The marginal ray from infinity at height D_EP/2 leaves at
+        // ω' = C D_EP / 2: N = 1 / (2 |ω'|).
+        let f_number = if before.a.to_f64() == 0.0 {
+            ExtReal::Finite(0.0)
+        } else {
+            ratio(before.a.abs(), (c * stop_semi).abs().mul_f64(2.0))
+        };
+        FirstOrder {
+            efl,
+            ffd,
+            bfd,
+            front_principal_plane: front_pp,
+            back_principal_plane: back_pp,
+            principal_plane_separation: separation,
+            entrance_pupil,
+            entrance_pupil_diameter,
+            exit_pupil,
+            exit_pupil_diameter,
+            f_number,
+            length: length.to_f64(),
+        }
+    }
+}
+
+/// A one-line summary, for messages.
+impl fmt::Display for Prescription {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let text = format!(
+            "{} surfaces, stop at surface {}",
+            self.surfaces.len(),
+            self.stop
+        );
+        f.write_str(&text)
+    }
+}
