@@ -44,6 +44,16 @@ use crate::numeric::Dd;
 /// mirror, index −1 by convention, is not a refracting surface).
 const INDEX_RANGE: (f64, f64) = (1.0, 4.0);
 
+/// Magnitudes of a radius of curvature (mm) a surface accepts, besides
+/// `inf` (flat).
+const RADIUS_RANGE: (f64, f64) = (1e-6, 1e15);
+
+/// Longest thickness, semi-diameter or pupil diameter (mm).
+const MAX_LENGTH: f64 = 1e9;
+
+/// Most surfaces of a prescription.
+const MAX_SURFACES: usize = 10_000;
+
 /// One refracting surface of a sequential prescription.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Surface {
@@ -230,6 +240,14 @@ impl Prescription {
             value,
             allowed: allowed.into(),
         };
+        if surfaces.len() > MAX_SURFACES {
+            return Err(err(
+                None,
+                "surfaces",
+                Some(surfaces.len() as f64),
+                "at most 10000 surfaces",
+            ));
+        }
         if surfaces.is_empty() {
             return Err(err(
                 None,
@@ -240,20 +258,21 @@ impl Prescription {
         }
         let last = surfaces.len() - 1;
         for (k, s) in surfaces.iter().enumerate() {
-            if s.radius.is_nan() || s.radius == 0.0 {
+            let r = s.radius.abs();
+            if !(r.is_infinite() || (RADIUS_RANGE.0..=RADIUS_RANGE.1).contains(&r)) {
                 return Err(err(
                     Some(k),
                     "radius",
                     Some(s.radius),
-                    "a non-zero radius of curvature in mm, or inf for a flat surface",
+                    "a radius of curvature with 1e-6 <= |R| <= 1e15 mm, or inf for a flat surface",
                 ));
             }
-            if k < last && !(s.thickness.is_finite() && s.thickness >= 0.0) {
+            if k < last && !(s.thickness >= 0.0 && s.thickness <= MAX_LENGTH) {
                 return Err(err(
                     Some(k),
                     "thickness",
                     Some(s.thickness),
-                    "a finite distance >= 0 mm to the next surface",
+                    "a distance in [0, 1e9] mm to the next surface",
                 ));
             }
             if !(s.index >= INDEX_RANGE.0 && s.index <= INDEX_RANGE.1) {
@@ -264,12 +283,12 @@ impl Prescription {
                     "a refractive index from 1 to 4 (mirrors are not supported)",
                 ));
             }
-            if !(s.semi_diameter.is_finite() && s.semi_diameter > 0.0) {
+            if !(s.semi_diameter > 0.0 && s.semi_diameter <= MAX_LENGTH) {
                 return Err(err(
                     Some(k),
                     "semi_diameter",
                     Some(s.semi_diameter),
-                    "a finite clear semi-diameter > 0 mm",
+                    "a clear semi-diameter in (0, 1e9] mm",
                 ));
             }
         }
@@ -294,16 +313,16 @@ impl Prescription {
             }
         };
         match aperture {
-            Some(SystemAperture::EntrancePupilDiameter(v)) if !(v.is_finite() && v > 0.0) => {
+            Some(SystemAperture::EntrancePupilDiameter(v)) if !(v > 0.0 && v <= MAX_LENGTH) => {
                 return Err(err(
                     None,
                     "entrance_pupil_diameter",
                     Some(v),
-                    "a finite diameter > 0 mm",
+                    "a diameter in (0, 1e9] mm",
                 ));
             }
-            Some(SystemAperture::FNumber(v)) if !(v.is_finite() && v > 0.0) => {
-                return Err(err(None, "f_number", Some(v), "a finite f-number > 0"));
+            Some(SystemAperture::FNumber(v)) if !(v > 0.0 && v <= 1e6) => {
+                return Err(err(None, "f_number", Some(v), "an f-number in (0, 1e6]"));
             }
             _ => {}
         }
@@ -318,6 +337,31 @@ impl Prescription {
                 "f_number",
                 None,
                 "an afocal lens has no f-number; allowed: entrance_pupil_diameter",
+            ));
+        }
+        // Extreme lengths and curvatures can overflow the matrices: refuse
+        // them here, so that first-order data never hold NaN.
+        let d = p.first_order();
+        let all = [
+            d.efl,
+            d.ffd,
+            d.bfd,
+            d.front_principal_plane,
+            d.back_principal_plane,
+            d.principal_plane_separation,
+            d.entrance_pupil,
+            d.entrance_pupil_diameter,
+            d.exit_pupil,
+            d.exit_pupil_diameter,
+            d.f_number,
+        ];
+        if all.iter().any(|v| v.to_f64().is_nan()) {
+            return Err(err(
+                None,
+                "surfaces",
+                None,
+                "the paraxial matrices overflow (extreme radii, thicknesses or apertures); \
+                 allowed: lengths and curvatures of a real lens",
             ));
         }
         Ok(p)

@@ -19,6 +19,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("keys", 2),
     ("options", 2),
     ("spec", 2),
+    ("prescription", 2),
     // 3: model results shared by the engines
     ("properties", 3),
     ("elements", 3),

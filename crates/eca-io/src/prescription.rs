@@ -383,6 +383,12 @@ pub fn parse_zmx(text: &str, origin: &str) -> Result<Prescription> {
     })
 }
 
+/// [`parse_zmx`] on a file's bytes: UTF-16 with its byte-order mark (as
+/// Zemax writes), UTF-8, or else Latin-1.
+pub fn parse_zmx_bytes(bytes: &[u8], origin: &str) -> Result<Prescription> {
+    parse_zmx(&decode(bytes), origin)
+}
+
 /// A prescription from a file: Zemax (`.zmx`) or the toolkit's TOML
 /// (`.toml`), by its extension; `option` names the argument in errors.
 pub fn load(path: &Path, option: &str) -> Result<Prescription> {
@@ -392,10 +398,7 @@ pub fn load(path: &Path, option: &str) -> Result<Prescription> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("zmx") => {
-            let bytes = crate::read_file_bytes(path, option)?;
-            parse_zmx(&decode(&bytes), &origin)
-        }
+        Some("zmx") => parse_zmx_bytes(&crate::read_file_bytes(path, option)?, &origin),
         Some("toml") => parse_toml(&crate::read_text_file(path, option)?, &origin),
         _ => Err(Error::input(format!(
             "{origin}: unknown kind of file; allowed: a Zemax sequential file (.zmx) or a TOML \
@@ -454,8 +457,8 @@ mod tests {
         .unwrap_err();
         assert_eq!(
             e.message(),
-            "l: surface 0: radius = 0 is not allowed; allowed: a non-zero radius of curvature \
-             in mm, or inf for a flat surface"
+            "l: surface 0: radius = 0 is not allowed; allowed: a radius of curvature with \
+             1e-6 <= |R| <= 1e15 mm, or inf for a flat surface"
         );
         let e = parse_toml("[[surface]]\nradius = 1.0\nsemi_diametre = 1.0\n", "l").unwrap_err();
         assert!(e.message().contains("semi_diametre"), "{e}");
