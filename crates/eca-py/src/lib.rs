@@ -1250,6 +1250,33 @@ impl Eca {
     }
 }
 
+/// The first-order data of a lens prescription (a Zemax `.zmx` file or
+/// the toolkit's TOML form; docs/model.md, "Lens prescriptions"), as
+/// `eca lens --prescription` prints them: a dict of floats keyed by its
+/// columns (mm; positions along the light, front ones from the first
+/// vertex, back ones from the last; `inf` for an afocal lens's points).
+#[pyfunction]
+#[pyo3(signature = (prescription, columns=None))]
+fn lens<'py>(
+    py: Python<'py>,
+    prescription: PathBuf,
+    columns: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use eca_io::tables::LensColumn;
+    let cols: Vec<LensColumn> = select("lens", columns)?;
+    let lens = eca_io::prescription::load(&prescription, "prescription")
+        .map_err(|e| config_error(py, &e))?;
+    let d = lens.first_order();
+    let out = PyDict::new(py);
+    for c in cols {
+        let v = eca_io::tables::lens_value(c, &d)
+            .as_f64()
+            .unwrap_or(f64::NAN);
+        out.set_item(c.name(), v)?;
+    }
+    Ok(out)
+}
+
 /// The names of the presets.
 #[pyfunction]
 fn presets() -> Vec<&'static str> {
@@ -1270,6 +1297,7 @@ fn _eca(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(keys, m)?)?;
     m.add_function(wrap_pyfunction!(validation::simulate_rays, m)?)?;
     m.add_function(wrap_pyfunction!(validation::fit, m)?)?;
+    m.add_function(wrap_pyfunction!(lens, m)?)?;
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -484,3 +484,19 @@ def test_the_paper_figure_examples_write_their_pngs(tmp_path):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000, p.name
     with pytest.raises(SystemExit):
         figures.main([str(tmp_path), "--only", "fig13"])
+
+
+# --- lens prescriptions --------------------------------------------------------
+
+
+def test_lens_equals_the_cli():
+    path = ROOT / "assets" / "lenses" / "achromat.zmx"
+    got = eca.lens(path)
+    header, rows = cli_csv("lens", "--prescription", str(path))
+    assert list(got) == header
+    for name, cell in zip(header, rows[0]):
+        assert got[name] == float(cell), name
+    toml = eca.lens(ROOT / "assets" / "lenses" / "achromat.toml", columns=["efl_mm"])
+    assert toml["efl_mm"] == pytest.approx(got["efl_mm"], rel=1e-12)
+    with pytest.raises(eca.ConfigError, match="unknown kind of file"):
+        eca.lens("lens.txt")

@@ -25,6 +25,7 @@ from ._eca import (
     __version__,
     fit,
     keys,
+    lens,
     presets,
     simulate_rays,
 )
@@ -36,6 +37,7 @@ __all__ = [
     "__version__",
     "fit",
     "keys",
+    "lens",
     "presets",
     "simulate_rays",
 ]

@@ -114,6 +114,10 @@ class Eca:
 
 def presets() -> List[str]: ...
 def keys() -> List[str]: ...
+def lens(
+    prescription: Union[str, "PathLike[str]"], columns: Optional[Sequence[str]] = None
+) -> Dict[str, float]:
+    """First-order data of a lens prescription (``eca lens``'s columns, mm)."""
 def simulate_rays(
     description: Description,
     displacements: ArrayLike,
