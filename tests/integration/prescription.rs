@@ -205,25 +205,18 @@ fn lenses() -> Vec<Prescription> {
 /// binary inputs (the core computes in double-double; measured: 0 ulps).
 #[test]
 fn first_order_data_equal_the_exact_reference() {
-    let mut worst = 0.0f64;
+    let mut worst = 0u64;
     for (i, lens) in lenses().iter().enumerate() {
         let d = lens.first_order();
         let e = exact(lens);
         for (name, got, want) in pairs(&d, &e) {
             assert!(got.is_finite(), "lens {i} {name}: {got}");
-            let rel = if want == 0.0 {
-                got.abs()
-            } else {
-                ((got - want) / want).abs()
-            };
-            worst = worst.max(rel);
-            assert!(
-                rel <= 1e-13,
-                "lens {i} {name}: {got} vs exact {want} (rel {rel:e})"
-            );
+            let u = ulps(got, want);
+            worst = worst.max(u);
+            assert!(u <= 1, "lens {i} {name}: {got} vs exact {want} ({u} ulps)");
         }
     }
-    eprintln!("prescription first-order data: worst relative error {worst:e}");
+    eprintln!("prescription first-order data: worst error {worst} ulps");
 }
 
 /// The thick-lens formulas: `1/f = (n−1)(1/R₁ − 1/R₂ + (n−1) d/(n R₁ R₂))`,
