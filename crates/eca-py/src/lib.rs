@@ -242,28 +242,35 @@ fn broadcast_flat<'py>(
 
 /// The columns of a table: `columns` by name, or every column.
 fn select<C: Column>(what: &str, columns: Option<Vec<String>>) -> PyResult<Vec<C>> {
-    match columns {
-        None => Ok(C::ALL.to_vec()),
-        Some(names) => names
-            .iter()
-            .map(|n| {
-                C::ALL
-                    .iter()
-                    .copied()
-                    .find(|c| c.name() == n)
-                    .ok_or_else(|| {
-                        let all: Vec<&str> = C::ALL.iter().map(|c| c.name()).collect();
-                        let hint = eca_core::spec::closest_key(n, &all)
-                            .map(|s| format!(" (did you mean `{s}`?)"))
-                            .unwrap_or_default();
-                        PyValueError::new_err(format!(
-                            "{what}: unknown column `{n}`{hint}; allowed: {}",
-                            all.join(", ")
-                        ))
-                    })
+    pick(what, C::ALL, C::name, columns)
+}
+
+/// The entries of `all` named by `columns` (every one for `None`), with
+/// the CLI's message for an unknown name.
+fn pick<T: Copy>(
+    what: &str,
+    all: &[T],
+    name: impl Fn(T) -> &'static str,
+    columns: Option<Vec<String>>,
+) -> PyResult<Vec<T>> {
+    let Some(names) = columns else {
+        return Ok(all.to_vec());
+    };
+    names
+        .iter()
+        .map(|n| {
+            all.iter().copied().find(|&c| name(c) == n).ok_or_else(|| {
+                let known: Vec<&str> = all.iter().map(|&c| name(c)).collect();
+                let hint = eca_core::spec::closest_key(n, &known)
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
+                PyValueError::new_err(format!(
+                    "{what}: unknown column `{n}`{hint}; allowed: {}",
+                    known.join(", ")
+                ))
             })
-            .collect(),
-    }
+        })
+        .collect()
 }
 
 /// Python strings for the few distinct names of a name column, made once
@@ -387,25 +394,7 @@ struct Table {
 
 impl Table {
     fn of(model: &AnyEca, columns: Option<Vec<String>>) -> PyResult<Table> {
-        let all = all_columns(model);
-        let Some(names) = columns else {
-            return Ok(Table { cols: all });
-        };
-        let cols = names
-            .iter()
-            .map(|n| {
-                all.iter().copied().find(|c| c.name() == n).ok_or_else(|| {
-                    let names: Vec<&str> = all.iter().map(|c| c.name()).collect();
-                    let hint = eca_core::spec::closest_key(n, &names)
-                        .map(|s| format!(" (did you mean `{s}`?)"))
-                        .unwrap_or_default();
-                    PyValueError::new_err(format!(
-                        "cameras: unknown column `{n}`{hint}; allowed: {}",
-                        names.join(", ")
-                    ))
-                })
-            })
-            .collect::<PyResult<Vec<Col>>>()?;
+        let cols = pick("cameras", &all_columns(model), Col::name, columns)?;
         Ok(Table { cols })
     }
 
