@@ -494,7 +494,10 @@ impl Eca {
     }
 
     /// Every camera as a dict of arrays keyed by the `eca cameras` column
-    /// names (`columns`: a list of names, default all).
+    /// names (`columns`: a list of names, default all): centre (mm, or a
+    /// slope at infinity), virtual sensor (mm), aperture and pixel pitch
+    /// (mm), view direction and angle of view (degrees) and depth of field
+    /// (mm) — the paper's Sec. V-D, Figs. 8–10, App. c–e and j–l.
     #[pyo3(signature = (columns=None))]
     fn cameras<'py>(
         &self,
@@ -582,7 +585,9 @@ impl Eca {
         Ok(out)
     }
 
-    /// Whether an exact ECA exists, as a dict: `exact`, `conflicting_pixels`,
+    /// Whether an exact ECA exists (the paper's Sec. IV-C: every pixel
+    /// paired with one micro-lens and the f-numbers matched), as a dict:
+    /// `exact`, `conflicting_pixels`,
     /// `unpaired_pixels`, `reason` (empty when exact).
     fn existence<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let e = self.model.existence();
@@ -663,7 +668,10 @@ impl Eca {
         Ok(out)
     }
 
-    /// The field at the points `(x[i], z[i])` (mm; `z = inf` for the point
+    /// The field (the paper's Sec. IV-B and V-C, Figs. 5, 11, 12: cameras
+    /// seeing a point, real and theoretical baselines in mm, transversal
+    /// and longitudinal accuracies in mm, in the depth of field) at the
+    /// points `(x[i], z[i])` (mm; `z = inf` for the point
     /// at infinity along the direction of slope `x`), as a dict of arrays
     /// keyed by the `eca axis` column names (`columns`: default all).
     /// Only the quantities the columns need are computed.
