@@ -405,15 +405,22 @@ impl Table {
     /// Cells by column for every camera of `model`.
     fn cells(&self, model: &AnyEca) -> Vec<Vec<Cell>> {
         let mut out = vec![Vec::with_capacity(model.len()); self.cols.len()];
-        let mut row = |cells: &mut dyn FnMut(Col) -> Cell| {
+        self.fill(model, |_, k, cell| out[k].push(cell));
+        out
+    }
+
+    /// Calls `put(row, column, cell)` for every camera of `model` (rows in
+    /// camera order) and every column of the table.
+    fn fill(&self, model: &AnyEca, mut put: impl FnMut(usize, usize, Cell)) {
+        let mut row = |r: usize, cells: &mut dyn FnMut(Col) -> Cell| {
             for (k, &c) in self.cols.iter().enumerate() {
-                out[k].push(cells(c));
+                put(r, k, cells(c));
             }
         };
         match model {
             AnyEca::Lattice(l) => {
-                for cam in l.cameras() {
-                    row(&mut |c| match c {
+                for (r, cam) in l.cameras().enumerate() {
+                    row(r, &mut |c| match c {
                         Col::Lattice(c) => eca_io::tables::lattice_value(c, &cam),
                         _ => Cell::Empty,
                     });
@@ -421,7 +428,7 @@ impl Table {
             }
             AnyEca::Design(d) => {
                 for (i, dc) in d.cameras().iter().enumerate() {
-                    row(&mut |c| match c {
+                    row(i, &mut |c| match c {
                         Col::Cam(c) => eca_io::tables::camera_value(
                             c,
                             i,
@@ -435,7 +442,7 @@ impl Table {
             }
             m => {
                 for (i, cam) in m.cameras().enumerate() {
-                    row(&mut |c| match c {
+                    row(i, &mut |c| match c {
                         Col::Cam(c) => {
                             eca_io::tables::camera_value(c, i, Some(&cam), &cam.depth_of_field)
                         }
@@ -444,7 +451,6 @@ impl Table {
                 }
             }
         }
-        out
     }
 }
 
@@ -1158,8 +1164,8 @@ impl Eca {
             .map_err(|e| (i, e))
     }
 
-    /// Every step's cells, straight into the columns (steps in parallel on
-    /// rayon's pool, each writing its own rows; results in step order).
+    /// Every step's cells in the columns (steps in parallel on rayon's
+    /// pool; results in step order).
     fn sweep_columns(
         &self,
         table: &Table,
@@ -1168,6 +1174,9 @@ impl Eca {
     ) -> Result<SweepColumns, StepError> {
         use rayon::prelude::*;
         let fast = key == "main_lens.position" && self.model.as_micro_lens().is_some();
+        if fast && let Some(out) = self.sweep_main_lens(table, key, values)? {
+            return Ok(out);
+        }
         let per_step: Vec<Vec<Vec<Cell>>> = values
             .par_iter()
             .enumerate()
@@ -1206,6 +1215,91 @@ impl Eca {
             })
             .collect();
         Ok(SweepColumns { cols, width })
+    }
+
+    /// A main-lens sweep of a micro-lens camera: every step has the base's
+    /// cameras (the sensor side does not move), so each step writes its
+    /// cells straight into its rows of the final columns. `None` for an
+    /// ECA without cameras (the general assembly handles it).
+    fn sweep_main_lens(
+        &self,
+        table: &Table,
+        key: &str,
+        values: &[f64],
+    ) -> Result<Option<SweepColumns>, StepError> {
+        use rayon::prelude::*;
+        let width = self.model.len();
+        if width == 0 {
+            return Ok(None);
+        }
+        // Which columns hold names, from the base model.
+        let text: Vec<bool> = table
+            .cells(&self.model)
+            .iter()
+            .map(|col| col.iter().any(|c| matches!(c, Cell::Text(_))))
+            .collect();
+        let rows = values.len();
+        let mut cols: Vec<SweepColumn> = text
+            .iter()
+            .map(|&t| {
+                if t {
+                    SweepColumn::Texts(vec![None; rows * width])
+                } else {
+                    SweepColumn::Numbers(vec![f64::NAN; rows * width])
+                }
+            })
+            .collect();
+        /// One step's row of one column.
+        enum Slot<'a> {
+            Num(&'a mut [f64]),
+            Text(&'a mut [Option<&'static str>]),
+        }
+        let mut slots: Vec<Vec<Slot<'_>>> = (0..rows).map(|_| Vec::new()).collect();
+        for col in cols.iter_mut() {
+            match col {
+                SweepColumn::Numbers(v) => {
+                    for (r, ch) in v.chunks_mut(width).enumerate() {
+                        slots[r].push(Slot::Num(ch));
+                    }
+                }
+                SweepColumn::Texts(v) => {
+                    for (r, ch) in v.chunks_mut(width).enumerate() {
+                        slots[r].push(Slot::Text(ch));
+                    }
+                }
+            }
+        }
+        // A step with another number of cameras (not expected: the sensor
+        // side fixes it) sends the sweep to the general assembly.
+        let other_width = std::sync::atomic::AtomicBool::new(false);
+        slots
+            .into_par_iter()
+            .zip(values.par_iter())
+            .enumerate()
+            .try_for_each(|(i, (mut row, &v))| {
+                let m = self.step_model(key, i, v, true)?;
+                if m.len() != width {
+                    other_width.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Ok(());
+                }
+                table.fill(&m, |c, k, cell| match &mut row[k] {
+                    Slot::Num(s) => {
+                        if let Some(x) = s.get_mut(c) {
+                            *x = cell.as_f64().unwrap_or(f64::NAN);
+                        }
+                    }
+                    Slot::Text(s) => {
+                        if let (Some(x), Cell::Text(t)) = (s.get_mut(c), cell) {
+                            *x = Some(t);
+                        }
+                    }
+                });
+                Ok::<(), StepError>(())
+            })?;
+        if other_width.into_inner() {
+            return Ok(None);
+        }
+        Ok(Some(SweepColumns { cols, width }))
     }
 
     fn query_flat<'py>(

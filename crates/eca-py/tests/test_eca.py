@@ -217,6 +217,17 @@ def test_sweeps_equal_per_position_calls():
         for c in cols[:3]:
             np.testing.assert_array_equal(s[c][i], one[c])
         assert s["dof_status"][i] == one["dof_status"]
+    # Every column of both Table I cameras, the afocal one included.
+    for name in ("bishop-focused", "bishop-afocal"):
+        d2 = eca.Description.from_preset(name)
+        s2 = d2.build().sweep("main_lens.position", [82.1, 120.0])
+        for i, v in enumerate([82.1, 120.0]):
+            one = d2.with_values({"main_lens.position": v}).build().cameras()
+            for c, col in one.items():
+                if isinstance(col, list):
+                    assert s2[c][i] == col, (name, c)
+                else:
+                    np.testing.assert_array_equal(s2[c][i], col, err_msg=f"{name} {c}")
     # Any other key rebuilds; camera counts may change (NaN padding).
     p = m.sweep("sensor.pixels", np.array([2000.0, 4095.0]), columns=["camera"])
     assert p["camera"].shape[0] == 2
