@@ -18,19 +18,7 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     match parsed {
         Ok(lens) => {
             let d = lens.first_order();
-            for v in [
-                d.efl,
-                d.ffd,
-                d.bfd,
-                d.front_principal_plane,
-                d.back_principal_plane,
-                d.principal_plane_separation,
-                d.entrance_pupil,
-                d.entrance_pupil_diameter,
-                d.exit_pupil,
-                d.exit_pupil_diameter,
-                d.f_number,
-            ] {
+            for v in d.values() {
                 assert!(!v.to_f64().is_nan(), "NaN in the first-order data: {d:?}");
             }
         }

@@ -57,11 +57,9 @@ fn exact(lens: &Prescription) -> ExactLens {
     let back_pp = &bfd - &efl;
     // The reverse: a ray leaving parallel at height 1 came from the front
     // focal point; find it by linearity from two traced rays.
-    let (ya, wa) = trace(s, 0, n, qi(1), Q::zero());
-    let (yb, wb) = trace(s, 0, n, Q::zero(), qi(1));
-    // α (1, 0) + β (0, 1) in → ω_out = 0: α wa + β wb = 0.
-    let (alpha, beta) = (wb.clone(), -wa.clone());
-    let _ = (ya, yb);
+    let (_, wb) = trace(s, 0, n, Q::zero(), qi(1));
+    // α (1, 0) + β (0, 1) in → ω_out = 0: α w1 + β wb = 0.
+    let (alpha, beta) = (wb, -w1.clone());
     // Input ray (α, β): crosses the axis at -α/β (air).
     let ffd = -&alpha / &beta;
     let efl_front = qi(1) / -&w1; // = f in air on the object side

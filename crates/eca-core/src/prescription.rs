@@ -32,7 +32,6 @@
 //! # Ok::<(), eca_core::prescription::PrescriptionError>(())
 //! ```
 
-use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
@@ -71,17 +70,6 @@ pub struct Surface {
     pub semi_diameter: f64,
     /// Whether this surface is the aperture stop.
     pub stop: bool,
-}
-
-impl Surface {
-    /// Curvature `1/R` (0 for a flat surface).
-    pub fn curvature(&self) -> f64 {
-        if self.radius.is_infinite() {
-            0.0
-        } else {
-            1.0 / self.radius
-        }
-    }
 }
 
 /// What sets the size of the pupils.
@@ -168,6 +156,28 @@ pub struct FirstOrder {
     pub f_number: ExtReal,
     /// Sum of the thicknesses from the first vertex to the last.
     pub length: f64,
+}
+
+impl FirstOrder {
+    /// The eleven quantities in the order of `eca lens`'s columns: focal
+    /// length, front and back focal distances, front and back principal
+    /// planes, their separation, entrance pupil and its diameter, exit pupil
+    /// and its diameter, f-number.
+    pub fn values(&self) -> [ExtReal; 11] {
+        [
+            self.efl,
+            self.ffd,
+            self.bfd,
+            self.front_principal_plane,
+            self.back_principal_plane,
+            self.principal_plane_separation,
+            self.entrance_pupil,
+            self.entrance_pupil_diameter,
+            self.exit_pupil,
+            self.exit_pupil_diameter,
+            self.f_number,
+        ]
+    }
 }
 
 /// A 2 × 2 paraxial matrix `[[a, b], [c, d]]` on `(y, ω)`, in
@@ -341,21 +351,7 @@ impl Prescription {
         }
         // Extreme lengths and curvatures can overflow the matrices: refuse
         // them here, so that first-order data never hold NaN.
-        let d = p.first_order();
-        let all = [
-            d.efl,
-            d.ffd,
-            d.bfd,
-            d.front_principal_plane,
-            d.back_principal_plane,
-            d.principal_plane_separation,
-            d.entrance_pupil,
-            d.entrance_pupil_diameter,
-            d.exit_pupil,
-            d.exit_pupil_diameter,
-            d.f_number,
-        ];
-        if all.iter().any(|v| v.to_f64().is_nan()) {
+        if p.first_order().values().iter().any(|v| v.to_f64().is_nan()) {
             return Err(err(
                 None,
                 "surfaces",
@@ -490,11 +486,11 @@ impl Prescription {
 /// A one-line summary, for messages.
 impl fmt::Display for Prescription {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let text = format!(
+        write!(
+            f,
             "{} surfaces, stop at surface {}",
             self.surfaces.len(),
             self.stop
-        );
-        f.write_str(&text)
+        )
     }
 }

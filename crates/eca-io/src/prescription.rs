@@ -31,14 +31,15 @@ use serde::Deserialize;
 
 use crate::{Error, Result};
 
-/// The TOML form: `[aperture]` (optional) and the `[[surface]]` list.
+/// The TOML form: `[aperture]` (optional) and the `[[surface]]` list;
+/// `name` and `description` are accepted for the reader and not used.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TomlLens {
-    #[serde(default)]
-    name: Option<String>,
-    #[serde(default)]
-    description: Option<String>,
+    #[serde(default, rename = "name")]
+    _name: Option<String>,
+    #[serde(default, rename = "description")]
+    _description: Option<String>,
     #[serde(default)]
     aperture: Option<TomlAperture>,
     surface: Vec<TomlSurface>,
@@ -88,7 +89,6 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<Prescription> {
             .unwrap_or_default();
         Error::input(format!("{origin}{at}: {msg}"))
     })?;
-    let _ = (&lens.name, &lens.description);
     let mut surfaces = Vec::with_capacity(lens.surface.len());
     for (k, s) in lens.surface.iter().enumerate() {
         let index = match (s.index, s.nd) {

@@ -584,6 +584,25 @@ pub fn cell_value(
     }
 }
 
+/// Why the camera pair `(i, j)` of a lattice camera cannot be used (for
+/// depth and disparity): the first index without a camera, in words;
+/// `None` when both exist.
+pub fn missing_lattice_camera(
+    l: &eca_core::lattice_eca::LatticeEca,
+    (i, j): (usize, usize),
+) -> Option<String> {
+    [i, j]
+        .into_iter()
+        .find(|&k| l.camera(k).is_none())
+        .map(|k| {
+            format!(
+                "camera {k} does not exist (indices 0 to {}; a lens without paired pixels has no \
+             camera)",
+                l.len().saturating_sub(1)
+            )
+        })
+}
+
 /// One row of the depth table of two lattice cameras `i`, `j`
 /// ([`DepthColumn`]).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -39,6 +39,14 @@ def _pyplot():
     return plt
 
 
+def _save(plt, fig, title, path):
+    """Titles `fig`, writes it to `path` and closes it."""
+    fig.suptitle(title)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def _sweeps(columns):
     """The sweep of each Table I camera over `POSITIONS`."""
     out = {}
@@ -68,11 +76,7 @@ def _per_camera(out, column, ylabel, title, name):
         ax.legend(loc="best", fontsize=8)
         sm = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(0, values.shape[1] - 1))
         fig.colorbar(sm, ax=ax, label="camera index")
-    fig.suptitle(title)
-    path = out / name
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, title, out / name)
 
 
 def fig08(out):
@@ -112,11 +116,7 @@ def fig10(out):
         ax.set_xlabel("main-lens position $H_z$ (mm)")
         ax.set_ylabel("distance from the virtual sensor plane (mm)")
         ax.legend(loc="best", fontsize=8)
-    fig.suptitle("Fig. 10: depth of field")
-    path = out / "fig10_depth_of_field.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, "Fig. 10: depth of field", out / "fig10_depth_of_field.png")
 
 
 def _axis_figure(out, rows, title, name):
@@ -150,11 +150,7 @@ def _axis_figure(out, rows, title, name):
             ax.set_xlabel("depth z on the axis (mm)")
             ax.set_ylabel(ylabel)
             ax.legend(loc="best", fontsize=7)
-    fig.suptitle(title)
-    path = out / name
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, title, out / name)
 
 
 def fig11(out):

@@ -931,14 +931,8 @@ impl Eca {
         let cols: Vec<DepthColumn> = select("depth", columns)?;
         let l = self.lattice("depth")?;
         let (i, j) = cameras;
-        for k in [i, j] {
-            if l.camera(k).is_none() {
-                return Err(PyIndexError::new_err(format!(
-                    "depth: camera {k} does not exist (indices 0 to {}; a lens without paired \
-                     pixels has no camera)",
-                    l.len().saturating_sub(1)
-                )));
-            }
+        if let Some(why) = eca_io::tables::missing_lattice_camera(l, (i, j)) {
+            return Err(PyIndexError::new_err(format!("depth: {why}")));
         }
         if !(sigma.is_finite() && sigma >= 0.0) {
             return Err(PyValueError::new_err(format!(
@@ -1050,14 +1044,8 @@ impl Eca {
             PyArray1::from_vec(py, v).call_method1("reshape", (&shape,))
         };
         if let AnyEca::Lattice(l) = &self.model {
-            for k in [i, j] {
-                if l.camera(k).is_none() {
-                    return Err(PyIndexError::new_err(format!(
-                        "disparity: camera {k} does not exist (indices 0 to {}; a lens without \
-                         paired pixels has no camera)",
-                        l.len().saturating_sub(1)
-                    )));
-                }
+            if let Some(why) = eca_io::tables::missing_lattice_camera(l, (i, j)) {
+                return Err(PyIndexError::new_err(format!("disparity: {why}")));
             }
             if let Some(bad) = zs.iter().find(|v| !v.is_finite()) {
                 return Err(PyValueError::new_err(format!(

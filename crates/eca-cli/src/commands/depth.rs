@@ -44,14 +44,8 @@ pub(super) fn run(args: DepthArgs) -> Result<()> {
              disparity of `eca axis`",
         )
     })?;
-    for k in [i, j] {
-        if l.camera(k).is_none() {
-            return Err(CliError::input(format!(
-                "--cameras: camera {k} does not exist (indices 0 to {}; a lens without paired \
-                 pixels has no camera)",
-                l.len().saturating_sub(1)
-            )));
-        }
+    if let Some(why) = eca_io::tables::missing_lattice_camera(l, (i, j)) {
+        return Err(CliError::input(format!("--cameras: {why}")));
     }
     let no_depth = || {
         CliError::input(format!(
