@@ -1,10 +1,11 @@
 //! The exact reference of the two-dimensional model (docs/model.md,
-//! "Two-dimensional cameras"): nearest-lens pairing on an unrotated lattice
-//! and each lens's camera, in rationals from the binary inputs.
+//! "Two-dimensional cameras"): nearest-lens pairing and each lens's camera,
+//! in rationals from the binary inputs.
 //!
 //! The lattice's row pitch is taken as the model defines it: the `f64` the
 //! description gives, or `pitch·√3/2` rounded once (a binary value like the
-//! inputs).
+//! inputs). A rotated lattice is the exact rotation by the binary cosine
+//! and sine the model rounds once ([`Lattice::rotation_cos_sin`]).
 
 use eca_core::lattice::{Lattice, LensId};
 use eca_core::options::{LatticeKind, RowAxis};
@@ -13,9 +14,11 @@ use num_traits::{One, Zero};
 use super::geometry::{HP, M3, line_slope};
 use super::rational::{Q, q, qi, qr};
 
-/// The exact lattice of a validated lattice camera (unrotated).
+/// The exact lattice of a validated lattice camera.
 pub struct ExactLattice {
     kind: LatticeKind,
+    /// `(cos, sin)` of a rotated lattice.
+    rotation: Option<(Q, Q)>,
     rows: RowAxis,
     pitch: Q,
     row_pitch: Q,
@@ -28,14 +31,11 @@ pub struct ExactLattice {
 impl ExactLattice {
     /// From the core's validated lattice (its binary values).
     pub fn of(l: &Lattice) -> ExactLattice {
-        assert_eq!(
-            l.rotation(),
-            0.0,
-            "the exact reference is for unrotated lattices"
-        );
         let s = l.sensor();
+        let (c, sn) = l.rotation_cos_sin();
         ExactLattice {
             kind: l.kind(),
+            rotation: (l.rotation() != 0.0).then(|| (q(c), q(sn))),
             rows: l.rows(),
             pitch: q(l.pitch()),
             row_pitch: q(l.row_pitch()),
@@ -58,7 +58,42 @@ impl ExactLattice {
             RowAxis::X => (u, w),
             RowAxis::Y => (w, u),
         };
+        let (x, y) = match &self.rotation {
+            None => (x, y),
+            Some((c, s)) => (c * &x - s * &y, s * &x + c * &y),
+        };
         (&self.offset.0 + x, &self.offset.1 + y)
+    }
+
+    /// Lens `(i, j)`'s centre before the rotation and the offset, with
+    /// absolute values (`|c·x₀| + |s·y₀| + |offset|` per axis): the scale of
+    /// the rounding of the model's rotated centres.
+    pub fn centre_scale(&self, i: i64, j: i64) -> (Q, Q) {
+        let shift = match self.kind {
+            LatticeKind::Rectangular => Q::zero(),
+            LatticeKind::Hexagonal => qr(j.rem_euclid(2), 2),
+        };
+        let u = super::rational::abs(&(&self.pitch * (qi(i) + shift - qr(self.n.0 - 1, 2))));
+        let w = super::rational::abs(&(&self.row_pitch * (qi(j) - qr(self.n.1 - 1, 2))));
+        let (x, y) = match self.rows {
+            RowAxis::X => (u, w),
+            RowAxis::Y => (w, u),
+        };
+        let (ca, sa) = match &self.rotation {
+            None => (Q::one(), Q::zero()),
+            Some((c, s)) => (super::rational::abs(c), super::rational::abs(s)),
+        };
+        (
+            super::rational::abs(&self.offset.0) + &ca * &x + &sa * &y,
+            super::rational::abs(&self.offset.1) + &sa * &x + &ca * &y,
+        )
+    }
+
+    /// Squared distance from pixel `(a, b)`'s centre to lens `(i, j)`'s.
+    pub fn distance2(&self, a: i64, b: i64, i: i64, j: i64) -> Q {
+        let (px, py) = self.pixel_centre(a, b);
+        let (cx, cy) = self.lens_centre(i, j);
+        (&px - &cx) * (&px - &cx) + (&py - &cy) * (&py - &cy)
     }
 
     /// Pixel `(a, b)`'s centre.
@@ -72,8 +107,28 @@ impl ExactLattice {
     /// The lens whose cell holds pixel `(a, b)`'s centre (nearest centre;
     /// ties to the later row, then the later lens), if in the array.
     pub fn lens_of_pixel(&self, a: i64, b: i64) -> Option<LensId> {
+        let LensId { i, j } = self.nearest_lens(a, b);
+        ((0..self.n.0).contains(&i) && (0..self.n.1).contains(&j)).then_some(LensId { i, j })
+    }
+
+    /// The lens of the unbounded lattice whose cell holds pixel `(a, b)`'s
+    /// centre (nearest centre; ties to the later row, then the later lens).
+    pub fn nearest_lens(&self, a: i64, b: i64) -> LensId {
         let (px, py) = self.pixel_centre(a, b);
-        // A rough lattice position, then an exhaustive search around it.
+        // Undo the offset and the rotation (exactly: the inverse of the
+        // rounded rotation), then a rough lattice position and an
+        // exhaustive search around it.
+        let (px, py) = match &self.rotation {
+            None => (px, py),
+            Some((c, s)) => {
+                let (dx, dy) = (&px - &self.offset.0, &py - &self.offset.1);
+                let n = c * c + s * s;
+                (
+                    (c * &dx + s * &dy) / &n + &self.offset.0,
+                    (c * &dy - s * &dx) / &n + &self.offset.1,
+                )
+            }
+        };
         let (pu, pw) = match self.rows {
             RowAxis::X => (px.clone(), py.clone()),
             RowAxis::Y => (py.clone(), px.clone()),
@@ -88,8 +143,7 @@ impl ExactLattice {
         // The floors are within one row and one lens of the nearest centre.
         for j in j0 - 1..=j0 + 2 {
             for i in i0 - 1..=i0 + 2 {
-                let (cx, cy) = self.lens_centre(i, j);
-                let d = (&px - &cx) * (&px - &cx) + (&py - &cy) * (&py - &cy);
+                let d = self.distance2(a, b, i, j);
                 let better = match &best {
                     None => true,
                     Some((bd, bk)) => d < *bd || (d == *bd && (j, i) > *bk),
@@ -99,8 +153,8 @@ impl ExactLattice {
                 }
             }
         }
-        let (_, (j, i)) = best?;
-        ((0..self.n.0).contains(&i) && (0..self.n.1).contains(&j)).then_some(LensId { i, j })
+        let (_, (j, i)) = best.expect("sixteen candidates");
+        LensId { i, j }
     }
 }
 

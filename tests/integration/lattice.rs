@@ -298,6 +298,209 @@ fn a_rotated_lattice_rotates_the_camera_centres() {
     assert!(checked >= 3);
 }
 
+/// A rotated hexagonal multi-focus lattice against the exact reference. A
+/// rotated lattice is the exact rotation by the binary cosine and sine the
+/// model rounds once; its lens centres are that rotation rounded to `f64`,
+/// and its pairing is decided in floating point (docs/model.md). The test
+/// holds each part to what the model promises:
+///
+/// * every lens centre is within `4ε` of the scale `|c·x₀| + |s·y₀| + |offset|`
+///   of the exact rotated centre;
+/// * every pixel is paired with the exact nearest centre (ties to the later
+///   row, then lens), except where the two nearest centres' squared
+///   distances differ by less than the floating-point bound (counted: none
+///   on these lattices);
+/// * each camera, from the model's own lens centre and its exact pixel
+///   block, equals the exact reference within the closed forms' ulp bound.
+#[test]
+fn rotated_multi_focus_cameras_equal_the_exact_reference() {
+    use num_traits::Zero;
+    for (rotation, rows) in [(0.05, RowAxis::X), (-0.3, RowAxis::Y), (0.0017, RowAxis::X)] {
+        let (nx, ny) = (240i64, 200i64);
+        let mut s = table_i_2d(nx, ny, 20, 20);
+        s.mla.lattice = LatticeKind::Hexagonal;
+        s.mla.rows = Some(rows);
+        s.mla.rotation = rotation;
+        s.mla.shift = 0.0035;
+        s.mla.shift_y = -0.002;
+        s.mla.types = vec![
+            LensTypeSpec {
+                focal_length: 0.33,
+                aperture_diameter: None,
+            },
+            LensTypeSpec {
+                focal_length: 0.31,
+                aperture_diameter: None,
+            },
+        ];
+        let spec = s.clone();
+        let eca = build(s);
+        let l = eca.lattice();
+        let exact = ExactLattice::of(l);
+        let eps = q(f64::EPSILON);
+        // Lens centres.
+        for k in 0..l.len() {
+            let id = l.lens(k).unwrap();
+            let got = l.lens_centre(id);
+            let (ex, ey) = exact.lens_centre(id.i, id.j);
+            let (sx, sy) = exact.centre_scale(id.i, id.j);
+            for (g, e, sc) in [(got.0, ex, sx), (got.1, ey, sy)] {
+                let err = eca_tests::exact::rational::abs(&(q(g) - e));
+                assert!(
+                    err <= qi(4) * &eps * sc,
+                    "rotation {rotation}: lens {id:?} centre {g}"
+                );
+            }
+        }
+        // Pairing, pixel by pixel: the model's lens is nearer than each of
+        // its eight neighbours (so the nearest centre: cells are Voronoi
+        // cells), ties going to the later row, then lens.
+        let pitch = q(spec.mla.pitch);
+        let bound = q(1e-12) * &pitch * &pitch;
+        let mut near = 0;
+        let mut blocks = std::collections::HashMap::new();
+        // Every value is a dyadic rational (binary inputs, their products
+        // and halves): scaled by 2^240 they are integers, which keeps the
+        // pixel-by-pixel comparison fast. Centres are computed once per lens.
+        let scale = num_bigint::BigInt::from(1) << 240usize;
+        let int = |v: Q| {
+            let s = v * Q::from_integer(scale.clone());
+            assert!(s.is_integer(), "a dyadic value");
+            s.to_integer()
+        };
+        let mut centres = std::collections::HashMap::new();
+        let mut pixels = std::collections::HashMap::new();
+        let mut dist = |a: i64, b: i64, i: i64, j: i64| {
+            let (cx, cy) = centres
+                .entry((i, j))
+                .or_insert_with(|| {
+                    let (x, y) = exact.lens_centre(i, j);
+                    (int(x), int(y))
+                })
+                .clone();
+            let (px, py) = pixels
+                .entry((a, b))
+                .or_insert_with(|| {
+                    let (x, y) = exact.pixel_centre(a, b);
+                    (int(x), int(y))
+                })
+                .clone();
+            let (dx, dy) = (px - cx, py - cy);
+            &dx * &dx + &dy * &dy
+        };
+        for b in 0..ny {
+            for a in 0..nx {
+                let got = l.cell_of_pixel(a, b);
+                let d = dist(a, b, got.i, got.j);
+                for (di, dj) in [
+                    (1, 0),
+                    (-1, 0),
+                    (0, 1),
+                    (0, -1),
+                    (1, 1),
+                    (-1, -1),
+                    (1, -1),
+                    (-1, 1),
+                ] {
+                    let (i, j) = (got.i + di, got.j + dj);
+                    let margin = dist(a, b, i, j) - &d;
+                    let wins = margin.sign() == num_bigint::Sign::Plus
+                        || (margin.is_zero() && (got.j, got.i) > (j, i));
+                    if !wins {
+                        let margin = Q::from_integer(margin) / Q::from_integer(&scale * &scale);
+                        assert!(
+                            eca_tests::exact::rational::abs(&margin) <= bound,
+                            "rotation {rotation}: pixel ({a}, {b}) paired with {got:?}, \
+                             lens ({i}, {j}) is nearer"
+                        );
+                        near += 1;
+                    }
+                }
+                if let Some(id) = l.lens_of_pixel(a as u32, b as u32) {
+                    let e = blocks.entry(id).or_insert((a, a, b, b, 0u64));
+                    *e = (e.0.min(a), e.1.max(a), e.2.min(b), e.3.max(b), e.4 + 1);
+                }
+            }
+        }
+        assert_eq!(
+            near, 0,
+            "rotation {rotation}: pixels within the float bound"
+        );
+        // Cameras.
+        let m = spec.main_lens.as_ref().unwrap();
+        let main = (
+            q(m.focal_length),
+            q(m.position),
+            q(m.principal_plane_separation),
+        );
+        let bd = q(spec.mla.sensor_distance);
+        let ds = q(spec.sensor.pixel_pitch);
+        let half = &ds / qi(2);
+        let edge = |v: i64, n: i64| &ds * qr(2 * v - n + 1, 2);
+        let mut checked = 0;
+        let mut types_seen = [false; 3];
+        for k in (0..l.len()).step_by(13) {
+            let Some(cam) = eca.camera(k as usize) else {
+                assert!(!blocks.contains_key(&l.lens(k).unwrap()));
+                continue;
+            };
+            let id = cam.lens.unwrap();
+            types_seen[usize::from(cam.lens_type)] = true;
+            let (a0, a1, b0, b1, n) = blocks[&id];
+            assert_eq!(cam.pixels, n, "rotation {rotation}: lens {id:?}");
+            let fp = q(eca.type_focal_length(cam.lens_type).unwrap());
+            let c = l.lens_centre(id);
+            for (axis, view, c, lo, hi) in [
+                (
+                    "x",
+                    &cam.x,
+                    q(c.0),
+                    edge(a0, nx) - &half,
+                    edge(a1, nx) + &half,
+                ),
+                (
+                    "y",
+                    &cam.y,
+                    q(c.1),
+                    edge(b0, ny) - &half,
+                    edge(b1, ny) + &half,
+                ),
+            ] {
+                let e = lens_view(&main, &fp, &bd, &c, &lo, &hi);
+                let Position::Finite { x, z } = view.centre else {
+                    panic!("a finite centre")
+                };
+                let what = format!("rotation {rotation}: {axis} of {id:?}");
+                assert_ulps(&format!("{what} centre"), x, to_f64(&e.centre.on_plane()));
+                assert_ulps(
+                    &format!("{what} centre z"),
+                    z,
+                    to_f64(&e.centre.plane_z().unwrap()),
+                );
+                let (smin, smax) = if e.sensor.0 < e.sensor.1 {
+                    (&e.sensor.0, &e.sensor.1)
+                } else {
+                    (&e.sensor.1, &e.sensor.0)
+                };
+                assert_ulps(&format!("{what} sensor min"), view.sensor.min, to_f64(smin));
+                assert_ulps(&format!("{what} sensor max"), view.sensor.max, to_f64(smax));
+                let vd = to_f64(e.view_slope.as_ref().unwrap()).atan();
+                assert_ulps(&format!("{what} view direction"), view.view_direction, vd);
+                let (s0, s1) = &e.edge_slopes;
+                let aov = to_f64(&eca_tests::exact::rational::abs(&(s1 - s0)))
+                    .atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
+                assert_ulps(&format!("{what} angle of view"), view.angle_of_view, aov);
+            }
+            checked += 1;
+        }
+        assert!(
+            checked > 15,
+            "rotation {rotation}: {checked} cameras checked"
+        );
+        assert_eq!(types_seen, [true; 3], "every lens type appears");
+    }
+}
+
 /// Depth from disparity inverts the forward disparity, for cameras in a
 /// row and across rows.
 #[test]

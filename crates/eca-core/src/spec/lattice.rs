@@ -326,6 +326,13 @@ impl Lattice {
     pub fn rotation(&self) -> f64 {
         self.rotation
     }
+    /// The rotation's cosine and sine as the lattice applies them: the
+    /// binary values `rotation.cos()` and `rotation.sin()` (`(1, 0)`
+    /// unrotated). A rotated lattice is the exact rotation by these two
+    /// numbers; its lens centres are that rotation rounded to `f64`.
+    pub fn rotation_cos_sin(&self) -> (f64, f64) {
+        (self.cos, self.sin)
+    }
     /// The array's offset (mm).
     pub fn offset(&self) -> (f64, f64) {
         self.offset
