@@ -1060,10 +1060,52 @@ mod cli {
             "mla.types.2.focal_length=0.45",
         ]));
         assert_eq!(column(&a, "focal_length_mm")[2], "0.45");
+        // The axis of a lattice camera is `eca see` along a line (x, y, z).
+        let line = ok(&[
+            "axis",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            "1100,1200",
+            "--x",
+            "0.5",
+            "--y=-0.25",
+            "--lens-type",
+            "1",
+        ]);
+        let points = ok(&[
+            "see",
+            "--preset",
+            "raytrix-multifocus",
+            "--at",
+            "0.5,-0.25,1100;0.5,-0.25,1200",
+            "--lens-type",
+            "1",
+        ]);
+        let (line, points) = (parse_csv(&line), parse_csv(&points));
+        assert_eq!(line.1.len(), 2);
+        for name in &line.0 {
+            assert_eq!(column(&line, name), column(&points, name), "{name}");
+        }
+        assert!(!line.0.iter().any(|c| c == "camera_list"));
+        assert!(num(column(&line, "cameras_seeing")[0]) > 0.0);
         fails(
-            &["axis", "--preset", "raytrix-multifocus", "--at", "1000"],
+            &["axis", "--preset", "raytrix-multifocus", "--at", "1000,inf"],
             2,
-            &["two-dimensional"],
+            &["--at inf", "finite depths"],
+        );
+        fails(
+            &[
+                "axis",
+                "--preset",
+                "bishop-focused",
+                "--at",
+                "1000",
+                "--y",
+                "1",
+            ],
+            2,
+            &["--y and --lens-type need a two-dimensional lattice"],
         );
         fails(
             &["elements", "--preset", "raytrix-multifocus"],

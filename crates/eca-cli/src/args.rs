@@ -254,6 +254,13 @@ pub struct AxisArgs {
     /// Transversal position of the line (mm); 0 is the optical axis.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub x: Option<f64>,
+    /// Second transversal position of the line (mm; two-dimensional
+    /// lattice cameras).
+    #[arg(long, value_name = "Y", allow_hyphen_values = true)]
+    pub y: Option<f64>,
+    /// Only the cameras of this lens type (two-dimensional lattice cameras).
+    #[arg(long, value_name = "T")]
+    pub lens_type: Option<u8>,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub output: OutputArgs,

@@ -144,16 +144,27 @@ fn read_depth_file(path: &Path) -> Result<Vec<Option<f64>>> {
 }
 
 pub(super) fn run(args: AxisArgs) -> Result<()> {
-    let cols = columns::select::<AxisColumn>(args.columns.columns.as_deref(), "axis", &[])?;
-    if let Some(x) = args.x
-        && !x.is_finite()
-    {
-        return Err(CliError::input(format!(
-            "--x = {x} is out of range: allowed a finite transversal position in mm"
-        )));
+    for (name, v) in [("--x", args.x), ("--y", args.y)] {
+        if let Some(v) = v
+            && !v.is_finite()
+        {
+            return Err(CliError::input(format!(
+                "{name} = {v} is out of range: allowed a finite transversal position in mm"
+            )));
+        }
     }
     let zs = depths(&args)?;
     let (_, model) = load_model(&args.source)?;
+    if let Some(l) = model.as_lattice() {
+        return lattice(&args, l, &zs);
+    }
+    if args.y.is_some() || args.lens_type.is_some() {
+        return Err(CliError::input(
+            "--y and --lens-type need a two-dimensional lattice camera; a section model's \
+             line is (x, z)",
+        ));
+    }
+    let cols = columns::select::<AxisColumn>(args.columns.columns.as_deref(), "axis", &[])?;
     let field = super::field_of(&model)?;
     let want = quantities(&cols);
     let x = args.x.unwrap_or(0.0);
@@ -176,6 +187,43 @@ pub(super) fn run(args: AxisArgs) -> Result<()> {
                     _ => write_point(out, c, &p)?,
                 }
             }
+            out.end_row()?;
+            progress.inc(1);
+        }
+        progress.finish();
+        Ok(())
+    })
+}
+
+/// The axis table of a two-dimensional lattice camera: the point table of
+/// `eca see` (without the camera list unless `--columns` asks for it) at
+/// `(x, y, z)` for each depth.
+fn lattice(args: &AxisArgs, l: &eca_core::lattice_eca::LatticeEca, zs: &Depths) -> Result<()> {
+    use super::see::{PointRow, SeeColumn};
+    super::see::check_lens_type(l, args.lens_type)?;
+    let cols: Vec<SeeColumn> = match args.columns.columns.as_deref() {
+        Some(spec) => columns::select::<SeeColumn>(Some(spec), "axis", &[])?,
+        None => SeeColumn::ALL
+            .iter()
+            .copied()
+            .filter(|c| *c != SeeColumn::CameraList)
+            .collect(),
+    };
+    if let Depths::List(v) = zs
+        && v.iter().any(Option::is_none)
+    {
+        return Err(CliError::input(
+            "--at inf: a two-dimensional lattice camera's field is computed at finite depths; \
+             allowed finite depths in mm",
+        ));
+    }
+    let (x, y) = (args.x.unwrap_or(0.0), args.y.unwrap_or(0.0));
+    write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
+        out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
+        let progress = Progress::new(zs.len(), 20_000, to_terminal, "axis");
+        for z in zs.iter().flatten() {
+            let p = (x, y, z);
+            PointRow::new(l, p, args.lens_type, &cols).write(out, &cols, p)?;
             out.end_row()?;
             progress.inc(1);
         }
