@@ -106,13 +106,7 @@ pub fn micro_lens(
 
 /// A thin or thick main lens: focal length, diameter, `L_H`, position.
 pub fn main_lens(focal_length: f64, diameter: f64, l_h: f64, position: f64) -> MainLensSpec {
-    MainLensSpec {
-        focal_length,
-        diameter,
-        principal_plane_separation: l_h,
-        position,
-        exit_pupil_position: None,
-    }
+    MainLensSpec::thick(focal_length, diameter, l_h, position)
 }
 
 /// Random cameras of the given kinds for property tests: every length over

@@ -416,3 +416,170 @@ fn bad_prescriptions_name_the_surface_and_the_field() {
         "{e}"
     );
 }
+
+/// A prescription as the main lens (docs/model.md, "A prescription as the
+/// main lens"): its first-order data placed at the named vertex give the
+/// same ECA, bit for bit, as the thick lens written with those numbers; the
+/// first vertex places the lens `length` further; moving the lens moves its
+/// principal planes and exit pupil with it; the description round-trips.
+#[test]
+fn a_prescription_main_lens_is_its_first_order_thick_lens() {
+    use eca_core::options::LensVertex;
+    use eca_core::prescription::PrescriptionSpec;
+    use eca_core::spec::{CameraSpec, MainLensSpec};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/lenses/achromat.zmx");
+    let lens = eca_io::prescription::load(&path, "lens").unwrap();
+    let fo = lens.first_order();
+    let mut spec = CameraSpec::table_i_focused();
+    let mut m = MainLensSpec::thick(0.0, 0.0, 0.0, 100.0);
+    m.prescription = Some(PrescriptionSpec::of(&lens));
+    spec.main_lens = Some(m);
+    let cam = spec.validate().unwrap();
+    let ml = *cam.main_lens().unwrap();
+    let f = |e: eca_core::ExtReal| e.finite().unwrap();
+    assert_eq!(ml.focal_length, f(fo.efl));
+    assert_eq!(
+        ml.principal_plane_separation,
+        f(fo.principal_plane_separation)
+    );
+    assert_eq!(ml.position, 100.0 - f(fo.back_principal_plane));
+    assert_eq!(ml.exit_pupil_position, Some(100.0 - f(fo.exit_pupil)));
+    assert_eq!(ml.diameter, f(fo.exit_pupil_diameter));
+    // The thick lens with the same numbers: the same cameras, bit for bit.
+    let mut thick = CameraSpec::table_i_focused();
+    let mut t = MainLensSpec::thick(
+        ml.focal_length,
+        ml.diameter,
+        ml.principal_plane_separation,
+        ml.position,
+    );
+    t.exit_pupil_position = ml.exit_pupil_position;
+    thick.main_lens = Some(t);
+    let (a, b) = (
+        eca_core::Eca::new(&cam),
+        eca_core::Eca::new(&thick.validate().unwrap()),
+    );
+    assert_eq!(a.len(), b.len());
+    for i in 0..a.len() {
+        assert_eq!(a.camera(i), b.camera(i), "camera {i}");
+    }
+    // The first vertex is `length` in front of the last.
+    let mut first = spec.clone();
+    let fm = first.main_lens.as_mut().unwrap();
+    fm.vertex = LensVertex::First;
+    fm.position = 100.0 + fo.length;
+    let c1 = first.validate().unwrap();
+    assert_eq!(
+        c1.main_lens().unwrap().position,
+        (100.0 + fo.length - fo.length) - f(fo.back_principal_plane)
+    );
+    // Moving the lens is placing it there: equal to validating at the new
+    // position, exit pupil included.
+    for v in [60.0, 100.5, 250.0] {
+        let moved = cam.with_main_lens_position(v).unwrap();
+        let mut s2 = spec.clone();
+        s2.main_lens.as_mut().unwrap().position = v;
+        assert_eq!(moved, s2.validate().unwrap(), "position {v}");
+        let d = moved.main_lens().unwrap();
+        assert_eq!(d.exit_pupil_position, Some(v - f(fo.exit_pupil)));
+    }
+    // Round trip through the description.
+    assert_eq!(cam.to_spec().validate().unwrap(), cam);
+    assert_eq!(cam.to_spec().main_lens, spec.main_lens);
+    // Refusals: thick-lens keys with a prescription, a lens behind the MLA.
+    let mut bad = spec.clone();
+    bad.main_lens.as_mut().unwrap().focal_length = 80.0;
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("main_lens.focal_length") && e.contains("prescription"),
+        "{e}"
+    );
+    let mut bad = spec.clone();
+    bad.main_lens.as_mut().unwrap().exit_pupil_position = Some(50.0);
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("main_lens.exit_pupil_position")
+    );
+    let e = cam.with_main_lens_position(-1.0).unwrap_err().to_string();
+    assert!(
+        e.contains("main_lens.position") && e.contains("in front of the MLA"),
+        "{e}"
+    );
+}
+
+/// The example camera names its lens file relative to itself; the CLI runs
+/// it like any camera, sweeps move the vertex, and file and inline forms
+/// agree.
+#[test]
+fn a_camera_with_a_lens_file_runs_from_the_cli() {
+    use crate::cli::{column, fails, ok, parse_csv};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let config = root.join("assets/cameras/achromat-focused.toml");
+    let c = config.to_str().unwrap();
+    let cams = parse_csv(&ok(&["cameras", "--config", c]));
+    assert_eq!(cams.1.len(), 273);
+    let planes = parse_csv(&ok(&["planes", "--config", c]));
+    assert!(!column(&planes, "z_mm").is_empty());
+    let sweep = parse_csv(&ok(&[
+        "sweep",
+        "--config",
+        c,
+        "--vary",
+        "main_lens.position=90:110:3",
+        "--columns",
+        "main_lens.position,camera,center_x_mm",
+    ]));
+    assert_eq!(sweep.1.len(), 3 * 273);
+    // Inline, from the loaded description (what a saved description holds).
+    let (d, _) = eca_io::config::load_file(&config).unwrap();
+    let eca_io::config::Description::MicroLens(spec) = d else {
+        panic!("micro-lens")
+    };
+    let text = toml::to_string(&spec).unwrap();
+    assert!(
+        text.contains("[[main_lens.prescription.surface]]"),
+        "{text}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let inline = dir.path().join("inline.toml");
+    std::fs::write(&inline, &text).unwrap();
+    assert_eq!(
+        ok(&["cameras", "--config", inline.to_str().unwrap()]),
+        ok(&["cameras", "--config", c])
+    );
+    // Errors name the key.
+    let broken = dir.path().join("broken.toml");
+    std::fs::write(
+        &broken,
+        std::fs::read_to_string(&config)
+            .unwrap()
+            .replace("../lenses/achromat.zmx", "missing.zmx"),
+    )
+    .unwrap();
+    fails(
+        &["cameras", "--config", broken.to_str().unwrap()],
+        2,
+        &["main_lens.prescription"],
+    );
+    let thick = dir.path().join("thick.toml");
+    std::fs::write(
+        &thick,
+        text.replace("[main_lens]\n", "[main_lens]\nfocal_length = 80.0\n"),
+    )
+    .unwrap();
+    fails(
+        &["cameras", "--config", thick.to_str().unwrap()],
+        2,
+        &["main_lens.focal_length", "prescription"],
+    );
+    let none = dir.path().join("none.toml");
+    std::fs::write(&none, "[sensor]\npixel_pitch = 0.01\npixels = 4095\n[mla]\npitch = 0.15\nfocal_length = 0.35\nlenses = 273\nsensor_distance = 0.42\n[main_lens]\nposition = 100.0\ndiameter = 40.0\n").unwrap();
+    fails(
+        &["cameras", "--config", none.to_str().unwrap()],
+        2,
+        &["missing parameter `main_lens.focal_length`"],
+    );
+}

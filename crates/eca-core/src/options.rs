@@ -262,9 +262,30 @@ impl Choice for ApertureShape {
     const NAMES: &'static [&'static str] = &["cell", "circle"];
 }
 
+/// Which vertex of a lens prescription `main_lens.position` places
+/// (`main_lens.vertex`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum LensVertex {
+    /// The first surface's vertex (object side).
+    First,
+    /// The last surface's vertex (image side, nearest the micro-lens
+    /// array).
+    #[default]
+    Last,
+}
+
+impl Choice for LensVertex {
+    const KEY: &'static str = "main_lens.vertex";
+    const ALL: &'static [LensVertex] = &[LensVertex::First, LensVertex::Last];
+    const NAMES: &'static [&'static str] = &["first", "last"];
+}
+
 from_str_by_choice!(LatticeKind);
 from_str_by_choice!(RowAxis);
 from_str_by_choice!(ApertureShape);
+from_str_by_choice!(LensVertex);
 
 #[cfg(test)]
 mod tests {
@@ -290,6 +311,7 @@ mod tests {
         round_trip::<LatticeKind>();
         round_trip::<RowAxis>();
         round_trip::<ApertureShape>();
+        round_trip::<LensVertex>();
         assert_eq!("micro-image-centre".parse(), Ok(Pairing::MicroImageCentre));
         assert_eq!(Pairing::All.to_string(), "all");
     }

@@ -124,6 +124,142 @@ pub struct Prescription {
     stop: usize,
 }
 
+/// A prescription as a camera description writes it inline
+/// (`[main_lens.prescription]`: `[main_lens.prescription.aperture]` and the
+/// `[[main_lens.prescription.surface]]` list), the form
+/// [`Prescription::new`] checks.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct PrescriptionSpec {
+    /// The system aperture (absent: the stop's semi-diameter).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub aperture: Option<ApertureSpec>,
+    /// The surfaces, object side first.
+    #[cfg_attr(feature = "serde", serde(rename = "surface"))]
+    pub surfaces: Vec<SurfaceSpec>,
+}
+
+/// `[aperture]` of a prescription: one of the two.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct ApertureSpec {
+    /// The f-number for an object at infinity.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub f_number: Option<f64>,
+    /// The entrance pupil's diameter (mm).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub entrance_pupil_diameter: Option<f64>,
+}
+
+/// One surface as a description writes it ([`Surface`] with defaults: flat,
+/// no thickness, air after it, not the stop).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct SurfaceSpec {
+    /// Radius of curvature (mm); absent: flat.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub radius: Option<f64>,
+    /// Axial distance to the next vertex (mm).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub thickness: f64,
+    /// Refractive index after the surface (default 1, air).
+    #[cfg_attr(feature = "serde", serde(default = "air"))]
+    pub index: f64,
+    /// Clear semi-diameter (mm).
+    pub semi_diameter: f64,
+    /// Whether this surface is the aperture stop.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_false"))]
+    pub stop: bool,
+}
+
+#[cfg(feature = "serde")]
+fn air() -> f64 {
+    1.0
+}
+
+#[cfg(feature = "serde")]
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
+impl PrescriptionSpec {
+    /// Checks it ([`Prescription::new`]); both aperture values given is an
+    /// error.
+    pub fn build(&self) -> Result<Prescription, PrescriptionError> {
+        let aperture = match self.aperture {
+            None => None,
+            Some(a) => match (a.f_number, a.entrance_pupil_diameter) {
+                (Some(_), Some(_)) => {
+                    return Err(PrescriptionError {
+                        surface: None,
+                        field: "aperture",
+                        value: None,
+                        allowed: "one of f_number and entrance_pupil_diameter, not both".into(),
+                    });
+                }
+                (Some(n), None) => Some(SystemAperture::FNumber(n)),
+                (None, Some(d)) => Some(SystemAperture::EntrancePupilDiameter(d)),
+                (None, None) => None,
+            },
+        };
+        let surfaces = self
+            .surfaces
+            .iter()
+            .map(|s| Surface {
+                radius: s.radius.unwrap_or(f64::INFINITY),
+                thickness: s.thickness,
+                index: s.index,
+                semi_diameter: s.semi_diameter,
+                stop: s.stop,
+            })
+            .collect();
+        Prescription::new(surfaces, aperture)
+    }
+
+    /// The description of a validated prescription (flat surfaces without
+    /// a radius): [`PrescriptionSpec::build`] gives it back.
+    pub fn of(p: &Prescription) -> PrescriptionSpec {
+        PrescriptionSpec {
+            aperture: p.aperture().map(|a| match a {
+                SystemAperture::FNumber(n) => ApertureSpec {
+                    f_number: Some(n),
+                    entrance_pupil_diameter: None,
+                },
+                SystemAperture::EntrancePupilDiameter(d) => ApertureSpec {
+                    f_number: None,
+                    entrance_pupil_diameter: Some(d),
+                },
+            }),
+            surfaces: p
+                .surfaces()
+                .iter()
+                .map(|s| SurfaceSpec {
+                    radius: s.radius.is_finite().then_some(s.radius),
+                    thickness: s.thickness,
+                    index: s.index,
+                    semi_diameter: s.semi_diameter,
+                    stop: s.stop,
+                })
+                .collect(),
+        }
+    }
+}
+
 /// The first-order data of a prescription (mm; positions as in the module
 /// documentation; `±inf` where a point is at infinity, an afocal lens).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -207,9 +207,10 @@ pub fn load_preset(name: &str) -> Result<(Description, Origin)> {
 /// Reads a config file of either format (TOML or JSON by its extension).
 pub fn load_file(path: &Path) -> Result<(Description, Origin)> {
     let (text, format, origin) = read_config(path)?;
+    let base = Some(path.parent().unwrap_or(Path::new("")));
     let d = match format {
-        Format::Toml => parse_toml(&text),
-        Format::Json => parse_json(&text),
+        Format::Toml => parse_toml_in(&text, base),
+        Format::Json => parse_json_in(&text, base),
     }
     .map_err(|e| e.context(&origin))?;
     Ok((d, origin))
@@ -380,6 +381,9 @@ pub enum Kind {
     NumberList,
     /// A list of lists of integers (`mla.type_tile`).
     IntegerGrid,
+    /// A lens prescription: a file path (`.zmx` or `.toml`, relative to
+    /// the config file) or an inline table (`main_lens.prescription`).
+    Prescription,
 }
 
 impl Kind {
@@ -395,6 +399,10 @@ impl Kind {
             Kind::SectionList => "a list of tables ([[section]] entries)".into(),
             Kind::NumberList => "a list of numbers such as [-6.0, 0.0, 6.0]".into(),
             Kind::IntegerGrid => "a list of rows of type numbers such as [[0, 1, 2]]".into(),
+            Kind::Prescription => "a lens file (.zmx or .toml, relative to the config file) or \
+                                   an inline table with [[main_lens.prescription.surface]] \
+                                   entries"
+                .into(),
         }
     }
 }
@@ -450,11 +458,19 @@ pub const SCHEMA: &[Field] = &[
     field("mla.types.aperture_diameter", Kind::Number, false),
     field("mla.type_tile", Kind::IntegerGrid, false),
     field("main_lens", Kind::Section, false),
-    field("main_lens.focal_length", Kind::Number, true),
-    field("main_lens.diameter", Kind::Number, true),
+    // focal_length and diameter are required unless a prescription gives
+    // them (checked by `check_main_lens`).
+    field("main_lens.focal_length", Kind::Number, false),
+    field("main_lens.diameter", Kind::Number, false),
     field("main_lens.principal_plane_separation", Kind::Number, false),
     field("main_lens.position", Kind::Number, true),
     field("main_lens.exit_pupil_position", Kind::Number, false),
+    field("main_lens.prescription", Kind::Prescription, false),
+    field(
+        "main_lens.vertex",
+        Kind::Choice(eca_core::options::LensVertex::NAMES),
+        false,
+    ),
     field("eca", Kind::Section, false),
     field(
         "eca.afocal_centre",
@@ -703,6 +719,8 @@ fn check_value(f: &Field, value: &Node, schema: &'static [Field]) -> Result<()> 
             _ => false,
         }),
         (Kind::Bool, Node::Bool(_)) => true,
+        // The table is the core's (serde names unknown fields there).
+        (Kind::Prescription, Node::Table(_)) => true,
         (Kind::Number, Node::Int(_) | Node::Float(_)) => true,
         (Kind::Integer, Node::Int(_)) => true,
         (Kind::Text, Node::Str(_)) => true,
@@ -840,12 +858,70 @@ fn toml_key_at(text: &str, offset: usize) -> Option<String> {
     })
 }
 
-fn micro_lens_toml(table: toml::Table) -> Result<CameraSpec> {
+/// `[main_lens]` needs `focal_length` and `diameter` unless it has a
+/// prescription.
+fn check_main_lens(root: &Node) -> Result<()> {
+    let Node::Table(top) = root else {
+        return Ok(());
+    };
+    let Some((_, Node::Table(m))) = top.iter().find(|(k, _)| k == "main_lens") else {
+        return Ok(());
+    };
+    if m.iter().any(|(k, _)| k == "prescription") {
+        return Ok(());
+    }
+    for key in ["focal_length", "diameter"] {
+        if !m.iter().any(|(k, v)| k == key && *v != Node::Null) {
+            return Err(Error::input(format!(
+                "missing parameter `main_lens.{key}`; required: a number (lengths in mm), or a \
+                 lens as main_lens.prescription"
+            ))
+            .with_detail(Detail {
+                key: Some(format!("main_lens.{key}")),
+                ..Detail::default()
+            }));
+        }
+    }
+    Ok(())
+}
+
+/// The prescription file `main_lens.prescription` names, read relative to
+/// `base` (the config file's folder), as the core's inline form; `None`
+/// when the value is not a file name.
+fn prescription_file(
+    value: Option<&str>,
+    base: Option<&Path>,
+) -> Result<Option<eca_core::prescription::PrescriptionSpec>> {
+    let Some(name) = value else {
+        return Ok(None);
+    };
+    let Some(base) = base else {
+        return Err(Error::input(format!(
+            "main_lens.prescription = \"{name}\": a lens file is read relative to a config \
+             file; allowed here (a preset or text without a file): the inline table \
+             [[main_lens.prescription.surface]]"
+        )));
+    };
+    let lens = crate::prescription::load(&base.join(name), "main_lens.prescription")?;
+    Ok(Some(eca_core::prescription::PrescriptionSpec::of(&lens)))
+}
+
+fn micro_lens_toml(mut table: toml::Table, base: Option<&Path>) -> Result<CameraSpec> {
     if table.contains_key("dmu") {
         return Err(not_micro_lens());
     }
+    if let Some(toml::Value::Table(m)) = table.get_mut("main_lens") {
+        let name = m.get("prescription").and_then(|v| v.as_str());
+        if let Some(p) = prescription_file(name, base)? {
+            let v = toml::Value::try_from(&p)
+                .map_err(|e| Error::failure(format!("a prescription as TOML: {e}")))?;
+            m.insert("prescription".into(), v);
+        }
+    }
     let value = toml::Value::Table(table);
-    check(&Node::from_toml(&value))?;
+    let node = Node::from_toml(&value);
+    check(&node)?;
+    check_main_lens(&node)?;
     value
         .try_into::<CameraSpec>()
         .map_err(|e| Error::input(format!("invalid config: {}", e.message())))
@@ -944,11 +1020,21 @@ fn json_scan(text: &str, upto: usize) -> (Option<String>, Option<String>) {
     (path(&stack), dup)
 }
 
-fn micro_lens_json(value: serde_json::Value) -> Result<CameraSpec> {
+fn micro_lens_json(mut value: serde_json::Value, base: Option<&Path>) -> Result<CameraSpec> {
     if value.get("dmu").is_some() {
         return Err(not_micro_lens());
     }
-    check(&Node::from_json(&value))?;
+    if let Some(m) = value.get_mut("main_lens").and_then(|m| m.as_object_mut()) {
+        let name = m.get("prescription").and_then(|v| v.as_str());
+        if let Some(p) = prescription_file(name, base)? {
+            let v = serde_json::to_value(&p)
+                .map_err(|e| Error::failure(format!("a prescription as JSON: {e}")))?;
+            m.insert("prescription".into(), v);
+        }
+    }
+    let node = Node::from_json(&value);
+    check(&node)?;
+    check_main_lens(&node)?;
     serde_json::from_value::<CameraSpec>(value)
         .map_err(|e| Error::input(format!("invalid config: {e}")))
 }
@@ -965,9 +1051,15 @@ pub use eca_core::model::{Description, Validated};
 
 /// Parses a TOML config of either format.
 pub fn parse_toml(text: &str) -> Result<Description> {
+    parse_toml_in(text, None)
+}
+
+/// [`parse_toml`] of a file in folder `base`: files the description names
+/// (`main_lens.prescription = "lens.zmx"`) are read relative to it.
+pub fn parse_toml_in(text: &str, base: Option<&Path>) -> Result<Description> {
     let table = toml_table(text)?;
     if !table.contains_key("dmu") {
-        return micro_lens_toml(table).map(Description::MicroLens);
+        return micro_lens_toml(table, base).map(Description::MicroLens);
     }
     let value = toml::Value::Table(table);
     check_with(&Node::from_toml(&value), DESIGN_SCHEMA)?;
@@ -979,9 +1071,14 @@ pub fn parse_toml(text: &str) -> Result<Description> {
 
 /// Parses a JSON config of either format.
 pub fn parse_json(text: &str) -> Result<Description> {
+    parse_json_in(text, None)
+}
+
+/// [`parse_json`] of a file in folder `base` (see [`parse_toml_in`]).
+pub fn parse_json_in(text: &str, base: Option<&Path>) -> Result<Description> {
     let value = json_value(text)?;
     if value.get("dmu").is_none() {
-        return micro_lens_json(value).map(Description::MicroLens);
+        return micro_lens_json(value, base).map(Description::MicroLens);
     }
     check_with(&Node::from_json(&value), DESIGN_SCHEMA)?;
     serde_json::from_value::<DesignSpec>(value)
@@ -1135,6 +1232,13 @@ mod tests {
             aperture_diameter: Some(0.09),
         }];
         spec.mla.type_tile = vec![vec![0, 1]];
+        if let Some(m) = spec.main_lens.as_mut() {
+            m.vertex = eca_core::options::LensVertex::First;
+            m.prescription = Some(eca_core::prescription::PrescriptionSpec {
+                aperture: None,
+                surfaces: vec![],
+            });
+        }
         let value = toml::Value::try_from(&spec).unwrap();
         check(&Node::from_toml(&value)).unwrap();
         let mut seen = Vec::new();

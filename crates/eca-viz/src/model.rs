@@ -144,9 +144,9 @@ impl Model {
 
     /// z of the main lens' front principal plane (`H_z + L_H`), or 0.
     pub fn front_principal_plane(&self) -> f64 {
-        self.spec
-            .main_lens
-            .as_ref()
+        self.eca
+            .camera_spec()
+            .main_lens()
             .map_or(0.0, |m| m.position + m.principal_plane_separation)
     }
 }
@@ -391,9 +391,9 @@ impl SweepCurves {
             view_direction: vec![Vec::new(); key.cameras.len()],
             angle_of_view: vec![Vec::new(); key.cameras.len()],
             focal_length: model
-                .spec
-                .main_lens
-                .as_ref()
+                .eca
+                .camera_spec()
+                .main_lens()
                 .map_or(0.0, |m| m.focal_length),
             ..SweepCurves::default()
         };

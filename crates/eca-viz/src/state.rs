@@ -372,11 +372,12 @@ impl State {
     pub fn reset_for_spec(&mut self) {
         let f = match &self.design {
             Some(d) => d.main.first().map(|m| m.focal_length.abs()).unwrap_or(80.0),
+            // The validated lens: a prescription's focal length is derived.
             None => self
                 .spec
-                .main_lens
-                .as_ref()
-                .map(|m| m.focal_length)
+                .validate()
+                .ok()
+                .and_then(|c| c.main_lens().map(|m| m.focal_length))
                 .unwrap_or(80.0),
         };
         self.animation = Animation::for_focal_length(f);

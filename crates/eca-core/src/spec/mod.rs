@@ -160,22 +160,43 @@ fn is_default<T: Default + PartialEq>(v: &T) -> bool {
     *v == T::default()
 }
 
-/// Main lens description (`[main_lens]`), a thick lens.
+#[cfg(feature = "serde")]
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// Main lens description (`[main_lens]`): a thick lens, or a real lens
+/// (`prescription`) whose first-order data give the thick lens and its exit
+/// pupil (docs/model.md, "A prescription as the main lens").
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MainLensSpec {
-    /// Focal length `f_H` (mm).
+    /// Focal length `f_H` (mm); not given with a prescription.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub focal_length: f64,
-    /// Clear aperture diameter (mm).
+    /// Clear aperture diameter (mm); not given with a prescription.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub diameter: f64,
     /// Signed distance `L_H` from the back (sensor-side) to the front
     /// (object-side) principal plane (mm).
     #[cfg_attr(feature = "serde", serde(default))]
     pub principal_plane_separation: f64,
     /// `H_z`: z of the back principal plane, i.e. its distance from the MLA
-    /// (mm).
+    /// (mm). With a prescription: z of the vertex named by `vertex`.
     pub position: f64,
+    /// A real lens: surfaces and system aperture. Its first-order data
+    /// replace `focal_length`, `diameter`, `principal_plane_separation` and
+    /// `exit_pupil_position`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub prescription: Option<crate::prescription::PrescriptionSpec>,
+    /// Which vertex of the prescription `position` places (default the
+    /// last, image-side one).
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_default"))]
+    pub vertex: crate::options::LensVertex,
     /// z of the main lens' exit pupil (mm from the MLA), for the pupil-aware
     /// pairing and the vignetting; default the back principal plane.
     #[cfg_attr(
@@ -183,6 +204,22 @@ pub struct MainLensSpec {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub exit_pupil_position: Option<f64>,
+}
+
+impl MainLensSpec {
+    /// A thick lens: focal length `f_H`, diameter, `L_H` and `H_z` (mm),
+    /// the exit pupil on the back principal plane.
+    pub fn thick(focal_length: f64, diameter: f64, l_h: f64, position: f64) -> MainLensSpec {
+        MainLensSpec {
+            focal_length,
+            diameter,
+            principal_plane_separation: l_h,
+            position,
+            exit_pupil_position: None,
+            prescription: None,
+            vertex: Default::default(),
+        }
+    }
 }
 
 /// ECA construction options (`[eca]`, optional).
@@ -457,13 +494,7 @@ impl CameraSpec {
                 shift_y: 0.0,
                 ..MlaSpec::default()
             },
-            main_lens: Some(MainLensSpec {
-                focal_length: 80.0,
-                diameter: 40.0,
-                principal_plane_separation: 0.0,
-                position: 100.0,
-                exit_pupil_position: None,
-            }),
+            main_lens: Some(MainLensSpec::thick(80.0, 40.0, 0.0, 100.0)),
             eca: EcaSpec::default(),
         }
     }
@@ -498,6 +529,13 @@ impl CameraSpec {
             "mla.lenses" => Some(self.mla.lenses as f64),
             "mla.sensor_distance" => Some(self.mla.sensor_distance),
             "mla.shift" => Some(self.mla.shift),
+            "main_lens.focal_length"
+            | "main_lens.diameter"
+            | "main_lens.principal_plane_separation"
+                if ml.is_some_and(|m| m.prescription.is_some()) =>
+            {
+                None
+            }
             "main_lens.focal_length" => ml.map(|m| m.focal_length),
             "main_lens.diameter" => ml.map(|m| m.diameter),
             "main_lens.principal_plane_separation" => ml.map(|m| m.principal_plane_separation),
@@ -609,6 +647,7 @@ impl CameraSpec {
         let shift = signed_length("mla.shift", self.mla.shift)?;
         let main = match &self.main_lens {
             None => None,
+            Some(m) if m.prescription.is_some() => Some(validate_prescription_lens(m)?),
             Some(m) => {
                 let focal_length = length("main_lens.focal_length", m.focal_length)?;
                 let diameter = length("main_lens.diameter", m.diameter)?;
@@ -634,6 +673,7 @@ impl CameraSpec {
                     principal_plane_separation: separation,
                     position,
                     exit_pupil_position,
+                    anchor: None,
                 })
             }
         };
@@ -697,6 +737,11 @@ impl CameraSpec {
             b,
             shift,
             main,
+            prescription: self
+                .main_lens
+                .as_ref()
+                .and_then(|m| m.prescription.clone())
+                .map(alloc::boxed::Box::new),
             afocal_centre: self.eca.afocal_centre,
             y,
             pairing: self.eca.pairing,
@@ -929,6 +974,155 @@ pub struct MainLens {
     pub position: f64,
     /// z of the exit pupil (mm), when given.
     pub exit_pupil_position: Option<f64>,
+    /// Where a prescription's vertex sits, when the lens is one.
+    pub anchor: Option<LensAnchor>,
+}
+
+/// A prescription main lens's placement: the vertex `main_lens.position`
+/// places and the offsets of the back principal plane and the exit pupil
+/// from it (model z, mm), which stay fixed when the lens moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LensAnchor {
+    /// The vertex placed.
+    pub vertex: crate::options::LensVertex,
+    /// Its z (mm): `main_lens.position`.
+    pub vertex_position: f64,
+    /// `H_z − vertex_position`.
+    pub back_plane: f64,
+    /// Exit pupil z `− vertex_position`.
+    pub exit_pupil: f64,
+    /// The prescription's first-order data (placed again as the lens
+    /// moves).
+    pub first_order: crate::prescription::FirstOrder,
+}
+
+/// The thick lens and exit pupil of a prescription placed at `position`
+/// (its vertex's z), checked: the lens converges, its image space is air,
+/// its last vertex and back principal plane are in front of the MLA.
+fn prescription_lens(
+    fo: &crate::prescription::FirstOrder,
+    vertex: crate::options::LensVertex,
+    position: f64,
+) -> Result<MainLens, SpecError> {
+    use crate::options::LensVertex;
+    let bad = |reason: String| SpecError::Inconsistent {
+        parameter: "main_lens.position",
+        value: position,
+        reason,
+    };
+    if !position.is_finite() || position.abs() > 1e9 {
+        return Err(SpecError::OutOfRange {
+            parameter: "main_lens.position",
+            value: position,
+            allowed: "a finite vertex position in [-1e9, 1e9] mm",
+        });
+    }
+    let f = |e: crate::ExtReal| e.finite();
+    let (Some(efl), Some(bpp), Some(lh), Some(ep), Some(epd)) = (
+        f(fo.efl),
+        f(fo.back_principal_plane),
+        f(fo.principal_plane_separation),
+        f(fo.exit_pupil),
+        f(fo.exit_pupil_diameter),
+    ) else {
+        return Err(SpecError::Invalid {
+            parameter: "main_lens.prescription",
+            reason: "the lens is afocal or its exit pupil is at infinity; allowed: a focusing \
+                     lens with a finite exit pupil"
+                .into(),
+        });
+    };
+    if efl <= 0.0 {
+        return Err(SpecError::Invalid {
+            parameter: "main_lens.prescription",
+            reason: alloc::format!(
+                "its effective focal length is {efl} mm; allowed: a converging main lens \
+                 (focal length > 0)"
+            ),
+        });
+    }
+    // Model z grows toward the object: the last vertex is `length` behind
+    // the first, and prescription distances from the last vertex run
+    // toward the MLA (−z).
+    let last = match vertex {
+        LensVertex::Last => position,
+        LensVertex::First => position - fo.length,
+    };
+    if last <= 0.0 {
+        return Err(bad(alloc::format!(
+            "the last vertex would be at z = {last} mm; allowed: the lens in front of the MLA \
+             (z > 0)"
+        )));
+    }
+    let h = length("main_lens.position", last - bpp).map_err(|_| {
+        bad(alloc::format!(
+            "the back principal plane would be at z = {} mm; allowed: in front of the MLA \
+             (z > 0)",
+            last - bpp
+        ))
+    })?;
+    let diameter = length("main_lens.prescription", epd)?;
+    let exit = last - ep;
+    Ok(MainLens {
+        focal_length: length("main_lens.prescription", efl)?,
+        diameter,
+        principal_plane_separation: signed_length("main_lens.prescription", lh)?,
+        position: h,
+        exit_pupil_position: Some(signed_length("main_lens.prescription", exit)?),
+        anchor: Some(LensAnchor {
+            vertex,
+            vertex_position: position,
+            back_plane: h - position,
+            exit_pupil: exit - position,
+            first_order: *fo,
+        }),
+    })
+}
+
+/// Validates a `[main_lens]` with a prescription: the thick-lens keys are
+/// not given, the surfaces are valid.
+fn validate_prescription_lens(m: &MainLensSpec) -> Result<MainLens, SpecError> {
+    for (k, v) in [
+        ("main_lens.focal_length", m.focal_length),
+        ("main_lens.diameter", m.diameter),
+        (
+            "main_lens.principal_plane_separation",
+            m.principal_plane_separation,
+        ),
+    ] {
+        if v != 0.0 {
+            return Err(SpecError::Inconsistent {
+                parameter: k,
+                value: v,
+                reason: "a prescription main lens takes it from its first-order data; allowed: \
+                         main_lens.position and main_lens.vertex besides the prescription"
+                    .into(),
+            });
+        }
+    }
+    if let Some(z) = m.exit_pupil_position {
+        return Err(SpecError::Inconsistent {
+            parameter: "main_lens.exit_pupil_position",
+            value: z,
+            reason: "a prescription main lens takes it from its first-order data (the stop \
+                     imaged by the surfaces after it)"
+                .into(),
+        });
+    }
+    let spec = m.prescription.as_ref().expect("a prescription");
+    let lens = spec.build().map_err(|e| SpecError::Invalid {
+        parameter: "main_lens.prescription",
+        reason: alloc::format!("{e}"),
+    })?;
+    if lens.surfaces().last().is_some_and(|s| s.index != 1.0) {
+        return Err(SpecError::Invalid {
+            parameter: "main_lens.prescription",
+            reason: "the last surface's index is not 1; allowed: a main lens with its image \
+                     space in air"
+                .into(),
+        });
+    }
+    prescription_lens(&lens.first_order(), m.vertex, m.position)
 }
 
 impl MainLens {
@@ -958,6 +1152,9 @@ pub struct Camera {
     b: f64,
     shift: f64,
     main: Option<MainLens>,
+    /// The main lens's prescription, when it is one (its first-order data
+    /// are in `main`).
+    prescription: Option<alloc::boxed::Box<crate::prescription::PrescriptionSpec>>,
     afocal_centre: AfocalCentre,
     y: Option<YSection>,
     pairing: crate::options::Pairing,
@@ -1108,7 +1305,10 @@ impl Camera {
                 reason: "this camera has no [main_lens] section".into(),
             }),
             Some(m) => {
-                m.position = length("main_lens.position", position)?;
+                match m.anchor {
+                    None => m.position = length("main_lens.position", position)?,
+                    Some(a) => *m = prescription_lens(&a.first_order, a.vertex, position)?,
+                }
                 Ok(c)
             }
         }
@@ -1197,12 +1397,25 @@ impl Camera {
                 shift_y: self.y.map_or(0.0, |y| y.shift),
                 ..self.lattice_spec()
             },
-            main_lens: self.main.map(|m| MainLensSpec {
-                focal_length: m.focal_length,
-                diameter: m.diameter,
-                principal_plane_separation: m.principal_plane_separation,
-                position: m.position,
-                exit_pupil_position: m.exit_pupil_position,
+            main_lens: self.main.map(|m| match (m.anchor, &self.prescription) {
+                (Some(a), Some(p)) => MainLensSpec {
+                    focal_length: 0.0,
+                    diameter: 0.0,
+                    principal_plane_separation: 0.0,
+                    position: a.vertex_position,
+                    exit_pupil_position: None,
+                    prescription: Some((**p).clone()),
+                    vertex: a.vertex,
+                },
+                _ => MainLensSpec {
+                    focal_length: m.focal_length,
+                    diameter: m.diameter,
+                    principal_plane_separation: m.principal_plane_separation,
+                    position: m.position,
+                    exit_pupil_position: m.exit_pupil_position,
+                    prescription: None,
+                    vertex: Default::default(),
+                },
             }),
             eca: EcaSpec {
                 afocal_centre: self.afocal_centre,

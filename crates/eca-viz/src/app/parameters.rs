@@ -148,25 +148,35 @@ impl ExplorerApp {
                 let mut present = s.main_lens.is_some();
                 if ui.checkbox(&mut present, "main lens").changed() {
                     s.main_lens = if present {
-                        r.main_lens.clone().or(Some(MainLensSpec {
-                            focal_length: 80.0,
-                            diameter: 40.0,
-                            principal_plane_separation: 0.0,
-                            position: 100.0,
-                            exit_pupil_position: None,
-                        }))
+                        r.main_lens
+                            .clone()
+                            .or(Some(MainLensSpec::thick(80.0, 40.0, 0.0, 100.0)))
                     } else {
                         None
                     };
                 }
-                let rm = r.main_lens.clone().unwrap_or(MainLensSpec {
-                    focal_length: 80.0,
-                    diameter: 40.0,
-                    principal_plane_separation: 0.0,
-                    position: 100.0,
-                    exit_pupil_position: None,
-                });
-                if let Some(m) = s.main_lens.as_mut() {
+                let rm = r
+                    .main_lens
+                    .clone()
+                    .unwrap_or(MainLensSpec::thick(80.0, 40.0, 0.0, 100.0));
+                if let Some(m) = s.main_lens.as_mut()
+                    && let Some(p) = &m.prescription
+                {
+                    // A real lens: its first-order data are derived; only
+                    // its placement is a parameter.
+                    ui.label(format!(
+                        "prescription: {} surfaces; position places the {} vertex",
+                        p.surfaces.len(),
+                        m.vertex.as_str()
+                    ));
+                    let z = rm.position.abs().max(1.0);
+                    ui.add(
+                        egui::Slider::new(&mut m.position, (0.2 * z)..=(5.0 * z))
+                            .text("vertex position")
+                            .suffix(" mm")
+                            .clamping(SliderClamping::Never),
+                    );
+                } else if let Some(m) = s.main_lens.as_mut() {
                     length(ui, "focal length f_H", &mut m.focal_length, rm.focal_length);
                     length(ui, "diameter", &mut m.diameter, rm.diameter);
                     let f = rm.focal_length.abs().max(1e-9);

@@ -94,7 +94,8 @@ fn to_pos(a: f64, b: f64) -> Pos2 {
 pub fn fit(model: &Model, rect: Rect, s: &mut LayoutSettings) {
     let spec = &model.spec;
     let b = spec.mla.sensor_distance;
-    let f = spec.main_lens.as_ref().map_or(10.0 * b, |m| m.focal_length);
+    let main = model.eca.camera_spec().main_lens();
+    let f = main.map_or(10.0 * b, |m| m.focal_length);
     let cap = 25.0 * f.max(b);
     let mut zmax = model.front_principal_plane().max(b);
     for z in [
@@ -121,7 +122,7 @@ pub fn fit(model: &Model, rect: Rect, s: &mut LayoutSettings) {
     }
     let sensor_half = 0.5 * spec.sensor.pixel_pitch * spec.sensor.pixels as f64;
     let mla_half = 0.5 * spec.mla.pitch * spec.mla.lenses as f64 + spec.mla.shift.abs();
-    let lens_half = spec.main_lens.as_ref().map_or(0.0, |m| 0.5 * m.diameter);
+    let lens_half = main.map_or(0.0, |m| 0.5 * m.diameter);
     let mut xhalf = sensor_half.max(mla_half).max(lens_half).max(1e-9);
     // Camera centres and virtual sensors, within reason.
     let xcap = 20.0 * xhalf;
@@ -525,7 +526,7 @@ pub fn draw(
     if let Some(i) = selected.filter(|&i| (i as usize) < n) {
         selected_elements(painter, t, model, i);
     }
-    if let Some(m) = &model.spec.main_lens {
+    if let Some(m) = model.eca.camera_spec().main_lens() {
         main_lens(painter, t, m);
     }
     virtual_cameras(painter, t, model, selected);
@@ -802,7 +803,7 @@ fn selected_elements(painter: &egui::Painter, t: &Xform, model: &Model, i: u32) 
 }
 
 /// The main lens: its principal planes with the converging-lens arrows.
-fn main_lens(painter: &egui::Painter, t: &Xform, m: &eca_core::spec::MainLensSpec) {
+fn main_lens(painter: &egui::Painter, t: &Xform, m: &eca_core::spec::MainLens) {
     let font = FontId::proportional(12.0);
     let half = 0.5 * m.diameter;
     let col = Color32::from_rgb(60, 60, 60);
@@ -828,7 +829,15 @@ fn main_lens(painter: &egui::Painter, t: &Xform, m: &eca_core::spec::MainLensSpe
     painter.text(
         t.pos(m.position, -half) + vec2(4.0, 4.0),
         Align2::LEFT_TOP,
-        format!("main lens f = {}", fmt_len(m.focal_length)),
+        format!(
+            "main lens{} f = {}",
+            if m.anchor.is_some() {
+                " (prescription)"
+            } else {
+                ""
+            },
+            fmt_len(m.focal_length)
+        ),
         font.clone(),
         col,
     );
