@@ -583,3 +583,78 @@ fn a_camera_with_a_lens_file_runs_from_the_cli() {
         &["missing parameter `main_lens.focal_length`"],
     );
 }
+
+/// A general design's `[[main]]` prescription: the same cameras as the
+/// thick optic with its first-order data and the exit pupil as the pupil;
+/// `main.0.position` moves the vertex; a file reference works.
+#[test]
+fn a_design_takes_a_prescription_main_optic() {
+    use eca_core::model::{AnyEca, Description, ElementBudget};
+    use eca_core::prescription::PrescriptionSpec;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let lens =
+        eca_io::prescription::load(&root.join("assets/lenses/achromat.zmx"), "lens").unwrap();
+    let fo = lens.first_order();
+    let f = |e: eca_core::ExtReal| e.finite().unwrap();
+    let (Description::Design(base), _) =
+        eca_io::config::load_preset("programmable-aperture").unwrap()
+    else {
+        panic!("a design")
+    };
+    let mut real = base.clone();
+    real.main[0].focal_length = 0.0;
+    real.main[0].principal_plane_separation = 0.0;
+    real.main[0].diameter = None;
+    real.main[0].position = 5.0;
+    real.main[0].prescription = Some(PrescriptionSpec::of(&lens));
+    let mut thick = base.clone();
+    thick.main[0].focal_length = f(fo.efl);
+    thick.main[0].principal_plane_separation = f(fo.principal_plane_separation);
+    thick.main[0].position = 5.0 - f(fo.back_principal_plane);
+    thick.main[0].diameter = None;
+    thick.eca.pupil_position = Some(5.0 - f(fo.exit_pupil));
+    thick.eca.pupil_diameter = Some(f(fo.exit_pupil_diameter));
+    let build = |d: &eca_core::design::DesignSpec| match Description::Design(d.clone())
+        .validate()
+        .unwrap()
+        .build(ElementBudget::DEFAULT)
+        .unwrap()
+    {
+        AnyEca::Design(e) => e,
+        _ => panic!("a design ECA"),
+    };
+    let (a, b) = (build(&real), build(&thick));
+    assert!(!a.cameras().is_empty());
+    assert_eq!(a.cameras(), b.cameras());
+    let v = real.validate().unwrap();
+    assert_eq!(v.pupil().unwrap().z, 5.0 - f(fo.exit_pupil));
+    // Refusals and the missing focal length.
+    let mut bad = real.clone();
+    bad.main[0].focal_length = 50.0;
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("main.focal_length") && e.contains("prescription"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let text = toml::to_string(&base).unwrap();
+    let file = dir.path().join("design.toml");
+    let lens_path = root.join("assets/lenses/achromat.zmx");
+    let with_file = text.replacen(
+        "focal_length = 50.0",
+        &format!("prescription = {:?}", lens_path.to_str().unwrap()),
+        1,
+    );
+    assert_ne!(with_file, text);
+    std::fs::write(&file, &with_file).unwrap();
+    let (Description::Design(loaded), _) = eca_io::config::load_file(&file).unwrap() else {
+        panic!("a design")
+    };
+    assert_eq!(
+        loaded.main[0].prescription,
+        Some(PrescriptionSpec::of(&lens))
+    );
+    std::fs::write(&file, text.replacen("focal_length = 50.0\n", "", 1)).unwrap();
+    let e = eca_io::config::load_file(&file).unwrap_err().to_string();
+    assert!(e.contains("missing parameter `main.0.focal_length`"), "{e}");
+}

@@ -515,10 +515,17 @@ pub const DESIGN_SCHEMA: &[Field] = &[
     field("dmu.deviation", Kind::Number, false),
     field("main", Kind::SectionList, false),
     field("main.name", Kind::Text, false),
-    field("main.focal_length", Kind::Number, true),
+    // Required unless the optic is a prescription (`check_design_main`).
+    field("main.focal_length", Kind::Number, false),
     field("main.position", Kind::Number, true),
     field("main.principal_plane_separation", Kind::Number, false),
     field("main.diameter", Kind::Number, false),
+    field("main.prescription", Kind::Prescription, false),
+    field(
+        "main.vertex",
+        Kind::Choice(eca_core::options::LensVertex::NAMES),
+        false,
+    ),
     field("eca", Kind::Section, false),
     field("eca.pairing", Kind::Choice(Pairing::NAMES), false),
     field("eca.vignetting", Kind::Bool, false),
@@ -885,25 +892,79 @@ fn check_main_lens(root: &Node) -> Result<()> {
     Ok(())
 }
 
-/// The prescription file `main_lens.prescription` names, read relative to
-/// `base` (the config file's folder), as the core's inline form; `None`
-/// when the value is not a file name.
+/// Each `[[main]]` optic needs `focal_length` unless it is a prescription.
+fn check_design_main(root: &Node) -> Result<()> {
+    let Node::Table(top) = root else {
+        return Ok(());
+    };
+    let Some((_, Node::Array(list))) = top.iter().find(|(k, _)| k == "main") else {
+        return Ok(());
+    };
+    for (i, o) in list.iter().enumerate() {
+        if let Node::Table(t) = o
+            && !t
+                .iter()
+                .any(|(k, _)| k == "prescription" || k == "focal_length")
+        {
+            return Err(Error::input(format!(
+                "missing parameter `main.{i}.focal_length`; required: a number (lengths in mm), \
+                 or a lens as main.{i}.prescription"
+            ))
+            .with_detail(Detail {
+                key: Some(format!("main.{i}.focal_length")),
+                ..Detail::default()
+            }));
+        }
+    }
+    Ok(())
+}
+
+/// The prescription file `key` (`main_lens.prescription`) names, read
+/// relative to `base` (the config file's folder), as the core's inline
+/// form; `None` when the value is not a file name.
 fn prescription_file(
     value: Option<&str>,
     base: Option<&Path>,
+    key: &str,
 ) -> Result<Option<eca_core::prescription::PrescriptionSpec>> {
     let Some(name) = value else {
         return Ok(None);
     };
     let Some(base) = base else {
         return Err(Error::input(format!(
-            "main_lens.prescription = \"{name}\": a lens file is read relative to a config \
-             file; allowed here (a preset or text without a file): the inline table \
-             [[main_lens.prescription.surface]]"
+            "{key} = \"{name}\": a lens file is read relative to a config file; allowed here \
+             (a preset or text without a file): the inline table with [[{key}.surface]] entries"
         )));
     };
-    let lens = crate::prescription::load(&base.join(name), "main_lens.prescription")?;
+    let lens = crate::prescription::load(&base.join(name), key)?;
     Ok(Some(eca_core::prescription::PrescriptionSpec::of(&lens)))
+}
+
+/// Replaces a file name under `prescription` in TOML table `t` by the
+/// inline form.
+fn resolve_toml(t: &mut toml::Table, base: Option<&Path>, key: &str) -> Result<()> {
+    let name = t.get("prescription").and_then(|v| v.as_str());
+    if let Some(p) = prescription_file(name, base, key)? {
+        let v = toml::Value::try_from(&p)
+            .map_err(|e| Error::failure(format!("a prescription as TOML: {e}")))?;
+        t.insert("prescription".into(), v);
+    }
+    Ok(())
+}
+
+/// [`resolve_toml`] for JSON.
+fn resolve_json(
+    t: &mut serde_json::Map<String, serde_json::Value>,
+    base: Option<&Path>,
+    key: &str,
+) -> Result<()> {
+    let name = t.get("prescription").and_then(|v| v.as_str());
+    if let Some(p) = prescription_file(name, base, key)? {
+        let v = serde_json::to_value(&p)
+            .map_err(|e| Error::failure(format!("a prescription as JSON: {e}")))?;
+        t.insert("prescription".into(), v);
+    }
+    Ok(())
 }
 
 fn micro_lens_toml(mut table: toml::Table, base: Option<&Path>) -> Result<CameraSpec> {
@@ -911,12 +972,7 @@ fn micro_lens_toml(mut table: toml::Table, base: Option<&Path>) -> Result<Camera
         return Err(not_micro_lens());
     }
     if let Some(toml::Value::Table(m)) = table.get_mut("main_lens") {
-        let name = m.get("prescription").and_then(|v| v.as_str());
-        if let Some(p) = prescription_file(name, base)? {
-            let v = toml::Value::try_from(&p)
-                .map_err(|e| Error::failure(format!("a prescription as TOML: {e}")))?;
-            m.insert("prescription".into(), v);
-        }
+        resolve_toml(m, base, "main_lens.prescription")?;
     }
     let value = toml::Value::Table(table);
     let node = Node::from_toml(&value);
@@ -1025,12 +1081,7 @@ fn micro_lens_json(mut value: serde_json::Value, base: Option<&Path>) -> Result<
         return Err(not_micro_lens());
     }
     if let Some(m) = value.get_mut("main_lens").and_then(|m| m.as_object_mut()) {
-        let name = m.get("prescription").and_then(|v| v.as_str());
-        if let Some(p) = prescription_file(name, base)? {
-            let v = serde_json::to_value(&p)
-                .map_err(|e| Error::failure(format!("a prescription as JSON: {e}")))?;
-            m.insert("prescription".into(), v);
-        }
+        resolve_json(m, base, "main_lens.prescription")?;
     }
     let node = Node::from_json(&value);
     check(&node)?;
@@ -1057,12 +1108,21 @@ pub fn parse_toml(text: &str) -> Result<Description> {
 /// [`parse_toml`] of a file in folder `base`: files the description names
 /// (`main_lens.prescription = "lens.zmx"`) are read relative to it.
 pub fn parse_toml_in(text: &str, base: Option<&Path>) -> Result<Description> {
-    let table = toml_table(text)?;
+    let mut table = toml_table(text)?;
     if !table.contains_key("dmu") {
         return micro_lens_toml(table, base).map(Description::MicroLens);
     }
+    if let Some(toml::Value::Array(list)) = table.get_mut("main") {
+        for (i, o) in list.iter_mut().enumerate() {
+            if let toml::Value::Table(t) = o {
+                resolve_toml(t, base, &format!("main.{i}.prescription"))?;
+            }
+        }
+    }
     let value = toml::Value::Table(table);
-    check_with(&Node::from_toml(&value), DESIGN_SCHEMA)?;
+    let node = Node::from_toml(&value);
+    check_with(&node, DESIGN_SCHEMA)?;
+    check_design_main(&node)?;
     value
         .try_into::<DesignSpec>()
         .map(Description::Design)
@@ -1076,11 +1136,20 @@ pub fn parse_json(text: &str) -> Result<Description> {
 
 /// [`parse_json`] of a file in folder `base` (see [`parse_toml_in`]).
 pub fn parse_json_in(text: &str, base: Option<&Path>) -> Result<Description> {
-    let value = json_value(text)?;
+    let mut value = json_value(text)?;
     if value.get("dmu").is_none() {
         return micro_lens_json(value, base).map(Description::MicroLens);
     }
-    check_with(&Node::from_json(&value), DESIGN_SCHEMA)?;
+    if let Some(list) = value.get_mut("main").and_then(|m| m.as_array_mut()) {
+        for (i, o) in list.iter_mut().enumerate() {
+            if let Some(t) = o.as_object_mut() {
+                resolve_json(t, base, &format!("main.{i}.prescription"))?;
+            }
+        }
+    }
+    let node = Node::from_json(&value);
+    check_with(&node, DESIGN_SCHEMA)?;
+    check_design_main(&node)?;
     serde_json::from_value::<DesignSpec>(value)
         .map(Description::Design)
         .map_err(|e| Error::input(format!("invalid config: {e}")))

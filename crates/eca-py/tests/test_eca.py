@@ -87,6 +87,33 @@ def test_from_file_reads_toml_and_json(tmp_path):
     assert len(eca.Description.from_file(str(t)).build()) == 273
 
 
+def test_a_prescription_main_lens_from_a_file(tmp_path):
+    import json
+
+    d = eca.Description.from_file(ROOT / "assets" / "cameras" / "achromat-focused.toml")
+    m = d.build()
+    assert len(m) == 273
+    ml = d.to_dict()["main_lens"]
+    # The file reference is read once: the description holds the surfaces.
+    assert len(ml["prescription"]["surface"]) == 3 and "focal_length" not in ml
+    assert d.get("main_lens.position") == 100.0
+    back = eca.Description.from_dict(d.to_dict())
+    np.testing.assert_array_equal(
+        back.build().cameras()["center_x_mm"], m.cameras()["center_x_mm"]
+    )
+    p = tmp_path / "cam.json"
+    p.write_text(json.dumps(d.to_dict()))
+    assert eca.Description.from_file(p).to_dict() == d.to_dict()
+    # Sweeps move the vertex: equal to placing the lens at each position.
+    values = [90.0, 100.0, 130.0]
+    s = m.sweep("main_lens.position", values, columns=["center_x_mm", "dof_mm"])
+    for i, v in enumerate(values):
+        one = d.with_values({"main_lens.position": v}).build().cameras(columns=["center_x_mm"])
+        np.testing.assert_array_equal(s["center_x_mm"][i], one["center_x_mm"])
+    with pytest.raises(eca.ConfigError, match="main_lens.focal_length"):
+        d.with_values({"main_lens.focal_length": 80.0})
+
+
 def test_with_values_returns_a_new_validated_description():
     d = eca.Description.from_preset("bishop-focused")
     e = d.with_values({"main_lens.position": 150, "eca.pairing": "micro-image-centre"})

@@ -53,9 +53,12 @@ pub struct OpticSpec {
     /// A label for drawings and reports (e.g. "field lens").
     #[cfg_attr(feature = "serde", serde(default))]
     pub name: String,
-    /// Focal length (mm), nonzero; negative for a diverging lens.
+    /// Focal length (mm), nonzero; negative for a diverging lens. Not
+    /// given with a prescription.
+    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
     pub focal_length: f64,
-    /// z of the sensor-side principal plane (mm).
+    /// z of the sensor-side principal plane (mm); with a prescription, z of
+    /// the vertex `vertex` names.
     pub position: f64,
     /// Signed distance to the object-side principal plane (mm); 0 for a thin
     /// lens.
@@ -64,6 +67,51 @@ pub struct OpticSpec {
     /// Clear aperture (mm); absent = unlimited (no vignetting by this lens).
     #[cfg_attr(feature = "serde", serde(default))]
     pub diameter: Option<f64>,
+    /// A real lens (main optics only): its first-order data give the thick
+    /// lens, and its exit pupil the design's default pupil.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub prescription: Option<crate::prescription::PrescriptionSpec>,
+    /// Which vertex of the prescription `position` places.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "is_last_vertex")
+    )]
+    pub vertex: crate::options::LensVertex,
+}
+
+#[cfg(feature = "serde")]
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+#[cfg(feature = "serde")]
+fn is_last_vertex(v: &crate::options::LensVertex) -> bool {
+    *v == crate::options::LensVertex::Last
+}
+
+impl OpticSpec {
+    /// A thick lens: focal length, sensor-side principal plane `z`, `L_H`
+    /// and clear aperture (mm).
+    pub fn thick(
+        name: &str,
+        focal_length: f64,
+        position: f64,
+        principal_plane_separation: f64,
+        diameter: Option<f64>,
+    ) -> OpticSpec {
+        OpticSpec {
+            name: name.into(),
+            focal_length,
+            position,
+            principal_plane_separation,
+            diameter,
+            prescription: None,
+            vertex: Default::default(),
+        }
+    }
 }
 
 /// The directional multiplexing unit (`[dmu]`), at `z = 0`.
@@ -187,6 +235,8 @@ pub struct Optic {
     pub lens: Lens,
     /// Clear aperture, if limited.
     pub diameter: Option<f64>,
+    /// A prescription's exit pupil: z and diameter (mm).
+    pub exit_pupil: Option<(f64, f64)>,
 }
 
 /// A validated DMU element, in unfolded coordinates.
@@ -380,13 +430,15 @@ impl DesignSpec {
         let main: Vec<OpticSpec> = c
             .main_lens
             .iter()
-            .map(|m| OpticSpec {
-                name: "main lens".into(),
-                focal_length: m.focal_length,
-                position: m.position,
-                principal_plane_separation: m.principal_plane_separation,
-                // With an exit pupil given, the pupil is the stop.
-                diameter: m.exit_pupil_position.is_none().then_some(m.diameter),
+            .map(|m| {
+                OpticSpec::thick(
+                    "main lens",
+                    m.focal_length,
+                    m.position,
+                    m.principal_plane_separation,
+                    // With an exit pupil given, the pupil is the stop.
+                    m.exit_pupil_position.is_none().then_some(m.diameter),
+                )
             })
             .collect();
         let (pupil_position, pupil_diameter) = match &c.main_lens {
@@ -453,6 +505,7 @@ impl DesignSpec {
                 .get(i)
                 .ok_or_else(|| no_optic(key, list, optics.len()))?;
             return Ok(match k {
+                "focal_length" | "principal_plane_separation" if o.prescription.is_some() => None,
                 "focal_length" => Some(o.focal_length),
                 "position" => Some(o.position),
                 "principal_plane_separation" => Some(o.principal_plane_separation),
@@ -647,14 +700,17 @@ impl DesignSpec {
                 z: signed("eca.pupil_position", z)?,
                 diameter: match self.eca.pupil_diameter {
                     Some(v) => Some(length("eca.pupil_diameter", v)?),
-                    None => main.first().and_then(|o| o.diameter),
+                    None => main
+                        .first()
+                        .and_then(|o| o.exit_pupil.map(|e| e.1).or(o.diameter)),
                 },
             }),
+            // A prescription's pupil is its exit pupil.
             (None, Some(o), _) | (None, None, Some(o)) => Some(Pupil {
-                z: o.lens.principal_plane_z,
+                z: o.exit_pupil.map_or(o.lens.principal_plane_z, |e| e.0),
                 diameter: match self.eca.pupil_diameter {
                     Some(v) => Some(length("eca.pupil_diameter", v)?),
-                    None => o.diameter,
+                    None => o.exit_pupil.map(|e| e.1).or(o.diameter),
                 },
             }),
             (None, None, None) => None,
@@ -781,12 +837,55 @@ fn optics(
     let mut out = Vec::with_capacity(list.len());
     let mut prev = after;
     for (i, o) in list.iter().enumerate() {
-        let f = focal(pf, o.focal_length)?;
-        let z = signed(pp, o.position)?;
-        let sep = signed(ps, o.principal_plane_separation)?;
-        let diameter = match o.diameter {
-            Some(v) => Some(length(pd, v)?),
-            None => None,
+        let (f, z, sep, diameter, exit_pupil) = match &o.prescription {
+            None => (
+                focal(pf, o.focal_length)?,
+                signed(pp, o.position)?,
+                signed(ps, o.principal_plane_separation)?,
+                match o.diameter {
+                    Some(v) => Some(length(pd, v)?),
+                    None => None,
+                },
+                None,
+            ),
+            Some(p) => {
+                if section == "relay" {
+                    return Err(SpecError::Invalid {
+                        parameter: "relay.prescription",
+                        reason: "relay optics are thick lenses; allowed: a prescription in \
+                                 [[main]]"
+                            .into(),
+                    });
+                }
+                for (k, v) in [(pf, o.focal_length), (ps, o.principal_plane_separation)] {
+                    if v != 0.0 {
+                        return Err(inconsistent(
+                            k,
+                            v,
+                            "a prescription optic takes it from its first-order data; \
+                             allowed: position, vertex and diameter besides the prescription"
+                                .into(),
+                        ));
+                    }
+                }
+                let fo = crate::spec::prescription_first_order(p, "main.prescription")?;
+                let keys = crate::spec::LensKeys {
+                    position: pp,
+                    prescription: "main.prescription",
+                };
+                let m = crate::spec::place_prescription(&fo, o.vertex, o.position, keys, false)?;
+                let exit = (m.exit_pupil_position.unwrap_or(m.position), m.diameter);
+                (
+                    m.focal_length,
+                    m.position,
+                    m.principal_plane_separation,
+                    match o.diameter {
+                        Some(v) => Some(length(pd, v)?),
+                        None => None,
+                    },
+                    Some(exit),
+                )
+            }
         };
         let ok = if i == 0 && inclusive {
             z >= prev
@@ -814,6 +913,7 @@ fn optics(
         out.push(Optic {
             lens: Lens::thick(f, z, sep),
             diameter,
+            exit_pupil,
         });
     }
     Ok(out)

@@ -996,6 +996,19 @@ pub struct LensAnchor {
     pub first_order: crate::prescription::FirstOrder,
 }
 
+/// The keys a prescription lens's errors name: its position and its
+/// prescription.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LensKeys {
+    pub position: &'static str,
+    pub prescription: &'static str,
+}
+
+const MAIN_LENS_KEYS: LensKeys = LensKeys {
+    position: "main_lens.position",
+    prescription: "main_lens.prescription",
+};
+
 /// The thick lens and exit pupil of a prescription placed at `position`
 /// (its vertex's z), checked: the lens converges, its image space is air,
 /// its last vertex and back principal plane are in front of the MLA.
@@ -1004,15 +1017,28 @@ fn prescription_lens(
     vertex: crate::options::LensVertex,
     position: f64,
 ) -> Result<MainLens, SpecError> {
+    place_prescription(fo, vertex, position, MAIN_LENS_KEYS, true)
+}
+
+/// [`prescription_lens`] for any optic: `in_front` requires the last
+/// vertex and the back principal plane at `z > 0` (a micro-lens camera's
+/// main lens); a design's optics only need finite positions.
+pub(crate) fn place_prescription(
+    fo: &crate::prescription::FirstOrder,
+    vertex: crate::options::LensVertex,
+    position: f64,
+    keys: LensKeys,
+    in_front: bool,
+) -> Result<MainLens, SpecError> {
     use crate::options::LensVertex;
     let bad = |reason: String| SpecError::Inconsistent {
-        parameter: "main_lens.position",
+        parameter: keys.position,
         value: position,
         reason,
     };
     if !position.is_finite() || position.abs() > 1e9 {
         return Err(SpecError::OutOfRange {
-            parameter: "main_lens.position",
+            parameter: keys.position,
             value: position,
             allowed: "a finite vertex position in [-1e9, 1e9] mm",
         });
@@ -1026,7 +1052,7 @@ fn prescription_lens(
         f(fo.exit_pupil_diameter),
     ) else {
         return Err(SpecError::Invalid {
-            parameter: "main_lens.prescription",
+            parameter: keys.prescription,
             reason: "the lens is afocal or its exit pupil is at infinity; allowed: a focusing \
                      lens with a finite exit pupil"
                 .into(),
@@ -1034,7 +1060,7 @@ fn prescription_lens(
     };
     if efl <= 0.0 {
         return Err(SpecError::Invalid {
-            parameter: "main_lens.prescription",
+            parameter: keys.prescription,
             reason: alloc::format!(
                 "its effective focal length is {efl} mm; allowed: a converging main lens \
                  (focal length > 0)"
@@ -1048,27 +1074,31 @@ fn prescription_lens(
         LensVertex::Last => position,
         LensVertex::First => position - fo.length,
     };
-    if last <= 0.0 {
+    if in_front && last <= 0.0 {
         return Err(bad(alloc::format!(
             "the last vertex would be at z = {last} mm; allowed: the lens in front of the MLA \
              (z > 0)"
         )));
     }
-    let h = length("main_lens.position", last - bpp).map_err(|_| {
-        bad(alloc::format!(
-            "the back principal plane would be at z = {} mm; allowed: in front of the MLA \
-             (z > 0)",
-            last - bpp
-        ))
-    })?;
-    let diameter = length("main_lens.prescription", epd)?;
+    let h = if in_front {
+        length(keys.position, last - bpp).map_err(|_| {
+            bad(alloc::format!(
+                "the back principal plane would be at z = {} mm; allowed: in front of the MLA \
+                 (z > 0)",
+                last - bpp
+            ))
+        })?
+    } else {
+        signed_length(keys.position, last - bpp)?
+    };
+    let diameter = length(keys.prescription, epd)?;
     let exit = last - ep;
     Ok(MainLens {
-        focal_length: length("main_lens.prescription", efl)?,
+        focal_length: length(keys.prescription, efl)?,
         diameter,
-        principal_plane_separation: signed_length("main_lens.prescription", lh)?,
+        principal_plane_separation: signed_length(keys.prescription, lh)?,
         position: h,
-        exit_pupil_position: Some(signed_length("main_lens.prescription", exit)?),
+        exit_pupil_position: Some(signed_length(keys.prescription, exit)?),
         anchor: Some(LensAnchor {
             vertex,
             vertex_position: position,
@@ -1077,6 +1107,27 @@ fn prescription_lens(
             first_order: *fo,
         }),
     })
+}
+
+/// Checks a prescription (`key` names it in errors): valid surfaces, image
+/// space in air; its first-order data.
+pub(crate) fn prescription_first_order(
+    spec: &crate::prescription::PrescriptionSpec,
+    key: &'static str,
+) -> Result<crate::prescription::FirstOrder, SpecError> {
+    let lens = spec.build().map_err(|e| SpecError::Invalid {
+        parameter: key,
+        reason: alloc::format!("{e}"),
+    })?;
+    if lens.surfaces().last().is_some_and(|s| s.index != 1.0) {
+        return Err(SpecError::Invalid {
+            parameter: key,
+            reason: "the last surface's index is not 1; allowed: a lens with its image space \
+                     in air"
+                .into(),
+        });
+    }
+    Ok(lens.first_order())
 }
 
 /// Validates a `[main_lens]` with a prescription: the thick-lens keys are
@@ -1110,19 +1161,8 @@ fn validate_prescription_lens(m: &MainLensSpec) -> Result<MainLens, SpecError> {
         });
     }
     let spec = m.prescription.as_ref().expect("a prescription");
-    let lens = spec.build().map_err(|e| SpecError::Invalid {
-        parameter: "main_lens.prescription",
-        reason: alloc::format!("{e}"),
-    })?;
-    if lens.surfaces().last().is_some_and(|s| s.index != 1.0) {
-        return Err(SpecError::Invalid {
-            parameter: "main_lens.prescription",
-            reason: "the last surface's index is not 1; allowed: a main lens with its image \
-                     space in air"
-                .into(),
-        });
-    }
-    prescription_lens(&lens.first_order(), m.vertex, m.position)
+    let fo = prescription_first_order(spec, "main_lens.prescription")?;
+    prescription_lens(&fo, m.vertex, m.position)
 }
 
 impl MainLens {
