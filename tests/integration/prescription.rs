@@ -658,3 +658,100 @@ fn a_design_takes_a_prescription_main_optic() {
     let e = eca_io::config::load_file(&file).unwrap_err().to_string();
     assert!(e.contains("missing parameter `main.0.focal_length`"), "{e}");
 }
+
+/// Real rays against the first-order cameras (docs/validity.md): the axial
+/// camera's rays stay symmetric; mirror cameras mirror; and as the cameras'
+/// ray fans shrink (pixels and lenses scaled down together, so the rays
+/// meet the main lens nearer its axis) the real centre converges to the
+/// first-order one quadratically, as the third-order (spherical)
+/// aberration does: halving the fan divides the deviation by about 4.
+#[test]
+fn real_rays_converge_to_the_first_order_cameras() {
+    use eca_core::prescription::PrescriptionSpec;
+    use eca_core::spec::{CameraSpec, MainLensSpec};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let lens =
+        eca_io::prescription::load(&root.join("assets/lenses/achromat.zmx"), "lens").unwrap();
+    let at = |scale: f64| {
+        let mut spec = CameraSpec::table_i_focused();
+        spec.sensor.pixel_pitch = 0.01 * scale;
+        spec.mla.pitch = 0.15 * scale;
+        let mut m = MainLensSpec::thick(0.0, 0.0, 0.0, 100.0);
+        m.prescription = Some(PrescriptionSpec::of(&lens));
+        spec.main_lens = Some(m);
+        eca_core::Eca::new(&spec.validate().unwrap())
+    };
+    let mut last: Option<f64> = None;
+    for scale in [0.2, 0.1, 0.05, 0.025] {
+        let eca = at(scale);
+        let v = eca_core::validity::camera(&eca, &lens, 136, 201).unwrap();
+        assert_eq!(
+            v.traced, 201,
+            "scale {scale}: nothing vignetted near the axis"
+        );
+        assert_eq!(v.real_view_direction, Some(0.0));
+        let d = v.centre_deviation.unwrap();
+        if let Some(prev) = last {
+            let ratio = prev / d;
+            assert!(
+                (3.5..4.5).contains(&ratio),
+                "scale {scale}: deviation {d}, ratio {ratio}"
+            );
+        }
+        last = Some(d);
+        // Mirror cameras mirror.
+        let (a, b) = (
+            eca_core::validity::camera(&eca, &lens, 10, 51).unwrap(),
+            eca_core::validity::camera(&eca, &lens, 262, 51).unwrap(),
+        );
+        let (ra, rb) = (a.real_centre.unwrap(), b.real_centre.unwrap());
+        assert!(
+            (ra.x / ra.w + rb.x / rb.w).abs() < 1e-9 && (ra.z / ra.w - rb.z / rb.w).abs() < 1e-9
+        );
+    }
+    assert!(last.unwrap() < 0.05, "{last:?}");
+    // The full-size camera: the main lens vignettes the outer rays.
+    let eca = at(1.0);
+    let v = eca_core::validity::camera(&eca, &lens, 136, 101).unwrap();
+    assert!(v.traced < v.rays && v.traced > 10);
+}
+
+/// `eca validity` end to end: one row per camera, no NaN, refusals.
+#[test]
+fn validity_from_the_cli() {
+    use crate::cli::{column, fails, ok, parse_csv};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let config = root.join("assets/cameras/achromat-focused.toml");
+    let out = ok(&[
+        "validity",
+        "--config",
+        config.to_str().unwrap(),
+        "--rays",
+        "21",
+    ]);
+    assert!(!out.to_lowercase().contains("nan"));
+    let t = parse_csv(&out);
+    assert_eq!(t.1.len(), 273);
+    assert!(column(&t, "rays").iter().all(|r| *r == "21"));
+    fails(
+        &["validity", "--preset", "bishop-focused"],
+        2,
+        &["needs a real main lens"],
+    );
+    fails(
+        &["validity", "--preset", "raytrix-multifocus"],
+        2,
+        &["section model"],
+    );
+    fails(
+        &[
+            "validity",
+            "--config",
+            config.to_str().unwrap(),
+            "--rays",
+            "1",
+        ],
+        2,
+        &["--rays", "2 to 100000"],
+    );
+}

@@ -81,6 +81,11 @@ pub enum Command {
     /// The first-order data of a lens prescription (Zemax .zmx or TOML):
     /// focal length, focal points, principal planes, pupils, f-number.
     Lens(LensArgs),
+    /// How far the first-order model holds for a real main lens: each
+    /// virtual camera's chief rays traced through the prescription's
+    /// surfaces (real centre, view direction, angle of view, spread and
+    /// deviation from the first-order camera).
+    Validity(ValidityArgs),
     /// A comparison of designs (paper Sec. V in spirit): number of cameras,
     /// baseline, angle of view, depth of field, and the field properties on
     /// the axis at a common distance in front of each camera.
@@ -154,6 +159,33 @@ pub struct LensArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub columns: ColumnArgs,
+}
+
+/// Arguments of `eca validity`.
+#[derive(Debug, Args)]
+pub struct ValidityArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub source: CameraSource,
+    /// Chief rays traced per camera (spread evenly over its extent).
+    #[arg(long, value_name = "N", default_value_t = 101, allow_hyphen_values = true, value_parser = rays_per_camera)]
+    pub rays: u32,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub output: OutputArgs,
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub columns: ColumnArgs,
+}
+
+/// `--rays`: 2 to 100 000.
+fn rays_per_camera(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if (2..=100_000).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{s}` is out of range: allowed an integer from 2 to 100000"
+        )),
+    }
 }
 
 /// Arguments of `eca cameras`.

@@ -77,6 +77,7 @@ pub mod prescription;
 pub mod properties;
 pub mod raytrace;
 pub mod spec;
+pub mod validity;
 
 pub use design::{DesignEca, DesignSpec};
 /// The same closed forms evaluated plainly in `f32`/`f64`, without the

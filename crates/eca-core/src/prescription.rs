@@ -630,3 +630,218 @@ impl fmt::Display for Prescription {
         )
     }
 }
+
+/// What became of a ray traced through the real surfaces
+/// ([`Prescription::trace_to_object`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Traced {
+    /// It left the first surface into object space: a point on it and the
+    /// unit direction `(dx, dz)`, toward the object (model coordinates).
+    Object {
+        /// The point where it left the first surface `(x, z)`.
+        point: (f64, f64),
+        /// Its unit direction `(dx, dz)`.
+        direction: (f64, f64),
+    },
+    /// It met surface `k` beyond its clear semi-diameter (vignetted).
+    Vignetted(usize),
+    /// It missed the sphere of surface `k`.
+    Missed(usize),
+    /// It was totally reflected at surface `k`.
+    TotalReflection(usize),
+}
+
+impl Prescription {
+    /// Traces a meridional ray from image space back into object space
+    /// through the real surfaces: exact intersections with the spheres
+    /// (and planes), Snell's law at each, the clear semi-diameters as
+    /// apertures. Model coordinates (z grows toward the object); the last
+    /// surface's vertex is at `z = last_vertex`. The ray starts at `point`
+    /// in the image space (behind the last surface) with direction
+    /// `(dx, dz)`, `dz > 0` (toward the lens).
+    ///
+    /// ```
+    /// use eca_core::prescription::{Prescription, Surface, Traced};
+    /// let lens = Prescription::new(
+    ///     vec![
+    ///         Surface { radius: 50.0, thickness: 6.0, index: 1.5, semi_diameter: 10.0, stop: true },
+    ///         Surface { radius: -50.0, thickness: 0.0, index: 1.0, semi_diameter: 10.0, stop: false },
+    ///     ],
+    ///     None,
+    /// )?;
+    /// // The ray along the axis goes straight through.
+    /// let Traced::Object { point, direction } = lens.trace_to_object(0.0, (0.0, -10.0), (0.0, 1.0))
+    /// else { panic!("traced") };
+    /// assert_eq!((point.0, direction), (0.0, (0.0, 1.0)));
+    /// // A ray beyond the clear aperture is vignetted.
+    /// assert_eq!(lens.trace_to_object(0.0, (11.0, -10.0), (0.0, 1.0)), Traced::Vignetted(1));
+    /// # Ok::<(), eca_core::prescription::PrescriptionError>(())
+    /// ```
+    pub fn trace_to_object(&self, last_vertex: f64, point: (f64, f64), dir: (f64, f64)) -> Traced {
+        use crate::float::Float;
+        let norm = (dir.0 * dir.0 + dir.1 * dir.1).sqrt_();
+        let (mut px, mut pz) = point;
+        let (mut dx, mut dz) = (dir.0 / norm, dir.1 / norm);
+        let n = self.surfaces.len();
+        // Vertex z of each surface, from the last one up.
+        let mut z = last_vertex;
+        for k in (0..n).rev() {
+            if k < n - 1 {
+                z += self.surfaces[k].thickness;
+            }
+            let s = &self.surfaces[k];
+            // Intersection with the surface (nearest the vertex for a
+            // sphere), and its unit normal there.
+            let (t, nx, nz) = if s.radius.is_infinite() {
+                if dz == 0.0 {
+                    return Traced::Missed(k);
+                }
+                ((z - pz) / dz, 0.0, 1.0)
+            } else {
+                let c = z - s.radius;
+                let (mx, mz) = (px, pz - c);
+                let b = mx * dx + mz * dz;
+                let cc = mx * mx + mz * mz - s.radius * s.radius;
+                let disc = b * b - cc;
+                if disc < 0.0 {
+                    return Traced::Missed(k);
+                }
+                // Both roots without cancellation.
+                let q = if b >= 0.0 {
+                    -b - disc.sqrt_()
+                } else {
+                    -b + disc.sqrt_()
+                };
+                let roots = [q, if q != 0.0 { cc / q } else { 0.0 }];
+                let t = roots
+                    .into_iter()
+                    .min_by(|a, b| {
+                        let za = (pz + a * dz - z).abs_();
+                        let zb = (pz + b * dz - z).abs_();
+                        za.partial_cmp(&zb).unwrap_or(core::cmp::Ordering::Equal)
+                    })
+                    .unwrap_or(q);
+                let (x1, z1) = (px + t * dx, pz + t * dz);
+                (t, x1 / s.radius, (z1 - c) / s.radius)
+            };
+            px += t * dx;
+            pz += t * dz;
+            if px.abs_() > s.semi_diameter {
+                return Traced::Vignetted(k);
+            }
+            // Snell's law, with the normal facing the incoming ray.
+            let (nx, nz) = if nx * dx + nz * dz > 0.0 {
+                (-nx, -nz)
+            } else {
+                (nx, nz)
+            };
+            let n1 = s.index;
+            let n2 = if k == 0 {
+                1.0
+            } else {
+                self.surfaces[k - 1].index
+            };
+            let eta = n1 / n2;
+            let cosi = -(nx * dx + nz * dz);
+            let k2 = 1.0 - eta * eta * (1.0 - cosi * cosi);
+            if k2 < 0.0 {
+                return Traced::TotalReflection(k);
+            }
+            let a = eta * cosi - k2.sqrt_();
+            dx = eta * dx + a * nx;
+            dz = eta * dz + a * nz;
+            let m = (dx * dx + dz * dz).sqrt_();
+            dx /= m;
+            dz /= m;
+        }
+        Traced::Object {
+            point: (px, pz),
+            direction: (dx, dz),
+        }
+    }
+}
+
+#[cfg(test)]
+mod trace_tests {
+    use super::*;
+
+    fn singlet() -> Prescription {
+        Prescription::new(
+            alloc::vec![
+                Surface {
+                    radius: 40.0,
+                    thickness: 8.0,
+                    index: 1.7,
+                    semi_diameter: 15.0,
+                    stop: true,
+                },
+                Surface {
+                    radius: -60.0,
+                    thickness: 0.0,
+                    index: 1.0,
+                    semi_diameter: 15.0,
+                    stop: false,
+                },
+            ],
+            None,
+        )
+        .unwrap()
+    }
+
+    /// One surface: Snell's law holds at the traced point (the sines of
+    /// the angles to the normal in the ratio of the indices), and a ray
+    /// through the centre of curvature is not deviated.
+    #[test]
+    fn one_surface_obeys_snell() {
+        let l = singlet();
+        // A ray aimed at the last surface's centre of curvature (z = 60 in
+        // front of its vertex at 0) meets it along the normal: no bending
+        // there; then check the first surface with Snell's law.
+        let Traced::Object { point, direction } =
+            l.trace_to_object(0.0, (6.0, -30.0), (-6.0, 90.0))
+        else {
+            panic!("traced")
+        };
+        // Back-propagate the object ray to the first surface's sphere and
+        // check the invariant there.
+        let (c1, r1) = (8.0 - 40.0, 40.0);
+        let (nx, nz) = (point.0 / r1, (point.1 - c1) / r1);
+        assert!((nx * nx + nz * nz - 1.0).abs() < 1e-12, "on the sphere");
+        let inside = (-6.0f64, 90.0f64);
+        let m = (inside.0 * inside.0 + inside.1 * inside.1).sqrt();
+        let (ix, iz) = (inside.0 / m, inside.1 / m);
+        let cross = |ax: f64, az: f64| ax * nz - az * nx;
+        let sin_in = cross(ix, iz).abs();
+        let sin_out = cross(direction.0, direction.1).abs();
+        assert!((1.7 * sin_in - sin_out).abs() < 1e-12, "{sin_in} {sin_out}");
+    }
+
+    /// Small heights and angles follow the paraxial matrices: the traced
+    /// ray's height error shrinks with the cube of the ray's size.
+    #[test]
+    fn paraxial_rays_follow_the_first_order_data() {
+        let l = singlet();
+        let fo = l.first_order();
+        // A ray parallel to the axis in image space, traced backward,
+        // crosses the axis at the front focal point, ffd from the first
+        // vertex.
+        let first = l.surfaces()[0].thickness;
+        let mut last_err = f64::INFINITY;
+        for h in [1.0, 0.1, 0.01] {
+            let Traced::Object { point, direction } = l.trace_to_object(0.0, (h, -5.0), (0.0, 1.0))
+            else {
+                panic!("traced")
+            };
+            // Where it crosses the axis (model z), against z of F.
+            let z_cross = point.1 - point.0 * direction.1 / direction.0;
+            let z_f = first - fo.ffd.to_f64();
+            let err = (z_cross - z_f).abs();
+            assert!(
+                err < last_err / 50.0 || err < 1e-9,
+                "h = {h}: {err} after {last_err}"
+            );
+            last_err = err;
+        }
+        assert!(last_err < 1e-3);
+    }
+}

@@ -59,7 +59,7 @@ pub struct RayTracedCamera {
 
 /// A line `a x + b z + c w = 0` through two homogeneous points.
 #[inline]
-fn line(p: HPoint, q: HPoint) -> [f64; 3] {
+pub(crate) fn line(p: HPoint, q: HPoint) -> [f64; 3] {
     [
         p.z * q.w - p.w * q.z,
         p.w * q.x - p.x * q.w,
@@ -69,7 +69,7 @@ fn line(p: HPoint, q: HPoint) -> [f64; 3] {
 
 /// Slope `dx/dz` of a line (`None` for a line perpendicular to the axis).
 #[inline]
-fn slope(l: [f64; 3]) -> Option<f64> {
+pub(crate) fn slope(l: [f64; 3]) -> Option<f64> {
     // a x + b z = -c: direction (dx, dz) = (b, -a).
     (l[0] != 0.0).then(|| -l[1] / l[0])
 }
@@ -78,7 +78,7 @@ fn slope(l: [f64; 3]) -> Option<f64> {
 /// residual is a distance): the point minimising the sum of squared
 /// distances, or the common direction (a point at infinity) when the normal
 /// equations are singular to working precision.
-fn intersect(lines: impl Iterator<Item = [f64; 3]>) -> HPoint {
+pub(crate) fn intersect(lines: impl Iterator<Item = [f64; 3]>) -> HPoint {
     let (mut saa, mut sab, mut sbb, mut sac, mut sbc) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let (mut da, mut db) = (0.0, 0.0);
     for l in lines {
@@ -112,7 +112,7 @@ fn intersect(lines: impl Iterator<Item = [f64; 3]>) -> HPoint {
 
 /// Evenly spread sample `k` of `n` in `[lo, hi]`, half a step from each end.
 #[inline]
-fn sample(lo: f64, hi: f64, k: u32, n: u32) -> f64 {
+pub(crate) fn sample(lo: f64, hi: f64, k: u32, n: u32) -> f64 {
     lo + (hi - lo) * ((k as f64 + 0.5) / n as f64)
 }
 

@@ -34,6 +34,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("phase_space", 5),
     ("grid", 5),
     ("raytrace", 5),
+    ("validity", 5),
     ("model", 5),
 ];
 

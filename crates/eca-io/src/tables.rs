@@ -711,3 +711,71 @@ pub fn lens_value(c: LensColumn, d: &eca_core::prescription::FirstOrder) -> Cell
         LensColumn::FNumber => d.f_number,
     })
 }
+
+crate::columns! {
+    /// The columns of the validity table (`eca validity`; docs/validity.md):
+    /// per virtual camera of a camera whose main lens is a prescription,
+    /// the first-order values and those of its chief rays traced through
+    /// the real surfaces. A centre at infinity has empty `_x_mm`/`_z_mm`
+    /// cells and its direction in `_slope` (`dx/dz`); distances to a centre
+    /// at infinity are empty; angles in degrees.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[allow(missing_docs)]
+    pub enum ValidityColumn {
+        Camera => "camera",
+        Rays => "rays",
+        Traced => "rays_traced",
+        CenterX => "center_x_mm",
+        CenterZ => "center_z_mm",
+        CenterSlope => "center_slope",
+        RealCenterX => "real_center_x_mm",
+        RealCenterZ => "real_center_z_mm",
+        RealCenterSlope => "real_center_slope",
+        CentreDeviation => "center_deviation_mm",
+        Spread => "ray_spread_mm",
+        ViewDirection => "view_direction_deg",
+        RealViewDirection => "real_view_direction_deg",
+        AngleOfView => "angle_of_view_deg",
+        RealAngleOfView => "real_angle_of_view_deg",
+    }
+}
+
+/// The value of column `c` for camera `index`: its first-order camera
+/// `first` and its real rays `v`.
+pub fn validity_value(
+    c: ValidityColumn,
+    index: usize,
+    first: &eca_core::VirtualCamera,
+    v: &eca_core::validity::CameraValidity,
+) -> Cell {
+    use eca_core::Position;
+    let finite = |p: &Position| match *p {
+        Position::Finite { x, z } => (Some(x), Some(z), None),
+        Position::AtInfinity { slope } => (None, None, Some(slope)),
+    };
+    let homog = |p: Option<eca_core::homogeneous::HPoint>| match p {
+        Some(h) if h.w != 0.0 => (Some(h.x / h.w), Some(h.z / h.w), None),
+        Some(h) if h.z != 0.0 => (None, None, Some(h.x / h.z)),
+        _ => (None, None, None),
+    };
+    let (fx, fz, fs) = finite(&first.centre);
+    let (rx, rz, rs) = homog(v.real_centre);
+    let deg = |a: Option<f64>| Cell::opt(a.map(f64::to_degrees));
+    match c {
+        ValidityColumn::Camera => Cell::Count(index as u64),
+        ValidityColumn::Rays => Cell::Count(u64::from(v.rays)),
+        ValidityColumn::Traced => Cell::Count(u64::from(v.traced)),
+        ValidityColumn::CenterX => Cell::opt(fx),
+        ValidityColumn::CenterZ => Cell::opt(fz),
+        ValidityColumn::CenterSlope => Cell::opt(fs),
+        ValidityColumn::RealCenterX => Cell::opt(rx),
+        ValidityColumn::RealCenterZ => Cell::opt(rz),
+        ValidityColumn::RealCenterSlope => Cell::opt(rs),
+        ValidityColumn::CentreDeviation => Cell::opt(v.centre_deviation),
+        ValidityColumn::Spread => Cell::opt(v.spread),
+        ValidityColumn::ViewDirection => deg(Some(first.view_direction)),
+        ValidityColumn::RealViewDirection => deg(v.real_view_direction),
+        ValidityColumn::AngleOfView => deg(Some(first.angle_of_view)),
+        ValidityColumn::RealAngleOfView => deg(v.real_angle_of_view),
+    }
+}

@@ -25,6 +25,7 @@ mod see;
 mod simulate_rays;
 mod sweep;
 mod validate;
+mod validity;
 
 use std::io::IsTerminal;
 
@@ -48,6 +49,7 @@ pub use planes::PlaneColumn;
 pub use presets::PresetColumn;
 pub use see::SeeColumn;
 pub use sweep::{SummaryColumn, Vary};
+pub use validity::ValidityColumn;
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
@@ -71,6 +73,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Depth(a) => depth::run(a),
         Command::See(a) => see::run(a),
         Command::Lens(a) => lens::run(a),
+        Command::Validity(a) => validity::run(a),
     }
 }
 

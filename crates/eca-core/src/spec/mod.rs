@@ -1255,6 +1255,11 @@ impl Camera {
     pub fn main_lens(&self) -> Option<&MainLens> {
         self.main.as_ref()
     }
+    /// The main lens's prescription, when it is a real lens.
+    #[inline]
+    pub fn prescription(&self) -> Option<&crate::prescription::PrescriptionSpec> {
+        self.prescription.as_deref()
+    }
     /// Which ECA an afocal camera gets.
     #[inline]
     pub fn afocal_centre(&self) -> AfocalCentre {
