@@ -909,6 +909,64 @@ impl Eca {
         columns_to_dict(py, &names, cells)
     }
 
+    /// How far the first-order model holds for a real main lens (a
+    /// description whose `main_lens` is a prescription; docs/validity.md),
+    /// as `eca validity` computes it: per virtual camera, `rays` chief rays
+    /// traced through the lens's surfaces (exact sphere intersections,
+    /// Snell's law, clear apertures). A dict of 1-D arrays keyed by its
+    /// columns: the first-order and the real centre (mm), the rays traced,
+    /// `center_deviation_mm`, `ray_spread_mm` (root mean square distance of
+    /// the real rays from the first-order centre), view directions and
+    /// angles of view (degrees); NaN where undefined (a centre at infinity).
+    /// Section micro-lens cameras.
+    #[pyo3(signature = (rays=101, columns=None))]
+    fn validity<'py>(
+        &self,
+        py: Python<'py>,
+        rays: u32,
+        columns: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use eca_io::tables::ValidityColumn;
+        let cols: Vec<ValidityColumn> = select("validity", columns)?;
+        if !(2..=100_000).contains(&rays) {
+            return Err(PyValueError::new_err(format!(
+                "validity: rays = {rays} is out of range: allowed 2 to 100000"
+            )));
+        }
+        let eca = self.model.as_micro_lens().ok_or_else(|| {
+            PyValueError::new_err(
+                "validity: works on micro-lens cameras of the section model (not on \
+                 two-dimensional lattices or general designs yet)",
+            )
+        })?;
+        let lens = eca
+            .camera_spec()
+            .prescription()
+            .and_then(|p| p.build().ok())
+            .ok_or_else(|| {
+                PyValueError::new_err(
+                    "validity: needs a real main lens: give main_lens a prescription",
+                )
+            })?;
+        let names: Vec<&'static str> = cols.iter().map(|c| c.name()).collect();
+        let cells = py.detach(|| {
+            let mut out: Vec<Vec<Cell>> = vec![Vec::new(); cols.len()];
+            for i in 0..eca.len() {
+                let (Some(first), Some(v)) = (
+                    eca.camera(i),
+                    eca_core::validity::camera(eca, &lens, i, rays),
+                ) else {
+                    continue;
+                };
+                for (n, &c) in cols.iter().enumerate() {
+                    out[n].push(eca_io::tables::validity_value(c, i, &first, &v));
+                }
+            }
+            out
+        });
+        columns_to_dict(py, &names, cells)
+    }
+
     /// Depth from disparity between the cameras `cameras = (i, j)` of a
     /// two-dimensional lattice camera, as `eca depth` computes it: with
     /// `disparity` (measured `u_i − u_j` in virtual pixels: an array of dx,

@@ -114,6 +114,17 @@ def test_a_prescription_main_lens_from_a_file(tmp_path):
         d.with_values({"main_lens.focal_length": 80.0})
 
 
+def test_validity_equals_the_cli():
+    path = ROOT / "assets" / "cameras" / "achromat-focused.toml"
+    m = eca.Description.from_file(path).build()
+    v = m.validity(rays=21)
+    header, rows = cli_csv("validity", "--config", str(path), "--rays", "21")
+    assert len(v["camera"]) == 273
+    assert_table_equals_csv(v, header, rows, "validity")
+    with pytest.raises(ValueError, match="needs a real main lens"):
+        eca.Description.from_preset("bishop-focused").build().validity()
+
+
 def test_with_values_returns_a_new_validated_description():
     d = eca.Description.from_preset("bishop-focused")
     e = d.with_values({"main_lens.position": 150, "eca.pairing": "micro-image-centre"})

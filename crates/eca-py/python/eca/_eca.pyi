@@ -100,6 +100,13 @@ class Eca:
         y: Optional[ArrayLike] = None,
     ) -> Table:
         """Disparity ``u_i - u_j`` (virtual pixels) of points between two cameras."""
+    def validity(
+        self, rays: int = 101, columns: Optional[Sequence[str]] = None
+    ) -> Dict[str, Any]:
+        """Each virtual camera's chief rays traced through the real main lens
+        (a prescription) against the first-order camera, as ``eca validity``
+        writes them (docs/validity.md)."""
+        ...
     def depth(
         self,
         cameras: Tuple[int, int],
