@@ -521,6 +521,11 @@ fn a_camera_with_a_lens_file_runs_from_the_cli() {
     let c = config.to_str().unwrap();
     let cams = parse_csv(&ok(&["cameras", "--config", c]));
     assert_eq!(cams.1.len(), 273);
+    let report = ok(&["validate", "--config", c]);
+    assert!(
+        report.contains("prescription:      3 surfaces, last vertex at z = 100 mm"),
+        "{report}"
+    );
     let planes = parse_csv(&ok(&["planes", "--config", c]));
     assert!(!column(&planes, "z_mm").is_empty());
     let sweep = parse_csv(&ok(&[

@@ -325,6 +325,18 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
                     human(m.position)
                 ),
             );
+            if let (Some(a), Some(p)) = (m.anchor, camera.prescription()) {
+                add(
+                    "prescription",
+                    format!(
+                        "{} surfaces, {} vertex at z = {} mm, exit pupil at z = {} mm",
+                        p.surfaces.len(),
+                        eca_core::options::Choice::as_str(a.vertex),
+                        human(a.vertex_position),
+                        human(m.exit_pupil_position.unwrap_or(m.position))
+                    ),
+                );
+            }
             let w = m.diameter * camera.sensor_distance() / m.position;
             add(
                 "micro-image",
