@@ -678,6 +678,29 @@ impl Prescription {
     /// # Ok::<(), eca_core::prescription::PrescriptionError>(())
     /// ```
     pub fn trace_to_object(&self, last_vertex: f64, point: (f64, f64), dir: (f64, f64)) -> Traced {
+        self.trace(last_vertex, point, dir, None)
+    }
+
+    /// [`Prescription::trace_to_object`], pushing onto `path` the point
+    /// where the ray meets each surface it reaches (in the order met: the
+    /// last surface first), for drawing it.
+    pub fn trace_with_path(
+        &self,
+        last_vertex: f64,
+        point: (f64, f64),
+        dir: (f64, f64),
+        path: &mut Vec<(f64, f64)>,
+    ) -> Traced {
+        self.trace(last_vertex, point, dir, Some(path))
+    }
+
+    fn trace(
+        &self,
+        last_vertex: f64,
+        point: (f64, f64),
+        dir: (f64, f64),
+        mut path: Option<&mut Vec<(f64, f64)>>,
+    ) -> Traced {
         use crate::float::Float;
         let norm = (dir.0 * dir.0 + dir.1 * dir.1).sqrt_();
         let (mut px, mut pz) = point;
@@ -726,6 +749,9 @@ impl Prescription {
             };
             px += t * dx;
             pz += t * dz;
+            if let Some(p) = path.as_deref_mut() {
+                p.push((px, pz));
+            }
             if px.abs_() > s.semi_diameter {
                 return Traced::Vignetted(k);
             }

@@ -81,24 +81,61 @@ pub struct CameraValidity {
     pub centre_deviation: Option<f64>,
 }
 
-/// Camera `index` of `eca`, whose main lens is `lens` (placed as the
-/// camera's description places it), with `rays` chief rays (at least 2).
-/// `None` for an index out of range or a camera without a prescription
-/// main lens.
-pub fn camera(eca: &Eca, lens: &Prescription, index: usize, rays: u32) -> Option<CameraValidity> {
-    let n = rays.max(2);
-    let c = eca.sensor_side().camera();
-    let anchor = c.main_lens()?.anchor?;
-    let fo = anchor.first_order;
-    let last = match anchor.vertex {
+/// One chief ray of a camera as traced through the real lens, for drawing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RayPath {
+    /// Where it leaves the micro-lens array (`(x, z)`, `z = 0`).
+    pub start: (f64, f64),
+    /// Where it meets each surface it reaches, in the order met.
+    pub hits: Vec<(f64, f64)>,
+    /// Its fate: in object space (with its direction) or lost.
+    pub traced: Traced,
+}
+
+/// The z of the lens's last vertex as the camera places it.
+fn last_vertex(eca: &Eca) -> Option<f64> {
+    let anchor = eca.sensor_side().camera().main_lens()?.anchor?;
+    Some(match anchor.vertex {
         crate::options::LensVertex::Last => anchor.vertex_position,
-        crate::options::LensVertex::First => anchor.vertex_position - fo.length,
-    };
+        crate::options::LensVertex::First => anchor.vertex_position - anchor.first_order.length,
+    })
+}
+
+/// The paths of `rays` chief rays of camera `index` (as
+/// [`camera`] traces them) through `lens`; `None` as for [`camera`].
+pub fn camera_rays(
+    eca: &Eca,
+    lens: &Prescription,
+    index: usize,
+    rays: u32,
+) -> Option<Vec<RayPath>> {
+    let last = last_vertex(eca)?;
+    let rays = image_rays(eca, index, rays.max(2))?;
+    Some(
+        rays.into_iter()
+            .map(|(p, d)| {
+                let mut hits = Vec::new();
+                let traced = lens.trace_with_path(last, p, d, &mut hits);
+                RayPath {
+                    start: p,
+                    hits,
+                    traced,
+                }
+            })
+            .collect(),
+    )
+}
+
+/// An image-space ray: a point `(x, z)` and a direction `(dx, dz)`.
+type ImageRay = ((f64, f64), (f64, f64));
+
+/// The image-space chief rays of camera `index`: a point on the MLA plane
+/// and a direction toward the main lens.
+fn image_rays(eca: &Eca, index: usize, n: u32) -> Option<Vec<ImageRay>> {
+    let c = eca.sensor_side().camera();
     let b = c.sensor_distance();
     let (ds, dp) = (c.pixel_pitch(), c.mla_pitch());
-    // The image-space chief rays: a point on the MLA plane and a direction
-    // toward the main lens.
-    let image_rays: Vec<((f64, f64), (f64, f64))> = match eca.layout(index)? {
+    Some(match eca.layout(index)? {
         Layout::MicroLens { t, v_lo, v_hi } => {
             let x_t = c.lens_centre(t);
             let lo = c.pixel_centre(v_lo) - 0.5 * ds;
@@ -116,7 +153,17 @@ pub fn camera(eca: &Eca, lens: &Prescription, index: usize, rays: u32) -> Option
                 .map(|k| ((sample(lo, hi, k, n), 0.0), (o, b)))
                 .collect()
         }
-    };
+    })
+}
+
+/// Camera `index` of `eca`, whose main lens is `lens` (placed as the
+/// camera's description places it), with `rays` chief rays (at least 2).
+/// `None` for an index out of range or a camera without a prescription
+/// main lens.
+pub fn camera(eca: &Eca, lens: &Prescription, index: usize, rays: u32) -> Option<CameraValidity> {
+    let n = rays.max(2);
+    let last = last_vertex(eca)?;
+    let image_rays = image_rays(eca, index, n)?;
     // Object-space rays, in order over the extent (None: lost).
     let object: Vec<Option<[f64; 3]>> = image_rays
         .iter()

@@ -221,6 +221,9 @@ pub struct LayoutSettings {
     pub show_fov: bool,
     /// Whether to draw the depth-of-field band.
     pub show_dof: bool,
+    /// Whether to draw the selected camera's chief rays through a
+    /// prescription main lens (real rays).
+    pub show_real_rays: bool,
 }
 
 impl Default for LayoutSettings {
@@ -233,6 +236,7 @@ impl Default for LayoutSettings {
             needs_fit: true,
             show_fov: true,
             show_dof: true,
+            show_real_rays: true,
         }
     }
 }

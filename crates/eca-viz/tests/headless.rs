@@ -534,3 +534,37 @@ fn the_screenshot_command_renders_a_design() {
         assert!(out.exists(), "{view}");
     }
 }
+
+/// A camera whose main lens is a prescription: the layout view draws the
+/// selected camera's real rays (docs/validity.md) in their colour, and not
+/// when the overlay is off.
+#[test]
+fn the_layout_overlays_real_rays_through_a_prescription() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let (d, _) = eca_io::config::load_file(&root.join("assets/cameras/achromat-focused.toml"))
+        .expect("the example camera");
+    let spec = d.as_micro_lens().cloned().expect("a micro-lens camera");
+    let mut hl = Headless::new(900, 600).expect("a software adapter (see HEADLESS.md)");
+    let near = |p: &image::Rgba<u8>| {
+        let c = layout::REAL_RAY_COLOR;
+        [c.r(), c.g(), c.b()]
+            .iter()
+            .zip(rgb(p))
+            .all(|(a, b)| a.abs_diff(b) < 40)
+    };
+    let mut count = |on: bool| {
+        let mut s = State::for_spec(spec.clone(), "achromat-focused");
+        s.view = View::Layout;
+        s.selected_camera = Some(100);
+        s.layout.show_real_rays = on;
+        let mut app = ExplorerApp::new(s, Some(&hl.render_state));
+        let img = hl.screenshot(&mut app, 4).expect("rendered");
+        assert!(app.derived.error.is_none(), "{:?}", app.derived.error);
+        img.pixels().filter(|p| near(p)).count()
+    };
+    let (on, off) = (count(true), count(false));
+    assert!(
+        on > 200 && off < 20,
+        "real-ray pixels: {on} with the overlay, {off} without"
+    );
+}

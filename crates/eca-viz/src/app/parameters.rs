@@ -101,6 +101,7 @@ impl ExplorerApp {
 
     pub(super) fn parameters(&mut self, ui: &mut egui::Ui) {
         let r = self.reference.clone();
+        let show_rays = &mut self.state.layout.show_real_rays;
         let s = &mut self.state.spec;
         egui::CollapsingHeader::new("Sensor")
             .default_open(true)
@@ -176,6 +177,7 @@ impl ExplorerApp {
                             .suffix(" mm")
                             .clamping(SliderClamping::Never),
                     );
+                    ui.checkbox(show_rays, "real rays of the selected camera (layout)");
                 } else if let Some(m) = s.main_lens.as_mut() {
                     length(ui, "focal length f_H", &mut m.focal_length, rm.focal_length);
                     length(ui, "diameter", &mut m.diameter, rm.diameter);

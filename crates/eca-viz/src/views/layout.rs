@@ -529,6 +529,11 @@ pub fn draw(
     if let Some(m) = model.eca.camera_spec().main_lens() {
         main_lens(painter, t, m);
     }
+    if s.show_real_rays
+        && let Some(i) = selected.filter(|&i| (i as usize) < n)
+    {
+        real_rays(painter, t, model, i);
+    }
     virtual_cameras(painter, t, model, selected);
     centres_at_infinity_note(painter, t, model.camera(0).as_ref());
 }
@@ -799,6 +804,50 @@ fn selected_elements(painter: &egui::Painter, t: &Xform, model: &Model, i: u32) 
             [t.pos(0.0, la), t.pos(0.0, lb)],
             Stroke::new(3.0, MARKER_COLOR),
         );
+    }
+}
+
+/// The colour of the real rays of a prescription main lens.
+pub const REAL_RAY_COLOR: Color32 = Color32::from_rgb(200, 0, 160);
+
+/// Chief rays of the selected camera drawn through the main lens.
+const REAL_RAYS: u32 = 15;
+
+/// The selected camera's chief rays traced through a prescription main
+/// lens (docs/validity.md): from the micro-lens array through the real
+/// surfaces into object space, out to twice the first-order centre's
+/// distance; a ray the lens stops ends grey where it is stopped. Nothing
+/// for a thick main lens.
+fn real_rays(painter: &egui::Painter, t: &Xform, model: &Model, i: u32) {
+    use eca_core::prescription::Traced;
+    let Some(lens) = model
+        .eca
+        .camera_spec()
+        .prescription()
+        .and_then(|p| p.build().ok())
+    else {
+        return;
+    };
+    let Some(paths) = eca_core::validity::camera_rays(&model.eca, &lens, i as usize, REAL_RAYS)
+    else {
+        return;
+    };
+    let reach = match model.camera(i as usize).map(|c| c.centre) {
+        Some(Position::Finite { z, .. }) => 2.0 * z.abs().max(1.0),
+        _ => 1e4,
+    };
+    for p in &paths {
+        let mut pts = vec![t.pos(p.start.1, p.start.0)];
+        pts.extend(p.hits.iter().map(|&(x, z)| t.pos(z, x)));
+        let col = match p.traced {
+            Traced::Object { point, direction } => {
+                let k = reach / direction.1.abs().max(1e-9);
+                pts.push(t.pos(point.1 + k * direction.1, point.0 + k * direction.0));
+                REAL_RAY_COLOR
+            }
+            _ => Color32::from_gray(150),
+        };
+        painter.add(Shape::line(pts, Stroke::new(1.2, col)));
     }
 }
 
