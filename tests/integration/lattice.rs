@@ -114,6 +114,38 @@ fn assert_ulps(what: &str, got: f64, exact: f64) {
     assert!(u <= CF_MAX_ULPS, "{what}: {got} vs exact {exact}: {u} ulps");
 }
 
+/// One section view of a lattice camera against its exact reference:
+/// centre, virtual sensor, view direction and angle of view, each within
+/// the closed forms' ulp bound.
+fn assert_view(
+    what: &str,
+    view: &eca_core::VirtualCamera,
+    e: &eca_tests::exact::lattice::ExactView,
+) {
+    let Position::Finite { x, z } = view.centre else {
+        panic!("{what}: a finite centre")
+    };
+    assert_ulps(&format!("{what} centre"), x, to_f64(&e.centre.on_plane()));
+    assert_ulps(
+        &format!("{what} centre z"),
+        z,
+        to_f64(&e.centre.plane_z().unwrap()),
+    );
+    let (smin, smax) = if e.sensor.0 < e.sensor.1 {
+        (&e.sensor.0, &e.sensor.1)
+    } else {
+        (&e.sensor.1, &e.sensor.0)
+    };
+    assert_ulps(&format!("{what} sensor min"), view.sensor.min, to_f64(smin));
+    assert_ulps(&format!("{what} sensor max"), view.sensor.max, to_f64(smax));
+    let vd = to_f64(e.view_slope.as_ref().unwrap()).atan();
+    assert_ulps(&format!("{what} view direction"), view.view_direction, vd);
+    let (s0, s1) = &e.edge_slopes;
+    let aov = to_f64(&eca_tests::exact::rational::abs(&(s1 - s0)))
+        .atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
+    assert_ulps(&format!("{what} angle of view"), view.angle_of_view, aov);
+}
+
 /// The cameras of a hexagonal multi-focus lattice against the exact
 /// reference: centre, virtual sensor, view direction and angle of view in
 /// both sections, within the closed forms' ulp bound; the centre is the
@@ -199,32 +231,7 @@ fn hexagonal_multi_focus_cameras_equal_the_exact_reference() {
             ),
         ] {
             let e = lens_view(&main, &fp, &b, c, &lo, &hi);
-            let Position::Finite { x, z } = view.centre else {
-                panic!("a finite centre")
-            };
-            assert_ulps(
-                &format!("{axis} centre of {id:?}"),
-                x,
-                to_f64(&e.centre.on_plane()),
-            );
-            assert_ulps(
-                &format!("{axis} centre z"),
-                z,
-                to_f64(&e.centre.plane_z().unwrap()),
-            );
-            let (smin, smax) = if e.sensor.0 < e.sensor.1 {
-                (&e.sensor.0, &e.sensor.1)
-            } else {
-                (&e.sensor.1, &e.sensor.0)
-            };
-            assert_ulps(&format!("{axis} sensor min"), view.sensor.min, to_f64(smin));
-            assert_ulps(&format!("{axis} sensor max"), view.sensor.max, to_f64(smax));
-            let vd = to_f64(e.view_slope.as_ref().unwrap()).atan();
-            assert_ulps(&format!("{axis} view direction"), view.view_direction, vd);
-            let (s0, s1) = &e.edge_slopes;
-            let aov = to_f64(&eca_tests::exact::rational::abs(&(s1 - s0)))
-                .atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
-            assert_ulps(&format!("{axis} angle of view"), view.angle_of_view, aov);
+            assert_view(&format!("{axis} of {id:?}"), view, &e);
         }
         checked += 1;
     }
@@ -467,29 +474,7 @@ fn rotated_multi_focus_cameras_equal_the_exact_reference() {
                 ),
             ] {
                 let e = lens_view(&main, &fp, &bd, &c, &lo, &hi);
-                let Position::Finite { x, z } = view.centre else {
-                    panic!("a finite centre")
-                };
-                let what = format!("rotation {rotation}: {axis} of {id:?}");
-                assert_ulps(&format!("{what} centre"), x, to_f64(&e.centre.on_plane()));
-                assert_ulps(
-                    &format!("{what} centre z"),
-                    z,
-                    to_f64(&e.centre.plane_z().unwrap()),
-                );
-                let (smin, smax) = if e.sensor.0 < e.sensor.1 {
-                    (&e.sensor.0, &e.sensor.1)
-                } else {
-                    (&e.sensor.1, &e.sensor.0)
-                };
-                assert_ulps(&format!("{what} sensor min"), view.sensor.min, to_f64(smin));
-                assert_ulps(&format!("{what} sensor max"), view.sensor.max, to_f64(smax));
-                let vd = to_f64(e.view_slope.as_ref().unwrap()).atan();
-                assert_ulps(&format!("{what} view direction"), view.view_direction, vd);
-                let (s0, s1) = &e.edge_slopes;
-                let aov = to_f64(&eca_tests::exact::rational::abs(&(s1 - s0)))
-                    .atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
-                assert_ulps(&format!("{what} angle of view"), view.angle_of_view, aov);
+                assert_view(&format!("rotation {rotation}: {axis} of {id:?}"), view, &e);
             }
             checked += 1;
         }

@@ -689,7 +689,7 @@ fn real_rays_converge_to_the_first_order_cameras() {
     let mut last: Option<f64> = None;
     for scale in [0.2, 0.1, 0.05, 0.025] {
         let eca = at(scale);
-        let v = eca_core::validity::camera(&eca, &lens, 136, 201).unwrap();
+        let v = eca_core::validity::camera(&eca, 136, 201).unwrap();
         assert_eq!(
             v.traced, 201,
             "scale {scale}: nothing vignetted near the axis"
@@ -706,8 +706,8 @@ fn real_rays_converge_to_the_first_order_cameras() {
         last = Some(d);
         // Mirror cameras mirror.
         let (a, b) = (
-            eca_core::validity::camera(&eca, &lens, 10, 51).unwrap(),
-            eca_core::validity::camera(&eca, &lens, 262, 51).unwrap(),
+            eca_core::validity::camera(&eca, 10, 51).unwrap(),
+            eca_core::validity::camera(&eca, 262, 51).unwrap(),
         );
         let (ra, rb) = (a.real_centre.unwrap(), b.real_centre.unwrap());
         assert!(
@@ -717,7 +717,7 @@ fn real_rays_converge_to_the_first_order_cameras() {
     assert!(last.unwrap() < 0.05, "{last:?}");
     // The full-size camera: the main lens vignettes the outer rays.
     let eca = at(1.0);
-    let v = eca_core::validity::camera(&eca, &lens, 136, 101).unwrap();
+    let v = eca_core::validity::camera(&eca, 136, 101).unwrap();
     assert!(v.traced < v.rays && v.traced > 10);
 }
 

@@ -9,7 +9,7 @@
 //! The first-order model maps them through the thick lens, where they meet
 //! at the camera's centre. Here `rays` of them, spread evenly over the
 //! camera's extent as in [`crate::raytrace`], are traced through the real
-//! surfaces ([`Prescription::trace_to_object`]: exact sphere intersections,
+//! surfaces ([`crate::prescription::Prescription::trace_to_object`]: exact sphere intersections,
 //! Snell's law, the clear semi-diameters vignetting). From the rays that
 //! reach object space:
 //!
@@ -40,7 +40,7 @@
 //! m.prescription = Some(PrescriptionSpec::of(&lens));
 //! spec.main_lens = Some(m);
 //! let eca = Eca::new(&spec.validate()?);
-//! let v = eca_core::validity::camera(&eca, &lens, 136, 101).expect("a camera");
+//! let v = eca_core::validity::camera(&eca, 136, 101).expect("a camera");
 //! // The camera on the axis: every ray gets through, its view direction is
 //! // the axis; the singlet's spherical aberration moves its centre.
 //! assert_eq!(v.traced, 101);
@@ -54,7 +54,7 @@ use alloc::vec::Vec;
 use crate::eca::{Eca, Layout};
 use crate::float::Float;
 use crate::homogeneous::HPoint;
-use crate::prescription::{Prescription, Traced};
+use crate::prescription::Traced;
 use crate::properties::angle_between;
 use crate::raytrace::{intersect, line, sample, slope};
 
@@ -101,14 +101,10 @@ fn last_vertex(eca: &Eca) -> Option<f64> {
     })
 }
 
-/// The paths of `rays` chief rays of camera `index` (as
-/// [`camera`] traces them) through `lens`; `None` as for [`camera`].
-pub fn camera_rays(
-    eca: &Eca,
-    lens: &Prescription,
-    index: usize,
-    rays: u32,
-) -> Option<Vec<RayPath>> {
+/// The paths of `rays` chief rays of camera `index` (as [`camera`] traces
+/// them) through the main lens's prescription; `None` as for [`camera`].
+pub fn camera_rays(eca: &Eca, index: usize, rays: u32) -> Option<Vec<RayPath>> {
+    let lens = eca.camera_spec().prescription()?;
     let last = last_vertex(eca)?;
     let rays = image_rays(eca, index, rays.max(2))?;
     Some(
@@ -156,12 +152,13 @@ fn image_rays(eca: &Eca, index: usize, n: u32) -> Option<Vec<ImageRay>> {
     })
 }
 
-/// Camera `index` of `eca`, whose main lens is `lens` (placed as the
-/// camera's description places it), with `rays` chief rays (at least 2).
-/// `None` for an index out of range or a camera without a prescription
+/// Camera `index` of `eca`, whose main lens is a prescription (placed as
+/// the camera's description places it), with `rays` chief rays (at least
+/// 2). `None` for an index out of range or a camera without a prescription
 /// main lens.
-pub fn camera(eca: &Eca, lens: &Prescription, index: usize, rays: u32) -> Option<CameraValidity> {
+pub fn camera(eca: &Eca, index: usize, rays: u32) -> Option<CameraValidity> {
     let n = rays.max(2);
+    let lens = eca.camera_spec().prescription()?;
     let last = last_vertex(eca)?;
     let image_rays = image_rays(eca, index, n)?;
     // Object-space rays, in order over the extent (None: lost).

@@ -939,23 +939,18 @@ impl Eca {
                  two-dimensional lattices or general designs yet)",
             )
         })?;
-        let lens = eca
-            .camera_spec()
-            .prescription()
-            .and_then(|p| p.build().ok())
-            .ok_or_else(|| {
-                PyValueError::new_err(
-                    "validity: needs a real main lens: give main_lens a prescription",
-                )
-            })?;
+        if eca.camera_spec().prescription().is_none() {
+            return Err(PyValueError::new_err(
+                "validity: needs a real main lens: give main_lens a prescription",
+            ));
+        }
         let names: Vec<&'static str> = cols.iter().map(|c| c.name()).collect();
         let cells = py.detach(|| {
             let mut out: Vec<Vec<Cell>> = vec![Vec::new(); cols.len()];
             for i in 0..eca.len() {
-                let (Some(first), Some(v)) = (
-                    eca.camera(i),
-                    eca_core::validity::camera(eca, &lens, i, rays),
-                ) else {
+                let (Some(first), Some(v)) =
+                    (eca.camera(i), eca_core::validity::camera(eca, i, rays))
+                else {
                     continue;
                 };
                 for (n, &c) in cols.iter().enumerate() {

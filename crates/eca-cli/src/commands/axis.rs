@@ -199,16 +199,9 @@ pub(super) fn run(args: AxisArgs) -> Result<()> {
 /// `eca see` (without the camera list unless `--columns` asks for it) at
 /// `(x, y, z)` for each depth.
 fn lattice(args: &AxisArgs, l: &eca_core::lattice_eca::LatticeEca, zs: &Depths) -> Result<()> {
-    use super::see::{PointRow, SeeColumn};
+    use super::see::PointRow;
     super::see::check_lens_type(l, args.lens_type)?;
-    let cols: Vec<SeeColumn> = match args.columns.columns.as_deref() {
-        Some(spec) => columns::select::<SeeColumn>(Some(spec), "axis", &[])?,
-        None => SeeColumn::ALL
-            .iter()
-            .copied()
-            .filter(|c| *c != SeeColumn::CameraList)
-            .collect(),
-    };
+    let cols = super::see::many_point_columns(args.columns.columns.as_deref(), "axis")?;
     if let Depths::List(v) = zs
         && v.iter().any(Option::is_none)
     {

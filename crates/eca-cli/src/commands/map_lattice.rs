@@ -10,7 +10,7 @@ use super::map::{camera_name, check_png_size, quantity_label};
 use super::see::{PointRow, SeeColumn, check_lens_type};
 use super::{Progress, write_table};
 use crate::args::{MapArgs, MapFormat, MapPlane};
-use crate::columns::{self, Column};
+use crate::columns::Column;
 use crate::csvout::{CsvOut, Sink};
 use crate::error::{CliError, Result};
 
@@ -127,16 +127,7 @@ pub(super) fn run(args: &MapArgs, l: &LatticeEca, format: MapFormat) -> Result<(
 }
 
 fn csv(args: &MapArgs, l: &LatticeEca, grid: &Grid) -> Result<()> {
-    // The default leaves out the camera list (one per point would dwarf the
-    // table); `--columns` may ask for it.
-    let cols: Vec<SeeColumn> = match args.columns.columns.as_deref() {
-        Some(spec) => columns::select::<SeeColumn>(Some(spec), "map", &[])?,
-        None => SeeColumn::ALL
-            .iter()
-            .copied()
-            .filter(|c| *c != SeeColumn::CameraList)
-            .collect(),
-    };
+    let cols = super::see::many_point_columns(args.columns.columns.as_deref(), "map")?;
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
         let progress = Progress::new(grid.len() as u64, 20_000, to_terminal, "map");

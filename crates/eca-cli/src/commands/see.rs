@@ -35,6 +35,20 @@ pub(super) fn check_lens_type(l: &LatticeEca, lens_type: Option<u8>) -> Result<(
     }
 }
 
+/// The columns of a point table written for many points (a lattice's
+/// `eca map` and `eca axis`): `--columns`, or every column but the camera
+/// list (one per point would dwarf the table).
+pub(super) fn many_point_columns(spec: Option<&str>, command: &str) -> Result<Vec<SeeColumn>> {
+    match spec {
+        Some(spec) => columns::select::<SeeColumn>(Some(spec), command, &[]),
+        None => Ok(SeeColumn::ALL
+            .iter()
+            .copied()
+            .filter(|c| *c != SeeColumn::CameraList)
+            .collect()),
+    }
+}
+
 /// One row of the point table (`eca see`, a lattice's `eca map`).
 pub(super) struct PointRow(eca_io::tables::SightRow);
 

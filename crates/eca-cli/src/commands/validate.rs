@@ -330,7 +330,7 @@ pub(super) fn run(args: ValidateArgs) -> Result<()> {
                     "prescription",
                     format!(
                         "{} surfaces, {} vertex at z = {} mm, exit pupil at z = {} mm",
-                        p.surfaces.len(),
+                        p.surfaces().len(),
                         eca_core::options::Choice::as_str(a.vertex),
                         human(a.vertex_position),
                         human(m.exit_pupil_position.unwrap_or(m.position))

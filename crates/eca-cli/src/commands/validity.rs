@@ -19,23 +19,19 @@ pub(super) fn run(args: ValidityArgs) -> Result<()> {
              two-dimensional lattices or general designs yet)",
         ));
     };
-    let Some(spec) = eca.camera_spec().prescription() else {
+    if eca.camera_spec().prescription().is_none() {
         return Err(CliError::input(
             "`eca validity` needs a real main lens: give [main_lens] a prescription \
              (docs/config.md, \"A prescription as the main lens\")",
         ));
-    };
-    let lens = spec
-        .build()
-        .map_err(|e| CliError::input(format!("main_lens.prescription: {e}")))?;
+    }
     write_table(&args.output, |out: &mut CsvOut<'_>, to_terminal| {
         out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
         let progress = Progress::new(eca.len() as u64, 2_000, to_terminal, "validity");
         for i in 0..eca.len() {
-            let (Some(first), Some(v)) = (
-                eca.camera(i),
-                eca_core::validity::camera(eca, &lens, i, args.rays),
-            ) else {
+            let (Some(first), Some(v)) =
+                (eca.camera(i), eca_core::validity::camera(eca, i, args.rays))
+            else {
                 continue;
             };
             for &c in &cols {

@@ -55,7 +55,10 @@ pub struct OpticSpec {
     pub name: String,
     /// Focal length (mm), nonzero; negative for a diverging lens. Not
     /// given with a prescription.
-    #[cfg_attr(feature = "serde", serde(default, skip_serializing_if = "is_zero"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "crate::spec::is_zero")
+    )]
     pub focal_length: f64,
     /// z of the sensor-side principal plane (mm); with a prescription, z of
     /// the vertex `vertex` names.
@@ -77,19 +80,9 @@ pub struct OpticSpec {
     /// Which vertex of the prescription `position` places.
     #[cfg_attr(
         feature = "serde",
-        serde(default, skip_serializing_if = "is_last_vertex")
+        serde(default, skip_serializing_if = "crate::spec::is_default")
     )]
     pub vertex: crate::options::LensVertex,
-}
-
-#[cfg(feature = "serde")]
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
-}
-
-#[cfg(feature = "serde")]
-fn is_last_vertex(v: &crate::options::LensVertex) -> bool {
-    *v == crate::options::LensVertex::Last
 }
 
 impl OpticSpec {
@@ -868,7 +861,7 @@ fn optics(
                         ));
                     }
                 }
-                let fo = crate::spec::prescription_first_order(p, "main.prescription")?;
+                let fo = crate::spec::checked_prescription(p, "main.prescription")?.first_order();
                 let keys = crate::spec::LensKeys {
                     position: pp,
                     prescription: "main.prescription",

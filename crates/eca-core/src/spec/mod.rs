@@ -156,12 +156,12 @@ pub struct LensTypeSpec {
 }
 
 #[cfg(feature = "serde")]
-fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+pub(crate) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
     *v == T::default()
 }
 
 #[cfg(feature = "serde")]
-fn is_zero(v: &f64) -> bool {
+pub(crate) fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
@@ -645,9 +645,14 @@ impl CameraSpec {
         let lenses = count("mla.lenses", self.mla.lenses)?;
         let b = length("mla.sensor_distance", self.mla.sensor_distance)?;
         let shift = signed_length("mla.shift", self.mla.shift)?;
+        let mut prescription = None;
         let main = match &self.main_lens {
             None => None,
-            Some(m) if m.prescription.is_some() => Some(validate_prescription_lens(m)?),
+            Some(m) if m.prescription.is_some() => {
+                let (main, lens) = validate_prescription_lens(m)?;
+                prescription = Some(alloc::boxed::Box::new(lens));
+                Some(main)
+            }
             Some(m) => {
                 let focal_length = length("main_lens.focal_length", m.focal_length)?;
                 let diameter = length("main_lens.diameter", m.diameter)?;
@@ -737,11 +742,7 @@ impl CameraSpec {
             b,
             shift,
             main,
-            prescription: self
-                .main_lens
-                .as_ref()
-                .and_then(|m| m.prescription.clone())
-                .map(alloc::boxed::Box::new),
+            prescription,
             afocal_centre: self.eca.afocal_centre,
             y,
             pairing: self.eca.pairing,
@@ -1110,11 +1111,11 @@ pub(crate) fn place_prescription(
 }
 
 /// Checks a prescription (`key` names it in errors): valid surfaces, image
-/// space in air; its first-order data.
-pub(crate) fn prescription_first_order(
+/// space in air.
+pub(crate) fn checked_prescription(
     spec: &crate::prescription::PrescriptionSpec,
     key: &'static str,
-) -> Result<crate::prescription::FirstOrder, SpecError> {
+) -> Result<crate::prescription::Prescription, SpecError> {
     let lens = spec.build().map_err(|e| SpecError::Invalid {
         parameter: key,
         reason: alloc::format!("{e}"),
@@ -1127,12 +1128,14 @@ pub(crate) fn prescription_first_order(
                 .into(),
         });
     }
-    Ok(lens.first_order())
+    Ok(lens)
 }
 
 /// Validates a `[main_lens]` with a prescription: the thick-lens keys are
-/// not given, the surfaces are valid.
-fn validate_prescription_lens(m: &MainLensSpec) -> Result<MainLens, SpecError> {
+/// not given, the surfaces are valid; the placed lens and the prescription.
+fn validate_prescription_lens(
+    m: &MainLensSpec,
+) -> Result<(MainLens, crate::prescription::Prescription), SpecError> {
     for (k, v) in [
         ("main_lens.focal_length", m.focal_length),
         ("main_lens.diameter", m.diameter),
@@ -1161,8 +1164,11 @@ fn validate_prescription_lens(m: &MainLensSpec) -> Result<MainLens, SpecError> {
         });
     }
     let spec = m.prescription.as_ref().expect("a prescription");
-    let fo = prescription_first_order(spec, "main_lens.prescription")?;
-    prescription_lens(&fo, m.vertex, m.position)
+    let lens = checked_prescription(spec, "main_lens.prescription")?;
+    Ok((
+        prescription_lens(&lens.first_order(), m.vertex, m.position)?,
+        lens,
+    ))
 }
 
 impl MainLens {
@@ -1192,9 +1198,9 @@ pub struct Camera {
     b: f64,
     shift: f64,
     main: Option<MainLens>,
-    /// The main lens's prescription, when it is one (its first-order data
-    /// are in `main`).
-    prescription: Option<alloc::boxed::Box<crate::prescription::PrescriptionSpec>>,
+    /// The main lens's validated prescription, when it is one (its
+    /// first-order data are in `main`).
+    prescription: Option<alloc::boxed::Box<crate::prescription::Prescription>>,
     afocal_centre: AfocalCentre,
     y: Option<YSection>,
     pairing: crate::options::Pairing,
@@ -1255,9 +1261,9 @@ impl Camera {
     pub fn main_lens(&self) -> Option<&MainLens> {
         self.main.as_ref()
     }
-    /// The main lens's prescription, when it is a real lens.
+    /// The main lens's prescription, validated, when it is a real lens.
     #[inline]
-    pub fn prescription(&self) -> Option<&crate::prescription::PrescriptionSpec> {
+    pub fn prescription(&self) -> Option<&crate::prescription::Prescription> {
         self.prescription.as_deref()
     }
     /// Which ECA an afocal camera gets.
@@ -1449,7 +1455,7 @@ impl Camera {
                     principal_plane_separation: 0.0,
                     position: a.vertex_position,
                     exit_pupil_position: None,
-                    prescription: Some((**p).clone()),
+                    prescription: Some(crate::prescription::PrescriptionSpec::of(p)),
                     vertex: a.vertex,
                 },
                 _ => MainLensSpec {

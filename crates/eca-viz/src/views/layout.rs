@@ -820,16 +820,7 @@ const REAL_RAYS: u32 = 15;
 /// for a thick main lens.
 fn real_rays(painter: &egui::Painter, t: &Xform, model: &Model, i: u32) {
     use eca_core::prescription::Traced;
-    let Some(lens) = model
-        .eca
-        .camera_spec()
-        .prescription()
-        .and_then(|p| p.build().ok())
-    else {
-        return;
-    };
-    let Some(paths) = eca_core::validity::camera_rays(&model.eca, &lens, i as usize, REAL_RAYS)
-    else {
+    let Some(paths) = eca_core::validity::camera_rays(&model.eca, i as usize, REAL_RAYS) else {
         return;
     };
     let reach = match model.camera(i as usize).map(|c| c.centre) {
