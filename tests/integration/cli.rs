@@ -775,3 +775,41 @@ fn physical_camera_array() {
         &["--focal-length"],
     );
 }
+
+/// Only what is asked: each column alone (the core computing only the
+/// properties it reads) equals, byte for byte, that column of the full table,
+/// for cameras and for a main-lens sweep, on focused (the filtered path) and
+/// afocal cameras.
+#[test]
+fn each_column_alone_equals_the_full_table() {
+    for preset in ["bishop-focused", "bishop-afocal", "lumsdaine-focused-2009"] {
+        for sweep in [false, true] {
+            let mut base: Vec<&str> = if sweep {
+                vec![
+                    "sweep",
+                    "--preset",
+                    preset,
+                    "--vary",
+                    "main_lens.position=90:130:3",
+                ]
+            } else {
+                vec!["cameras", "--preset", preset]
+            };
+            let full = parse_csv(&ok(&base));
+            base.push("--columns");
+            for (j, name) in full.0.iter().enumerate() {
+                if sweep && j == 0 {
+                    continue;
+                }
+                let mut args = base.clone();
+                args.push(name);
+                let one = parse_csv(&ok(&args));
+                let k = usize::from(sweep);
+                assert_eq!(one.0.len(), k + 1, "{preset} {name}");
+                for (r, (a, b)) in one.1.iter().zip(&full.1).enumerate() {
+                    assert_eq!(a[k], b[j], "{preset} sweep={sweep} {name} row {r}");
+                }
+            }
+        }
+    }
+}

@@ -34,6 +34,7 @@ use criterion::{
 };
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::plain::PlainTerms;
+use eca_core::properties::Properties;
 use eca_core::{Camera, CameraSpec, Eca, Method, phase_space};
 
 /// The two Table I presets, validated.
@@ -124,6 +125,26 @@ fn bench_eca(c: &mut Criterion) {
         });
     }
 
+    // Only what is asked: the 273 cameras with a subset of the properties.
+    {
+        let (_, focused) = &presets()[0];
+        let eca = Eca::new(focused);
+        g.throughput(Throughput::Elements(eca.len() as u64));
+        for (name, props) in [
+            ("centres", Properties::CENTRE),
+            ("no_angles", Properties::CENTRE | Properties::SENSOR),
+            ("all", Properties::ALL),
+        ] {
+            g.bench_with_input(BenchmarkId::new("selected", name), &props, |b, &props| {
+                b.iter(|| {
+                    for i in 0..eca.len() {
+                        black_box(eca.camera_selected(i, props));
+                    }
+                })
+            });
+        }
+    }
+
     let (_, focused) = &presets()[0];
     let eca = Eca::new(focused);
 
@@ -151,12 +172,8 @@ fn bench_eca(c: &mut Criterion) {
     g.throughput(Throughput::Elements(positions.len() as u64));
     g.bench_function(BenchmarkId::new("sweep_10k", "focused"), |b| {
         b.iter(|| {
-            for &h in &positions {
-                let moved = eca
-                    .with_main_lens_position(black_box(h))
-                    .expect("81..200 mm is a valid main-lens position");
-                all_cameras(&moved);
-            }
+            eca.sweep(black_box(&positions), all_cameras)
+                .expect("81..200 mm is a valid main-lens position")
         })
     });
     #[cfg(feature = "rayon")]

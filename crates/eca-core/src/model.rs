@@ -41,7 +41,7 @@ use crate::design::{Design, DesignEca, DesignSpec, Existence, Pairing};
 use crate::field::Field;
 use crate::lattice_eca::LatticeEca;
 use crate::phase_space::{Cell as PhaseCell, cell as phase_cell};
-use crate::properties::VirtualCamera;
+use crate::properties::{Properties, VirtualCamera};
 use crate::spec::{AfocalCentre, Camera, CameraSpec, SpecError};
 
 /// A camera description of either format.
@@ -343,6 +343,16 @@ impl AnyEca {
             AnyEca::MicroLens(e) => e.camera(index),
             AnyEca::Design(d) => d.cameras().get(index).map(|c| c.camera),
             AnyEca::Lattice(l) => l.camera(index).map(|c| c.x),
+        }
+    }
+
+    /// Camera `index` with the properties `props` computed and the others
+    /// NaN ([`Properties`]; only the micro-lens ECA's default path skips
+    /// work, the others compute the whole camera).
+    pub fn camera_selected(&self, index: usize, props: Properties) -> Option<VirtualCamera> {
+        match self {
+            AnyEca::MicroLens(e) => e.camera_selected(index, props),
+            other => other.camera(index).map(|c| c.keep(props)),
         }
     }
 

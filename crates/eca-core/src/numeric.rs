@@ -69,10 +69,19 @@ pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
     }
 }
 
-/// Dekker's split: `a = hi + lo` with both halves of at most 26 bits.
-#[cfg(not(target_feature = "fma"))]
+/// `⌊x⌋` as an integer, exact for `|x| < 2⁶³` (a cast and a comparison: no
+/// call to `floor` on targets without a rounding instruction); saturates
+/// beyond, 0 for NaN.
 #[inline]
-fn split(a: f64) -> (f64, f64) {
+pub(crate) fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    i - i64::from((i as f64) > x)
+}
+
+/// Dekker's split: `a = hi + lo` with both halves of at most 26 bits.
+#[cfg_attr(target_feature = "fma", allow(dead_code))]
+#[inline]
+pub(crate) fn split(a: f64) -> (f64, f64) {
     const SPLITTER: f64 = 134_217_729.0; // 2^27 + 1
     let c = SPLITTER * a;
     let hi = c - (c - a);
@@ -324,6 +333,27 @@ mod tests {
         let (s, e) = two_sum(1.0, 1e-20);
         assert_eq!(s, 1.0);
         assert_eq!(e, 1e-20);
+    }
+
+    #[test]
+    fn floor_i64_is_floor() {
+        for x in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.5,
+            -2.5,
+            1e15 + 0.5,
+            -1e15 - 0.5,
+            4.5e15,
+        ] {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+        }
+        assert_eq!(floor_i64(f64::from_bits(0x3fef_ffff_ffff_ffff)), 0);
+        assert_eq!(floor_i64(-f64::MIN_POSITIVE), -1);
     }
 
     #[test]

@@ -28,6 +28,65 @@ pub enum CameraAperture {
     PixelOffset(i64),
 }
 
+/// Which per-camera properties to compute ([`crate::Eca::camera_selected`],
+/// [`crate::AnyEca::camera_selected`]): a set, combined with `|`.
+///
+/// A camera's index, aperture, plane positions and natures, pitches, pixel
+/// count and depth of field are always filled in (they cost nothing per
+/// camera). The properties named here are the ones with a per-camera cost;
+/// those not asked for are left as NaN, so that a front end computes only
+/// what its columns show (the `eca` columns map to this set in one place,
+/// `eca_io::tables::CameraColumn::properties`).
+///
+/// ```
+/// use eca_core::properties::Properties;
+/// let p = Properties::CENTRE | Properties::VIEW_DIRECTION;
+/// assert!(p.contains(Properties::CENTRE));
+/// assert!(!p.contains(Properties::SENSOR));
+/// assert!(Properties::ALL.contains(p));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Properties(u8);
+
+impl Properties {
+    /// Nothing with a per-camera cost: index, aperture, planes, pitches,
+    /// pixel count, depth of field.
+    pub const NONE: Properties = Properties(0);
+    /// The camera centre's transversal position (`centre`'s x or slope).
+    pub const CENTRE: Properties = Properties(1);
+    /// The virtual sensor's extent (`sensor.centre`, `min`, `max`).
+    pub const SENSOR: Properties = Properties(2);
+    /// The view direction.
+    pub const VIEW_DIRECTION: Properties = Properties(4);
+    /// The angle of view.
+    pub const ANGLE_OF_VIEW: Properties = Properties(8);
+    /// Every property.
+    pub const ALL: Properties = Properties(15);
+
+    /// Whether every property of `other` is in `self`.
+    pub const fn contains(self, other: Properties) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Both sets.
+    pub const fn union(self, other: Properties) -> Properties {
+        Properties(self.0 | other.0)
+    }
+}
+
+impl core::ops::BitOr for Properties {
+    type Output = Properties;
+    fn bitor(self, other: Properties) -> Properties {
+        self.union(other)
+    }
+}
+
+impl core::ops::BitOrAssign for Properties {
+    fn bitor_assign(&mut self, other: Properties) {
+        *self = self.union(other);
+    }
+}
+
 /// The virtual sensor of a camera: the images of its virtual pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -313,6 +372,38 @@ pub struct PhysicalCamera {
 }
 
 impl VirtualCamera {
+    /// The same camera with the properties outside `props` set to NaN (what
+    /// [`crate::Eca::camera_selected`] returns, whichever evaluation ran).
+    ///
+    /// ```
+    /// use eca_core::{CameraSpec, Eca, properties::Properties};
+    /// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+    /// let c = eca.camera(3).unwrap().keep(Properties::CENTRE);
+    /// assert!(c.view_direction.is_nan() && c.sensor.centre.is_nan());
+    /// assert_eq!(c.centre, eca.camera(3).unwrap().centre);
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn keep(mut self, props: Properties) -> VirtualCamera {
+        if !props.contains(Properties::CENTRE) {
+            self.centre = match self.centre {
+                Position::Finite { z, .. } => Position::Finite { x: f64::NAN, z },
+                Position::AtInfinity { .. } => Position::AtInfinity { slope: f64::NAN },
+            };
+        }
+        if !props.contains(Properties::SENSOR) {
+            self.sensor.centre = f64::NAN;
+            self.sensor.min = f64::NAN;
+            self.sensor.max = f64::NAN;
+        }
+        if !props.contains(Properties::VIEW_DIRECTION) {
+            self.view_direction = f64::NAN;
+        }
+        if !props.contains(Properties::ANGLE_OF_VIEW) {
+            self.angle_of_view = f64::NAN;
+        }
+        self
+    }
+
     /// The equivalent physical camera of focal length `focal_length` (mm,
     /// finite and nonzero), or `None` for a camera whose centre is at
     /// infinity (it has no lens position) or an invalid focal length.

@@ -1,7 +1,7 @@
 //! The tables the CLI and the explorer both write: the same columns, the
 //! same number format ([`crate::csv::CsvOut`]).
 
-use eca_core::properties::VirtualCamera;
+use eca_core::properties::{Properties, VirtualCamera};
 use eca_core::{DepthOfField, PlaneZ, Position};
 
 use crate::csv::CsvOut;
@@ -40,6 +40,41 @@ crate::columns! {
 }
 
 impl CameraColumn {
+    /// The camera properties column `self` reads: what the core computes
+    /// per camera for a table of these columns (the one place where columns
+    /// map to [`Properties`]).
+    pub fn property(self) -> Properties {
+        use CameraColumn as C;
+        match self {
+            C::CenterX | C::CenterSlope => Properties::CENTRE,
+            C::SensorCenterX | C::SensorMinX | C::SensorMaxX => Properties::SENSOR,
+            C::ViewDirection => Properties::VIEW_DIRECTION,
+            C::AngleOfView => Properties::ANGLE_OF_VIEW,
+            C::Camera
+            | C::CenterZ
+            | C::SensorZ
+            | C::AperturePitch
+            | C::PixelPitch
+            | C::Pixels
+            | C::DofNear
+            | C::DofFar
+            | C::Dof
+            | C::DofStatus => Properties::NONE,
+        }
+    }
+
+    /// The properties a table of columns `cols` reads.
+    ///
+    /// ```
+    /// use eca_core::properties::Properties;
+    /// use eca_io::tables::CameraColumn;
+    /// let p = CameraColumn::properties(&[CameraColumn::Camera, CameraColumn::CenterX]);
+    /// assert_eq!(p, Properties::CENTRE);
+    /// ```
+    pub fn properties(cols: &[CameraColumn]) -> Properties {
+        cols.iter().fold(Properties::NONE, |p, c| p | c.property())
+    }
+
     /// Whether the column needs the camera's properties computed (the index
     /// and the depth of field, common to the whole ECA, do not).
     pub fn needs_camera(self) -> bool {

@@ -13,6 +13,7 @@ use std::path::PathBuf;
 mod validation;
 
 use eca_core::model::{AnyEca, Description as CoreDescription, ElementBudget};
+use eca_core::properties::Properties;
 use eca_io::columns::Column;
 use eca_io::config;
 use eca_io::tables::{CameraColumn, Cell, DesignColumn, FieldColumn, LatticeColumn, SightColumn};
@@ -441,7 +442,12 @@ impl Table {
                 }
             }
             m => {
-                for (i, cam) in m.cameras().enumerate() {
+                let props = self.cols.iter().fold(Properties::NONE, |p, c| match c {
+                    Col::Cam(c) => p | c.property(),
+                    _ => p,
+                });
+                let cams = (0..m.len()).filter_map(|i| m.camera_selected(i, props));
+                for (i, cam) in cams.enumerate() {
                     row(i, &mut |c| match c {
                         Col::Cam(c) => {
                             eca_io::tables::camera_value(c, i, Some(&cam), &cam.depth_of_field)
@@ -1313,12 +1319,20 @@ impl Eca {
         // A step with another number of cameras (not expected: the sensor
         // side fixes it) sends the sweep to the general assembly.
         let other_width = std::sync::atomic::AtomicBool::new(false);
+        // The steps pair once: the layout table of the base.
+        let base = self.model.as_micro_lens().map(|e| e.sweep_base());
         slots
             .into_par_iter()
             .zip(values.par_iter())
             .enumerate()
             .try_for_each(|(i, (mut row, &v))| {
-                let m = self.step_model(key, i, v, true)?;
+                let m = match &base {
+                    Some(b) => b
+                        .with_main_lens_position(v)
+                        .map(AnyEca::MicroLens)
+                        .map_err(|e| (i, e))?,
+                    None => self.step_model(key, i, v, true)?,
+                };
                 if m.len() != width {
                     other_width.store(true, std::sync::atomic::Ordering::Relaxed);
                     return Ok(());

@@ -36,10 +36,11 @@ pub(super) fn write_rows(
     progress: Option<&Progress>,
 ) -> Result<()> {
     let need_camera = cols.iter().any(|c| c.needs_camera());
+    let props = CameraColumn::properties(cols);
     let dof = eca.depth_of_field();
     for i in 0..eca.len() {
         let cam = if need_camera {
-            Some(eca.camera(i).ok_or_else(|| {
+            Some(eca.camera_selected(i, props).ok_or_else(|| {
                 CliError::failure(format!(
                     "internal error: camera {i} of {} is missing; this is a bug",
                     eca.len()

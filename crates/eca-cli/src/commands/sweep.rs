@@ -202,7 +202,7 @@ impl Stepper {
             // Reported with its origin (preset, file or --set).
             Err(_) => first.validate_camera()?,
         };
-        Ok(Stepper::Position(Eca::new(&camera)))
+        Ok(Stepper::Position(Eca::new(&camera).sweep_base()))
     }
 
     /// Checks step `i` without building its ECA.

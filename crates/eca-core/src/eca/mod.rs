@@ -43,7 +43,7 @@ use crate::existence::{Existence, ExistenceIssue};
 pub use crate::family::Family;
 use crate::homogeneous::{Nature, PlaneZ};
 use crate::optics::{Lens, Transform};
-use crate::properties::{DepthOfField, VirtualCamera};
+use crate::properties::{DepthOfField, Properties, VirtualCamera};
 use crate::spec::pairing;
 use crate::spec::{AfocalCentre, Camera, Configuration, SpecError};
 
@@ -105,6 +105,8 @@ pub struct SensorSide {
     /// Pixels per lens of a Q_W-centred afocal camera that has no exact
     /// ECA (a non-integer ratio): the P_W-centred cameras are built instead.
     pub(crate) no_qw: Option<f64>,
+    /// Every camera's layout, when kept ([`Eca::with_layout_table`]).
+    pub(crate) layouts: Option<Arc<[Layout]>>,
 }
 
 impl SensorSide {
@@ -137,6 +139,7 @@ impl SensorSide {
             lens_range,
             afocal,
             no_qw,
+            layouts: None,
         }
     }
 
@@ -378,8 +381,37 @@ impl Eca {
             lens_range: self.sensor.lens_range,
             afocal: self.sensor.afocal.clone(),
             no_qw: self.sensor.no_qw,
+            layouts: self.sensor.layouts.clone(),
         };
         Ok(Eca::from_sensor_side(sensor))
+    }
+
+    /// The same ECA with the layout of every camera (its lens and pixels, or
+    /// its pixel offset and lenses: the pairing, which does not depend on the
+    /// main lens) computed once and kept, `O(cameras)` memory. ECAs made from
+    /// it by [`Eca::with_main_lens_position`] share the table, so a sweep
+    /// pairs once instead of at every position ([`Eca::sweep`] does this).
+    /// The cameras are the same, bit for bit.
+    ///
+    /// ```
+    /// use eca_core::{CameraSpec, Eca};
+    /// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+    /// let kept = eca.with_layout_table().with_main_lens_position(90.0)?;
+    /// let fresh = eca.with_main_lens_position(90.0)?;
+    /// assert!(kept.cameras().eq(fresh.cameras()));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn with_layout_table(&self) -> Eca {
+        let mut eca = self.clone();
+        if eca.sensor.layouts.is_none() {
+            let table: Vec<Layout> = (0..self.len()).filter_map(|i| self.layout(i)).collect();
+            // Every index has a layout for a validated camera; keep the
+            // table only when that holds, so that indices stay aligned.
+            if table.len() == self.len() {
+                eca.sensor.layouts = Some(table.into());
+            }
+        }
+        eca
     }
 
     /// Whether an exact ECA exists, in O(1) (see [`Eca::existence`] for the
@@ -470,9 +502,64 @@ impl Eca {
         }
         let layout = self.layout(index)?;
         match (method, &self.main.terms) {
-            (Method::ClosedForm, Some(terms)) => Some(terms.camera(self, index as u32, layout)),
+            (Method::ClosedForm, Some(terms)) => {
+                Some(terms.camera(self, index as u32, layout, Properties::ALL))
+            }
             _ => Some(matrix::camera(self, index as u32, layout)),
         }
+    }
+
+    /// Virtual camera `index` with the properties `props` computed and the
+    /// others NaN ([`Properties`]), or `None` past the end: what a front end
+    /// asks for when it shows only some columns. The default path skips the
+    /// values it is not asked for (no arc tangent without an angle); the
+    /// matrix path computes the whole camera.
+    ///
+    /// ```
+    /// use eca_core::{CameraSpec, Eca, properties::Properties};
+    /// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+    /// let c = eca.camera_selected(10, Properties::CENTRE).unwrap();
+    /// assert_eq!(c.centre, eca.camera(10).unwrap().centre);
+    /// assert!(c.angle_of_view.is_nan());
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn camera_selected(&self, index: usize, props: Properties) -> Option<VirtualCamera> {
+        if index >= self.len() {
+            return None;
+        }
+        let layout = self.layout(index)?;
+        Some(match &self.main.terms {
+            Some(terms) => terms.camera(self, index as u32, layout, props),
+            None => matrix::camera(self, index as u32, layout).keep(props),
+        })
+    }
+
+    /// Whether the default path computes camera `index` by the filtered
+    /// `f64` evaluation with its certified error bound (`true`), or falls
+    /// back to the compensated evaluation (`false`: the bound could exceed
+    /// 2 ulps, or the camera is not a focused closed-form camera); `None`
+    /// past the end. A diagnostic: the accuracy report counts it.
+    ///
+    /// ```
+    /// use eca_core::{CameraSpec, Eca};
+    /// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+    /// assert!((0..eca.len()).all(|i| eca.is_filtered(i) == Some(true)));
+    /// // Afocal cameras are computed by the compensated evaluation.
+    /// let afocal = Eca::new(&CameraSpec::table_i_afocal().validate()?);
+    /// assert_eq!(afocal.is_filtered(0), Some(false));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn is_filtered(&self, index: usize) -> Option<bool> {
+        if index >= self.len() {
+            return None;
+        }
+        let layout = self.layout(index)?;
+        Some(
+            self.main
+                .terms
+                .as_ref()
+                .is_some_and(|t| t.is_filtered(layout)),
+        )
     }
 
     /// All virtual cameras, in index order (computed lazily, one at a time).
@@ -561,7 +648,11 @@ impl Eca {
         }
     }
 
+    #[inline]
     pub(crate) fn layout(&self, index: usize) -> Option<Layout> {
+        if let Some(table) = &self.sensor.layouts {
+            return table.get(index).copied();
+        }
         match &self.sensor.afocal {
             Some(g) => {
                 let j = *g.offsets.get(index)?;

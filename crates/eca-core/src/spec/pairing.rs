@@ -10,7 +10,7 @@
 use core::cmp::Ordering;
 
 use crate::float::Float;
-use crate::numeric::{TermList, push_prod};
+use crate::numeric::{TermList, floor_i64, push_prod};
 use crate::spec::Camera;
 
 /// Sign of `x_v - (x_t + s·d_p/2)` for integers `v`, `t` (any, even outside
@@ -89,7 +89,12 @@ pub(crate) fn paired_lens_range(c: &Camera) -> Option<(u32, u32)> {
 fn near_integer(u: f64, scale: f64) -> bool {
     // The estimate carries a few roundings of quantities of size `scale`;
     // 64 ulps of margin is ample and still leaves the exact path rare.
-    (u - (u + 0.5).floor_()).abs_() <= 64.0 * f64::EPSILON * scale
+    let nearest = if u.abs_() < 4.0e15 {
+        floor_i64(u + 0.5) as f64
+    } else {
+        (u + 0.5).floor_()
+    };
+    (u - nearest).abs_() <= 64.0 * f64::EPSILON * scale
 }
 
 /// The pixels paired with lens `t` (inclusive range), or `None` if none.
@@ -109,7 +114,7 @@ pub(crate) fn pixel_range_of_lens(c: &Camera, t: u32) -> Option<(u32, u32)> {
     let u_lo = centre - half;
     let u_hi = centre + half;
     let lo = if near_integer(u_lo, scale) {
-        let mut lo = u_lo.floor_() as i64;
+        let mut lo = floor_i64(u_lo);
         for _ in 0..4 {
             if !after_lower_edge(c, lo, t) {
                 lo += 1;
@@ -121,10 +126,10 @@ pub(crate) fn pixel_range_of_lens(c: &Camera, t: u32) -> Option<(u32, u32)> {
         }
         lo
     } else {
-        u_lo.floor_() as i64 + 1
+        floor_i64(u_lo) + 1
     };
     let hi = if near_integer(u_hi, scale) {
-        let mut hi = u_hi.floor_() as i64;
+        let mut hi = floor_i64(u_hi);
         for _ in 0..4 {
             if !before_upper_edge(c, hi, t) {
                 hi -= 1;
@@ -136,7 +141,7 @@ pub(crate) fn pixel_range_of_lens(c: &Camera, t: u32) -> Option<(u32, u32)> {
         }
         hi
     } else {
-        u_hi.floor_() as i64
+        floor_i64(u_hi)
     };
     let lo = lo.max(0);
     let hi = hi.min(n - 1);

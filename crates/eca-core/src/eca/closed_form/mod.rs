@@ -23,6 +23,7 @@
 //! checked against the matrix path and an exact-rational reference in the
 //! test suite.
 
+mod filtered;
 pub mod plain;
 
 use core::cmp::Ordering;
@@ -34,8 +35,8 @@ use crate::float::Float;
 use crate::homogeneous::{Nature, PlaneZ, Position};
 use crate::numeric::{Dd, TermList, push_prod, push_prod_dd};
 use crate::properties::{
-    CameraAperture, DepthOfField, DofInput, VirtualCamera, VirtualSensor, angle_between,
-    depth_of_field,
+    CameraAperture, DepthOfField, DofInput, Properties, VirtualCamera, VirtualSensor,
+    angle_between, depth_of_field,
 };
 use crate::spec::{Camera, MainLens};
 
@@ -76,6 +77,9 @@ pub(crate) struct Terms {
     /// `D_p` and `D_s`, cached.
     d_p: f64,
     d_s: f64,
+    /// The filtered evaluation's coefficients (`None`: every camera takes
+    /// the compensated evaluation).
+    fast: Option<filtered::FocusedCoeffs>,
 }
 
 /// Configuration-level coefficients of the per-camera closed forms. They
@@ -221,6 +225,18 @@ impl Terms {
             k,
             d_p: 0.0,
             d_s: 0.0,
+            fast: filtered::FocusedCoeffs::new(
+                k.kp,
+                k.kq,
+                k.fp_ds,
+                k.s_a,
+                k.s_b,
+                b,
+                c.mla_pitch(),
+                c.shift(),
+                c.pixels(),
+                c.lenses(),
+            ),
         };
         terms.d_p = terms.compute_d_p();
         terms.d_s = terms.compute_d_s();
@@ -493,24 +509,27 @@ impl Terms {
         }
     }
 
-    /// One virtual camera from its layout.
-    pub(crate) fn camera(&self, eca: &Eca, index: u32, layout: Layout) -> VirtualCamera {
+    /// One virtual camera from its layout, with at least the properties
+    /// `props` (the others NaN).
+    pub(crate) fn camera(
+        &self,
+        eca: &Eca,
+        index: u32,
+        layout: Layout,
+        props: Properties,
+    ) -> VirtualCamera {
         let dof = eca.main.dof;
         match layout {
             Layout::MicroLens { t, v_lo, v_hi } => {
-                let a_lo = v_lo as f64 - self.c_s - 0.5;
-                let a_hi = v_hi as f64 - self.c_s + 0.5;
-                let a_mid = (v_lo as f64 + v_hi as f64) * 0.5 - self.c_s;
-                self.lens_camera(
-                    dof,
-                    index,
-                    t,
-                    self.lens_x(t as f64),
-                    [a_lo, a_hi, a_mid],
-                    v_hi - v_lo + 1,
-                    v_lo,
-                )
-                .0
+                let a = Self::pixel_coordinates(self.c_s, v_lo, v_hi);
+                let n = v_hi - v_lo + 1;
+                self.lens_camera_filtered(dof, index, t, a, n, v_lo, props)
+                    .unwrap_or_else(|| {
+                        let x_t = self.lens_x(t as f64);
+                        self.lens_camera(dof, index, t, x_t, a, n, v_lo)
+                            .0
+                            .keep(props)
+                    })
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
                 let a_r = (m * t_lo as i64 + j) as f64 - self.c_s;
@@ -532,8 +551,94 @@ impl Terms {
                     t_lo,
                 )
                 .0
+                .keep(props)
             }
         }
+    }
+
+    /// The pixel-plane coordinates (pixels from the sensor centre) of the
+    /// outer edges and the middle of pixels `v_lo..=v_hi`: exact
+    /// half-integers.
+    #[inline]
+    fn pixel_coordinates(c_s: f64, v_lo: u32, v_hi: u32) -> [f64; 3] {
+        [
+            v_lo as f64 - c_s - 0.5,
+            v_hi as f64 - c_s + 0.5,
+            (v_lo as f64 + v_hi as f64) * 0.5 - c_s,
+        ]
+    }
+
+    /// Whether camera `layout` is computed by the filtered evaluation with
+    /// every property (`false`: it falls back to the compensated one).
+    pub(crate) fn is_filtered(&self, layout: Layout) -> bool {
+        match (layout, &self.fast) {
+            (Layout::MicroLens { t, v_lo, v_hi }, Some(fast)) => fast
+                .values(
+                    t as f64 - self.c_p,
+                    Self::pixel_coordinates(self.c_s, v_lo, v_hi),
+                    filtered::Want::ALL,
+                )
+                .is_some(),
+            _ => false,
+        }
+    }
+
+    /// The focused camera of lens `t` by the filtered evaluation
+    /// (`filtered`), or `None` when a value is not certified.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn lens_camera_filtered(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        t: u32,
+        a: [f64; 3],
+        n: u32,
+        first: u32,
+        props: Properties,
+    ) -> Option<VirtualCamera> {
+        let want = filtered::Want {
+            centre: props.contains(Properties::CENTRE),
+            sensor: props.contains(Properties::SENSOR),
+            slope_mid: props.contains(Properties::VIEW_DIRECTION),
+            slope_edges: props.contains(Properties::ANGLE_OF_VIEW),
+        };
+        let v = self.fast.as_ref()?.values(t as f64 - self.c_p, a, want)?;
+        let nan = f64::NAN;
+        let pick = |wanted: bool, x: f64| if wanted { x } else { nan };
+        let centre_v = pick(want.centre, v.centre);
+        let centre = match self.z_p {
+            None => Position::AtInfinity { slope: centre_v },
+            Some(z) => Position::Finite {
+                x: centre_v,
+                z: z.to_f64(),
+            },
+        };
+        let [q_lo, q_hi, q_mid] = v.q;
+        Some(VirtualCamera {
+            index,
+            aperture: CameraAperture::MicroLens(t),
+            centre,
+            centre_nature: self.p_nature,
+            aperture_pitch: self.d_p,
+            sensor: VirtualSensor {
+                plane: self.q_plane(),
+                nature: self.q_nature,
+                centre: pick(want.sensor, q_mid),
+                min: pick(want.sensor, q_lo.min(q_hi)),
+                max: pick(want.sensor, q_lo.max(q_hi)),
+                pixel_pitch: self.d_s,
+                pixels: n,
+                first_element: first,
+            },
+            view_direction: if want.slope_mid { v.s[2].atan_() } else { nan },
+            angle_of_view: if want.slope_edges {
+                angle_between(v.span, v.s[0], v.s[1])
+            } else {
+                nan
+            },
+            depth_of_field: dof,
+        })
     }
 
     /// The camera of the lens centred at `x_t` (lens-plane x, mm) whose

@@ -82,6 +82,10 @@ pub struct PlainCamera<F> {
     pub sensor_z: Option<F>,
     /// Centre of the virtual-sensor extent (a slope at infinity).
     pub sensor_centre: F,
+    /// Edges of the virtual-sensor extent (`min ≤ max`; slopes at infinity).
+    pub sensor_min: F,
+    /// See `sensor_min`.
+    pub sensor_max: F,
     /// View direction (rad).
     pub view_direction: F,
     /// Angle of view (rad).
@@ -204,14 +208,16 @@ impl<F: Real> PlainTerms<F> {
                     let s = (self.g * off - self.b * x_t) * self.inv_bf;
                     (q, s)
                 };
-                let (_, s_lo) = at(x(v_lo as f64) - self.c_s - half);
-                let (_, s_hi) = at(x(v_hi as f64) - self.c_s + half);
+                let (q_lo, s_lo) = at(x(v_lo as f64) - self.c_s - half);
+                let (q_hi, s_hi) = at(x(v_hi as f64) - self.c_s + half);
                 let (q_mid, s_mid) = at((x(v_lo as f64) + x(v_hi as f64)) * half - self.c_s);
                 PlainCamera {
                     centre_x: self.kp * x_t,
                     centre_z: self.z_p,
                     sensor_z: self.z_q,
                     sensor_centre: q_mid,
+                    sensor_min: if q_lo < q_hi { q_lo } else { q_hi },
+                    sensor_max: if q_lo < q_hi { q_hi } else { q_lo },
                     view_direction: s_mid.atan_(),
                     angle_of_view: (s_hi - s_lo).abs_().atan2_(F::ONE + s_lo * s_hi),
                     dof: self.dof,
@@ -224,14 +230,16 @@ impl<F: Real> PlainTerms<F> {
                     let xl = lens_x(t);
                     (self.kp * xl, (self.g * o + self.fp * xl) * self.inv_fpf)
                 };
-                let (_, s_lo) = at(x(t_lo as f64) - half);
-                let (_, s_hi) = at(x(t_hi as f64) + half);
+                let (p_lo, s_lo) = at(x(t_lo as f64) - half);
+                let (p_hi, s_hi) = at(x(t_hi as f64) + half);
                 let (p_mid, s_mid) = at((x(t_lo as f64) + x(t_hi as f64)) * half);
                 PlainCamera {
                     centre_x: self.fo * o,
                     centre_z: Some(self.front_focal),
                     sensor_z: self.z_p,
                     sensor_centre: p_mid,
+                    sensor_min: if p_lo < p_hi { p_lo } else { p_hi },
+                    sensor_max: if p_lo < p_hi { p_hi } else { p_lo },
                     view_direction: s_mid.atan_(),
                     angle_of_view: (s_hi - s_lo).abs_().atan2_(F::ONE + s_lo * s_hi),
                     dof: self.dof,

@@ -1,0 +1,276 @@
+//! The filtered evaluation of the focused cameras: plain `f64` arithmetic
+//! with a certified error bound, and the compensated evaluation of
+//! [`Terms::lens_camera`](super::Terms::lens_camera) only where the bound
+//! could exceed what the default path promises.
+//!
+//! Every per-camera value of a focused camera of micro-lens `t` is affine in
+//! two exact half-integers: `τ = t − c_p` (the lens index from the array's
+//! centre) and `a`, a pixel-plane coordinate in pixels from the sensor centre
+//! (a pixel edge or the middle of the lens's pixels):
+//!
+//! | value | form | coefficients (once per main-lens position, double-double) |
+//! |---|---|---|
+//! | centre x (or slope) | `C₁ τ + C₀` | `C₁ = k_p d_p`, `C₀ = k_p t_p` |
+//! | sensor position at `a` | `Q_a a − Q_t τ − Q₀` | `Q_a = k_q f_p d_s`, `Q_t = k_q b d_p`, `Q₀ = k_q b t_p` |
+//! | chief-ray slope at `a` | `S_a a − S_t τ − S₀` | `S_a = s_a`, `S_t = s_b d_p`, `S₀ = s_b t_p` |
+//! | slope span | `S_a (a_hi − a_lo)` | |
+//!
+//! The coefficients carry every singular denominator (`g = H_z − f_H`,
+//! `w_Q`), computed once from the exact differences, so that nothing cancels
+//! per camera near the singular positions. A camera then costs a few
+//! products and sums in `f64`:
+//!
+//! * each coefficient's leading part is split into two halves of 26 bits
+//!   (Dekker's split, once per position). A half times `τ` or `a` (at most
+//!   27 significant bits: at most 2²⁶ pixels and lenses per section) is
+//!   **exact**; the trailing part's product is rounded but `2⁻⁵²` smaller;
+//! * the two leading products and the constant's leading part are added
+//!   with error-free sums (`two_sum`); the small terms are added plainly to
+//!   the tail, and the value is rounded once.
+//!
+//! **The bound.** Let `M = |u₁| + |t₁| + |C.hi|` be the sum of the
+//! magnitudes of the three leading terms. The tail's roundings are at most
+//! `2⁻⁷³ M`, the coefficients' double-double errors at most `2⁻⁹⁹ M`, and the
+//! final rounding at most `u |v|` (`u = 2⁻⁵³`), so
+//! `|v − exact| ≤ u |v| + 2⁻⁷² M`. The filter accepts `v` when
+//! `|v| ≥ 2⁻¹⁶ M`: then `|v − exact| ≤ 1.125 u |v| < 1.5 u |v|`, at most one
+//! float lies strictly between `v` and the exact value, and `v` is within
+//! **2 ulps** of the correctly rounded value. When the terms cancel by more
+//! than 16 bits (a value near zero: the middle camera's centre, a view
+//! direction along the axis), or a coefficient is outside `[2⁻⁹⁰⁰, 2⁹⁰⁰]`
+//! (where a product could underflow or overflow), or a value is not finite,
+//! the camera is computed again by the compensated evaluation.
+//!
+//! The view direction and the angle of view are the arc tangents of these
+//! slopes, as in the compensated evaluation.
+
+use core::ops::{Mul, Neg};
+
+use crate::numeric::{Dd, split, two_sum};
+
+/// Accept a value when it is at least this fraction of the sum of the
+/// magnitudes of its leading terms (16 bits of cancellation at most).
+pub(crate) const FILTER: f64 = 1.0 / 65536.0;
+
+/// A coefficient ready for exact products with small half-integers: its
+/// double-double value `h1 + h2 + lo`, `h1` and `h2` of 26 bits.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Split {
+    h1: f64,
+    h2: f64,
+    lo: f64,
+}
+
+impl Split {
+    pub(super) fn new(c: Dd) -> Split {
+        let (h1, h2) = split(c.hi);
+        Split { h1, h2, lo: c.lo }
+    }
+
+    fn neg(self) -> Split {
+        Split {
+            h1: -self.h1,
+            h2: -self.h2,
+            lo: -self.lo,
+        }
+    }
+
+    /// Whether products with multipliers of magnitude in `[2⁻¹, 2²⁷]` can
+    /// neither underflow nor overflow.
+    fn in_range(&self) -> bool {
+        in_range(self.h1) && (self.h2 == 0.0 || in_range(self.h2))
+    }
+}
+
+fn in_range(x: f64) -> bool {
+    const LO: f64 = 1.0e-270; // < 2^-896
+    const HI: f64 = 1.0e270;
+    x == 0.0 || (LO..=HI).contains(&x.abs())
+}
+
+/// The part of an affine value shared by the values of one camera:
+/// `B m + C` kept unrounded as `hi + tail`, with the magnitude of its leading
+/// terms.
+#[derive(Clone, Copy, Debug)]
+struct Base {
+    hi: f64,
+    tail: f64,
+    mag: f64,
+}
+
+impl Base {
+    #[inline(always)]
+    fn new(b: &Split, m: f64, c: Dd) -> Base {
+        let t1 = b.h1 * m;
+        let (hi, e) = two_sum(t1, c.hi);
+        Base {
+            hi,
+            tail: ((e + b.h2 * m) + b.lo * m) + c.lo,
+            mag: t1.abs() + c.hi.abs(),
+        }
+    }
+
+    /// The base's own value, when certified.
+    #[inline]
+    fn value(&self) -> Option<f64> {
+        let v = self.hi + self.tail;
+        certified(v, self.mag)
+    }
+
+    /// `A a + self`, when certified.
+    #[inline(always)]
+    fn plus(&self, coef: &Split, a: f64) -> Option<f64> {
+        let u1 = coef.h1 * a;
+        let (s, e) = two_sum(u1, self.hi);
+        let v = s + (((e + self.tail) + coef.h2 * a) + coef.lo * a);
+        certified(v, u1.abs() + self.mag)
+    }
+}
+
+#[inline]
+fn certified(v: f64, mag: f64) -> Option<f64> {
+    // NaN fails the comparison; an infinite magnitude is refused.
+    (v.abs() >= FILTER * mag && mag < f64::INFINITY).then_some(v)
+}
+
+/// `A w` for an exact integer `w` (no cancellation: the terms share a sign
+/// up to the tail, `2⁻²⁵` smaller).
+#[inline]
+fn product(coef: &Split, w: f64) -> f64 {
+    coef.h1 * w + (coef.h2 * w + coef.lo * w)
+}
+
+/// The per-position coefficients of the focused cameras (module docs).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FocusedCoeffs {
+    c1: Split,
+    c0: Dd,
+    qa: Split,
+    qt: Split,
+    q0: Dd,
+    sa: Split,
+    st: Split,
+    s0: Dd,
+}
+
+/// The values of one focused camera that its properties need.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct FocusedValues {
+    pub(super) centre: f64,
+    pub(super) q: [f64; 3],
+    pub(super) s: [f64; 3],
+    pub(super) span: f64,
+}
+
+/// Which values to evaluate.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Want {
+    pub(super) centre: bool,
+    pub(super) sensor: bool,
+    pub(super) slope_mid: bool,
+    pub(super) slope_edges: bool,
+}
+
+impl Want {
+    /// Every value.
+    pub(super) const ALL: Want = Want {
+        centre: true,
+        sensor: true,
+        slope_mid: true,
+        slope_edges: true,
+    };
+}
+
+/// The largest `|2τ|` and `|2a|` for which the split products are exact.
+const MAX_TWICE: f64 = 134_217_728.0; // 2^27
+
+impl FocusedCoeffs {
+    /// The coefficients, or `None` when the filtered evaluation does not
+    /// apply (a section of more than 2²⁶ pixels or lenses, or a coefficient
+    /// out of range): every camera then takes the compensated evaluation.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn new(
+        kp: Dd,
+        kq: Dd,
+        fp_ds: Dd,
+        s_a: Dd,
+        s_b: Dd,
+        b: f64,
+        dp: f64,
+        tp: f64,
+        pixels: u32,
+        lenses: u32,
+    ) -> Option<FocusedCoeffs> {
+        if f64::from(pixels) + 1.0 > MAX_TWICE || f64::from(lenses) + 1.0 > MAX_TWICE {
+            return None;
+        }
+        let kq_b = kq.mul_f64(b);
+        let k = FocusedCoeffs {
+            c1: Split::new(kp.mul_f64(dp)),
+            c0: kp.mul_f64(tp),
+            qa: Split::new(kq.mul(fp_ds)),
+            qt: Split::new(kq_b.mul_f64(dp)).neg(),
+            q0: kq_b.mul_f64(tp).neg(),
+            sa: Split::new(s_a),
+            st: Split::new(s_b.mul_f64(dp)).neg(),
+            s0: s_b.mul_f64(tp).neg(),
+        };
+        let splits_ok = [k.c1, k.qa, k.qt, k.sa, k.st].iter().all(Split::in_range);
+        let consts_ok = [k.c0, k.q0, k.s0].iter().all(|c| in_range(c.hi));
+        (splits_ok && consts_ok).then_some(k)
+    }
+
+    /// The values of the camera of lens offset `tau` (`t − c_p`) at the
+    /// pixel-plane coordinates `[a_lo, a_hi, a_mid]`, or `None` when one of
+    /// them is not certified.
+    #[inline(always)]
+    pub(super) fn values(&self, tau: f64, a: [f64; 3], want: Want) -> Option<FocusedValues> {
+        let mut out = FocusedValues::default();
+        if want.centre {
+            out.centre = Base::new(&self.c1, tau, self.c0).value()?;
+        }
+        if want.sensor {
+            let base = Base::new(&self.qt, tau, self.q0);
+            for (q, &a) in out.q.iter_mut().zip(&a) {
+                *q = base.plus(&self.qa, a)?;
+            }
+        }
+        if want.slope_mid || want.slope_edges {
+            let base = Base::new(&self.st, tau, self.s0);
+            if want.slope_edges {
+                out.s[0] = base.plus(&self.sa, a[0])?;
+                out.s[1] = base.plus(&self.sa, a[1])?;
+                out.span = product(&self.sa, a[1] - a[0]);
+            }
+            if want.slope_mid {
+                out.s[2] = base.plus(&self.sa, a[2])?;
+            }
+        }
+        Some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_products_are_exact() {
+        let c = Split::new(Dd::from_f64(0.1).mul(Dd::from_f64(1.0 / 3.0)));
+        for a in [0.5, 1.5, 12345.5, 67108863.5] {
+            let (p, e) = crate::numeric::two_prod(c.h1 + c.h2, a);
+            let (s, t) = two_sum(c.h1 * a, c.h2 * a);
+            assert_eq!((s, t), (p, e), "{a}");
+        }
+    }
+
+    #[test]
+    fn a_cancelling_value_is_not_certified() {
+        // 1e16·0.5 − 5e15 cancels to 0: not certified.
+        let base = Base::new(&Split::new(Dd::from_f64(1e16)), 0.5, Dd::from_f64(-5e15));
+        assert_eq!(base.value(), None);
+        let base = Base::new(&Split::new(Dd::from_f64(3.0)), 0.5, Dd::from_f64(-1.0));
+        assert_eq!(base.value(), Some(0.5));
+        assert_eq!(base.plus(&Split::new(Dd::from_f64(f64::NAN)), 1.0), None);
+    }
+}
