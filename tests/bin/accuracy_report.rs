@@ -339,6 +339,13 @@ fn methods() -> Vec<MethodDef> {
             eval: Box::new(|e, _, _, i| e.camera(i).map_or([V::Absent; 8], |c| of_core(&c))),
         },
         MethodDef {
+            name: "compensated closed form f64 (the fallback)",
+            eval: Box::new(|e, _, _, i| {
+                e.camera_with(i, Method::Compensated)
+                    .map_or([V::Absent; 8], |c| of_core(&c))
+            }),
+        },
+        MethodDef {
             name: "matrix path f64",
             eval: Box::new(|e, _, _, i| {
                 e.camera_with(i, Method::Matrix)
@@ -603,6 +610,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         writeln!(md)?;
     }
+    // How often the default path's filter falls back, over every camera of
+    // each configuration, by kind of configuration.
+    writeln!(
+        md,
+        "\n### Filtered default path: cameras computed by the compensated fallback\n"
+    )?;
+    writeln!(
+        md,
+        "| kind of configuration | configurations | cameras | fell back | rate |\n|---|---|---|---|---|"
+    )?;
+    let mut kinds: Vec<(String, usize, usize, usize)> = Vec::new();
+    for b in &built {
+        let kind = config_kind(&b.name);
+        let n = b.eca.len();
+        let back = (0..n)
+            .filter(|&i| b.eca.is_filtered(i) == Some(false))
+            .count();
+        match kinds.iter_mut().find(|k| k.0 == kind) {
+            Some(k) => {
+                k.1 += 1;
+                k.2 += n;
+                k.3 += back;
+            }
+            None => kinds.push((kind, 1, n, back)),
+        }
+    }
+    for (kind, confs, n, back) in &kinds {
+        writeln!(
+            md,
+            "| {kind} | {confs} | {n} | {back} | {:.1} % |",
+            100.0 * *back as f64 / (*n).max(1) as f64
+        )?;
+    }
     print!("{md}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("accuracy.md"), &md)?;
@@ -610,6 +650,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     plot(&points, exact_time, &args.out.join("accuracy.png"))?;
     eprintln!("wrote {}", args.out.display());
     Ok(())
+}
+
+/// The kind of a stress-set configuration, from its name: the name without
+/// its position (`H_z=…`), its `(1±ε)` and a random configuration's number.
+fn config_kind(name: &str) -> String {
+    let name = name.split(" (1").next().unwrap_or(name);
+    let name = name.split(" H_z=").next().unwrap_or(name);
+    match name.strip_prefix("random ") {
+        Some(rest) => format!(
+            "random {}",
+            rest.split_once(' ').map_or(rest, |(_, kind)| kind)
+        ),
+        None => name.to_string(),
+    }
 }
 
 fn fmt_time(t: f64) -> String {

@@ -40,6 +40,9 @@ pub use eca_tests::stress_set::{
 
 /// Largest ulp error accepted from the closed-form (default) path.
 pub const CF_MAX_ULPS: u64 = 4;
+/// Largest error, in ulps, of a camera the default path's filter certifies
+/// (its derivation: `eca_core::eca::closed_form::filtered`, docs/accuracy.md).
+pub const FILTERED_MAX_ULPS: u64 = 2;
 /// Largest relative error accepted from the matrix path away from
 /// singularities (and exactly at them, with dyadic inputs).
 pub const MATRIX_REL_REGULAR: f64 = 1e-12;
@@ -167,6 +170,9 @@ pub struct Harness {
     pub mx_very_near: Stats,
     pub failures: Vec<String>,
     pub cameras_checked: usize,
+    /// Cameras the default path's filter certified (each checked against
+    /// [`FILTERED_MAX_ULPS`]).
+    pub filtered: usize,
 }
 
 fn class_key(c: Class) -> &'static str {
@@ -720,7 +726,11 @@ impl Harness {
                 );
             }
             let methods: &[(Method, bool)] = if r.inp.main.is_some() {
-                &[(Method::ClosedForm, false), (Method::Matrix, true)]
+                &[
+                    (Method::ClosedForm, false),
+                    (Method::Compensated, false),
+                    (Method::Matrix, true),
+                ]
             } else {
                 // Without a main lens there is no closed form: the default
                 // is the plain-f64 matrix path, held to its tolerance.
@@ -735,7 +745,7 @@ impl Harness {
                 assert_no_nan(&cctx, &camera_fields(&c));
                 if !is_matrix {
                     // The default accessor is the closed form.
-                    if eca.camera(i) != Some(c) {
+                    if method == Method::ClosedForm && eca.camera(i) != Some(c) {
                         self.fail(&cctx, "camera(i) differs from camera_with(i, default)");
                     }
                     if c.depth_of_field != core_dof {
@@ -775,6 +785,23 @@ impl Harness {
                     }
                 }
                 let vals = expected_camera_vals(&e, &dof, &c);
+                // The filter's promise: a camera it certifies is within
+                // FILTERED_MAX_ULPS of exact in every property.
+                if method == Method::ClosedForm && eca.is_filtered(i) == Some(true) {
+                    self.filtered += 1;
+                    for v in &vals {
+                        let u = ulps(v.got, v.exact);
+                        if u > FILTERED_MAX_ULPS {
+                            self.fail(
+                                &cctx,
+                                format!(
+                                    "filtered {}: {u} ulps > {FILTERED_MAX_ULPS} (exact {:e}, got {:e})",
+                                    v.name, v.exact, v.got
+                                ),
+                            );
+                        }
+                    }
+                }
                 // (Matrix errors within 1e-9 of a singularity are bounded by
                 // MATRIX_VERY_NEAR_K · u / ε.)
                 self.compare(&cctx, cfg, &vals, is_matrix);
@@ -787,8 +814,9 @@ impl Harness {
     /// the accepted bounds.
     pub fn finish(self, title: &str) {
         let mut report = format!(
-            "== {title}: {} cameras checked\n{}",
+            "== {title}: {} cameras checked, {} of them by the filtered evaluation\n{}",
             self.cameras_checked,
+            self.filtered,
             self.cf.table("closed form (default path), max ulps")
         );
         for (k, s) in &self.mx {

@@ -74,9 +74,15 @@ impl EcaKind {
 /// How a property is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
-    /// The corrected closed forms of the Appendix, evaluated with compensated
-    /// arithmetic (the default where it applies: a main lens is present).
+    /// The corrected closed forms of the Appendix (the default where it
+    /// applies: a main lens is present): focused cameras by the filtered
+    /// `f64` evaluation with its certified error bound, the rest, and every
+    /// camera whose bound could exceed 2 ulps, by the compensated evaluation.
     ClosedForm,
+    /// The closed forms by the compensated evaluation alone (exact
+    /// differences, double-double coefficients) for every camera: what the
+    /// default falls back to.
+    Compensated,
     /// The general optical-train path: homogeneous matrices in plain `f64`.
     Matrix,
 }
@@ -504,6 +510,9 @@ impl Eca {
         match (method, &self.main.terms) {
             (Method::ClosedForm, Some(terms)) => {
                 Some(terms.camera(self, index as u32, layout, Properties::ALL))
+            }
+            (Method::Compensated, Some(terms)) => {
+                Some(terms.camera_compensated(self, index as u32, layout, Properties::ALL))
             }
             _ => Some(matrix::camera(self, index as u32, layout)),
         }

@@ -48,9 +48,10 @@ use core::ops::{Mul, Neg};
 
 use crate::numeric::{Dd, split, two_sum};
 
-/// Accept a value when it is at least this fraction of the sum of the
-/// magnitudes of its leading terms (16 bits of cancellation at most).
-pub(crate) const FILTER: f64 = 1.0 / 65536.0;
+/// The largest threshold `κ` for which the filtered evaluation is used at
+/// all: beyond it (coefficients too inexact, within about 1e-13 of a
+/// singular position) every camera takes the compensated evaluation.
+const MAX_KAPPA: f64 = 1.0 / 64.0;
 
 /// A coefficient ready for exact products with small half-integers: its
 /// double-double value `h1 + h2 + lo`, `h1` and `h2` of 26 bits.
@@ -110,27 +111,27 @@ impl Base {
         }
     }
 
-    /// The base's own value, when certified.
+    /// The base's own value, when certified with threshold `kappa`.
     #[inline]
-    fn value(&self) -> Option<f64> {
+    fn value(&self, kappa: f64) -> Option<f64> {
         let v = self.hi + self.tail;
-        certified(v, self.mag)
+        certified(v, self.mag, kappa)
     }
 
-    /// `A a + self`, when certified.
+    /// `A a + self`, when certified with threshold `kappa`.
     #[inline(always)]
-    fn plus(&self, coef: &Split, a: f64) -> Option<f64> {
+    fn plus(&self, coef: &Split, a: f64, kappa: f64) -> Option<f64> {
         let u1 = coef.h1 * a;
         let (s, e) = two_sum(u1, self.hi);
         let v = s + (((e + self.tail) + coef.h2 * a) + coef.lo * a);
-        certified(v, u1.abs() + self.mag)
+        certified(v, u1.abs() + self.mag, kappa)
     }
 }
 
 #[inline]
-fn certified(v: f64, mag: f64) -> Option<f64> {
+fn certified(v: f64, mag: f64, kappa: f64) -> Option<f64> {
     // NaN fails the comparison; an infinite magnitude is refused.
-    (v.abs() >= FILTER * mag && mag < f64::INFINITY).then_some(v)
+    (v.abs() >= kappa * mag && mag < f64::INFINITY).then_some(v)
 }
 
 /// `A w` for an exact integer `w` (no cancellation: the terms share a sign
@@ -151,6 +152,8 @@ pub(super) struct FocusedCoeffs {
     sa: Split,
     st: Split,
     s0: Dd,
+    /// The filter's threshold `κ` (module docs).
+    kappa: f64,
 }
 
 /// The values of one focused camera that its properties need.
@@ -200,8 +203,14 @@ impl FocusedCoeffs {
         tp: f64,
         pixels: u32,
         lenses: u32,
+        rho: f64,
     ) -> Option<FocusedCoeffs> {
         if f64::from(pixels) + 1.0 > MAX_TWICE || f64::from(lenses) + 1.0 > MAX_TWICE {
+            return None;
+        }
+        // 2^55 (2^-73 + ρ); NaN and infinity fail the comparison below.
+        let kappa = 36_028_797_018_963_968.0 * (1.0 / 9_444_732_965_739_290_427_392.0 + rho);
+        if !(kappa <= MAX_KAPPA) {
             return None;
         }
         let kq_b = kq.mul_f64(b);
@@ -214,6 +223,7 @@ impl FocusedCoeffs {
             sa: Split::new(s_a),
             st: Split::new(s_b.mul_f64(dp)).neg(),
             s0: s_b.mul_f64(tp).neg(),
+            kappa,
         };
         let splits_ok = [k.c1, k.qa, k.qt, k.sa, k.st].iter().all(Split::in_range);
         let consts_ok = [k.c0, k.q0, k.s0].iter().all(|c| in_range(c.hi));
@@ -226,24 +236,25 @@ impl FocusedCoeffs {
     #[inline(always)]
     pub(super) fn values(&self, tau: f64, a: [f64; 3], want: Want) -> Option<FocusedValues> {
         let mut out = FocusedValues::default();
+        let k = self.kappa;
         if want.centre {
-            out.centre = Base::new(&self.c1, tau, self.c0).value()?;
+            out.centre = Base::new(&self.c1, tau, self.c0).value(k)?;
         }
         if want.sensor {
             let base = Base::new(&self.qt, tau, self.q0);
             for (q, &a) in out.q.iter_mut().zip(&a) {
-                *q = base.plus(&self.qa, a)?;
+                *q = base.plus(&self.qa, a, k)?;
             }
         }
         if want.slope_mid || want.slope_edges {
             let base = Base::new(&self.st, tau, self.s0);
             if want.slope_edges {
-                out.s[0] = base.plus(&self.sa, a[0])?;
-                out.s[1] = base.plus(&self.sa, a[1])?;
+                out.s[0] = base.plus(&self.sa, a[0], k)?;
+                out.s[1] = base.plus(&self.sa, a[1], k)?;
                 out.span = product(&self.sa, a[1] - a[0]);
             }
             if want.slope_mid {
-                out.s[2] = base.plus(&self.sa, a[2])?;
+                out.s[2] = base.plus(&self.sa, a[2], k)?;
             }
         }
         Some(out)
@@ -267,10 +278,16 @@ mod tests {
     #[test]
     fn a_cancelling_value_is_not_certified() {
         // 1e16·0.5 − 5e15 cancels to 0: not certified.
+        let k = 1.0 / 65536.0;
         let base = Base::new(&Split::new(Dd::from_f64(1e16)), 0.5, Dd::from_f64(-5e15));
-        assert_eq!(base.value(), None);
+        assert_eq!(base.value(k), None);
         let base = Base::new(&Split::new(Dd::from_f64(3.0)), 0.5, Dd::from_f64(-1.0));
-        assert_eq!(base.value(), Some(0.5));
-        assert_eq!(base.plus(&Split::new(Dd::from_f64(f64::NAN)), 1.0), None);
+        assert_eq!(base.value(k), Some(0.5));
+        assert_eq!(base.plus(&Split::new(Dd::from_f64(f64::NAN)), 1.0, k), None);
+        // 1 + 2^-20 − 1 cancels by 20 bits: refused at 2^-16, kept at 2^-24.
+        let base = Base::new(&Split::new(Dd::from_f64(1.0)), 1.0, Dd::from_f64(-1.0));
+        let c = Split::new(Dd::from_f64(1.0 / 1_048_576.0));
+        assert_eq!(base.plus(&c, 1.0, k), None);
+        assert_eq!(base.plus(&c, 1.0, 1.0 / 16_777_216.0), Some(1.0 / 1_048_576.0));
     }
 }

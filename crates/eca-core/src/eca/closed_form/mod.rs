@@ -144,6 +144,22 @@ impl Coeffs {
     }
 }
 
+/// A bound `ρ` on the relative error of the filtered evaluation's
+/// double-double coefficients (`filtered`): each double-double operation
+/// is within `8 u²` (relative) of its exact result, at most eight of them
+/// make a coefficient, and the product errors inside `w_Q = g e − b f_p` (or
+/// `H_z e − b f_p` with Q_W at infinity) are amplified by the cancellation,
+/// `|g e| / |w_Q|`.
+fn coefficient_error(g: Dd, e: Dd, h: f64, w_q: Dd, q_inf_den: Dd, q_inf: bool) -> f64 {
+    const U2: f64 = f64::EPSILON * f64::EPSILON * 0.25; // 2^-106
+    let amplification = if q_inf {
+        (e.hi * h).abs() / q_inf_den.hi.abs()
+    } else {
+        (g.hi * e.hi).abs() / w_q.hi.abs()
+    };
+    U2 * (8.0 * (1.0 + amplification) + 64.0)
+}
+
 /// The exact terms of `w_Q = g e - b f_p`.
 fn w_q_terms(out: &mut TermList, g: Dd, e: Dd, b: f64, fp: f64) {
     push_prod_dd(out, g, e);
@@ -236,6 +252,7 @@ impl Terms {
                 c.shift(),
                 c.pixels(),
                 c.lenses(),
+                coefficient_error(g, e, h, w_q, q_inf_den, z_q.is_none()),
             ),
         };
         terms.d_p = terms.compute_d_p();
@@ -518,18 +535,34 @@ impl Terms {
         layout: Layout,
         props: Properties,
     ) -> VirtualCamera {
+        if let Layout::MicroLens { t, v_lo, v_hi } = layout {
+            let a = Self::pixel_coordinates(self.c_s, v_lo, v_hi);
+            let n = v_hi - v_lo + 1;
+            if let Some(c) = self.lens_camera_filtered(eca.main.dof, index, t, a, n, v_lo, props) {
+                return c;
+            }
+        }
+        self.camera_compensated(eca, index, layout, props)
+    }
+
+    /// One virtual camera from its layout by the compensated evaluation,
+    /// with the properties `props` (the others NaN).
+    pub(crate) fn camera_compensated(
+        &self,
+        eca: &Eca,
+        index: u32,
+        layout: Layout,
+        props: Properties,
+    ) -> VirtualCamera {
         let dof = eca.main.dof;
         match layout {
             Layout::MicroLens { t, v_lo, v_hi } => {
                 let a = Self::pixel_coordinates(self.c_s, v_lo, v_hi);
                 let n = v_hi - v_lo + 1;
-                self.lens_camera_filtered(dof, index, t, a, n, v_lo, props)
-                    .unwrap_or_else(|| {
-                        let x_t = self.lens_x(t as f64);
-                        self.lens_camera(dof, index, t, x_t, a, n, v_lo)
-                            .0
-                            .keep(props)
-                    })
+                let x_t = self.lens_x(t as f64);
+                self.lens_camera(dof, index, t, x_t, a, n, v_lo)
+                    .0
+                    .keep(props)
             }
             Layout::PixelOffset { j, m, t_lo, t_hi } => {
                 let a_r = (m * t_lo as i64 + j) as f64 - self.c_s;
