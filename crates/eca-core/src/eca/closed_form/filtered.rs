@@ -21,9 +21,10 @@
 //! products and sums in `f64`:
 //!
 //! * each coefficient's leading part is split into two halves of 26 bits
-//!   (Dekker's split, once per position). A half times `τ` or `a` (at most
-//!   27 significant bits: at most 2²⁶ pixels and lenses per section) is
-//!   **exact**; the trailing part's product is rounded but `2⁻⁵²` smaller;
+//!   (Dekker's split, once per position). The upper half times `τ` or `a`
+//!   (at most 27 significant bits: at most 2²⁶ pixels and lenses per
+//!   section) is **exact**; the rest (the lower half plus the trailing
+//!   part, rounded once) is `2⁻²⁶` smaller and its product is rounded;
 //! * the two leading products and the constant's leading part are added
 //!   with error-free sums (`two_sum`); the small terms are added plainly to
 //!   the tail, and the value is rounded once.
@@ -58,28 +59,30 @@ const MAX_KAPPA: f64 = 1.0 / 64.0;
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Split {
     h1: f64,
-    h2: f64,
-    lo: f64,
+    /// `fl(h2 + lo)`: the rest, whose product goes into the tail.
+    rest: f64,
 }
 
 impl Split {
     pub(super) fn new(c: Dd) -> Split {
         let (h1, h2) = split(c.hi);
-        Split { h1, h2, lo: c.lo }
+        Split {
+            h1,
+            rest: h2 + c.lo,
+        }
     }
 
     fn neg(self) -> Split {
         Split {
             h1: -self.h1,
-            h2: -self.h2,
-            lo: -self.lo,
+            rest: -self.rest,
         }
     }
 
     /// Whether products with multipliers of magnitude in `[2⁻¹, 2²⁷]` can
     /// neither underflow nor overflow.
     fn in_range(&self) -> bool {
-        in_range(self.h1) && (self.h2 == 0.0 || in_range(self.h2))
+        in_range(self.h1) && (self.rest == 0.0 || in_range(self.rest))
     }
 }
 
@@ -106,7 +109,7 @@ impl Base {
         let (hi, e) = two_sum(t1, c.hi);
         Base {
             hi,
-            tail: ((e + b.h2 * m) + b.lo * m) + c.lo,
+            tail: (e + b.rest * m) + c.lo,
             mag: t1.abs() + c.hi.abs(),
         }
     }
@@ -123,22 +126,23 @@ impl Base {
     fn plus(&self, coef: &Split, a: f64, kappa: f64) -> Option<f64> {
         let u1 = coef.h1 * a;
         let (s, e) = two_sum(u1, self.hi);
-        let v = s + (((e + self.tail) + coef.h2 * a) + coef.lo * a);
+        let v = s + ((e + self.tail) + coef.rest * a);
         certified(v, u1.abs() + self.mag, kappa)
     }
 }
 
-#[inline]
+#[inline(always)]
 fn certified(v: f64, mag: f64, kappa: f64) -> Option<f64> {
-    // NaN fails the comparison; an infinite magnitude is refused.
-    (v.abs() >= kappa * mag && mag < f64::INFINITY).then_some(v)
+    // NaN fails the comparison; `mag` is finite (the coefficients are in
+    // range and the multipliers bounded).
+    (v.abs() >= kappa * mag).then_some(v)
 }
 
 /// `A w` for an exact integer `w` (no cancellation: the terms share a sign
 /// up to the tail, `2⁻²⁵` smaller).
 #[inline]
 fn product(coef: &Split, w: f64) -> f64 {
-    coef.h1 * w + (coef.h2 * w + coef.lo * w)
+    coef.h1 * w + coef.rest * w
 }
 
 /// The per-position coefficients of the focused cameras (module docs).
@@ -267,11 +271,13 @@ mod tests {
 
     #[test]
     fn split_products_are_exact() {
-        let c = Split::new(Dd::from_f64(0.1).mul(Dd::from_f64(1.0 / 3.0)));
+        // With no trailing part the rest is the lower half: both products
+        // are exact, and their error-free sum is the exact product.
+        let hi = 0.1 / 3.0;
+        let c = Split::new(Dd::from_f64(hi));
         for a in [0.5, 1.5, 12345.5, 67108863.5] {
-            let (p, e) = crate::numeric::two_prod(c.h1 + c.h2, a);
-            let (s, t) = two_sum(c.h1 * a, c.h2 * a);
-            assert_eq!((s, t), (p, e), "{a}");
+            let (p, e) = crate::numeric::two_prod(hi, a);
+            assert_eq!(two_sum(c.h1 * a, c.rest * a), (p, e), "{a}");
         }
     }
 
