@@ -123,13 +123,14 @@ if [[ "${PERF:-0}" == 1 ]]; then
       >"$TMP/eca_sweep.perf.txt" || true
     grep -E '^ +[0-9]' "$TMP/eca_sweep.perf.txt" | head -n 25 || true
     # Self time by kind: geometry = eca_core and libm (atan, atan2, floor, fma);
-    # formatting = ryu, itoa, csv, the CLI's writer (eca_cli) and memmove;
+    # formatting = zmij, ryu, itoa, csv, the table writers (eca_io, eca_cli)
+    # and memmove;
     # kernel = the write system calls and page cache.
     awk '/^ +[0-9.]+%/ {
            p = $1; sub("%", "", p); line = $0
            if (line ~ /eca_core::|libm|\] (floor|fma) |fma_with_fma/) g += p
            else if (line ~ /\[k\]/) k += p
-           else if (line ~ /ryu::|itoa|csv|eca_cli::|memmove|memcpy/) f += p
+           else if (line ~ /zmij|ryu::|itoa|csv|eca_io::|eca_cli::|memmove|memcpy/) f += p
            else o += p
          }
          END { printf "geometry %.1f %%, formatting %.1f %%, kernel %.1f %%, other %.1f %%\n", g, f, k, o }' \

@@ -133,10 +133,19 @@ impl<'w> CsvOut<'w> {
     /// [`CsvOut::fragment`] writer.
     pub fn append_rows(&mut self, bytes: &[u8], rows: u64) -> Result<()> {
         debug_assert_eq!(self.field, 0, "append_rows in the middle of a row");
-        self.buf.extend_from_slice(bytes);
         self.row += rows;
-        if self.buf.len() >= BUFFER {
+        if bytes.len() >= BUFFER {
+            // A large fragment goes straight to the writer, not through the
+            // buffer (one copy of the bytes fewer).
             self.flush_buffer()?;
+            self.out
+                .write_all(bytes)
+                .map_err(|e| Error::io("writing the output", &e))?;
+        } else {
+            self.buf.extend_from_slice(bytes);
+            if self.buf.len() >= BUFFER {
+                self.flush_buffer()?;
+            }
         }
         self.record_start = self.buf.len();
         Ok(())

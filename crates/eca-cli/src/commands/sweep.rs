@@ -504,7 +504,8 @@ fn position_rows(
             .map(|k| {
                 let v = vary.value(k);
                 let eca = position_step(base, vary, k)?;
-                let mut buf = Vec::with_capacity(per_step as usize * 96);
+                // The estimate of the rows' length: no reallocation.
+                let mut buf = Vec::with_capacity(step_bytes as usize);
                 {
                     let mut frag = CsvOut::fragment(Box::new(&mut buf), &names, k * per_step);
                     cameras::write_rows(&mut frag, &eca, cols, Some(vary.lead(v)), None)?;
