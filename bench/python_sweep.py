@@ -9,7 +9,7 @@ main-lens positions H_z from 81 to 200 mm, the 16 per-camera columns of
 `eca cameras` for all 273 cameras, as arrays of shape (1000, 273):
 
 * `eca`: `Eca.sweep("main_lens.position", h, columns=...)` (the core's
-  compensated closed forms, in Rust, without the GIL);
+  closed forms with their certified filter, in Rust, without the GIL);
 * numpy: `bench/numpy_sweep.py`'s `sweep(h)`, the same closed forms in plain
   float64 with numpy, without its CSV writing.
 

@@ -33,6 +33,7 @@
 pub(crate) mod closed_form;
 pub(crate) mod matrix;
 mod sweep;
+pub use sweep::LAYOUT_TABLE_MAX;
 
 use alloc::sync::Arc;
 use alloc::vec::Vec;
@@ -830,6 +831,147 @@ mod tests {
             assert!(matches!(c.centre, Position::AtInfinity { .. }));
             assert_eq!(c.angle_of_view, 0.0);
         }
+    }
+
+    #[test]
+    fn selected_properties_equal_the_whole_camera() {
+        // Every subset of the properties, every camera, focused (the
+        // filtered path), afocal and P_W-centred afocal (the compensated
+        // one) and a camera without a main lens (the matrix path), at
+        // positions that include P_W at infinity: the asked fields are the
+        // whole camera's, bit for bit; the others are NaN.
+        let mut pw = CameraSpec::table_i_afocal();
+        pw.eca.afocal_centre = AfocalCentre::Pw;
+        let mut no_main = CameraSpec::table_i_focused();
+        no_main.main_lens = None;
+        let props = [
+            Properties::CENTRE,
+            Properties::SENSOR,
+            Properties::VIEW_DIRECTION,
+            Properties::ANGLE_OF_VIEW,
+        ];
+        for spec in [
+            CameraSpec::table_i_focused(),
+            CameraSpec::table_i_afocal(),
+            pw,
+            no_main,
+        ] {
+            let base = Eca::new(&spec.validate().unwrap());
+            let positions: &[f64] = if base.main.terms.is_some() {
+                &[80.0, 100.0, 150.0]
+            } else {
+                &[]
+            };
+            let ecas: Vec<Eca> = core::iter::once(base.clone())
+                .chain(
+                    positions
+                        .iter()
+                        .map(|&h| base.with_main_lens_position(h).unwrap()),
+                )
+                .collect();
+            for eca in &ecas {
+                for mask in 0..16u8 {
+                    let p = props
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, _)| mask & (1 << k) != 0)
+                        .fold(Properties::NONE, |a, (_, &b)| a | b);
+                    for i in 0..eca.len() {
+                        let all = eca.camera(i).unwrap();
+                        let got = eca.camera_selected(i, p).unwrap();
+                        let same = |a: f64, b: f64, asked: bool| {
+                            if asked {
+                                a.to_bits() == b.to_bits()
+                            } else {
+                                b.is_nan()
+                            }
+                        };
+                        let (ca, cg) = (all.centre.on_plane(), got.centre.on_plane());
+                        assert!(same(ca, cg, p.contains(Properties::CENTRE)), "{i} {mask}");
+                        assert_eq!(all.centre.plane(), got.centre.plane());
+                        for (a, b) in [
+                            (all.sensor.centre, got.sensor.centre),
+                            (all.sensor.min, got.sensor.min),
+                            (all.sensor.max, got.sensor.max),
+                        ] {
+                            assert!(same(a, b, p.contains(Properties::SENSOR)), "{i} {mask}");
+                        }
+                        assert!(same(
+                            all.view_direction,
+                            got.view_direction,
+                            p.contains(Properties::VIEW_DIRECTION)
+                        ));
+                        assert!(same(
+                            all.angle_of_view,
+                            got.angle_of_view,
+                            p.contains(Properties::ANGLE_OF_VIEW)
+                        ));
+                        assert_eq!(
+                            (
+                                all.index,
+                                all.aperture,
+                                all.aperture_pitch,
+                                all.depth_of_field
+                            ),
+                            (
+                                got.index,
+                                got.aperture,
+                                got.aperture_pitch,
+                                got.depth_of_field
+                            )
+                        );
+                        assert_eq!(
+                            (all.sensor.plane, all.sensor.pixels, all.sensor.pixel_pitch),
+                            (got.sensor.plane, got.sensor.pixels, got.sensor.pixel_pitch)
+                        );
+                        if mask == 15 {
+                            assert_eq!(got, all);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_filtered_and_compensated_paths_agree_within_four_ulps() {
+        // On the Table I focused camera over a sweep: every camera the
+        // filter certifies is within 4 ulps of the compensated evaluation
+        // in every property (each within 2 ulps of exact, which the stress
+        // tests check against the exact reference); the others are the
+        // compensated camera itself.
+        fn ulps(a: f64, b: f64) -> u64 {
+            let o = |x: f64| {
+                let i = x.to_bits() as i64;
+                if i < 0 { i64::MIN - i } else { i }
+            };
+            (o(a) as i128 - o(b) as i128).unsigned_abs() as u64
+        }
+        let base = Eca::new(&CameraSpec::table_i_focused().validate().unwrap()).sweep_base();
+        let mut filtered = 0;
+        for k in 0..200 {
+            let eca = base.with_main_lens_position(81.0 + 0.6 * k as f64).unwrap();
+            for i in 0..eca.len() {
+                let a = eca.camera(i).unwrap();
+                let b = eca.camera_with(i, Method::Compensated).unwrap();
+                if eca.is_filtered(i) != Some(true) {
+                    assert_eq!(a, b);
+                    continue;
+                }
+                filtered += 1;
+                for (x, y) in [
+                    (a.centre.on_plane(), b.centre.on_plane()),
+                    (a.sensor.centre, b.sensor.centre),
+                    (a.sensor.min, b.sensor.min),
+                    (a.sensor.max, b.sensor.max),
+                    (a.view_direction, b.view_direction),
+                    (a.angle_of_view, b.angle_of_view),
+                ] {
+                    assert!(ulps(x, y) <= 4, "H {k} camera {i}: {x:e} vs {y:e}");
+                }
+            }
+        }
+        assert!(filtered > 200 * 270, "{filtered}");
     }
 
     #[test]

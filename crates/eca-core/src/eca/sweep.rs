@@ -21,7 +21,7 @@ impl Eca {
     /// The ECA a sweep over main-lens positions should start from: this one
     /// with its layout table ([`Eca::with_layout_table`]) when it has at most
     /// [`LAYOUT_TABLE_MAX`] cameras, so that the steps pair once. What
-    /// [`Eca::sweep`] and [`Eca::par_sweep`] do; a front end stepping the lens
+    /// [`Eca::sweep`] and `Eca::par_sweep` do; a front end stepping the lens
     /// itself calls it first.
     ///
     /// ```

@@ -214,7 +214,7 @@ impl FocusedCoeffs {
         }
         // 2^55 (2^-73 + ρ); NaN and infinity fail the comparison below.
         let kappa = 36_028_797_018_963_968.0 * (1.0 / 9_444_732_965_739_290_427_392.0 + rho);
-        if !(kappa <= MAX_KAPPA) {
+        if kappa.is_nan() || kappa > MAX_KAPPA {
             return None;
         }
         let kq_b = kq.mul_f64(b);
@@ -294,6 +294,9 @@ mod tests {
         let base = Base::new(&Split::new(Dd::from_f64(1.0)), 1.0, Dd::from_f64(-1.0));
         let c = Split::new(Dd::from_f64(1.0 / 1_048_576.0));
         assert_eq!(base.plus(&c, 1.0, k), None);
-        assert_eq!(base.plus(&c, 1.0, 1.0 / 16_777_216.0), Some(1.0 / 1_048_576.0));
+        assert_eq!(
+            base.plus(&c, 1.0, 1.0 / 16_777_216.0),
+            Some(1.0 / 1_048_576.0)
+        );
     }
 }
