@@ -12,7 +12,7 @@
 use eca_core::eca::{PlaneReport, TwoApertureElement};
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::phase_space::{Cell, cell};
-use eca_core::properties::CameraAperture;
+use eca_core::properties::{CameraAperture, Properties};
 use eca_core::{CameraSpec, DepthOfField, DofStatus, Eca, ExtReal, PlaneZ, VirtualCamera};
 
 /// Cameras kept in memory (and the most a [`Field`] is built for).
@@ -72,7 +72,9 @@ impl Model {
                     .with_main_lens_position(pos)
                     .map_err(|e| e.to_string())?
             }
-            _ => Eca::new(&camera),
+            // The layout table: the animation and the sweeps move the lens
+            // of this ECA without pairing again.
+            _ => Eca::new(&camera).sweep_base(),
         };
         let small = eca.len() <= MAX_CACHED_CAMERAS;
         let cameras: Vec<VirtualCamera> = if small {
@@ -410,7 +412,8 @@ impl SweepCurves {
                 continue;
             };
             for (j, &i) in key.cameras.iter().enumerate() {
-                let c = eca.camera(i);
+                // The curves show the angles only: nothing else is computed.
+                let c = eca.camera_selected(i, Properties::VIEW_DIRECTION | Properties::ANGLE_OF_VIEW);
                 out.view_direction[j]
                     .push((h, c.and_then(|c| finite(c.view_direction.to_degrees()))));
                 out.angle_of_view[j]
