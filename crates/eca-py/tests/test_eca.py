@@ -281,9 +281,7 @@ def test_a_long_sweep_releases_the_gil():
 
     def work():
         t0 = time.perf_counter()
-        done["shape"] = m.sweep("main_lens.position", values, columns=["center_x_mm"])[
-            "center_x_mm"
-        ].shape
+        done["shape"] = m.sweep("main_lens.position", values)["center_x_mm"].shape
         done["seconds"] = time.perf_counter() - t0
 
     t = threading.Thread(target=work)
@@ -294,8 +292,10 @@ def test_a_long_sweep_releases_the_gil():
         time.sleep(0)
     t.join()
     assert done["shape"] == (4000, 273)
-    # Holding the GIL would stop this thread for the whole sweep.
-    assert ticks > 1000, (ticks, done["seconds"])
+    # Holding the GIL would stop this thread for the whole sweep (a few
+    # ticks at most, around its start and end); released, it ticks
+    # thousands of times in the sweep's 0.1-0.5 s.
+    assert ticks > 100, (ticks, done["seconds"])
 
 
 # --- field -------------------------------------------------------------------
