@@ -413,7 +413,8 @@ impl SweepCurves {
             };
             for (j, &i) in key.cameras.iter().enumerate() {
                 // The curves show the angles only: nothing else is computed.
-                let c = eca.camera_selected(i, Properties::VIEW_DIRECTION | Properties::ANGLE_OF_VIEW);
+                let c =
+                    eca.camera_selected(i, Properties::VIEW_DIRECTION | Properties::ANGLE_OF_VIEW);
                 out.view_direction[j]
                     .push((h, c.and_then(|c| finite(c.view_direction.to_degrees()))));
                 out.angle_of_view[j]
