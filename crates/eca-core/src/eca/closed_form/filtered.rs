@@ -30,20 +30,40 @@
 //!   the tail, and the value is rounded once.
 //!
 //! **The bound.** Let `M = |u₁| + |t₁| + |C.hi|` be the sum of the
-//! magnitudes of the three leading terms. The tail's roundings are at most
-//! `2⁻⁷³ M`, the coefficients' double-double errors at most `2⁻⁹⁹ M`, and the
-//! final rounding at most `u |v|` (`u = 2⁻⁵³`), so
-//! `|v − exact| ≤ u |v| + 2⁻⁷² M`. The filter accepts `v` when
-//! `|v| ≥ 2⁻¹⁶ M`: then `|v − exact| ≤ 1.125 u |v| < 1.5 u |v|`, at most one
-//! float lies strictly between `v` and the exact value, and `v` is within
-//! **2 ulps** of the correctly rounded value. When the terms cancel by more
-//! than 16 bits (a value near zero: the middle camera's centre, a view
-//! direction along the axis), or a coefficient is outside `[2⁻⁹⁰⁰, 2⁹⁰⁰]`
-//! (where a product could underflow or overflow), or a value is not finite,
-//! the camera is computed again by the compensated evaluation.
+//! magnitudes of the three leading terms. The tail's roundings (the rests'
+//! own, their products', the additions') are at most `2⁻⁷³ M`. The
+//! coefficients are within `ρ` (relative) of their exact values, so they
+//! contribute at most `ρ M`. The final rounding is at most `u |v|`
+//! (`u = 2⁻⁵³`). So `|v − exact| ≤ u |v| + (2⁻⁷³ + ρ) M`.
+//!
+//! `ρ` is bounded once per position, from two facts: each double-double
+//! operation is within `8 u²` (relative) of its exact result, and the
+//! cancellation in `w_Q` (or in `H_z e − b f_p`) amplifies its products'
+//! errors by `|g e| / |w_Q|`.
+//!
+//! The filter accepts `v` when `|v| ≥ κ M` with `κ = 2⁵⁵ (2⁻⁷³ + ρ)`, which
+//! is `2⁻¹⁸` plus a little away from the singular positions. Then
+//! `|v − exact| ≤ 1.25 u |v|`, at most one float lies strictly between `v`
+//! and the exact value, and `v` is within **2 ulps** of the correctly
+//! rounded value.
+//!
+//! The camera is computed again by the compensated evaluation:
+//!
+//! * when the terms cancel (a value near zero: a view direction along the
+//!   axis);
+//! * when a coefficient is outside `[10⁻²⁷⁰, 10²⁷⁰]` (where a product could
+//!   underflow or overflow);
+//! * when a value is not finite.
+//!
+//! When `κ > 2⁻⁶` (within about 1e-13 of a singular position), every camera
+//! is computed by the compensated evaluation. The bound assumes no underflow
+//! in the double-double intermediates, which validated inputs (lengths in
+//! `[1e-12, 1e9]` mm) guarantee.
 //!
 //! The view direction and the angle of view are the arc tangents of these
-//! slopes, as in the compensated evaluation.
+//! certified slopes, as in the compensated evaluation: their own rounding
+//! comes on top of the bound. The stress tests measure every property of
+//! every certified camera within 2 ulps of exact, the angles included.
 
 use core::ops::{Mul, Neg};
 
@@ -55,7 +75,8 @@ use crate::numeric::{Dd, split, two_sum};
 const MAX_KAPPA: f64 = 1.0 / 64.0;
 
 /// A coefficient ready for exact products with small half-integers: its
-/// double-double value `h1 + h2 + lo`, `h1` and `h2` of 26 bits.
+/// double-double value `hi + lo` as `h1` (the upper 26 bits of `hi`) and
+/// `rest = fl(h2 + lo)`.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Split {
     h1: f64,
@@ -138,8 +159,8 @@ fn certified(v: f64, mag: f64, kappa: f64) -> Option<f64> {
     (v.abs() >= kappa * mag).then_some(v)
 }
 
-/// `A w` for an exact integer `w` (no cancellation: the terms share a sign
-/// up to the tail, `2⁻²⁵` smaller).
+/// `A w` for an exact integer `w` (no cancellation: the rest is at most
+/// `2⁻²⁶` of the leading half, whatever its sign).
 #[inline]
 fn product(coef: &Split, w: f64) -> f64 {
     coef.h1 * w + coef.rest * w
