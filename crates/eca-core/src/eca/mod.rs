@@ -493,12 +493,7 @@ impl Eca {
     /// end. Uses the closed form when a main lens is present (proven equal to
     /// the matrix path by the test suite), the matrix path otherwise.
     pub fn camera(&self, index: usize) -> Option<VirtualCamera> {
-        let method = if self.main.terms.is_some() {
-            Method::ClosedForm
-        } else {
-            Method::Matrix
-        };
-        self.camera_with(index, method)
+        self.camera_selected(index, Properties::ALL)
     }
 
     /// Virtual camera `index` computed by the given method. The closed form

@@ -639,7 +639,40 @@ impl Terms {
         let v = self.fast.as_ref()?.values(t as f64 - self.c_p, a, want)?;
         let nan = f64::NAN;
         let pick = |wanted: bool, x: f64| if wanted { x } else { nan };
-        let centre_v = pick(want.centre, v.centre);
+        Some(self.focused_camera(
+            dof,
+            index,
+            t,
+            pick(want.centre, v.centre),
+            v.q.map(|q| pick(want.sensor, q)),
+            if want.slope_mid { v.s[2].atan_() } else { nan },
+            if want.slope_edges {
+                angle_between(v.span, v.s[0], v.s[1])
+            } else {
+                nan
+            },
+            n,
+            first,
+        ))
+    }
+
+    /// Assembles the focused camera of lens `t` from its values: the centre's
+    /// x (a slope at infinity), the sensor positions `[lo, hi, mid]`, the
+    /// view direction and the angle of view.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn focused_camera(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        t: u32,
+        centre_v: f64,
+        [q_lo, q_hi, q_mid]: [f64; 3],
+        view_direction: f64,
+        angle_of_view: f64,
+        n: u32,
+        first: u32,
+    ) -> VirtualCamera {
         let centre = match self.z_p {
             None => Position::AtInfinity { slope: centre_v },
             Some(z) => Position::Finite {
@@ -647,8 +680,7 @@ impl Terms {
                 z: z.to_f64(),
             },
         };
-        let [q_lo, q_hi, q_mid] = v.q;
-        Some(VirtualCamera {
+        VirtualCamera {
             index,
             aperture: CameraAperture::MicroLens(t),
             centre,
@@ -657,21 +689,17 @@ impl Terms {
             sensor: VirtualSensor {
                 plane: self.q_plane(),
                 nature: self.q_nature,
-                centre: pick(want.sensor, q_mid),
-                min: pick(want.sensor, q_lo.min(q_hi)),
-                max: pick(want.sensor, q_lo.max(q_hi)),
+                centre: q_mid,
+                min: q_lo.min(q_hi),
+                max: q_lo.max(q_hi),
                 pixel_pitch: self.d_s,
                 pixels: n,
                 first_element: first,
             },
-            view_direction: if want.slope_mid { v.s[2].atan_() } else { nan },
-            angle_of_view: if want.slope_edges {
-                angle_between(v.span, v.s[0], v.s[1])
-            } else {
-                nan
-            },
+            view_direction,
+            angle_of_view,
             depth_of_field: dof,
-        })
+        }
     }
 
     /// The camera of the lens centred at `x_t` (lens-plane x, mm) whose
@@ -691,13 +719,6 @@ impl Terms {
     ) -> (VirtualCamera, f64, f64) {
         let k = &self.k;
         let centre_v = k.kp.mul(x_t).to_f64();
-        let centre = match self.z_p {
-            None => Position::AtInfinity { slope: centre_v },
-            Some(z) => Position::Finite {
-                x: centre_v,
-                z: z.to_f64(),
-            },
-        };
         let b_x = x_t.mul_f64(self.b);
         let s_x = k.s_b.mul(x_t);
         // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
@@ -712,26 +733,17 @@ impl Terms {
         let (q_hi, s_hi) = at(a_hi);
         let (q_mid, s_mid) = at(a_mid);
         let span = k.s_a.mul_f64(a_hi - a_lo).to_f64();
-        let cam = VirtualCamera {
+        let cam = self.focused_camera(
+            dof,
             index,
-            aperture: CameraAperture::MicroLens(t),
-            centre,
-            centre_nature: self.p_nature,
-            aperture_pitch: self.d_p,
-            sensor: VirtualSensor {
-                plane: self.q_plane(),
-                nature: self.q_nature,
-                centre: q_mid,
-                min: q_lo.min(q_hi),
-                max: q_lo.max(q_hi),
-                pixel_pitch: self.d_s,
-                pixels: n,
-                first_element: first,
-            },
-            view_direction: s_mid.atan_(),
-            angle_of_view: angle_between(span, s_lo, s_hi),
-            depth_of_field: dof,
-        };
+            t,
+            centre_v,
+            [q_lo, q_hi, q_mid],
+            s_mid.atan_(),
+            angle_between(span, s_lo, s_hi),
+            n,
+            first,
+        );
         (cam, s_lo, s_hi)
     }
 
