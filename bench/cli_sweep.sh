@@ -32,7 +32,7 @@ VARY=main_lens.position=81:200:1000
 EIGHT=camera,center_x_mm,center_z_mm,sensor_z_mm,view_direction_deg,angle_of_view_deg,dof_near_z_mm,dof_far_z_mm
 
 echo "== release build (not run in CI)"
-cargo build --release -p eca-cli
+cargo build --release -p eca-cli -p eca-io --example format_floor
 
 names=(a_eca_full b_eca_8 c_numpy_full d_numpy_8 e1_eca_camera_only e2_eca_geometry_1col)
 cmds=(
@@ -137,3 +137,13 @@ if [[ "${PERF:-0}" == 1 ]]; then
       "$TMP/eca_sweep.perf.txt"
   done
 fi
+
+# The formatting and writing floor of the full table's bytes: formatting its
+# numbers alone (one thread), and copying the file with dd.
+echo "== formatting and writing floor of $TMP/eca_sweep.csv"
+target/release/examples/format_floor "$TMP/eca_sweep.csv"
+for i in 1 2 3; do
+  /usr/bin/time -f "dd write: %e s wall, %S s sys" dd if="$TMP/eca_sweep.csv" of="$TMP/eca_sweep_copy.csv" bs=64k 2>&1 \
+    | grep 'dd write'
+done
+rm -f "$TMP/eca_sweep_copy.csv"
