@@ -4,6 +4,9 @@
     python3 bench/python_sweep.py            # timings and differences
     python3 bench/python_sweep.py --repeat 9
 
+It also times the package's sweep with a few column subsets (only what is
+asked is computed).
+
 In one process: the Table I focused camera (preset bishop-focused), 1000
 main-lens positions H_z from 81 to 200 mm, the 16 per-camera columns of
 `eca cameras` for all 273 cameras, as arrays of shape (1000, 273):
@@ -76,6 +79,16 @@ def main():
     print(f"sweep 1000 positions x 273 cameras x {len(COLUMNS)} columns, best of {args.repeat}:")
     print(f"  eca package   {t_eca * 1e3:8.1f} ms")
     print(f"  numpy         {t_np * 1e3:8.1f} ms   (eca is {t_np / t_eca:.2f}x as fast)")
+    # Only what is asked: the package's sweep with fewer columns.
+    subsets = [
+        ["camera"],
+        ["center_x_mm"],
+        ["view_direction_deg"],
+        ["center_x_mm", "sensor_center_x_mm", "sensor_min_x_mm", "sensor_max_x_mm"],
+    ]
+    for cols in subsets:
+        t, _ = best_of(args.repeat, lambda: model.sweep("main_lens.position", h, columns=cols))
+        print(f"  eca package, columns={cols}: {t * 1e3:.1f} ms")
     worst = {}
     status = {"finite": 0.0, "hyperfocal": 1.0, "infinite": 2.0}
     for c in COLUMNS:
