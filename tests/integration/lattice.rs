@@ -1461,3 +1461,57 @@ fn pruned_sight_on_the_multi_focus_preset() {
         assert_eq!(eca.sight(p, None).cameras, want, "{p:?}");
     }
 }
+
+/// Every paired pixel maps to the camera that owns it: per lens, the lens's
+/// camera; sub-aperture, the offset camera whose pixel under that lens it is
+/// (the explorer's lattice view picks cameras this way).
+#[test]
+fn each_pixel_maps_to_the_camera_that_owns_it() {
+    for name in ["raytrix-multifocus", "lytro-illum"] {
+        let (desc, _) = eca_io::config::load_preset(name).expect("preset");
+        let eca_io::config::Description::MicroLens(spec) = desc else {
+            panic!("{name}: a micro-lens camera");
+        };
+        let eca = build(spec);
+        let lat = eca.lattice();
+        let (na, nr) = lat.lenses();
+        let mut checked = 0;
+        for (i, j) in [
+            (0, 0),
+            (na as i64 / 2, nr as i64 / 2),
+            (7, 3),
+            (na as i64 - 1, nr as i64 - 2),
+        ] {
+            let id = LensId { i, j };
+            let mut rows = 0;
+            eca.for_each_paired_row(id, |b, lo, hi| {
+                rows += 1;
+                for a in lo..=hi {
+                    let k = eca
+                        .camera_of_pixel(a as u32, b as u32)
+                        .unwrap_or_else(|| panic!("{name}: pixel ({a}, {b}) has a camera"));
+                    match eca.mode() {
+                        LatticeMode::PerLens => assert_eq!(Some(k), lat.index_of(id)),
+                        LatticeMode::SubAperture => {
+                            assert_eq!(eca.pixel_of_offset(k, id), Some((a, b)), "{name}")
+                        }
+                    }
+                    checked += 1;
+                }
+            });
+            // The micro-image of a lens lies near it (the exit pupil is far
+            // in front of the array compared with b).
+            let ((mx, my), d) = eca.micro_image(id);
+            let c = lat.lens_centre(id);
+            assert!((mx - c.0).abs() < lat.pitch() && (my - c.1).abs() < lat.pitch());
+            assert!(
+                d > 0.0 && d < 2.0 * lat.pitch(),
+                "{name}: micro-image {d} mm"
+            );
+            assert!(rows > 0 || i == 0, "{name}: lens {i},{j} has pixels");
+        }
+        assert!(checked > 100, "{name}: {checked} pixels");
+        let s = lat.sensor();
+        assert_eq!(eca.camera_of_pixel(s.pixels.0, 0), None);
+    }
+}

@@ -454,6 +454,91 @@ impl LatticeEca {
         self.mode
     }
 
+    /// Calls `f(row, first column, last column)` for each sensor row that
+    /// holds pixels paired with lens `id`, in increasing rows (O(rows of its
+    /// cell)); nothing for a lens without paired pixels.
+    ///
+    /// ```
+    /// # use eca_core::model::{AnyEca, Description, ElementBudget};
+    /// # use eca_core::options::LatticeKind;
+    /// let mut spec = eca_core::CameraSpec::table_i_focused();
+    /// spec.sensor.pixels_y = Some(1365);
+    /// spec.mla.lenses_y = Some(105);
+    /// spec.mla.lattice = LatticeKind::Hexagonal;
+    /// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+    /// let AnyEca::Lattice(l) = &eca else { unreachable!() };
+    /// let id = l.lattice().lens(l.len() as u64 / 2).expect("a lens");
+    /// let mut n = 0;
+    /// l.for_each_paired_row(id, |_, lo, hi| n += hi - lo + 1);
+    /// assert_eq!(n as u64, l.lattice().pixel_block(id).map_or(0, |b| b.2));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn for_each_paired_row(&self, id: LensId, f: impl FnMut(i64, i64, i64)) {
+        self.pairing.for_each_row(id, f);
+    }
+
+    /// The main lens' exit pupil as the micro-lenses see it: its `z` (mm
+    /// from the MLA; the back principal plane unless
+    /// `main_lens.exit_pupil_position` says otherwise) and its diameter
+    /// (mm, the main lens' clear aperture).
+    pub fn exit_pupil(&self) -> (f64, f64) {
+        (
+            self.main.exit_pupil_position.unwrap_or(self.main.position),
+            self.main.diameter,
+        )
+    }
+
+    /// The micro-image of lens `id` on the sensor: the projection of the exit
+    /// pupil through the lens centre, as its centre `(x, y)` and diameter
+    /// (mm). Its centre is `c (E + b) / E` for a lens centre `c`, an exit
+    /// pupil at `E` and the sensor at `−b`; its diameter `D b / E`.
+    pub fn micro_image(&self, id: LensId) -> ((f64, f64), f64) {
+        let (e, d) = self.exit_pupil();
+        let b = self.camera.sensor_distance();
+        let c = self.lattice.lens_centre(id);
+        let k = (e + b) / e;
+        ((c.0 * k, c.1 * k), (d * b / e).abs_())
+    }
+
+    /// The camera of the pixel `(a, b)`: per lens, the camera of its paired
+    /// lens; sub-aperture, the camera of its offset from its lens's anchor
+    /// pixel. `None` for an unpaired pixel or one outside the sensor.
+    pub fn camera_of_pixel(&self, a: u32, b: u32) -> Option<u64> {
+        let s = self.lattice.sensor();
+        if a >= s.pixels.0 || b >= s.pixels.1 {
+            return None;
+        }
+        let id = self.pairing.lens_of_pixel(a, b)?;
+        match self.mode {
+            LatticeMode::PerLens => self.lattice.index_of(id),
+            LatticeMode::SubAperture => {
+                let (a0, b0) = self.anchor(id);
+                let (u, v) = (i64::from(a) - a0, i64::from(b) - b0);
+                if u.abs() > self.ru || v.abs() > self.rv {
+                    return None;
+                }
+                Some(((v + self.rv) * (2 * self.ru + 1) + u + self.ru) as u64)
+            }
+        }
+    }
+
+    /// The pixel of sub-aperture camera `index` under lens `id` (its offset
+    /// from the lens's anchor pixel); `None` per lens or past the range.
+    pub fn pixel_of_offset(&self, index: u64, id: LensId) -> Option<(i64, i64)> {
+        if self.mode != LatticeMode::SubAperture {
+            return None;
+        }
+        let w = (2 * self.ru + 1) as u64;
+        if index >= w * (2 * self.rv + 1) as u64 {
+            return None;
+        }
+        let (a0, b0) = self.anchor(id);
+        Some((
+            a0 + (index % w) as i64 - self.ru,
+            b0 + (index / w) as i64 - self.rv,
+        ))
+    }
+
     /// Camera slots: lenses (per lens) or offsets in the range
     /// (sub-aperture); a slot without paired pixels has no camera.
     pub fn len(&self) -> usize {

@@ -23,7 +23,7 @@ pub struct Args {
     /// Override a parameter, `section.key=value` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// The view to show: layout, phase-space, plots or fit.
+    /// The view to show: layout, phase-space, plots, fit, lattice or 3d.
     #[arg(long, value_parser = parse_view)]
     pub view: Option<View>,
     /// Render the view offscreen to this PNG and exit (no window).
@@ -36,9 +36,15 @@ pub struct Args {
     /// and show the fit view (unless --view says otherwise).
     #[arg(long, value_name = "FILE")]
     pub rays: Option<PathBuf>,
-    /// Highlight this virtual camera.
+    /// Highlight this virtual camera (in the Lattice and 3D views of a
+    /// two-dimensional camera, the camera of its two-dimensional ECA).
     #[arg(long, value_name = "INDEX")]
     pub select: Option<u32>,
+    /// The 3D view's camera pose: `YAW,PITCH` in degrees, optionally
+    /// followed by `,ortho` for the orthographic projection (e.g. `35,20` or
+    /// `0,0,ortho`, the side view); the distance is fitted to the scene.
+    #[arg(long, value_parser = parse_pose, value_name = "YAW,PITCH[,ortho]")]
+    pub pose: Option<(f64, f64, bool)>,
     /// Start with the main-lens animation playing.
     #[arg(long)]
     pub play: bool,
@@ -64,6 +70,27 @@ fn parse_view(s: &str) -> Result<View, String> {
         let names: Vec<&str> = View::ALL.iter().map(|v| v.as_str()).collect();
         format!("unknown view `{s}`; allowed: {}", names.join(", "))
     })
+}
+
+fn parse_pose(s: &str) -> Result<(f64, f64, bool), String> {
+    let bad = || {
+        format!(
+            "pose `{s}` is not YAW,PITCH[,ortho] (degrees; pitch in -89..=89), e.g. 35,20 or 0,0,ortho"
+        )
+    };
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let (yaw, pitch, ortho) = match parts.as_slice() {
+        [y, p] => (y, p, false),
+        [y, p, "ortho"] => (y, p, true),
+        [y, p, "perspective"] => (y, p, false),
+        _ => return Err(bad()),
+    };
+    let yaw: f64 = yaw.parse().map_err(|_| bad())?;
+    let pitch: f64 = pitch.parse().map_err(|_| bad())?;
+    if !yaw.is_finite() || !(-89.0..=89.0).contains(&pitch) {
+        return Err(bad());
+    }
+    Ok((yaw, pitch, ortho))
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -124,6 +151,13 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
     }
     if let Some(i) = args.select {
         base.selected_camera = Some(i);
+        base.lattice.selected = Some(u64::from(i));
+    }
+    if let Some((yaw, pitch, ortho)) = args.pose {
+        base.space.yaw = yaw;
+        base.space.pitch = pitch;
+        base.space.orthographic = ortho;
+        base.space.needs_fit = true;
     }
     if args.play {
         base.animation.playing = true;
@@ -311,6 +345,19 @@ mod tests {
         .unwrap();
         assert_eq!(s.view, View::Plots);
         assert_eq!(View::parse("fit"), Some(View::Fit));
+        assert_eq!(View::parse("3d"), Some(View::Space));
+        assert_eq!(View::parse("lattice"), Some(View::Lattice));
+        let s = apply(
+            &args(&["--view", "3d", "--pose", "0,0,ortho"]),
+            State::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            (s.space.yaw, s.space.pitch, s.space.orthographic),
+            (0.0, 0.0, true)
+        );
+        assert!(Args::try_parse_from(["eca-viz", "--pose", "0,90"]).is_err());
+        assert!(Args::try_parse_from(["eca-viz", "--pose", "x,1"]).is_err());
     }
 
     #[test]

@@ -153,7 +153,7 @@ impl Derived {
                         self.axis = Some((key, curves));
                     }
                 }
-                View::Layout | View::Fit => {}
+                View::Layout | View::Fit | View::Lattice | View::Space => {}
             }
             return;
         }
@@ -161,7 +161,7 @@ impl Derived {
             return;
         };
         match state.view {
-            View::Layout | View::Fit => {}
+            View::Layout | View::Fit | View::Lattice | View::Space => {}
             View::PhaseSpace => {
                 let z = evaluation_plane(model, state.phase.plane, state.phase.z);
                 if let Ok(z) = z {

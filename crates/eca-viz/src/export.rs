@@ -41,6 +41,30 @@ pub fn cameras_csv(app: &ExplorerApp) -> Result<String, String> {
     String::from_utf8(bytes).map_err(|e| e.to_string())
 }
 
+/// The cameras of a two-dimensional ECA, with the columns of `eca cameras`
+/// (at most [`crate::model::MAX_CACHED_CAMERAS`]).
+pub fn lattice_cameras_csv(l: &eca_core::lattice_eca::LatticeEca) -> Result<String, String> {
+    use eca_io::columns::Column;
+    use eca_io::tables::LatticeColumn;
+    let mut bytes = Vec::new();
+    {
+        let mut out = eca_io::csv::CsvOut::new(Box::new(&mut bytes));
+        let names: Vec<&str> = LatticeColumn::ALL.iter().map(|c| c.name()).collect();
+        let r = (|| {
+            out.header(&names)?;
+            for cam in l.cameras().take(crate::model::MAX_CACHED_CAMERAS) {
+                for &c in LatticeColumn::ALL {
+                    eca_io::tables::lattice_cell(&mut out, c, &cam)?;
+                }
+                out.end_row()?;
+            }
+            out.finish()
+        })();
+        r.map_err(|e| e.message().to_owned())?;
+    }
+    String::from_utf8(bytes).map_err(|e| e.to_string())
+}
+
 /// The phase-space cells at the current evaluation plane.
 pub fn cells_csv(app: &ExplorerApp) -> Result<String, String> {
     let ((_, zbits), cells) = app
@@ -161,6 +185,10 @@ pub fn write_view_csv(app: &ExplorerApp, stem: &str) -> Result<Vec<String>, Stri
             }
         }
         View::Fit => write(format!("{stem}.csv"), fit_csv(app)?)?,
+        View::Lattice | View::Space => match app.model().and_then(|m| m.lattice.as_deref()) {
+            Some(l) => write(format!("{stem}.csv"), lattice_cameras_csv(l)?)?,
+            None => write(format!("{stem}.csv"), cameras_csv(app)?)?,
+        },
     }
     Ok(files)
 }

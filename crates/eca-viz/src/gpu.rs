@@ -11,6 +11,8 @@
 
 use std::sync::Arc;
 
+pub mod space;
+
 use eframe::egui_wgpu::{self, wgpu};
 use wgpu::util::DeviceExt as _;
 
@@ -195,11 +197,16 @@ fn instance_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
     })
 }
 
-/// Registers the pipeline with an egui-wgpu render state (eframe's or the
-/// headless renderer's).
+/// Registers the pipelines (phase-space cells, [`space`]) with an
+/// egui-wgpu render state (eframe's or the headless renderer's).
 pub fn register(rs: &egui_wgpu::RenderState) {
     let mut renderer = rs.renderer.write();
     register_into(
+        &rs.device,
+        rs.target_format,
+        &mut renderer.callback_resources,
+    );
+    space::register_into(
         &rs.device,
         rs.target_format,
         &mut renderer.callback_resources,

@@ -11,6 +11,7 @@
 
 use eca_core::eca::{PlaneReport, TwoApertureElement};
 use eca_core::field::{Field, ObjectPoint, Quantities};
+use eca_core::lattice_eca::LatticeEca;
 use eca_core::phase_space::{Cell, cell};
 use eca_core::properties::{CameraAperture, Properties};
 use eca_core::{CameraSpec, DepthOfField, DofStatus, Eca, ExtReal, PlaneZ, VirtualCamera};
@@ -39,6 +40,10 @@ pub struct Model {
     pub dof: DepthOfField,
     /// Increases with every rebuild; the caches below key on it.
     pub generation: u64,
+    /// The two-dimensional ECA, for a camera with a lattice (hexagonal,
+    /// rotated, multi-focus or with `pixels_y`): the lattice and 3D views
+    /// draw it; the section views draw `eca`, its x section.
+    pub lattice: Option<std::sync::Arc<LatticeEca>>,
 }
 
 /// Whether `a` and `b` differ at most in `main_lens.position`.
@@ -83,7 +88,16 @@ impl Model {
             Vec::new()
         };
         let field = small.then(|| Field::new(&eca));
+        // Cheap (the per-type section terms); its cameras are computed on
+        // demand by the views.
+        let lattice = camera
+            .lattice()
+            .is_some()
+            .then(|| LatticeEca::new(&camera).map(std::sync::Arc::new))
+            .transpose()
+            .map_err(|e| e.to_string())?;
         Ok(Model {
+            lattice,
             spec: spec.clone(),
             planes: eca.planes(),
             dof: eca.depth_of_field(),

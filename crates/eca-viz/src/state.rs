@@ -20,11 +20,23 @@ pub enum View {
     /// Measured against fitted properties of a rays file (paper Figs. 15
     /// and 16).
     Fit,
+    /// The micro-lens lattice seen from the front (x–y): cells, lens types,
+    /// the pixels and micro-image of a lens.
+    Lattice,
+    /// The camera and its ECA in object space, in three dimensions.
+    Space,
 }
 
 impl View {
     /// Every view, in tab order.
-    pub const ALL: [View; 4] = [View::Layout, View::PhaseSpace, View::Plots, View::Fit];
+    pub const ALL: [View; 6] = [
+        View::Layout,
+        View::PhaseSpace,
+        View::Plots,
+        View::Fit,
+        View::Lattice,
+        View::Space,
+    ];
 
     /// The name used on the command line (`--view`).
     pub fn as_str(self) -> &'static str {
@@ -33,6 +45,8 @@ impl View {
             View::PhaseSpace => "phase-space",
             View::Plots => "plots",
             View::Fit => "fit",
+            View::Lattice => "lattice",
+            View::Space => "3d",
         }
     }
 
@@ -43,6 +57,8 @@ impl View {
             View::PhaseSpace => "Phase space",
             View::Plots => "Plots",
             View::Fit => "Fit",
+            View::Lattice => "Lattice",
+            View::Space => "3D",
         }
     }
 
@@ -201,6 +217,91 @@ impl Default for PhaseSettings {
     }
 }
 
+/// The window of the lattice view onto the sensor plane, seen from the
+/// front (object side): x to the right, y up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct LatticeSettings {
+    /// `(x, y)` at the centre of the view (mm).
+    pub centre: [f64; 2],
+    /// Screen points per mm.
+    pub scale: f64,
+    /// Whether the view still has to be fitted to the sensor.
+    pub needs_fit: bool,
+    /// Whether to draw the micro-images (the exit pupil seen through each
+    /// lens).
+    pub show_micro_images: bool,
+    /// The camera of the two-dimensional ECA picked in the lattice and 3D
+    /// views (per lens: the lens's index; sub-aperture: the offset's).
+    pub selected: Option<u64>,
+}
+
+impl Default for LatticeSettings {
+    fn default() -> Self {
+        LatticeSettings {
+            centre: [0.0, 0.0],
+            scale: 1.0,
+            needs_fit: true,
+            show_micro_images: true,
+            selected: None,
+        }
+    }
+}
+
+/// The pose and contents of the 3D view. The camera orbits `target`; `z`
+/// (the optical axis) is drawn compressed by `z_scale`, because the axis
+/// spans metres where the sensor spans millimetres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SpaceSettings {
+    /// Rotation about the vertical screen axis (degrees; 0 looks along −x
+    /// at the side of the camera, the optical axis running left to right).
+    pub yaw: f64,
+    /// Elevation (degrees, −89..89).
+    pub pitch: f64,
+    /// Distance from the target (mm, in the drawn, z-compressed space).
+    pub distance: f64,
+    /// The point orbited (mm, model coordinates).
+    pub target: [f64; 3],
+    /// Orthographic instead of perspective projection.
+    pub orthographic: bool,
+    /// Vertical field of view of the perspective projection (degrees).
+    pub fov: f64,
+    /// Drawn length of one mm along z, relative to x and y (0 < z_scale ≤ 1;
+    /// fitted to the scene).
+    pub z_scale: f64,
+    /// How far the frusta reach in front of the main lens (mm; 0: to the
+    /// chosen point, or twice the far end of the scene).
+    pub depth: f64,
+    /// A point in object space (mm) and whether to show who sees it.
+    pub point: [f64; 3],
+    /// Whether to show the chosen point and the cameras that see it.
+    pub show_point: bool,
+    /// Whether to draw the depth-of-field slabs.
+    pub show_dof: bool,
+    /// Whether the view still has to be fitted to the scene.
+    pub needs_fit: bool,
+}
+
+impl Default for SpaceSettings {
+    fn default() -> Self {
+        SpaceSettings {
+            yaw: 35.0,
+            pitch: 20.0,
+            distance: 1.0,
+            target: [0.0, 0.0, 0.0],
+            orthographic: false,
+            fov: 40.0,
+            z_scale: 1.0,
+            depth: 0.0,
+            point: [0.0, 0.0, 1000.0],
+            show_point: true,
+            show_dof: true,
+            needs_fit: true,
+        }
+    }
+}
+
 /// The camera of the layout view: a window onto the `(z, x)` plane.
 /// Scales are independent in z and x because the optical axis spans metres
 /// while the sensor spans millimetres.
@@ -285,6 +386,10 @@ pub struct State {
     pub phase: PhaseSettings,
     /// Layout-view camera and toggles.
     pub layout: LayoutSettings,
+    /// Lattice-view window and the picked 2D camera.
+    pub lattice: LatticeSettings,
+    /// 3D-view pose and contents.
+    pub space: SpaceSettings,
     /// Plot settings.
     pub plots: PlotSettings,
     /// The path in the load/save field.
@@ -314,6 +419,8 @@ impl Default for State {
             animation: Animation::default(),
             phase: PhaseSettings::default(),
             layout: LayoutSettings::default(),
+            lattice: LatticeSettings::default(),
+            space: SpaceSettings::default(),
             plots: PlotSettings::default(),
             config_path: "camera.toml".into(),
             export_path: "eca-view".into(),
@@ -401,6 +508,10 @@ impl State {
         self.plots.axis_from = 0.01 * f;
         self.plots.axis_to = 12.0 * f;
         self.layout.needs_fit = true;
+        self.lattice.needs_fit = true;
+        self.lattice.selected = None;
+        self.space.needs_fit = true;
+        self.space.point = [0.0, 0.0, 12.0 * f];
         self.phase.zoom = 1.0;
         self.phase.pan = [0.0, 0.0];
         self.selected_camera = None;

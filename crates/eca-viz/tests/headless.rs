@@ -568,3 +568,65 @@ fn the_layout_overlays_real_rays_through_a_prescription() {
         "real-ray pixels: {on} with the overlay, {off} without"
     );
 }
+
+/// The 3D view's projection of a camera centre lands where the model puts
+/// it: seen from behind the sensor (orthographic), the selected camera's
+/// centre on P_W is nearer the eye than every other camera's field of view,
+/// and the pixels the wgpu line pipeline draws there have the selection's
+/// colour.
+#[test]
+fn the_3d_view_draws_a_camera_centre_where_the_model_puts_it() {
+    let mut hl = Headless::new(1100, 720).expect("a software adapter");
+    let mut s = state("raytrix-multifocus", View::Space);
+    let lens = 30 * 180 + 30;
+    s.lattice.selected = Some(lens);
+    s.space.yaw = -90.0;
+    s.space.pitch = 0.0;
+    s.space.orthographic = true;
+    s.space.show_point = false;
+    s.space.show_dof = false;
+    let mut app = ExplorerApp::new(s, Some(&hl.render_state));
+    let img = hl.screenshot(&mut app, 4).expect("rendered");
+    assert!(app.space_frame.gpu, "drawn by the wgpu pipeline");
+    let pose = app.space_frame.pose.expect("a pose");
+    let lattice = app
+        .model()
+        .and_then(|m| m.lattice.clone())
+        .expect("a two-dimensional ECA");
+    let cam = lattice
+        .camera(lens as usize)
+        .expect("camera of lens (30, 30)");
+    let ((x, y), plane) = cam.centre();
+    let z = plane.finite().expect("a focused camera's centre is finite");
+    let p = pose.screen([x, y, z]).expect("in front of the eye");
+    let rect = app.view_rect().expect("drawn");
+    assert!(rect.contains(p), "{p:?} outside {rect:?}");
+    assert!(
+        (p - rect.center()).length() > 60.0,
+        "an off-axis camera, away from the axis"
+    );
+    let want = eca_viz::views::MARKER_COLOR;
+    let want = [want.r(), want.g(), want.b()];
+    let near = |dx: i32, dy: i32| {
+        let (px, py) = (p.x.round() as i32 + dx, p.y.round() as i32 + dy);
+        close(rgb(img.get_pixel(px as u32, py as u32)), want)
+    };
+    let hits = (-2..=2)
+        .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))
+        .filter(|&(dx, dy)| near(dx, dy))
+        .count();
+    assert!(hits >= 5, "{hits} marker pixels around {p:?}");
+    // Elsewhere on P_W (half-way to the next drawn camera) it is not.
+    let q = lattice
+        .camera((30 * 180 + 37) as usize)
+        .expect("another lens");
+    let ((x2, y2), _) = q.centre();
+    let m = pose
+        .screen([0.5 * (x + x2), 0.5 * (y + y2), z])
+        .expect("in front");
+    let far = close(
+        rgb(img.get_pixel(m.x.round() as u32, m.y.round() as u32)),
+        want,
+    );
+    assert!(!far, "the marker colour is local to the centre");
+}

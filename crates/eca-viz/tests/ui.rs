@@ -158,6 +158,31 @@ fn snapshot_afocal_plots() {
 }
 
 #[test]
+fn snapshot_multifocus_lattice() {
+    snapshot("raytrix-multifocus", View::Lattice, None);
+}
+
+#[test]
+fn snapshot_illum_lattice() {
+    snapshot("lytro-illum", View::Lattice, None);
+}
+
+#[test]
+fn snapshot_multifocus_3d() {
+    snapshot("raytrix-multifocus", View::Space, None);
+}
+
+#[test]
+fn snapshot_illum_3d() {
+    snapshot("lytro-illum", View::Space, None);
+}
+
+#[test]
+fn snapshot_focused_3d() {
+    snapshot("bishop-focused", View::Space, Some(136));
+}
+
+#[test]
 fn snapshot_kaleidocamera_layout() {
     snapshot("kaleidocamera", View::Layout, Some(1));
 }
@@ -1080,4 +1105,183 @@ fn design_sliders_edit_the_design_and_never_panic() {
             }
         }
     }
+}
+
+fn preset_state(preset: &str, view: View) -> State {
+    let (desc, _) = eca_io::config::load_preset(preset).expect("preset");
+    let mut s = State::for_description(desc, preset);
+    s.view = view;
+    s
+}
+
+/// The screen point of lens `(i, j)`'s centre in the lattice view.
+fn lens_on_screen(app: &ExplorerApp, i: i64, j: i64) -> egui::Pos2 {
+    let l = app
+        .model()
+        .and_then(|m| m.lattice.clone())
+        .expect("a lattice");
+    let w =
+        eca_viz::views::lattice::Window::new(app.view_rect().expect("drawn"), &app.state.lattice);
+    let c = l.lattice().lens_centre(l.lattice().lens_id(i, j));
+    w.pos(c.0, c.1)
+}
+
+#[test]
+fn the_lattice_view_reads_out_the_lens_under_the_pointer_and_picks_its_camera() {
+    let mut h = logic_harness(preset_state("raytrix-multifocus", View::Lattice));
+    h.run();
+    let frame = h.state().lattice_frame.clone();
+    // 180 × 139 lenses fitted to the view: about 4 points each, drawn one
+    // by one (only those in the window).
+    assert!(frame.cells > 20_000, "{} cells", frame.cells);
+    assert!(!frame.pixel_grid, "pixels of 0.2 points are not drawn");
+    let p = lens_on_screen(h.state(), 90, 70);
+    h.hover_at(p);
+    h.run();
+    let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
+    let id = l.lattice().lens_id(90, 70);
+    let t = l.types().type_of(l.lattice().kind(), id);
+    let lines = h.state().lattice_frame.lines.clone();
+    assert!(
+        lines
+            .iter()
+            .any(|s| s.starts_with(&format!("lens (90, 70) · type {t} · pixels "))),
+        "{lines:?}"
+    );
+    let k = 70 * 180 + 90;
+    assert!(
+        lines
+            .iter()
+            .any(|s| s.starts_with(&format!("camera: camera {k} · lens (90, 70)"))),
+        "{lines:?}"
+    );
+    click_at(&mut h, p);
+    assert_eq!(h.state().state.lattice.selected, Some(k));
+    assert!(
+        h.state()
+            .lattice_frame
+            .lines
+            .iter()
+            .any(|s| s.starts_with(&format!("selected: camera {k} ")))
+    );
+    // Three lens types interleave: the neighbours along the row differ.
+    let t2 = l
+        .types()
+        .type_of(l.lattice().kind(), l.lattice().lens_id(91, 70));
+    assert_ne!(t, t2);
+}
+
+#[test]
+fn the_lattice_view_draws_an_illum_sized_array_by_what_the_zoom_shows() {
+    let mut s = preset_state("lytro-illum", View::Lattice);
+    let mut h = logic_harness(s.clone());
+    h.run();
+    // 541 × 434 lenses of 1.3 points: one band.
+    assert_eq!(h.state().lattice_frame.cells, 0);
+    assert!(
+        h.state()
+            .lattice_frame
+            .lines
+            .iter()
+            .any(|l| l.contains("cells too small to draw"))
+    );
+    // Zoomed to 300 points per mm: cells of 5 points, only those in view.
+    s.lattice.needs_fit = false;
+    s.lattice.scale = 300.0;
+    let mut h = logic_harness(s.clone());
+    h.run();
+    let f = h.state().lattice_frame.clone();
+    assert!(
+        f.cells > 1_000 && f.cells <= eca_viz::views::lattice::MAX_CELLS,
+        "{}",
+        f.cells
+    );
+    assert!(!f.pixel_grid);
+    // 8000 points per mm: pixels of 11 points; a pixel's camera is the
+    // sub-aperture camera of its offset.
+    s.lattice.scale = 8000.0;
+    let mut h = logic_harness(s);
+    h.run();
+    assert!(h.state().lattice_frame.pixel_grid);
+    assert!(h.state().lattice_frame.cells < 200);
+    let r = h.state().view_rect().unwrap();
+    let p = r.center() + egui::vec2(3.0, 2.0);
+    click_at(&mut h, p);
+    let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
+    let w = eca_viz::views::lattice::Window::new(r, &h.state().state.lattice);
+    let (x, y) = w.world(p);
+    let (a, b) = eca_viz::views::lattice::pixel_at(l.lattice(), x, y).expect("on the sensor");
+    let k = l.camera_of_pixel(a, b).expect("a paired pixel");
+    assert_eq!(h.state().state.lattice.selected, Some(k));
+    let lines = h.state().lattice_frame.lines.clone();
+    assert!(
+        lines
+            .iter()
+            .any(|s| s.contains(&format!("pixel ({a}, {b})"))),
+        "{lines:?}"
+    );
+    assert!(
+        lines
+            .iter()
+            .any(|s| s.starts_with(&format!("selected: camera {k} · offset ("))),
+        "{lines:?}"
+    );
+}
+
+#[test]
+fn the_3d_view_draws_a_bounded_number_of_frusta_and_orbits() {
+    let mut h = logic_harness(preset_state("raytrix-multifocus", View::Space));
+    h.run();
+    let f = h.state().space_frame.clone();
+    assert!(
+        !f.gpu,
+        "the logic harness has no wgpu renderer: egui's painter draws"
+    );
+    assert_eq!(f.frusta.1, 25_020);
+    assert!(
+        f.frusta.0 > 100 && f.frusta.0 <= eca_viz::views::space::MAX_FRUSTA,
+        "{:?}",
+        f.frusta
+    );
+    assert!(
+        f.seeing.is_some_and(|n| n > 0),
+        "the point on the axis is seen"
+    );
+    let yaw = h.state().state.space.yaw;
+    let r = h.state().view_rect().unwrap();
+    h.drag_at(r.center());
+    h.run();
+    h.hover_at(r.center() + egui::vec2(60.0, 0.0));
+    h.run();
+    h.drop_at(r.center() + egui::vec2(60.0, 0.0));
+    h.run();
+    assert!(
+        h.state().state.space.yaw < yaw - 10.0,
+        "a drag to the right orbits"
+    );
+    // While the main lens moves, fewer frusta.
+    h.state_mut().state.animation.playing = true;
+    h.run_steps(2);
+    let f = h.state().space_frame.clone();
+    assert!(
+        f.frusta.0 <= eca_viz::views::space::MAX_FRUSTA_PLAYING,
+        "{:?}",
+        f.frusta
+    );
+}
+
+#[test]
+fn the_3d_view_of_a_section_camera_and_the_lattice_view_without_a_lattice() {
+    let mut h = logic_harness(preset_state("bishop-focused", View::Space));
+    h.run();
+    let f = h.state().space_frame.clone();
+    assert_eq!(f.frusta.1, 273, "the cameras of a section");
+    assert!(f.frusta.0 > 200 && f.frusta.0 <= eca_viz::views::space::MAX_FRUSTA);
+    assert!(f.lines.iter().any(|l| l.contains("a section: y = 0")));
+    h.state_mut().state.view = View::Lattice;
+    h.run();
+    assert!(
+        h.query_by_label_contains("This camera is a section")
+            .is_some()
+    );
 }

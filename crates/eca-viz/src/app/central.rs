@@ -4,6 +4,11 @@ use egui::{Color32, RichText};
 
 use super::*;
 
+/// Why the lattice view has nothing to show.
+const NO_LATTICE: &str = "This camera is a section: one row of lenses over one row of pixels. \
+     Give it a two-dimensional lattice (sensor.pixels_y and mla.lenses_y, or mla.lattice = \
+     \"hexagonal\") to see the lattice; the Lattice and 3D views draw the two-dimensional ECA.";
+
 impl ExplorerApp {
     pub(super) fn central(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
@@ -64,12 +69,14 @@ impl ExplorerApp {
         }
         if let Some(m) = self.model()
             && let Some((l, t)) = m.eca.camera_spec().lattice()
+            && !matches!(self.state.view, View::Lattice | View::Space)
         {
             ui.colored_label(
                 Color32::from_rgb(170, 100, 0),
                 format!(
-                    "{} lattice ({} × {} lenses, {} lens type(s)): the views show its x section \
-                     (lens type 0); the two-dimensional cameras are in `eca cameras`",
+                    "{} lattice ({} × {} lenses, {} lens type(s)): the Layout, Phase space and \
+                     Plots views show its x section (lens type 0); the Lattice and 3D views, and \
+                     `eca cameras`, its two-dimensional cameras",
                     l.kind().as_str(),
                     l.lenses().0,
                     l.lenses().1,
@@ -110,6 +117,15 @@ impl ExplorerApp {
                 );
             }
             View::PhaseSpace => self.phase_space(ui),
+            View::Lattice => match self.model().and_then(|m| m.lattice.clone()) {
+                Some(l) => {
+                    self.lattice_frame = views::lattice::ui(ui, &l, &mut self.state.lattice);
+                }
+                None => {
+                    ui.label(NO_LATTICE);
+                }
+            },
+            View::Space => self.space(ui),
             View::Plots => self.plots(ui),
             View::Fit => match self.derived.shown {
                 Some(Shown::MicroLens(_)) => {
@@ -123,6 +139,33 @@ impl ExplorerApp {
                 }
             },
         }
+    }
+
+    /// The 3D view of the micro-lens model.
+    fn space(&mut self, ui: &mut egui::Ui) {
+        let Some(Shown::MicroLens(model)) = &self.derived.shown else {
+            ui.label(
+                "The 3D view draws micro-lens cameras (the paper's model and the \
+                 two-dimensional lattices); general designs are shown in section by the \
+                 Layout view.",
+            );
+            return;
+        };
+        // A camera picked in the section views is the x section's camera:
+        // the same index for a section camera.
+        let selected = match model.lattice {
+            Some(_) => self.state.lattice.selected,
+            None => self.state.selected_camera.map(u64::from),
+        };
+        self.space_frame = views::space::ui(
+            ui,
+            model,
+            &mut self.state.space,
+            selected,
+            self.state.animation.playing,
+            &mut self.space_cache,
+            self.gpu_ready,
+        );
     }
 
     /// The phase-space view of either engine's cells.

@@ -46,6 +46,12 @@ pub struct ExplorerApp {
     pub layout_readout: Vec<String>,
     /// The phase-space read-out under the pointer in the last frame.
     pub phase_readout: Option<String>,
+    /// What the lattice view drew in the last frame.
+    pub lattice_frame: views::lattice::LatticeFrame,
+    /// What the 3D view drew in the last frame.
+    pub space_frame: views::space::SpaceFrame,
+    /// The 3D view's scene and GPU segments.
+    space_cache: views::space::SpaceCache,
     /// Messages from asynchronous work (window screenshots).
     pending: Arc<Mutex<Vec<(bool, String)>>>,
     /// The design the slider ranges are centred on (last preset or file).
@@ -99,6 +105,9 @@ impl ExplorerApp {
             status: None,
             layout_readout: Vec::new(),
             phase_readout: None,
+            lattice_frame: Default::default(),
+            space_frame: Default::default(),
+            space_cache: Default::default(),
             pending: Arc::new(Mutex::new(Vec::new())),
             view_rect: None,
             auto: None,

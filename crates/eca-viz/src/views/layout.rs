@@ -1029,7 +1029,7 @@ impl Model {
 }
 
 /// A nice round length near `target` (1, 2 or 5 × 10^k).
-fn nice(target: f64) -> f64 {
+pub(crate) fn nice(target: f64) -> f64 {
     if !(target.is_finite() && target > 0.0) {
         return 1.0;
     }
@@ -1110,7 +1110,11 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
 }
 
 pub(crate) fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
-    let r = t.rect;
+    readout_at(painter, t.rect, lines);
+}
+
+/// The read-out lines at the bottom left of `r`, last line lowest.
+pub(crate) fn readout_at(painter: &egui::Painter, r: Rect, lines: &[String]) {
     let font = FontId::monospace(12.0);
     let col = Color32::from_gray(10);
     let mut y = r.bottom() - 4.0;

@@ -1,12 +1,14 @@
-//! The four views. Each is a function of the derived model and its own
+//! The views. Each is a function of the derived model and its own
 //! view settings; it returns what the user did (pan, zoom, selection) by
 //! writing the settings it was given.
 
 pub mod design_layout;
 pub mod fit;
+pub mod lattice;
 pub mod layout;
 pub mod phase_space;
 pub mod plots;
+pub mod space;
 
 use egui::{Color32, Pos2, Stroke};
 
