@@ -1130,11 +1130,16 @@ fn lens_on_screen(app: &ExplorerApp, i: i64, j: i64) -> egui::Pos2 {
 fn the_lattice_view_reads_out_the_lens_under_the_pointer_and_picks_its_camera() {
     let mut h = logic_harness(preset_state("raytrix-multifocus", View::Lattice));
     h.run();
+    // 180 × 139 lenses fitted to the view: about 4 points each, a band.
+    assert_eq!(h.state().lattice_frame.cells, 0);
+    // Zoomed in twice: 8 points each, drawn one by one (those in the
+    // window only).
+    let fitted = h.state().state.lattice.scale;
+    h.state_mut().state.lattice.scale = 2.0 * fitted;
+    h.run();
     let frame = h.state().lattice_frame.clone();
-    // 180 × 139 lenses fitted to the view: about 4 points each, drawn one
-    // by one (only those in the window).
-    assert!(frame.cells > 20_000, "{} cells", frame.cells);
-    assert!(!frame.pixel_grid, "pixels of 0.2 points are not drawn");
+    assert!(frame.cells > 5_000 && frame.cells < 25_020, "{} cells", frame.cells);
+    assert!(!frame.pixel_grid, "pixels of 0.4 points are not drawn");
     let p = lens_on_screen(h.state(), 90, 70);
     h.hover_at(p);
     h.run();
@@ -1185,9 +1190,9 @@ fn the_lattice_view_draws_an_illum_sized_array_by_what_the_zoom_shows() {
             .iter()
             .any(|l| l.contains("cells too small to draw"))
     );
-    // Zoomed to 300 points per mm: cells of 5 points, only those in view.
+    // Zoomed to 500 points per mm: cells of 8 points, only those in view.
     s.lattice.needs_fit = false;
-    s.lattice.scale = 300.0;
+    s.lattice.scale = 500.0;
     let mut h = logic_harness(s.clone());
     h.run();
     let f = h.state().lattice_frame.clone();

@@ -119,7 +119,12 @@ impl ExplorerApp {
             View::PhaseSpace => self.phase_space(ui),
             View::Lattice => match self.model().and_then(|m| m.lattice.clone()) {
                 Some(l) => {
-                    self.lattice_frame = views::lattice::ui(ui, &l, &mut self.state.lattice);
+                    self.lattice_frame = views::lattice::ui(
+                        ui,
+                        &l,
+                        &mut self.state.lattice,
+                        &mut self.lattice_cache,
+                    );
                 }
                 None => {
                     ui.label(NO_LATTICE);

@@ -52,6 +52,8 @@ pub struct ExplorerApp {
     pub space_frame: views::space::SpaceFrame,
     /// The 3D view's scene and GPU segments.
     space_cache: views::space::SpaceCache,
+    /// The lattice view's cells.
+    lattice_cache: views::lattice::CellCache,
     /// Messages from asynchronous work (window screenshots).
     pending: Arc<Mutex<Vec<(bool, String)>>>,
     /// The design the slider ranges are centred on (last preset or file).
@@ -108,6 +110,7 @@ impl ExplorerApp {
             lattice_frame: Default::default(),
             space_frame: Default::default(),
             space_cache: Default::default(),
+            lattice_cache: Default::default(),
             pending: Arc::new(Mutex::new(Vec::new())),
             view_rect: None,
             auto: None,

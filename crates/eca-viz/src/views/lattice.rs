@@ -12,6 +12,8 @@
 //! whatever the size of the array (an Illum-sized array has 230 000
 //! lenses and 41 M pixels).
 
+use std::sync::Arc;
+
 use eca_core::lattice::{Lattice, LensId};
 use eca_core::lattice_eca::{LatticeEca, LatticeMode};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
@@ -20,9 +22,9 @@ use super::{camera_color, fmt_len, fmt_len_at};
 use crate::state::LatticeSettings;
 
 /// Most cells drawn one by one in a frame; beyond it the array is a band.
-pub const MAX_CELLS: usize = 40_000;
+pub const MAX_CELLS: usize = 30_000;
 /// Smallest cell (screen points across) drawn one by one.
-pub const MIN_CELL_POINTS: f64 = 3.0;
+pub const MIN_CELL_POINTS: f64 = 7.0;
 /// Smallest pixel (screen points across) whose grid is drawn.
 const MIN_PIXEL_POINTS: f64 = 5.0;
 
@@ -130,6 +132,33 @@ fn tint(c: Color32, alpha: u8) -> Color32 {
     Color32::from_rgba_unmultiplied(c.r(), c.g(), c.b(), alpha)
 }
 
+/// The cells' mesh of the last frame, reused while the lattice and the
+/// window stay (the main lens' animation does not change them).
+#[derive(Default)]
+pub struct CellCache {
+    key: Option<(Lattice, eca_core::lattice::LensTypes, [u64; 7])>,
+    mesh: Arc<egui::Mesh>,
+    cells: usize,
+}
+
+impl CellCache {
+    fn key(eca: &LatticeEca, w: &Window) -> (Lattice, eca_core::lattice::LensTypes, [u64; 7]) {
+        (
+            eca.lattice().clone(),
+            eca.types().clone(),
+            [
+                w.centre[0].to_bits(),
+                w.centre[1].to_bits(),
+                w.scale.to_bits(),
+                u64::from(w.rect.min.x.to_bits()),
+                u64::from(w.rect.min.y.to_bits()),
+                u64::from(w.rect.max.x.to_bits()),
+                u64::from(w.rect.max.y.to_bits()),
+            ],
+        )
+    }
+}
+
 /// What is under the pointer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatticeHover {
@@ -156,7 +185,12 @@ pub struct LatticeFrame {
 
 /// Draws the lattice of `eca` and handles pan, zoom, hover and click (a
 /// click picks the camera under the pointer).
-pub fn ui(ui: &mut egui::Ui, eca: &LatticeEca, s: &mut LatticeSettings) -> LatticeFrame {
+pub fn ui(
+    ui: &mut egui::Ui,
+    eca: &LatticeEca,
+    s: &mut LatticeSettings,
+    cache: &mut CellCache,
+) -> LatticeFrame {
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     if s.needs_fit || !(s.scale.is_finite() && s.scale > 0.0) || response.double_clicked() {
@@ -194,7 +228,7 @@ pub fn ui(ui: &mut egui::Ui, eca: &LatticeEca, s: &mut LatticeSettings) -> Latti
         s.selected = hover_at(eca, &w, p).camera;
     }
     let painter = ui.painter_at(rect);
-    let mut frame = draw(&painter, eca, &w, s, hover.as_ref());
+    let mut frame = draw(&painter, eca, &w, s, hover.as_ref(), cache);
     frame.lines = readout_lines(eca, &w, hover.as_ref(), s.selected, &frame);
     super::layout::readout_at(&painter, rect, &frame.lines);
     frame
@@ -227,10 +261,10 @@ pub fn draw(
     w: &Window,
     s: &LatticeSettings,
     hover: Option<&LatticeHover>,
+    cache: &mut CellCache,
 ) -> LatticeFrame {
     let l = eca.lattice();
     let mut frame = LatticeFrame::default();
-    painter.rect_filled(w.rect, 0.0, Color32::from_gray(250));
     let (hx, hy) = sensor_half(l);
     let sensor = Rect::from_two_pos(w.pos(-hx, -hy), w.pos(hx, hy));
     painter.rect_filled(sensor, 0.0, Color32::from_gray(228));
@@ -246,7 +280,18 @@ pub fn draw(
     let cell_points = l.pitch().min(l.row_pitch()) * w.scale;
     let types = eca.types();
     if visible > 0 && visible <= MAX_CELLS && cell_points >= MIN_CELL_POINTS {
-        frame.cells = cells(painter, eca, w, ((i0, i1), (j0, j1)), cell_points);
+        let key = CellCache::key(eca, w);
+        if cache.key.as_ref() != Some(&key) {
+            let (mesh, n) = cells(eca, w, ((i0, i1), (j0, j1)), cell_points);
+            cache.mesh = Arc::new(mesh);
+            cache.cells = n;
+            cache.key = Some(key);
+        }
+        painter.add(Shape::mesh(cache.mesh.clone()));
+        if cell_points >= 14.0 {
+            centres(painter, l, w, ((i0, i1), (j0, j1)));
+        }
+        frame.cells = cache.cells;
     } else if visible > 0 {
         band(painter, eca, w, types.len());
     }
@@ -277,25 +322,20 @@ pub fn draw(
     frame
 }
 
-/// The cells of the lenses in `win`, filled in their type's colour with a
-/// gap that draws their outline; returns how many.
+/// The mesh of the cells of the lenses in the window, filled in their
+/// type's colour with a gap that draws their outline, and how many.
 fn cells(
-    painter: &egui::Painter,
     eca: &LatticeEca,
     w: &Window,
     ((i0, i1), (j0, j1)): ((i64, i64), (i64, i64)),
     cell_points: f64,
-) -> usize {
+) -> (egui::Mesh, usize) {
     let l = eca.lattice();
     let kind = l.kind();
     let outline = l.cell_outline();
-    // The gap between cells: a point, once cells are large enough to show it.
-    let shrink = if cell_points >= 8.0 {
-        1.0 - 1.2 / cell_points
-    } else {
-        1.0
-    };
-    let alpha = if cell_points >= 8.0 { 150 } else { 110 };
+    // The gap between cells (a point) draws their outlines.
+    let shrink = 1.0 - 1.2 / cell_points;
+    let alpha = 150;
     let mut mesh = egui::Mesh::default();
     let mut n = 0;
     for j in j0..=j1 {
@@ -304,29 +344,34 @@ fn cells(
             let c = l.lens_centre(id);
             let col = tint(type_color(eca.types().type_of(kind, id)), alpha);
             let base = mesh.vertices.len() as u32;
-            mesh.colored_vertex(w.pos(c.0, c.1), col);
             for &(dx, dy) in outline {
                 mesh.colored_vertex(w.pos(c.0 + dx * shrink, c.1 + dy * shrink), col);
             }
+            // A fan from the first vertex (the cell is convex).
             let m = outline.len() as u32;
-            for k in 0..m {
-                mesh.add_triangle(base, base + 1 + k, base + 1 + (k + 1) % m);
+            for k in 1..m - 1 {
+                mesh.add_triangle(base, base + k, base + k + 1);
             }
             n += 1;
         }
     }
-    painter.add(Shape::mesh(mesh));
-    // The lens centres, once there is room for them.
-    if cell_points >= 14.0 {
-        let col = Color32::from_gray(70);
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                let c = l.lens_centre(l.lens_id(i, j));
-                painter.circle_filled(w.pos(c.0, c.1), 1.2, col);
-            }
+    (mesh, n)
+}
+
+/// The lens centres, once there is room for them.
+fn centres(
+    painter: &egui::Painter,
+    l: &Lattice,
+    w: &Window,
+    ((i0, i1), (j0, j1)): ((i64, i64), (i64, i64)),
+) {
+    let col = Color32::from_gray(70);
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let c = l.lens_centre(l.lens_id(i, j));
+            painter.circle_filled(w.pos(c.0, c.1), 1.2, col);
         }
     }
-    n
 }
 
 /// The whole array as one band: its footprint in the mean colour of its

@@ -295,7 +295,13 @@ fn type_color(t: u8) -> Color32 {
 }
 
 /// Builds the scene of `model` (the two-dimensional ECA where it has one).
-pub fn build(model: &Model, s: &SpaceSettings, selected: Option<u64>, playing: bool) -> Scene3 {
+pub fn build(
+    model: &Model,
+    s: &SpaceSettings,
+    selected: Option<u64>,
+    playing: bool,
+    sight: Option<&Sight>,
+) -> Scene3 {
     let cams = match &model.lattice {
         Some(l) => Cameras::Lattice(l),
         None => Cameras::Section(model),
@@ -560,20 +566,9 @@ pub fn build(model: &Model, s: &SpaceSettings, selected: Option<u64>, playing: b
         }
     }
     // The chosen point and the cameras that see it.
-    if s.show_point && s.point.iter().all(|v| v.is_finite()) {
+    if let Some(sight) = sight.filter(|_| s.show_point && s.point.iter().all(|v| v.is_finite())) {
         let p = s.point;
-        let seeing: Vec<u64> = match &model.lattice {
-            Some(l) => l.sight((p[0], p[1], p[2]), None).cameras,
-            None => model
-                .field
-                .as_ref()
-                .map(|f| {
-                    f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x: p[0], z: p[2] })
-                        .map(|i| i as u64)
-                        .collect()
-                })
-                .unwrap_or_default(),
-        };
+        let seeing = &sight.cameras;
         let d = 0.04 * hx.max(hy).max(1e-3);
         for k in 0..3 {
             let (mut a, mut b2) = (p, p);
@@ -595,7 +590,15 @@ pub fn build(model: &Model, s: &SpaceSettings, selected: Option<u64>, playing: b
         }
         scene.labels.push((
             p,
-            format!("point: seen by {}", seeing.len()),
+            format!(
+                "point: seen by {}{}",
+                seeing.len(),
+                if sight.stale {
+                    " (counted earlier)"
+                } else {
+                    ""
+                }
+            ),
             Color32::BLACK,
         ));
         scene.seeing = Some(seeing.len());
@@ -878,6 +881,48 @@ pub fn gpu_segments(scene: &Scene3, pose: &Pose, pixels_per_point: f32) -> Vec<S
         .collect()
 }
 
+/// The cameras that see the chosen point, and what counting them cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sight {
+    /// The cameras, in index order.
+    pub cameras: Vec<u64>,
+    /// The main-lens position they were counted at (mm).
+    pub position: f64,
+    /// Whether the lens has moved since (a count too slow to redo every
+    /// frame of the animation is redone when it stops).
+    pub stale: bool,
+    /// How long the count took (ms).
+    pub cost_ms: f64,
+}
+
+/// Longest count of the cameras that see the point that is redone every
+/// frame while the main lens moves (ms).
+pub const SIGHT_BUDGET_MS: f64 = 3.0;
+
+/// Counts the cameras of `model` that see `p` (the two-dimensional ECA's
+/// where it has one; a section's by the point's x and z).
+pub fn sight(model: &Model, p: P3) -> Sight {
+    let t = std::time::Instant::now();
+    let cameras = match &model.lattice {
+        Some(l) => l.sight((p[0], p[1], p[2]), None).cameras,
+        None => model
+            .field
+            .as_ref()
+            .map(|f| {
+                f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x: p[0], z: p[2] })
+                    .map(|i| i as u64)
+                    .collect()
+            })
+            .unwrap_or_default(),
+    };
+    Sight {
+        cameras,
+        position: model.main_lens_position().unwrap_or(0.0),
+        stale: false,
+        cost_ms: t.elapsed().as_secs_f64() * 1e3,
+    }
+}
+
 /// The scene cache: rebuilt when the model, the settings that shape it or
 /// the selection change.
 #[derive(Default)]
@@ -888,6 +933,7 @@ pub struct SpaceCache {
     segments: Arc<Vec<Segment>>,
     serial: u64,
     gpu_serial: u64,
+    sight: Option<((u64, u64, [u64; 3]), Sight)>,
 }
 
 /// Draws the 3D view of `model` and handles orbit (drag), pan
@@ -919,7 +965,21 @@ pub fn ui(
         ],
     );
     if cache.key.as_ref() != Some(&key) {
-        cache.scene = Arc::new(build(model, s, selected, playing));
+        let skey = (model.generation, pos.to_bits(), s.point.map(f64::to_bits));
+        let redo = match &cache.sight {
+            None => true,
+            Some((k, _)) if *k == skey => false,
+            // Too slow to redo every frame of the animation: redone when the
+            // lens stops or the point moves.
+            Some((k, old)) => !(playing && k.2 == skey.2 && old.cost_ms > SIGHT_BUDGET_MS),
+        };
+        if s.show_point && redo {
+            cache.sight = Some((skey, sight(model, s.point)));
+        } else if let Some((k, old)) = &mut cache.sight {
+            old.stale = *k != skey;
+        }
+        let shown = cache.sight.as_ref().map(|(_, v)| v);
+        cache.scene = Arc::new(build(model, s, selected, playing, shown));
         cache.key = Some(key);
         cache.serial += 1;
     }
@@ -930,7 +990,6 @@ pub fn ui(
     navigate(ui, &response, rect, s);
     let pose = Pose::new(s, rect, scene.bounds);
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_gray(250));
     let ppp = ui.ctx().pixels_per_point();
     if gpu {
         let gk = (
