@@ -50,6 +50,7 @@ pub const PRESETS: &[Preset] = &[
     preset!("kaleidocamera"),
     preset!("lytro-illum"),
     preset!("raytrix-multifocus"),
+    preset!("bishop-focused-2d"),
 ];
 
 /// Commands that accept general designs (configs with a `[dmu]` section).

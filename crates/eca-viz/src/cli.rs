@@ -45,6 +45,10 @@ pub struct Args {
     /// `0,0,ortho`, the side view); the distance is fitted to the scene.
     #[arg(long, value_parser = parse_pose, value_name = "YAW,PITCH[,ortho]")]
     pub pose: Option<(f64, f64, bool)>,
+    /// Magnify the Lattice and 3D views' first fit by this factor (about the
+    /// sensor's centre and the scene's centre; 1 to 10⁶).
+    #[arg(long, value_parser = parse_zoom, value_name = "FACTOR")]
+    pub zoom: Option<f64>,
     /// Start with the main-lens animation playing.
     #[arg(long)]
     pub play: bool,
@@ -91,6 +95,13 @@ fn parse_pose(s: &str) -> Result<(f64, f64, bool), String> {
         return Err(bad());
     }
     Ok((yaw, pitch, ortho))
+}
+
+fn parse_zoom(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if (1.0..=1e6).contains(&v) => Ok(v),
+        _ => Err(format!("zoom `{s}` is out of range: allowed 1 to 1e6")),
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -157,6 +168,12 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
         base.space.yaw = yaw;
         base.space.pitch = pitch;
         base.space.orthographic = ortho;
+        base.space.needs_fit = true;
+    }
+    if let Some(z) = args.zoom {
+        base.lattice.fit_zoom = Some(z);
+        base.lattice.needs_fit = true;
+        base.space.fit_zoom = Some(z);
         base.space.needs_fit = true;
     }
     if args.play {
@@ -358,6 +375,12 @@ mod tests {
         );
         assert!(Args::try_parse_from(["eca-viz", "--pose", "0,90"]).is_err());
         assert!(Args::try_parse_from(["eca-viz", "--pose", "x,1"]).is_err());
+        let s = apply(&args(&["--zoom", "4"]), State::default()).unwrap();
+        assert_eq!(
+            (s.lattice.fit_zoom, s.space.fit_zoom),
+            (Some(4.0), Some(4.0))
+        );
+        assert!(Args::try_parse_from(["eca-viz", "--zoom", "0.5"]).is_err());
     }
 
     #[test]

@@ -234,6 +234,9 @@ pub struct LatticeSettings {
     /// The camera of the two-dimensional ECA picked in the lattice and 3D
     /// views (per lens: the lens's index; sub-aperture: the offset's).
     pub selected: Option<u64>,
+    /// A magnification applied once, by the next fit (`--zoom`).
+    #[serde(skip)]
+    pub fit_zoom: Option<f64>,
 }
 
 impl Default for LatticeSettings {
@@ -244,6 +247,7 @@ impl Default for LatticeSettings {
             needs_fit: true,
             show_micro_images: true,
             selected: None,
+            fit_zoom: None,
         }
     }
 }
@@ -281,6 +285,9 @@ pub struct SpaceSettings {
     pub show_dof: bool,
     /// Whether the view still has to be fitted to the scene.
     pub needs_fit: bool,
+    /// A magnification applied once, by the next fit (`--zoom`).
+    #[serde(skip)]
+    pub fit_zoom: Option<f64>,
 }
 
 impl Default for SpaceSettings {
@@ -298,6 +305,7 @@ impl Default for SpaceSettings {
             show_point: true,
             show_dof: true,
             needs_fit: true,
+            fit_zoom: None,
         }
     }
 }

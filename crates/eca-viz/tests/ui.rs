@@ -1138,7 +1138,11 @@ fn the_lattice_view_reads_out_the_lens_under_the_pointer_and_picks_its_camera() 
     h.state_mut().state.lattice.scale = 2.0 * fitted;
     h.run();
     let frame = h.state().lattice_frame.clone();
-    assert!(frame.cells > 5_000 && frame.cells < 25_020, "{} cells", frame.cells);
+    assert!(
+        frame.cells > 5_000 && frame.cells < 25_020,
+        "{} cells",
+        frame.cells
+    );
     assert!(!frame.pixel_grid, "pixels of 0.4 points are not drawn");
     let p = lens_on_screen(h.state(), 90, 70);
     h.hover_at(p);

@@ -88,7 +88,7 @@ pub fn fit(eca: &LatticeEca, rect: Rect, s: &mut LatticeSettings) {
     let (hx, hy) = sensor_half(eca.lattice());
     let sx = (rect.width() as f64 - 80.0).max(10.0) / (2.0 * hx);
     let sy = (rect.height() as f64 - 110.0).max(10.0) / (2.0 * hy);
-    s.scale = sx.min(sy);
+    s.scale = sx.min(sy) * s.fit_zoom.take().unwrap_or(1.0);
     s.centre = [0.0, 0.0];
     s.needs_fit = false;
 }
@@ -230,7 +230,7 @@ pub fn ui(
     let painter = ui.painter_at(rect);
     let mut frame = draw(&painter, eca, &w, s, hover.as_ref(), cache);
     frame.lines = readout_lines(eca, &w, hover.as_ref(), s.selected, &frame);
-    super::layout::readout_at(&painter, rect, &frame.lines);
+    super::layout::readout_panel(&painter, rect, &frame.lines);
     frame
 }
 
@@ -533,6 +533,21 @@ fn axes(painter: &egui::Painter, w: &Window) {
     let r = w.rect;
     let col = Color32::from_gray(40);
     let font = FontId::proportional(11.0);
+    // Margins under the labels, so that they read over the cells.
+    let veil = Color32::from_white_alpha(215);
+    painter.rect_filled(
+        Rect::from_min_max(r.left_top(), pos2(r.right(), r.top() + 38.0)),
+        0.0,
+        veil,
+    );
+    painter.rect_filled(
+        Rect::from_min_max(
+            pos2(r.left(), r.top() + 38.0),
+            pos2(r.left() + 54.0, r.bottom()),
+        ),
+        0.0,
+        veil,
+    );
     let step = super::layout::nice(90.0 / w.scale);
     let ((x0, x1), (y0, y1)) = w.extent();
     let stroke = Stroke::new(1.0, col);

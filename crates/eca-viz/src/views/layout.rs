@@ -1113,6 +1113,28 @@ pub(crate) fn readout(painter: &egui::Painter, t: &Xform, lines: &[String]) {
     readout_at(painter, t.rect, lines);
 }
 
+/// The read-out lines over a see-through white panel, for views whose
+/// content fills the screen.
+pub(crate) fn readout_panel(painter: &egui::Painter, r: Rect, lines: &[String]) {
+    let font = FontId::monospace(12.0);
+    let w = lines
+        .iter()
+        .map(|l| {
+            painter
+                .layout_no_wrap(l.clone(), font.clone(), Color32::BLACK)
+                .size()
+                .x
+        })
+        .fold(0.0f32, f32::max);
+    let h = READOUT_LINE * lines.len() as f32 + 6.0;
+    let panel = Rect::from_min_max(
+        pos2(r.left(), r.bottom() - h),
+        pos2((r.left() + w + 12.0).min(r.right()), r.bottom()),
+    );
+    painter.rect_filled(panel, 2.0, Color32::from_white_alpha(215));
+    readout_at(painter, r, lines);
+}
+
 /// The read-out lines at the bottom left of `r`, last line lowest.
 pub(crate) fn readout_at(painter: &egui::Painter, r: Rect, lines: &[String]) {
     let font = FontId::monospace(12.0);

@@ -840,7 +840,8 @@ pub fn fit(s: &mut SpaceSettings, bounds: Option<Bounds>) {
         0.5 * (b.hi[2] - b.lo[2]) * s.z_scale,
     ];
     let radius = dot(half, half).sqrt().max(1e-6);
-    s.distance = radius / (s.fov.clamp(5.0, 120.0).to_radians() * 0.5).sin() * 1.05;
+    s.distance = radius / (s.fov.clamp(5.0, 120.0).to_radians() * 0.5).sin() * 1.05
+        / s.fit_zoom.take().unwrap_or(1.0);
 }
 
 /// What the 3D view drew in the last frame.
@@ -933,8 +934,12 @@ pub struct SpaceCache {
     segments: Arc<Vec<Segment>>,
     serial: u64,
     gpu_serial: u64,
-    sight: Option<((u64, u64, [u64; 3]), Sight)>,
+    sight: Option<(SightKey, Sight)>,
 }
+
+/// What a count of the cameras that see the point was made for: the model's
+/// generation, the main-lens position's and the point's bits.
+type SightKey = (u64, u64, [u64; 3]);
 
 /// Draws the 3D view of `model` and handles orbit (drag), pan
 /// (secondary or shift drag), zoom (wheel) and fit (double click).
@@ -1039,7 +1044,7 @@ pub fn ui(
     }
     triad(&painter, &pose);
     let lines = readout_lines(model, s, &scene, selected);
-    super::layout::readout_at(&painter, rect, &lines);
+    super::layout::readout_panel(&painter, rect, &lines);
     SpaceFrame {
         segments: scene.segments.len(),
         frusta: scene.frusta,
