@@ -1,10 +1,12 @@
 //! # eca-viz: the desktop explorer of Equivalent Camera Arrays
 //!
 //! An eframe app (wgpu renderer) that shows a light-field camera and its
-//! ECA (Mignard-Debise, Restrepo, Ihrke, IEEE TCI 2017) in four views — the
+//! ECA (Mignard-Debise, Restrepo, Ihrke, IEEE TCI 2017) in six views — the
 //! optical layout (Fig. 6), the phase space (Fig. 7, drawn by a custom
-//! instanced wgpu pipeline), the property plots (Figs. 8–12) and the fit of
-//! the main lens to a rays file (Figs. 15–16) — while the main lens moves. The same UI renders headlessly (offscreen wgpu, a
+//! instanced wgpu pipeline), the property plots (Figs. 8–12), the fit of
+//! the main lens to a rays file (Figs. 15–16), the micro-lens lattice of a
+//! two-dimensional camera, and the camera and its ECA in 3D (a depth-tested
+//! wgpu line pipeline) — while the main lens moves. The same UI renders headlessly (offscreen wgpu, a
 //! software adapter is fine) for figures and tests.
 //!
 //! Architecture (three separate things):
