@@ -5,9 +5,11 @@ use egui::{Color32, RichText};
 use super::*;
 
 /// Why the lattice view has nothing to show.
-const NO_LATTICE: &str = "This camera is a section: one row of lenses over one row of pixels. \
-     Give it a two-dimensional lattice (sensor.pixels_y and mla.lenses_y, or mla.lattice = \
-     \"hexagonal\") to see the lattice; the Lattice and 3D views draw the two-dimensional ECA.";
+const NO_LATTICE: &str = "This camera is a section (one row of lenses over one row of pixels) \
+     or a separable rectangular grid (its x section is in the other views). Give it a \
+     two-dimensional lattice to see the lattice and its two-dimensional ECA: mla.lattice = \
+     \"hexagonal\", mla.rows, mla.rotation or lens types (with sensor.pixels_y and \
+     mla.lenses_y); the preset bishop-focused-2d is the Table I camera in two dimensions.";
 
 impl ExplorerApp {
     pub(super) fn central(&mut self, ui: &mut egui::Ui) {
@@ -158,7 +160,7 @@ impl ExplorerApp {
         };
         // A camera picked in the section views is the x section's camera:
         // the same index for a section camera.
-        let selected = match model.lattice {
+        let mut selected = match model.lattice {
             Some(_) => self.state.lattice.selected,
             None => self.state.selected_camera.map(u64::from),
         };
@@ -166,11 +168,15 @@ impl ExplorerApp {
             ui,
             model,
             &mut self.state.space,
-            selected,
+            &mut selected,
             self.state.animation.playing,
             &mut self.space_cache,
             self.gpu_ready,
         );
+        match model.lattice {
+            Some(_) => self.state.lattice.selected = selected,
+            None => self.state.selected_camera = selected.and_then(|k| u32::try_from(k).ok()),
+        }
     }
 
     /// The phase-space view of either engine's cells.

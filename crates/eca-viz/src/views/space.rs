@@ -844,6 +844,25 @@ pub fn fit(s: &mut SpaceSettings, bounds: Option<Bounds>) {
         / s.fit_zoom.take().unwrap_or(1.0);
 }
 
+/// How near (screen points) the pointer must be to a camera centre to pick
+/// it.
+pub const PICK_RADIUS: f32 = 10.0;
+
+/// The drawn camera whose centre is nearest screen point `p`, within
+/// `radius` points.
+pub fn camera_at(scene: &Scene3, pose: &Pose, p: Pos2, radius: f32) -> Option<u64> {
+    let mut best: Option<(f32, u64)> = None;
+    for &(k, c) in &scene.centres {
+        if let Some(q) = pose.screen(c) {
+            let d = q.distance(p);
+            if d <= radius && best.is_none_or(|b| d < b.0) {
+                best = Some((d, k));
+            }
+        }
+    }
+    best.map(|b| b.1)
+}
+
 /// What the 3D view drew in the last frame.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SpaceFrame {
@@ -948,11 +967,12 @@ pub fn ui(
     ui: &mut egui::Ui,
     model: &Model,
     s: &mut SpaceSettings,
-    selected: Option<u64>,
+    selected_slot: &mut Option<u64>,
     playing: bool,
     cache: &mut SpaceCache,
     gpu: bool,
 ) -> SpaceFrame {
+    let selected = *selected_slot;
     controls(ui, s);
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
@@ -994,6 +1014,15 @@ pub fn ui(
     }
     navigate(ui, &response, rect, s);
     let pose = Pose::new(s, rect, scene.bounds);
+    // Picking: the drawn camera whose centre is nearest the pointer.
+    let hovered = response
+        .hover_pos()
+        .and_then(|p| camera_at(&scene, &pose, p, PICK_RADIUS));
+    if response.clicked()
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        *selected_slot = camera_at(&scene, &pose, p, PICK_RADIUS);
+    }
     let painter = ui.painter_at(rect);
     let ppp = ui.ctx().pixels_per_point();
     if gpu {
@@ -1043,7 +1072,7 @@ pub fn ui(
         }
     }
     triad(&painter, &pose);
-    let lines = readout_lines(model, s, &scene, selected);
+    let lines = readout_lines(model, s, &scene, hovered, selected);
     super::layout::readout_panel(&painter, rect, &lines);
     SpaceFrame {
         segments: scene.segments.len(),
@@ -1146,19 +1175,26 @@ fn readout_lines(
     model: &Model,
     s: &SpaceSettings,
     scene: &Scene3,
+    hovered: Option<u64>,
     selected: Option<u64>,
 ) -> Vec<String> {
     let mut lines = Vec::new();
-    if let Some(k) = selected {
+    for (what, k) in [("camera", hovered), ("selected", selected)] {
+        let Some(k) = k else { continue };
         match &model.lattice {
             Some(l) => {
                 if let Some(c) = l.camera(k as usize) {
-                    lines.push(super::lattice::camera_line("selected", &c));
+                    lines.push(super::lattice::camera_line(what, &c));
                 }
             }
             None => {
                 if let Some(c) = model.camera(k as usize) {
-                    lines.push(format!("selected: {}", super::layout::camera_summary(&c)));
+                    let summary = super::layout::camera_summary(&c);
+                    lines.push(if what == "selected" {
+                        format!("selected: {summary}")
+                    } else {
+                        summary
+                    });
                 }
             }
         }
@@ -1185,7 +1221,7 @@ fn readout_lines(
         fmt_num(s.z_scale)
     ));
     lines.push(
-        "drag: orbit · shift/right drag: pan · wheel: zoom · double-click: fit · pick cameras in the Lattice or Layout view"
+        "drag: orbit · shift/right drag: pan · wheel: zoom · double-click: fit · click a centre: pick its camera"
             .into(),
     );
     lines
