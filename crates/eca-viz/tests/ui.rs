@@ -1120,8 +1120,10 @@ fn lens_on_screen(app: &ExplorerApp, i: i64, j: i64) -> egui::Pos2 {
         .model()
         .and_then(|m| m.lattice.clone())
         .expect("a lattice");
-    let w =
-        eca_viz::views::lattice::Window::new(app.view_rect().expect("drawn"), &app.state.lattice);
+    let w = eca_viz::views::lattice::Window::new(
+        app.lattice_frame.rect.expect("drawn"),
+        &app.state.lattice,
+    );
     let c = l.lattice().lens_centre(l.lattice().lens_id(i, j));
     w.pos(c.0, c.1)
 }
@@ -1213,7 +1215,11 @@ fn the_lattice_view_draws_an_illum_sized_array_by_what_the_zoom_shows() {
     h.run();
     assert!(h.state().lattice_frame.pixel_grid);
     assert!(h.state().lattice_frame.cells < 200);
-    let r = h.state().view_rect().unwrap();
+    assert!(
+        h.state().lattice_frame.micro_images > 0,
+        "cells of 170 points: micro-images"
+    );
+    let r = h.state().lattice_frame.rect.unwrap();
     let p = r.center() + egui::vec2(3.0, 2.0);
     click_at(&mut h, p);
     let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();

@@ -25,6 +25,9 @@ use crate::state::LatticeSettings;
 pub const MAX_CELLS: usize = 30_000;
 /// Smallest cell (screen points across) drawn one by one.
 pub const MIN_CELL_POINTS: f64 = 7.0;
+/// Smallest cell (screen points across) whose micro-image is drawn for every
+/// visible lens.
+pub const MICRO_IMAGE_POINTS: f64 = 24.0;
 /// Smallest pixel (screen points across) whose grid is drawn.
 const MIN_PIXEL_POINTS: f64 = 5.0;
 
@@ -179,6 +182,10 @@ pub struct LatticeFrame {
     pub cells: usize,
     /// Whether the pixel grid was drawn.
     pub pixel_grid: bool,
+    /// Micro-images drawn (0: cells too small, or turned off).
+    pub micro_images: usize,
+    /// The view's rectangle.
+    pub rect: Option<Rect>,
     /// The read-out lines.
     pub lines: Vec<String>,
 }
@@ -191,6 +198,18 @@ pub fn ui(
     s: &mut LatticeSettings,
     cache: &mut CellCache,
 ) -> LatticeFrame {
+    ui.horizontal(|ui| {
+        if ui.button("fit").clicked() {
+            s.needs_fit = true;
+        }
+        ui.checkbox(&mut s.show_micro_images, "micro-images")
+            .on_hover_text(
+                "the exit pupil seen through each lens, where the cells are large enough",
+            );
+        if ui.button("clear pick").clicked() {
+            s.selected = None;
+        }
+    });
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
     if s.needs_fit || !(s.scale.is_finite() && s.scale > 0.0) || response.double_clicked() {
@@ -230,6 +249,7 @@ pub fn ui(
     let painter = ui.painter_at(rect);
     let mut frame = draw(&painter, eca, &w, s, hover.as_ref(), cache);
     frame.lines = readout_lines(eca, &w, hover.as_ref(), s.selected, &frame);
+    frame.rect = Some(rect);
     super::layout::readout_panel(&painter, rect, &frame.lines);
     frame
 }
@@ -314,6 +334,10 @@ pub fn draw(
     if let Some(k) = s.selected {
         selected(painter, eca, w, k, ((i0, i1), (j0, j1)), visible);
     }
+    // Every visible lens's micro-image, where the cells are large enough.
+    if s.show_micro_images && frame.cells > 0 && cell_points >= MICRO_IMAGE_POINTS {
+        frame.micro_images = micro_images(painter, eca, w, ((i0, i1), (j0, j1)));
+    }
     // The lens under the pointer: cell, pixels and micro-image.
     if let Some(id) = hover.and_then(|h| h.lens) {
         lens_detail(painter, eca, w, id, s.show_micro_images);
@@ -356,6 +380,30 @@ fn cells(
         }
     }
     (mesh, n)
+}
+
+/// The micro-images of the lenses in the window: the exit pupil projected
+/// through each lens centre onto the sensor; returns how many.
+fn micro_images(
+    painter: &egui::Painter,
+    eca: &LatticeEca,
+    w: &Window,
+    ((i0, i1), (j0, j1)): ((i64, i64), (i64, i64)),
+) -> usize {
+    let l = eca.lattice();
+    let stroke = Stroke::new(1.0, tint(super::MARKER_COLOR, 170));
+    let mut n = 0;
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let ((mx, my), d) = eca.micro_image(l.lens_id(i, j));
+            let r = (0.5 * d * w.scale) as f32;
+            if r.is_finite() && r > 1.0 {
+                painter.circle_stroke(w.pos(mx, my), r, stroke);
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 /// The lens centres, once there is room for them.
