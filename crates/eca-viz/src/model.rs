@@ -44,6 +44,9 @@ pub struct Model {
     /// rotated, multi-focus or with `pixels_y`): the lattice and 3D views
     /// draw it; the section views draw `eca`, its x section.
     pub lattice: Option<std::sync::Arc<LatticeEca>>,
+    /// Why a camera with a lattice has no two-dimensional ECA (e.g. no main
+    /// lens); its section views still work.
+    pub lattice_error: Option<String>,
 }
 
 /// Whether `a` and `b` differ at most in `main_lens.position`.
@@ -90,14 +93,14 @@ impl Model {
         let field = small.then(|| Field::new(&eca));
         // Cheap (the per-type section terms); its cameras are computed on
         // demand by the views.
-        let lattice = camera
-            .lattice()
-            .is_some()
-            .then(|| LatticeEca::new(&camera).map(std::sync::Arc::new))
-            .transpose()
-            .map_err(|e| e.to_string())?;
+        let (lattice, lattice_error) = match camera.lattice().map(|_| LatticeEca::new(&camera)) {
+            Some(Ok(l)) => (Some(std::sync::Arc::new(l)), None),
+            Some(Err(e)) => (None, Some(e.to_string())),
+            None => (None, None),
+        };
         Ok(Model {
             lattice,
+            lattice_error,
             spec: spec.clone(),
             planes: eca.planes(),
             dof: eca.depth_of_field(),

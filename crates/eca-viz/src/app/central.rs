@@ -128,9 +128,17 @@ impl ExplorerApp {
                         &mut self.lattice_cache,
                     );
                 }
-                None => {
-                    ui.label(NO_LATTICE);
-                }
+                None => match self.model().and_then(|m| m.lattice_error.clone()) {
+                    Some(e) => {
+                        ui.colored_label(
+                            Color32::from_rgb(170, 100, 0),
+                            format!("no two-dimensional ECA: {e}"),
+                        );
+                    }
+                    None => {
+                        ui.label(NO_LATTICE);
+                    }
+                },
             },
             View::Space => self.space(ui),
             View::Plots => self.plots(ui),

@@ -628,7 +628,7 @@ fn axes(painter: &egui::Painter, w: &Window) {
     painter.text(
         pos2(r.right() - 6.0, r.top() + 24.0),
         Align2::RIGHT_TOP,
-        "x (mm) to the right, y (mm) up: the sensor seen from the front",
+        "x to the right, y up: the sensor seen from the front",
         font,
         col,
     );
