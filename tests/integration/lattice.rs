@@ -1475,7 +1475,7 @@ fn each_pixel_maps_to_the_camera_that_owns_it() {
         let eca = build(spec);
         let lat = eca.lattice();
         let (na, nr) = lat.lenses();
-        let mut checked = 0;
+        let (mut checked, mut unowned) = (0, 0);
         for (i, j) in [
             (0, 0),
             (na as i64 / 2, nr as i64 / 2),
@@ -1487,16 +1487,22 @@ fn each_pixel_maps_to_the_camera_that_owns_it() {
             eca.for_each_paired_row(id, |b, lo, hi| {
                 rows += 1;
                 for a in lo..=hi {
-                    let k = eca
-                        .camera_of_pixel(a as u32, b as u32)
-                        .unwrap_or_else(|| panic!("{name}: pixel ({a}, {b}) has a camera"));
+                    let k = eca.camera_of_pixel(a as u32, b as u32);
                     match eca.mode() {
-                        LatticeMode::PerLens => assert_eq!(Some(k), lat.index_of(id)),
-                        LatticeMode::SubAperture => {
-                            assert_eq!(eca.pixel_of_offset(k, id), Some((a, b)), "{name}")
-                        }
+                        LatticeMode::PerLens => assert_eq!(k, lat.index_of(id), "{name}"),
+                        LatticeMode::SubAperture => match k {
+                            Some(k) => {
+                                assert!(eca.camera(k as usize).is_some(), "{name}: slot {k}");
+                                assert_eq!(eca.pixel_of_offset(k, id), Some((a, b)), "{name}");
+                                checked += 1;
+                            }
+                            // An offset outside the reference lens's cell.
+                            None => unowned += 1,
+                        },
                     }
-                    checked += 1;
+                    if eca.mode() == LatticeMode::PerLens {
+                        checked += 1;
+                    }
                 }
             });
             // The micro-image of a lens lies near it (the exit pupil is far
@@ -1511,6 +1517,8 @@ fn each_pixel_maps_to_the_camera_that_owns_it() {
             assert!(rows > 0 || i == 0, "{name}: lens {i},{j} has pixels");
         }
         assert!(checked > 100, "{name}: {checked} pixels");
+        // Few paired pixels lie at offsets the reference lens does not have.
+        assert!(unowned * 10 < checked, "{name}: {unowned} of {checked}");
         let s = lat.sensor();
         assert_eq!(eca.camera_of_pixel(s.pixels.0, 0), None);
     }

@@ -502,7 +502,9 @@ impl LatticeEca {
 
     /// The camera of the pixel `(a, b)`: per lens, the camera of its paired
     /// lens; sub-aperture, the camera of its offset from its lens's anchor
-    /// pixel. `None` for an unpaired pixel or one outside the sensor.
+    /// pixel. `None` for an unpaired pixel, one outside the sensor, or (sub-
+    /// aperture) an offset that is no camera's: one outside the reference
+    /// lens's cell, as [`LatticeEca::camera`] decides.
     pub fn camera_of_pixel(&self, a: u32, b: u32) -> Option<u64> {
         let s = self.lattice.sensor();
         if a >= s.pixels.0 || b >= s.pixels.1 {
@@ -515,6 +517,12 @@ impl LatticeEca {
                 let (a0, b0) = self.anchor(id);
                 let (u, v) = (i64::from(a) - a0, i64::from(b) - b0);
                 if u.abs() > self.ru || v.abs() > self.rv {
+                    return None;
+                }
+                // An offset is a camera where the reference lens's cell holds
+                // it (as `camera` decides).
+                let (r0, s0) = self.anchor(self.reference);
+                if !self.pairing.in_cell(r0 + u, s0 + v, self.reference) {
                     return None;
                 }
                 Some(((v + self.rv) * (2 * self.ru + 1) + u + self.ru) as u64)

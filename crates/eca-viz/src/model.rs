@@ -41,8 +41,9 @@ pub struct Model {
     /// Increases with every rebuild; the caches below key on it.
     pub generation: u64,
     /// The two-dimensional ECA, for a camera with a lattice (hexagonal,
-    /// rotated, multi-focus or with `pixels_y`): the lattice and 3D views
-    /// draw it; the section views draw `eca`, its x section.
+    /// rotated, `mla.rows`, circular apertures or several lens types; not a
+    /// separable rectangular grid): the lattice and 3D views draw it; the
+    /// section views draw `eca`, its x section.
     pub lattice: Option<std::sync::Arc<LatticeEca>>,
     /// Why a camera with a lattice has no two-dimensional ECA (e.g. no main
     /// lens); its section views still work.

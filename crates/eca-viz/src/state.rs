@@ -258,8 +258,9 @@ impl Default for LatticeSettings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct SpaceSettings {
-    /// Rotation about the vertical screen axis (degrees; 0 looks along −x
-    /// at the side of the camera, the optical axis running left to right).
+    /// Rotation about the vertical screen axis, +x (degrees; 0 looks along
+    /// −y at the side of the camera, z to the right and x up; −90 looks
+    /// along +z from behind the sensor).
     pub yaw: f64,
     /// Elevation (degrees, −89..89).
     pub pitch: f64,
@@ -274,8 +275,9 @@ pub struct SpaceSettings {
     /// Drawn length of one mm along z, relative to x and y (0 < z_scale ≤ 1;
     /// fitted to the scene).
     pub z_scale: f64,
-    /// How far the frusta reach in front of the main lens (mm; 0: to the
-    /// chosen point, or twice the far end of the scene).
+    /// How far the frusta reach in front of the main lens (mm; 0: 15 %
+    /// beyond the chosen point when it is shown and in front of the lens,
+    /// else twelve focal lengths of the main lens).
     pub depth: f64,
     /// A point in object space (mm) and whether to show who sees it.
     pub point: [f64; 3],

@@ -120,8 +120,9 @@ fn vs_main(@builtin(vertex_index) vi: u32, s: Seg) -> Out {
         c = c1;
         n = n1;
     }
-    // Half a pixel of extension along the segment closes the joints.
-    let along = d * 0.5 * s.width / u.size * (f32(end) * 2.0 - 1.0);
+    // Half the width of extension along the segment at each end closes the
+    // joints (NDC spans two units per `size` pixels).
+    let along = d * s.width / u.size * (f32(end) * 2.0 - 1.0);
     let p = n + normal * side + along;
     out.position = vec4<f32>(p * c.w, c.z, c.w);
     return out;
@@ -452,11 +453,13 @@ pub struct SpaceCallback {
     pub rect: egui::Rect,
 }
 
-/// The view's rectangle in physical pixels: origin and size, as egui-wgpu
-/// sets the callback's viewport.
+/// The view's rectangle in physical pixels: its origin (negative for a
+/// view that starts off screen) and size, rounded as egui-wgpu rounds the
+/// callback's viewport. The whole rectangle is drawn; the composite shows
+/// the part on screen.
 pub fn pixel_rect(rect: egui::Rect, pixels_per_point: f32) -> ([f32; 2], [u32; 2]) {
-    let x0 = (rect.min.x * pixels_per_point).round().max(0.0);
-    let y0 = (rect.min.y * pixels_per_point).round().max(0.0);
+    let x0 = (rect.min.x * pixels_per_point).round();
+    let y0 = (rect.min.y * pixels_per_point).round();
     let x1 = (rect.max.x * pixels_per_point).round();
     let y1 = (rect.max.y * pixels_per_point).round();
     (

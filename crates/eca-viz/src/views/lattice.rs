@@ -111,10 +111,28 @@ pub fn lens_at(l: &Lattice, x: f64, y: f64) -> Option<LensId> {
             }
         }
     }
-    let (d, id) = best?;
-    // Outside the array's outer cells.
-    let reach = l.pitch().max(l.row_pitch());
-    (d <= reach * reach).then_some(id)
+    let (_, id) = best?;
+    // The nearest centre's cell holds the point inside the array; at its
+    // edge, test the outer cell's outline.
+    let c = l.lens_centre(id);
+    inside_convex(l.cell_outline(), (x - c.0, y - c.1)).then_some(id)
+}
+
+/// Whether `p` lies in the convex polygon `v` (either orientation; edges
+/// included).
+fn inside_convex(v: &[(f64, f64)], p: (f64, f64)) -> bool {
+    let mut sign = 0.0f64;
+    for k in 0..v.len() {
+        let (a, b) = (v[k], v[(k + 1) % v.len()]);
+        let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+        if cross != 0.0 {
+            if sign != 0.0 && cross.signum() != sign {
+                return false;
+            }
+            sign = cross.signum();
+        }
+    }
+    true
 }
 
 /// The pixel `(a, b)` under `(x, y)`, if on the sensor.
@@ -175,11 +193,25 @@ pub struct LatticeHover {
     pub camera: Option<u64>,
 }
 
+/// Why a frame drew no cells one by one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Band {
+    /// No lens is in the window.
+    #[default]
+    None,
+    /// Cells span fewer than [`MIN_CELL_POINTS`].
+    Small,
+    /// More than [`MAX_CELLS`] cells are in the window.
+    Many,
+}
+
 /// What one frame drew, for the read-out and the tests.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LatticeFrame {
-    /// Cells drawn one by one (0: the band).
+    /// Cells drawn one by one (0: the band, or no lens in view).
     pub cells: usize,
+    /// Why the cells were not drawn one by one.
+    pub band: Band,
     /// Whether the pixel grid was drawn.
     pub pixel_grid: bool,
     /// Micro-images drawn (0: cells too small, or turned off).
@@ -226,7 +258,7 @@ pub fn ui(
         if f != 1.0 {
             let w = Window::new(rect, s);
             let before = w.world(hp);
-            // From the whole sensor in a point to one pixel across the view.
+            // From the whole sensor in a point to a pixel four views across.
             let px = eca
                 .lattice()
                 .sensor()
@@ -241,7 +273,9 @@ pub fn ui(
     }
     let w = Window::new(rect, s);
     let hover = response.hover_pos().map(|p| hover_at(eca, &w, p));
+    // The second click of a double-click (fit) picks nothing.
     if response.clicked()
+        && !response.double_clicked()
         && let Some(p) = response.interact_pointer_pos()
     {
         s.selected = hover_at(eca, &w, p).camera;
@@ -314,6 +348,11 @@ pub fn draw(
         frame.cells = cache.cells;
     } else if visible > 0 {
         band(painter, eca, w, types.len());
+        frame.band = if cell_points < MIN_CELL_POINTS {
+            Band::Small
+        } else {
+            Band::Many
+        };
     }
 
     // The pixel grid where one pixel spans a few points.
@@ -599,8 +638,18 @@ fn axes(painter: &egui::Painter, w: &Window) {
     let step = super::layout::nice(90.0 / w.scale);
     let ((x0, x1), (y0, y1)) = w.extent();
     let stroke = Stroke::new(1.0, col);
-    let mut x = (x0 / step).ceil() * step;
-    while x <= x1 {
+    // Integer tick indices (a float accumulator stops advancing far from
+    // the origin), at most a few hundred.
+    let ticks = |lo: f64, hi: f64| {
+        let (k0, k1) = ((lo / step).ceil(), (hi / step).floor());
+        let n = if k1 >= k0 {
+            (k1 - k0).min(400.0) as i64
+        } else {
+            -1
+        };
+        (0..=n).map(move |k| (k0 + k as f64) * step)
+    };
+    for x in ticks(x0, x1) {
         let p = w.pos(x, 0.0).x;
         painter.line_segment([pos2(p, r.top()), pos2(p, r.top() + 6.0)], stroke);
         painter.text(
@@ -610,10 +659,8 @@ fn axes(painter: &egui::Painter, w: &Window) {
             font.clone(),
             col,
         );
-        x += step;
     }
-    let mut y = (y0 / step).ceil() * step;
-    while y <= y1 {
+    for y in ticks(y0, y1) {
         let p = w.pos(0.0, y).y;
         painter.line_segment([pos2(r.left(), p), pos2(r.left() + 6.0, p)], stroke);
         painter.text(
@@ -623,7 +670,6 @@ fn axes(painter: &egui::Painter, w: &Window) {
             font.clone(),
             col,
         );
-        y += step;
     }
     painter.text(
         pos2(r.right() - 6.0, r.top() + 24.0),
@@ -699,10 +745,11 @@ pub fn readout_lines(
                 format!("one camera per pixel offset ({} slots)", eca.len()),
         },
     ));
-    let mut shown = if frame.cells > 0 {
-        format!("{} cells drawn", frame.cells)
-    } else {
-        "cells too small to draw (the array as a band): zoom in".to_owned()
+    let mut shown = match frame.band {
+        _ if frame.cells > 0 => format!("{} cells drawn", frame.cells),
+        Band::None => "no lens in view: double-click to fit".to_owned(),
+        Band::Small => "cells too small to draw (the array as a band): zoom in".to_owned(),
+        Band::Many => format!("more than {MAX_CELLS} cells in view (the array as a band): zoom in"),
     };
     if frame.pixel_grid {
         shown.push_str(" · pixel grid");
@@ -737,4 +784,55 @@ pub fn camera_line(what: &str, c: &eca_core::lattice_eca::LatticeCamera) -> Stri
         super::fmt_num(c.angle_from_axis().to_degrees()),
         c.pixels
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn raytrix() -> LatticeEca {
+        let (d, _) = eca_io::config::load_preset("raytrix-multifocus").expect("preset");
+        let spec = d.as_micro_lens().cloned().expect("a micro-lens camera");
+        LatticeEca::new(&spec.validate().expect("valid")).expect("a lattice")
+    }
+
+    #[test]
+    fn the_lens_under_a_point_is_the_cell_that_holds_it() {
+        let eca = raytrix();
+        let l = eca.lattice();
+        // The first lens of the first row: its cell, and just outside it.
+        let id = l.lens_id(0, 0);
+        let c = l.lens_centre(id);
+        let p = l.pitch();
+        assert_eq!(lens_at(l, c.0, c.1), Some(id));
+        assert_eq!(lens_at(l, c.0 - 0.4 * p, c.1), Some(id));
+        assert_eq!(
+            lens_at(l, c.0 - 0.6 * p, c.1),
+            None,
+            "beyond the outer cell"
+        );
+        assert_eq!(lens_at(l, c.0, c.1 - 0.7 * p), None, "below the first row");
+        // Between two lenses of a row: the nearer one.
+        let n = l.lens_centre(l.lens_id(1, 0));
+        let q = (0.45 * c.0 + 0.55 * n.0, c.1);
+        assert_eq!(lens_at(l, q.0, q.1), Some(l.lens_id(1, 0)));
+    }
+
+    #[test]
+    fn pixels_outside_the_sensor_have_no_index() {
+        let eca = raytrix();
+        let l = eca.lattice();
+        let s = l.sensor();
+        let (hx, hy) = sensor_half(l);
+        assert_eq!(
+            pixel_at(l, -hx + 0.5 * s.pitch.0, -hy + 0.5 * s.pitch.1),
+            Some((0, 0))
+        );
+        assert_eq!(
+            pixel_at(l, hx - 0.5 * s.pitch.0, hy - 0.5 * s.pitch.1),
+            Some((s.pixels.0 - 1, s.pixels.1 - 1))
+        );
+        assert_eq!(pixel_at(l, hx + 1e-6, 0.0), None);
+        assert_eq!(pixel_at(l, 0.0, -hy - 1e-6), None);
+    }
 }

@@ -239,8 +239,8 @@ pub struct Scene3 {
     pub labels: Vec<(P3, String, Color32)>,
     /// Cameras with a frustum, of how many slots.
     pub frusta: (usize, usize),
-    /// The cameras that see the chosen point (count), and how many lines
-    /// were drawn to them.
+    /// How many cameras see the chosen point (`None`: no point, or not
+    /// counted).
     pub seeing: Option<usize>,
     /// The far end of the frusta (mm).
     pub z_far: f64,
@@ -353,7 +353,7 @@ pub fn build(
             seg(&mut scene, [-half, 0.0, 0.0], [half, 0.0, 0.0], mla, 2.5);
         }
     }
-    bounds.add([-hx, -hy, -b]);
+    bounds.add([-hx, -hy, -2.0 * b]);
     bounds.add([hx, hy, 0.0]);
     // The main lens: its principal planes' rims.
     let lens = model.eca.camera_spec().main_lens();
@@ -425,6 +425,7 @@ pub fn build(
         if let Some(p) = c.centre() {
             scene.centres.push((c.index, p));
             centre_bounds[t].add(p);
+            bounds.add(p);
             let d = 0.02 * hx.max(hy).max(1e-3);
             seg(
                 &mut scene,
@@ -463,6 +464,8 @@ pub fn build(
             );
             sensor_bounds[t].add([c.x.sensor.min, y0, zs]);
             sensor_bounds[t].add([c.x.sensor.max, y1, zs]);
+            bounds.add([c.x.sensor.min, y0, zs]);
+            bounds.add([c.x.sensor.max, y1, zs]);
         }
         // The field of view, from the centre (or the sensor of an
         // orthographic camera) to z_far.
@@ -568,7 +571,8 @@ pub fn build(
     // The chosen point and the cameras that see it.
     if let Some(sight) = sight.filter(|_| s.show_point && s.point.iter().all(|v| v.is_finite())) {
         let p = s.point;
-        let seeing = &sight.cameras;
+        let empty = Vec::new();
+        let seeing = sight.cameras.as_ref().unwrap_or(&empty);
         let d = 0.04 * hx.max(hy).max(1e-3);
         for k in 0..3 {
             let (mut a, mut b2) = (p, p);
@@ -588,20 +592,20 @@ pub fn build(
                 );
             }
         }
-        scene.labels.push((
-            p,
-            format!(
+        let label = match &sight.cameras {
+            Some(c) => format!(
                 "point: seen by {}{}",
-                seeing.len(),
+                c.len(),
                 if sight.stale {
                     " (counted earlier)"
                 } else {
                     ""
                 }
             ),
-            Color32::BLACK,
-        ));
-        scene.seeing = Some(seeing.len());
+            None => "point: not counted (no field model above 100 000 cameras)".to_owned(),
+        };
+        scene.labels.push((p, label, Color32::BLACK));
+        scene.seeing = sight.cameras.as_ref().map(Vec::len);
         bounds.add(p);
     }
     bounds.add([0.0, 0.0, z_far.min(bounds.hi[2].max(0.0))]);
@@ -700,7 +704,10 @@ impl Pose {
             pose.near = if pose.orthographic {
                 lo.min(0.0) - 0.5 * (hi - lo).abs() - distance
             } else {
-                (lo * 0.5).max(far * 1e-5)
+                // In front of the target whatever the zoom: at most half the
+                // distance to it, and no nearer than the scene needs.
+                let n = if lo > 0.0 { lo * 0.5 } else { 0.01 * distance };
+                n.min(0.5 * distance).max(far * 1e-9)
             };
         }
         pose
@@ -901,11 +908,16 @@ pub fn gpu_segments(scene: &Scene3, pose: &Pose, pixels_per_point: f32) -> Vec<S
         .collect()
 }
 
+/// Serials of the segment uploads, unique in the process.
+static UPLOADS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 /// The cameras that see the chosen point, and what counting them cost.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sight {
-    /// The cameras, in index order.
-    pub cameras: Vec<u64>,
+    /// The cameras, in index order; `None` where they are not counted (a
+    /// section ECA of more than [`crate::model::MAX_CACHED_CAMERAS`]
+    /// cameras has no field model).
+    pub cameras: Option<Vec<u64>>,
     /// The main-lens position they were counted at (mm).
     pub position: f64,
     /// Whether the lens has moved since (a count too slow to redo every
@@ -924,16 +936,12 @@ pub const SIGHT_BUDGET_MS: f64 = 3.0;
 pub fn sight(model: &Model, p: P3) -> Sight {
     let t = std::time::Instant::now();
     let cameras = match &model.lattice {
-        Some(l) => l.sight((p[0], p[1], p[2]), None).cameras,
-        None => model
-            .field
-            .as_ref()
-            .map(|f| {
-                f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x: p[0], z: p[2] })
-                    .map(|i| i as u64)
-                    .collect()
-            })
-            .unwrap_or_default(),
+        Some(l) => Some(l.sight((p[0], p[1], p[2]), None).cameras),
+        None => model.field.as_ref().map(|f| {
+            f.cameras_seeing(eca_core::field::ObjectPoint::Finite { x: p[0], z: p[2] })
+                .map(|i| i as u64)
+                .collect()
+        }),
     };
     Sight {
         cameras,
@@ -989,14 +997,17 @@ pub fn ui(
             selected.map_or(u64::MAX, |k| k),
         ],
     );
-    if cache.key.as_ref() != Some(&key) {
+    let dragging = ui.input(|i| i.pointer.any_down());
+    if cache.key.as_ref() != Some(&key)
+        || (!dragging && cache.sight.as_ref().is_some_and(|s| s.1.stale))
+    {
         let skey = (model.generation, pos.to_bits(), s.point.map(f64::to_bits));
         let redo = match &cache.sight {
             None => true,
             Some((k, _)) if *k == skey => false,
-            // Too slow to redo every frame of the animation: redone when the
-            // lens stops or the point moves.
-            Some((k, old)) => !(playing && k.2 == skey.2 && old.cost_ms > SIGHT_BUDGET_MS),
+            // Too slow to redo every frame of the animation or of a drag (of
+            // the point's fields, a slider): redone when it stops.
+            Some((_, old)) => !((playing || dragging) && old.cost_ms > SIGHT_BUDGET_MS),
         };
         if s.show_point && redo {
             cache.sight = Some((skey, sight(model, s.point)));
@@ -1018,7 +1029,9 @@ pub fn ui(
     let hovered = response
         .hover_pos()
         .and_then(|p| camera_at(&scene, &pose, p, PICK_RADIUS));
+    // The second click of a double-click (fit) picks nothing.
     if response.clicked()
+        && !response.double_clicked()
         && let Some(p) = response.interact_pointer_pos()
     {
         *selected_slot = camera_at(&scene, &pose, p, PICK_RADIUS);
@@ -1039,7 +1052,9 @@ pub fn ui(
         if cache.gpu_key != Some(gk) {
             cache.segments = Arc::new(gpu_segments(&scene, &pose, ppp));
             cache.gpu_key = Some(gk);
-            cache.gpu_serial += 1;
+            // Unique across caches: the renderer's resources are shared by
+            // every app drawn with it.
+            cache.gpu_serial = UPLOADS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         }
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(
             rect,
