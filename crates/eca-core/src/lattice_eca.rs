@@ -470,11 +470,18 @@ impl LatticeEca {
     /// let id = l.lattice().lens(l.len() as u64 / 2).expect("a lens");
     /// let mut n = 0;
     /// l.for_each_paired_row(id, |_, lo, hi| n += hi - lo + 1);
-    /// assert_eq!(n as u64, l.lattice().pixel_block(id).map_or(0, |b| b.2));
+    /// assert_eq!(n as u64, l.paired_block(id).map_or(0, |b| b.2));
     /// # Ok::<(), eca_core::SpecError>(())
     /// ```
     pub fn for_each_paired_row(&self, id: LensId, f: impl FnMut(i64, i64, i64)) {
         self.pairing.for_each_row(id, f);
+    }
+
+    /// The bounding box of the pixels paired with lens `id` and their number
+    /// ([`Lattice::pixel_block`] of the lattice the pixels are paired by);
+    /// `None` when it has none.
+    pub fn paired_block(&self, id: LensId) -> Option<crate::lattice::PixelBlock> {
+        self.pairing.pixel_block(id)
     }
 
     /// The main lens' exit pupil as the micro-lenses see it: its `z` (mm
@@ -516,18 +523,27 @@ impl LatticeEca {
             LatticeMode::SubAperture => {
                 let (a0, b0) = self.anchor(id);
                 let (u, v) = (i64::from(a) - a0, i64::from(b) - b0);
-                if u.abs() > self.ru || v.abs() > self.rv {
-                    return None;
-                }
-                // An offset is a camera where the reference lens's cell holds
-                // it (as `camera` decides).
-                let (r0, s0) = self.anchor(self.reference);
-                if !self.pairing.in_cell(r0 + u, s0 + v, self.reference) {
+                if u.abs() > self.ru || v.abs() > self.rv || !self.offset_exists(u, v) {
                     return None;
                 }
                 Some(((v + self.rv) * (2 * self.ru + 1) + u + self.ru) as u64)
             }
         }
+    }
+
+    /// The pixel offset `(u, v)` of sub-aperture slot `k`, within the range.
+    fn offset_of(&self, k: u64) -> Option<(i64, i64)> {
+        let w = (2 * self.ru + 1) as u64;
+        (k < w * (2 * self.rv + 1) as u64)
+            .then(|| ((k % w) as i64 - self.ru, (k / w) as i64 - self.rv))
+    }
+
+    /// Whether offset `(u, v)` is a camera: where the reference lens's pixel
+    /// at `(u, v)` from its anchor lies in its cell (decided on the ideal
+    /// lattice, not per lens).
+    fn offset_exists(&self, u: i64, v: i64) -> bool {
+        let (a0, b0) = self.anchor(self.reference);
+        self.pairing.in_cell(a0 + u, b0 + v, self.reference)
     }
 
     /// The pixel of sub-aperture camera `index` under lens `id` (its offset
@@ -536,15 +552,9 @@ impl LatticeEca {
         if self.mode != LatticeMode::SubAperture {
             return None;
         }
-        let w = (2 * self.ru + 1) as u64;
-        if index >= w * (2 * self.rv + 1) as u64 {
-            return None;
-        }
+        let (u, v) = self.offset_of(index)?;
         let (a0, b0) = self.anchor(id);
-        Some((
-            a0 + (index % w) as i64 - self.ru,
-            b0 + (index / w) as i64 - self.rv,
-        ))
+        Some((a0 + u, b0 + v))
     }
 
     /// Camera slots: lenses (per lens) or offsets in the range
@@ -747,17 +757,8 @@ impl LatticeEca {
     }
 
     fn offset_camera(&self, k: u64) -> Option<LatticeCamera> {
-        let w = (2 * self.ru + 1) as u64;
-        if k >= w * (2 * self.rv + 1) as u64 {
-            return None;
-        }
-        let u = (k % w) as i64 - self.ru;
-        let v = (k / w) as i64 - self.rv;
-        // The offset exists where the reference lens's pixel at (u, v) from
-        // its anchor lies in its cell (decided on the ideal lattice, not per
-        // lens).
-        let (a0, b0) = self.anchor(self.reference);
-        if !self.pairing.in_cell(a0 + u, b0 + v, self.reference) {
+        let (u, v) = self.offset_of(k)?;
+        if !self.offset_exists(u, v) {
             return None;
         }
         let s = *self.lattice.sensor();

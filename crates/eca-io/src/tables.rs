@@ -336,6 +336,45 @@ pub fn lattice_value(c: LatticeColumn, cam: &eca_core::lattice_eca::LatticeCamer
     }
 }
 
+/// Writes a whole camera table of a two-dimensional ECA (header and one row
+/// per camera) with columns `cols`: what `eca cameras` prints for a lattice.
+///
+/// ```
+/// use eca_core::model::{AnyEca, Description, ElementBudget};
+/// use eca_core::options::LatticeKind;
+/// use eca_io::tables::{LatticeColumn, write_lattice_cameras};
+/// let mut spec = eca_core::CameraSpec::table_i_focused();
+/// spec.sensor.pixels_y = Some(135);
+/// spec.mla.lenses_y = Some(9);
+/// spec.mla.lattice = LatticeKind::Hexagonal;
+/// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+/// let AnyEca::Lattice(l) = &eca else { unreachable!() };
+/// let mut bytes = Vec::new();
+/// let mut out = eca_io::csv::CsvOut::new(Box::new(&mut bytes));
+/// write_lattice_cameras(&mut out, &[LatticeColumn::Camera, LatticeColumn::LensType], l.cameras())?;
+/// out.finish()?;
+/// let text = String::from_utf8(bytes).unwrap();
+/// assert!(text.starts_with("camera,lens_type\n"));
+/// assert_eq!(text.lines().count(), 1 + l.cameras().count());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn write_lattice_cameras(
+    out: &mut CsvOut<'_>,
+    cols: &[LatticeColumn],
+    cameras: impl IntoIterator<Item = eca_core::lattice_eca::LatticeCamera>,
+) -> Result<()> {
+    use crate::columns::Column;
+    let names: Vec<&str> = cols.iter().map(|c| c.name()).collect();
+    out.header(&names)?;
+    for cam in cameras {
+        for &c in cols {
+            lattice_cell(out, c, &cam)?;
+        }
+        out.end_row()?;
+    }
+    Ok(())
+}
+
 /// Writes the cell of column `c` for the lattice camera `cam`.
 pub fn lattice_cell(
     out: &mut CsvOut<'_>,

@@ -49,18 +49,13 @@ pub fn lattice_cameras_csv(l: &eca_core::lattice_eca::LatticeEca) -> Result<Stri
     let mut bytes = Vec::new();
     {
         let mut out = eca_io::csv::CsvOut::new(Box::new(&mut bytes));
-        let names: Vec<&str> = LatticeColumn::ALL.iter().map(|c| c.name()).collect();
-        let r = (|| {
-            out.header(&names)?;
-            for cam in l.cameras().take(crate::model::MAX_CACHED_CAMERAS) {
-                for &c in LatticeColumn::ALL {
-                    eca_io::tables::lattice_cell(&mut out, c, &cam)?;
-                }
-                out.end_row()?;
-            }
-            out.finish()
-        })();
-        r.map_err(|e| e.message().to_owned())?;
+        eca_io::tables::write_lattice_cameras(
+            &mut out,
+            LatticeColumn::ALL,
+            l.cameras().take(crate::model::MAX_CACHED_CAMERAS),
+        )
+        .and_then(|()| out.finish())
+        .map_err(|e| e.message().to_owned())?;
     }
     String::from_utf8(bytes).map_err(|e| e.to_string())
 }

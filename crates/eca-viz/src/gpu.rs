@@ -86,10 +86,93 @@ pub struct CellsResources {
     pipeline: wgpu::RenderPipeline,
     uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    instances: wgpu::Buffer,
+    instances: InstanceBuffer<CellInstance>,
+}
+
+/// A vertex buffer of instances, grown to the next power of two as needed
+/// and written only when the data's key changes. Keys come from
+/// [`upload_key`], so that two apps drawing with one renderer (whose
+/// callback resources they share) never take each other's data for their
+/// own.
+pub(crate) struct InstanceBuffer<T> {
+    label: &'static str,
+    buffer: wgpu::Buffer,
     capacity: u64,
     count: u32,
     uploaded: Option<u64>,
+    item: std::marker::PhantomData<T>,
+}
+
+impl<T: bytemuck::Pod> InstanceBuffer<T> {
+    /// An empty buffer with room for 1024 instances.
+    pub(crate) fn new(device: &wgpu::Device, label: &'static str) -> Self {
+        let capacity = 1024;
+        InstanceBuffer {
+            label,
+            buffer: Self::create(device, label, capacity),
+            capacity,
+            count: 0,
+            uploaded: None,
+            item: std::marker::PhantomData,
+        }
+    }
+
+    fn create(device: &wgpu::Device, label: &'static str, capacity: u64) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: capacity * std::mem::size_of::<T>() as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Makes `items` (identified by `key`) the buffer's content, writing
+    /// them only when `key` differs from the last upload's.
+    pub(crate) fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        key: u64,
+        items: &[T],
+    ) {
+        if self.uploaded == Some(key) {
+            return;
+        }
+        let n = items.len() as u64;
+        if n > self.capacity {
+            self.capacity = n.next_power_of_two();
+            self.buffer = Self::create(device, self.label, self.capacity);
+        }
+        if n > 0 {
+            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(items));
+        }
+        self.count = n as u32;
+        self.uploaded = Some(key);
+    }
+
+    /// Draws `vertices` vertices per instance, if there are instances.
+    pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, vertices: u32) {
+        if self.count > 0 {
+            pass.set_vertex_buffer(0, self.buffer.slice(..));
+            pass.draw(0..vertices, 0..self.count);
+        }
+    }
+}
+
+/// A key for an [`InstanceBuffer`] upload, unique in the process.
+pub fn upload_key() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The colour target of the explorer's pipelines: `format`, premultiplied
+/// alpha blending (egui's own).
+pub(crate) fn premultiplied_target(format: wgpu::TextureFormat) -> wgpu::ColorTargetState {
+    wgpu::ColorTargetState {
+        format,
+        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+        write_mask: wgpu::ColorWrites::ALL,
+    }
 }
 
 /// Builds the pipeline for `format` into `resources` (idempotent).
@@ -143,11 +226,7 @@ pub fn register_into(
             module: &module,
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(premultiplied_target(format))],
         }),
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
@@ -175,26 +254,12 @@ pub fn register_into(
             resource: uniform.as_entire_binding(),
         }],
     });
-    let capacity = 1024u64;
-    let instances = instance_buffer(device, capacity);
     resources.insert(CellsResources {
         pipeline,
         uniform,
         bind_group,
-        instances,
-        capacity,
-        count: 0,
-        uploaded: None,
+        instances: InstanceBuffer::new(device, "eca-viz cell instances"),
     });
-}
-
-fn instance_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("eca-viz cell instances"),
-        size: capacity * std::mem::size_of::<CellInstance>() as u64,
-        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
 }
 
 /// Registers the pipelines (phase-space cells, [`space`]) with an
@@ -218,7 +283,7 @@ pub struct CellsCallback {
     /// The instances (shared with the view's cache; uploaded only when
     /// `key` changes).
     pub instances: Arc<Vec<CellInstance>>,
-    /// Identifies the instance data.
+    /// Identifies the instance data ([`upload_key`]).
     pub key: u64,
     /// The view transform.
     pub transform: Transform,
@@ -237,18 +302,8 @@ impl egui_wgpu::CallbackTrait for CellsCallback {
             return Vec::new();
         };
         queue.write_buffer(&res.uniform, 0, bytemuck::bytes_of(&self.transform));
-        if res.uploaded != Some(self.key) {
-            let n = self.instances.len() as u64;
-            if n > res.capacity {
-                res.capacity = n.next_power_of_two();
-                res.instances = instance_buffer(device, res.capacity);
-            }
-            if n > 0 {
-                queue.write_buffer(&res.instances, 0, bytemuck::cast_slice(&self.instances));
-            }
-            res.count = n as u32;
-            res.uploaded = Some(self.key);
-        }
+        res.instances
+            .upload(device, queue, self.key, &self.instances);
         Vec::new()
     }
 
@@ -261,12 +316,11 @@ impl egui_wgpu::CallbackTrait for CellsCallback {
         let Some(res) = resources.get::<CellsResources>() else {
             return;
         };
-        if res.count == 0 {
+        if res.instances.count == 0 {
             return;
         }
         pass.set_pipeline(&res.pipeline);
         pass.set_bind_group(0, &res.bind_group, &[]);
-        pass.set_vertex_buffer(0, res.instances.slice(..));
-        pass.draw(0..6, 0..res.count);
+        res.instances.draw(pass, 6);
     }
 }

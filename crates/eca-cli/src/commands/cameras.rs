@@ -8,7 +8,7 @@ use crate::columns::{self, Column};
 use crate::csvout::CsvOut;
 use crate::error::{CliError, Result};
 
-pub use eca_io::tables::{CameraColumn, LatticeColumn, camera_cell as cell, lattice_cell};
+pub use eca_io::tables::{CameraColumn, LatticeColumn, camera_cell as cell, write_lattice_cameras};
 
 /// A value written before each camera row (the varied value of a sweep).
 #[derive(Clone, Copy, Debug)]
@@ -138,19 +138,18 @@ fn lattice_rows(args: &CamerasArgs, l: &eca_core::lattice_eca::LatticeEca) -> Re
         )));
     }
     write_table(&args.output, |out, to_terminal| {
-        out.header(&cols.iter().map(|c| c.name()).collect::<Vec<_>>())?;
         let progress = Progress::new(l.len() as u64, 1 << 18, to_terminal, "cameras");
-        for (k, cam) in l.cameras().enumerate() {
-            if args.lens_type.is_none_or(|t| t == cam.lens_type) {
-                for &c in &cols {
-                    lattice_cell(out, c, &cam)?;
+        let cameras = l
+            .cameras()
+            .enumerate()
+            .inspect(|(k, _)| {
+                if k % 4096 == 4095 {
+                    progress.inc(4096);
                 }
-                out.end_row()?;
-            }
-            if k % 4096 == 4095 {
-                progress.inc(4096);
-            }
-        }
+            })
+            .filter(|(_, cam)| args.lens_type.is_none_or(|t| t == cam.lens_type))
+            .map(|(_, cam)| cam);
+        write_lattice_cameras(out, &cols, cameras)?;
         progress.finish();
         Ok(())
     })

@@ -19,6 +19,8 @@ use std::sync::Arc;
 use eframe::egui_wgpu::{self, wgpu};
 use wgpu::util::DeviceExt as _;
 
+use super::{InstanceBuffer, premultiplied_target};
+
 /// One segment as the GPU sees it: endpoints relative to the orbit target
 /// (after the z compression, so that `f32` keeps its precision), a
 /// premultiplied colour and a width in physical pixels.
@@ -181,20 +183,8 @@ pub struct SpaceResources {
     uniform: wgpu::Buffer,
     lines_group: wgpu::BindGroup,
     composite_layout: wgpu::BindGroupLayout,
-    segments: wgpu::Buffer,
-    capacity: u64,
-    count: u32,
-    uploaded: Option<u64>,
+    segments: InstanceBuffer<Segment>,
     target: Option<Target>,
-}
-
-fn segment_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("eca-viz 3d segments"),
-        size: capacity * std::mem::size_of::<Segment>() as u64,
-        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
 }
 
 /// Builds the 3D view's pipelines for `format` into `resources`
@@ -276,11 +266,7 @@ pub fn register_into(
             module: &module,
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(premultiplied_target(format))],
         }),
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
@@ -320,11 +306,7 @@ pub fn register_into(
             module: &cmodule,
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(premultiplied_target(format))],
         }),
         primitive: Default::default(),
         depth_stencil: None,
@@ -345,7 +327,6 @@ pub fn register_into(
             resource: uniform.as_entire_binding(),
         }],
     });
-    let capacity = 1024;
     resources.insert(SpaceResources {
         format,
         lines,
@@ -353,10 +334,7 @@ pub fn register_into(
         uniform,
         lines_group,
         composite_layout,
-        segments: segment_buffer(device, capacity),
-        capacity,
-        count: 0,
-        uploaded: None,
+        segments: InstanceBuffer::new(device, "eca-viz 3d segments"),
         target: None,
     });
 }
@@ -444,7 +422,7 @@ pub struct SpaceCallback {
     /// The segments (shared with the view's cache; uploaded only when `key`
     /// changes).
     pub segments: Arc<Vec<Segment>>,
-    /// Identifies the segment data.
+    /// Identifies the segment data ([`super::upload_key`]).
     pub key: u64,
     /// The view matrix and near plane (size and origin are filled in from
     /// `rect`).
@@ -487,18 +465,7 @@ impl egui_wgpu::CallbackTrait for SpaceCallback {
         u.size = [size[0] as f32, size[1] as f32];
         u.origin = origin;
         queue.write_buffer(&res.uniform, 0, bytemuck::bytes_of(&u));
-        if res.uploaded != Some(self.key) {
-            let n = self.segments.len() as u64;
-            if n > res.capacity {
-                res.capacity = n.next_power_of_two();
-                res.segments = segment_buffer(device, res.capacity);
-            }
-            if n > 0 {
-                queue.write_buffer(&res.segments, 0, bytemuck::cast_slice(&self.segments));
-            }
-            res.count = n as u32;
-            res.uploaded = Some(self.key);
-        }
+        res.segments.upload(device, queue, self.key, &self.segments);
         if res.target.as_ref().map(|t| t.size) != Some(size) {
             res.target = Some(make_target(device, res, size));
         }
@@ -528,12 +495,9 @@ impl egui_wgpu::CallbackTrait for SpaceCallback {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if res.count > 0 {
-            pass.set_pipeline(&res.lines);
-            pass.set_bind_group(0, &res.lines_group, &[]);
-            pass.set_vertex_buffer(0, res.segments.slice(..));
-            pass.draw(0..6, 0..res.count);
-        }
+        pass.set_pipeline(&res.lines);
+        pass.set_bind_group(0, &res.lines_group, &[]);
+        res.segments.draw(&mut pass, 6);
         Vec::new()
     }
 

@@ -78,7 +78,7 @@ impl Window {
 }
 
 /// Half the sensor's extent along x and y (mm).
-fn sensor_half(l: &Lattice) -> (f64, f64) {
+pub(crate) fn sensor_half(l: &Lattice) -> (f64, f64) {
     let s = l.sensor();
     (
         s.pitch.0 * s.pixels.0 as f64 * 0.5,
@@ -149,7 +149,8 @@ pub fn type_color(t: u8) -> Color32 {
     camera_color(u32::from(t))
 }
 
-fn tint(c: Color32, alpha: u8) -> Color32 {
+/// `c` with opacity `alpha`.
+pub(crate) fn tint(c: Color32, alpha: u8) -> Color32 {
     Color32::from_rgba_unmultiplied(c.r(), c.g(), c.b(), alpha)
 }
 
@@ -163,20 +164,25 @@ pub struct CellCache {
 }
 
 impl CellCache {
-    fn key(eca: &LatticeEca, w: &Window) -> (Lattice, eca_core::lattice::LensTypes, [u64; 7]) {
-        (
-            eca.lattice().clone(),
-            eca.types().clone(),
-            [
-                w.centre[0].to_bits(),
-                w.centre[1].to_bits(),
-                w.scale.to_bits(),
-                u64::from(w.rect.min.x.to_bits()),
-                u64::from(w.rect.min.y.to_bits()),
-                u64::from(w.rect.max.x.to_bits()),
-                u64::from(w.rect.max.y.to_bits()),
-            ],
-        )
+    /// The window's bits: what the mesh depends on besides the lattice.
+    fn window_bits(w: &Window) -> [u64; 7] {
+        [
+            w.centre[0].to_bits(),
+            w.centre[1].to_bits(),
+            w.scale.to_bits(),
+            u64::from(w.rect.min.x.to_bits()),
+            u64::from(w.rect.min.y.to_bits()),
+            u64::from(w.rect.max.x.to_bits()),
+            u64::from(w.rect.max.y.to_bits()),
+        ]
+    }
+
+    /// Whether the mesh is that of `eca`'s lattice in window `w` (compared
+    /// in place; cloned only when the mesh is rebuilt).
+    fn holds(&self, eca: &LatticeEca, w: &Window) -> bool {
+        self.key.as_ref().is_some_and(|(l, t, bits)| {
+            l == eca.lattice() && t == eca.types() && *bits == Self::window_bits(w)
+        })
     }
 }
 
@@ -334,12 +340,15 @@ pub fn draw(
     let cell_points = l.pitch().min(l.row_pitch()) * w.scale;
     let types = eca.types();
     if visible > 0 && visible <= MAX_CELLS && cell_points >= MIN_CELL_POINTS {
-        let key = CellCache::key(eca, w);
-        if cache.key.as_ref() != Some(&key) {
+        if !cache.holds(eca, w) {
             let (mesh, n) = cells(eca, w, ((i0, i1), (j0, j1)), cell_points);
             cache.mesh = Arc::new(mesh);
             cache.cells = n;
-            cache.key = Some(key);
+            cache.key = Some((
+                eca.lattice().clone(),
+                eca.types().clone(),
+                CellCache::window_bits(w),
+            ));
         }
         painter.add(Shape::mesh(cache.mesh.clone()));
         if cell_points >= 14.0 {
@@ -461,22 +470,19 @@ fn centres(
     }
 }
 
+/// The centres of the array's four corner lenses, around the array.
+pub(crate) fn corner_centres(l: &Lattice) -> [(f64, f64); 4] {
+    let (na, nr) = l.lenses();
+    let (i1, j1) = (i64::from(na) - 1, i64::from(nr) - 1);
+    [(0, 0), (i1, 0), (i1, j1), (0, j1)].map(|(i, j)| l.lens_centre(l.lens_id(i, j)))
+}
+
 /// The whole array as one band: its footprint in the mean colour of its
 /// lens types (each type's share of the lenses is equal up to the edges).
 fn band(painter: &egui::Painter, eca: &LatticeEca, w: &Window, types: usize) {
     let l = eca.lattice();
-    let (na, nr) = l.lenses();
-    let corners = [
-        (0, 0),
-        (i64::from(na) - 1, 0),
-        (i64::from(na) - 1, i64::from(nr) - 1),
-        (0, i64::from(nr) - 1),
-    ];
     // The centres of the corner lenses, pushed out by half a cell.
-    let cs: Vec<(f64, f64)> = corners
-        .iter()
-        .map(|&(i, j)| l.lens_centre(l.lens_id(i, j)))
-        .collect();
+    let cs = corner_centres(l);
     let mid = (
         cs.iter().map(|c| c.0).sum::<f64>() / 4.0,
         cs.iter().map(|c| c.1).sum::<f64>() / 4.0,
@@ -705,18 +711,11 @@ pub fn readout_lines(
         if let Some(id) = h.lens {
             let ty = eca.types().type_of(l.kind(), id);
             let mut t = format!("lens ({}, {}) · type {ty}", id.i, id.j);
-            let (mut a0, mut a1, mut b0, mut b1, mut n) = (i64::MAX, i64::MIN, i64::MAX, 0, 0);
-            eca.for_each_paired_row(id, |b, lo, hi| {
-                a0 = a0.min(lo);
-                a1 = a1.max(hi);
-                b0 = b0.min(b);
-                b1 = b;
-                n += hi - lo + 1;
-            });
-            if n > 0 {
-                t.push_str(&format!(" · pixels {a0}–{a1} × {b0}–{b1} ({n} paired)"));
-            } else {
-                t.push_str(" · no paired pixel");
+            match eca.paired_block(id) {
+                Some(((a0, b0), (a1, b1), n)) => {
+                    t.push_str(&format!(" · pixels {a0}–{a1} × {b0}–{b1} ({n} paired)"));
+                }
+                None => t.push_str(" · no paired pixel"),
             }
             let ((mx, my), d) = eca.micro_image(id);
             t.push_str(&format!(

@@ -114,7 +114,7 @@ pub struct InstanceCache {
     pub instances: Arc<Vec<CellInstance>>,
     /// Whether the level of detail was used.
     pub lod: bool,
-    /// A counter identifying `instances` for the GPU upload.
+    /// Identifies `instances` for the GPU upload ([`crate::gpu::upload_key`]).
     pub serial: u64,
 }
 
@@ -224,7 +224,7 @@ pub fn ui(
         let (inst, lod) = instances(cells, win, rect, *selected);
         cache.instances = Arc::new(inst);
         cache.lod = lod;
-        cache.serial += 1;
+        cache.serial = crate::gpu::upload_key();
         cache.key = Some(key);
     }
     if gpu {

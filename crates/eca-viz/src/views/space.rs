@@ -20,6 +20,7 @@ use eca_core::lattice_eca::{LatticeEca, LatticeMode};
 use eca_core::{PlaneZ, Position, VirtualCamera};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, pos2, vec2};
 
+use super::lattice::{corner_centres, sensor_half, tint, type_color};
 use super::{FOCAL_COLOR, MARKER_COLOR, PW_COLOR, QW_COLOR, fmt_len, fmt_num};
 use crate::gpu::space::{Segment, SpaceCallback, SpaceUniforms};
 use crate::model::{Model, sample_indices};
@@ -285,15 +286,6 @@ fn circle_at(scene: &mut Scene3, r: f64, z: f64, c: Color32, w: f32) {
     }
 }
 
-fn tinted(c: Color32, alpha: u8) -> Color32 {
-    Color32::from_rgba_unmultiplied(c.r(), c.g(), c.b(), alpha)
-}
-
-/// The colour of lens type `t` in the 3D view.
-fn type_color(t: u8) -> Color32 {
-    super::lattice::type_color(t)
-}
-
 /// Builds the scene of `model` (the two-dimensional ECA where it has one).
 pub fn build(
     model: &Model,
@@ -312,13 +304,7 @@ pub fn build(
     let b = model.eca.camera_spec().sensor_distance();
     // The sensor and the micro-lens array.
     let (hx, hy) = match &model.lattice {
-        Some(l) => {
-            let s = l.lattice().sensor();
-            (
-                s.pitch.0 * s.pixels.0 as f64 * 0.5,
-                s.pitch.1 * s.pixels.1 as f64 * 0.5,
-            )
-        }
+        Some(l) => sensor_half(l.lattice()),
         None => (
             spec.sensor.pixel_pitch * spec.sensor.pixels as f64 * 0.5,
             0.0,
@@ -329,21 +315,7 @@ pub fn build(
     let mla = Color32::from_rgb(90, 90, 160);
     match &model.lattice {
         Some(l) => {
-            let lat = l.lattice();
-            let (na, nr) = lat.lenses();
-            let ids = [
-                (0, 0),
-                (i64::from(na) - 1, 0),
-                (i64::from(na) - 1, i64::from(nr) - 1),
-                (0, i64::from(nr) - 1),
-            ];
-            let c: Vec<P3> = ids
-                .iter()
-                .map(|&(i, j)| {
-                    let p = lat.lens_centre(lat.lens_id(i, j));
-                    [p.0, p.1, 0.0]
-                })
-                .collect();
+            let c = corner_centres(l.lattice()).map(|p| [p.0, p.1, 0.0]);
             for k in 0..4 {
                 seg(&mut scene, c[k], c[(k + 1) % 4], mla, 2.0);
             }
@@ -366,7 +338,7 @@ pub fn build(
                 &mut scene,
                 r,
                 m.position + m.principal_plane_separation,
-                tinted(lens_col, 140),
+                tint(lens_col, 140),
                 1.0,
             );
         }
@@ -421,7 +393,7 @@ pub fn build(
             type_color(c.lens_type)
         };
         let width = if sel { 2.5 } else { 1.0 };
-        let fov_col = if sel { MARKER_COLOR } else { tinted(col, 110) };
+        let fov_col = if sel { MARKER_COLOR } else { tint(col, 110) };
         if let Some(p) = c.centre() {
             scene.centres.push((c.index, p));
             centre_bounds[t].add(p);
@@ -558,7 +530,7 @@ pub fn build(
         }
         if s.show_dof && !near_far[t].is_empty() {
             let nf = near_far[t];
-            let col = tinted(type_color(t as u8), 170);
+            let col = tint(type_color(t as u8), 170);
             let (x0, x1, y0, y1) = (nf.lo[0], nf.hi[0], nf.lo[1], nf.hi[1]);
             for z in [nf.lo[2], nf.hi[2]] {
                 rect_at(&mut scene, (x0, x1), (y0, y1), z, col, 1.0);
@@ -908,9 +880,6 @@ pub fn gpu_segments(scene: &Scene3, pose: &Pose, pixels_per_point: f32) -> Vec<S
         .collect()
 }
 
-/// Serials of the segment uploads, unique in the process.
-static UPLOADS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
 /// The cameras that see the chosen point, and what counting them cost.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sight {
@@ -918,10 +887,9 @@ pub struct Sight {
     /// section ECA of more than [`crate::model::MAX_CACHED_CAMERAS`]
     /// cameras has no field model).
     pub cameras: Option<Vec<u64>>,
-    /// The main-lens position they were counted at (mm).
-    pub position: f64,
-    /// Whether the lens has moved since (a count too slow to redo every
-    /// frame of the animation is redone when it stops).
+    /// Whether the model or the point has changed since (a count too slow to
+    /// redo every frame of the animation or of a drag is redone when it
+    /// stops).
     pub stale: bool,
     /// How long the count took (ms).
     pub cost_ms: f64,
@@ -945,7 +913,6 @@ pub fn sight(model: &Model, p: P3) -> Sight {
     };
     Sight {
         cameras,
-        position: model.main_lens_position().unwrap_or(0.0),
         stale: false,
         cost_ms: t.elapsed().as_secs_f64() * 1e3,
     }
@@ -955,7 +922,7 @@ pub fn sight(model: &Model, p: P3) -> Sight {
 /// the selection change.
 #[derive(Default)]
 pub struct SpaceCache {
-    key: Option<(u64, u64, Vec<u64>)>,
+    key: Option<(u64, u64, [u64; 6])>,
     scene: Arc<Scene3>,
     gpu_key: Option<(u64, [u64; 4], u32)>,
     segments: Arc<Vec<Segment>>,
@@ -988,7 +955,7 @@ pub fn ui(
     let key = (
         model.generation,
         pos.to_bits(),
-        vec![
+        [
             s.point[0].to_bits(),
             s.point[1].to_bits(),
             s.point[2].to_bits(),
@@ -1052,9 +1019,7 @@ pub fn ui(
         if cache.gpu_key != Some(gk) {
             cache.segments = Arc::new(gpu_segments(&scene, &pose, ppp));
             cache.gpu_key = Some(gk);
-            // Unique across caches: the renderer's resources are shared by
-            // every app drawn with it.
-            cache.gpu_serial = UPLOADS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            cache.gpu_serial = crate::gpu::upload_key();
         }
         painter.add(eframe::egui_wgpu::Callback::new_paint_callback(
             rect,
