@@ -760,3 +760,49 @@ fn validity_from_the_cli() {
         &["--rays", "2 to 100000"],
     );
 }
+
+/// The presets with published lenses carry, inline, exactly the surfaces of
+/// their lens files in `assets/lenses/` (the files keep the sources' Abbe
+/// numbers; the presets cannot name a file), and their lenses have the
+/// first-order data the files' headers quote.
+#[test]
+fn presets_with_published_lenses_match_their_lens_files() {
+    use eca_core::model::Description;
+    use eca_core::prescription::PrescriptionSpec;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/lenses");
+    // (preset, lens file, efl, bfd, f-number) as the headers quote them.
+    let cases = [
+        (
+            "double-gauss-focused",
+            "double-gauss-50mm.toml",
+            50.36,
+            36.11,
+            2.03,
+        ),
+        (
+            "double-gauss-lytro",
+            "double-gauss-50mm.toml",
+            50.36,
+            36.11,
+            2.03,
+        ),
+        ("tessar-focused", "tessar-100mm.toml", 99.25, 90.71, 5.5),
+    ];
+    for (preset, file, efl, bfd, n) in cases {
+        let lens = eca_io::prescription::load(&root.join(file), "lens").unwrap();
+        let (Description::MicroLens(spec), _) = eca_io::config::load_preset(preset).unwrap() else {
+            panic!("{preset}: a micro-lens camera")
+        };
+        let main = spec.main_lens.as_ref().unwrap();
+        assert_eq!(
+            main.prescription.as_ref(),
+            Some(&PrescriptionSpec::of(&lens)),
+            "{preset}: the surfaces of {file}"
+        );
+        let fo = lens.first_order();
+        let near = |x: eca_core::ExtReal, want: f64| (x.finite().unwrap() - want).abs() < 0.005;
+        assert!(near(fo.efl, efl), "{file}: efl {:?}", fo.efl);
+        assert!(near(fo.bfd, bfd), "{file}: bfd {:?}", fo.bfd);
+        assert!(near(fo.f_number, n), "{file}: f-number {:?}", fo.f_number);
+    }
+}

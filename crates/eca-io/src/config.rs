@@ -51,6 +51,9 @@ pub const PRESETS: &[Preset] = &[
     preset!("lytro-illum"),
     preset!("raytrix-multifocus"),
     preset!("bishop-focused-2d"),
+    preset!("double-gauss-focused"),
+    preset!("double-gauss-lytro"),
+    preset!("tessar-focused"),
 ];
 
 /// Commands that accept general designs (configs with a `[dmu]` section).
