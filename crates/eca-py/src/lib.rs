@@ -21,7 +21,7 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 create_exception!(
     _eca,
@@ -274,42 +274,47 @@ fn pick<T: Copy>(
         .collect()
 }
 
-/// Python strings for the few distinct names of a name column, made once
-/// each: a list of a sweep's 10⁵ `dof_status` cells then holds references
-/// to them instead of as many new strings.
-#[derive(Default)]
-struct Names<'py> {
-    made: Vec<(&'static str, Bound<'py, PyAny>)>,
-}
+/// The widest name a name column holds (`dof_status`: `hyperfocal`).
+const NAME_WIDTH: usize = 10;
 
-impl<'py> Names<'py> {
-    fn get(&mut self, py: Python<'py>, name: &'static str) -> Bound<'py, PyAny> {
-        if let Some((_, s)) = self.made.iter().find(|(n, _)| *n == name) {
-            return s.clone();
+/// A name column as a NumPy unicode array (`<U10`) of `shape` (the empty
+/// string where a cell has no name).
+fn names_array<'py>(
+    py: Python<'py>,
+    names: &[Option<&'static str>],
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    use numpy::PyFixedUnicode;
+    let mut made: Vec<(&'static str, PyFixedUnicode<NAME_WIDTH>)> = Vec::new();
+    let mut code = |name: &'static str| -> PyResult<PyFixedUnicode<NAME_WIDTH>> {
+        if let Some((_, c)) = made.iter().find(|(n, _)| *n == name) {
+            return Ok(*c);
         }
-        let s = pyo3::types::PyString::new(py, name).into_any();
-        self.made.push((name, s.clone()));
-        s
-    }
-
-    /// The names as a list (None where a cell has none).
-    fn list(
-        &mut self,
-        py: Python<'py>,
-        names: &[Option<&'static str>],
-    ) -> PyResult<Bound<'py, PyList>> {
-        let items: Vec<Bound<'py, PyAny>> = names
-            .iter()
-            .map(|n| match n {
-                Some(n) => self.get(py, n),
-                None => py.None().into_bound(py),
-            })
-            .collect();
-        PyList::new(py, items)
-    }
+        if name.chars().count() > NAME_WIDTH {
+            return Err(PyValueError::new_err(format!(
+                "the name {name:?} is longer than {NAME_WIDTH} characters"
+            )));
+        }
+        let mut c = [0u32; NAME_WIDTH];
+        for (k, ch) in name.chars().enumerate() {
+            c[k] = u32::from(ch);
+        }
+        made.push((name, PyFixedUnicode(c)));
+        Ok(PyFixedUnicode(c))
+    };
+    let cells = names
+        .iter()
+        .map(|n| match n {
+            Some(n) => code(n),
+            None => Ok(PyFixedUnicode([0; NAME_WIDTH])),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let arr = PyArray1::from_vec(py, cells);
+    Ok(numpy::PyArrayMethods::reshape(&arr, shape)?.into_any())
 }
 
-/// Cells by column: a float64 array, or a list for a name column.
+/// Cells by column: a float64 array, or a unicode array for a name
+/// column.
 fn columns_to_dict<'py>(
     py: Python<'py>,
     names: &[&'static str],
@@ -325,7 +330,7 @@ fn columns_to_dict<'py>(
                     _ => None,
                 })
                 .collect();
-            out.set_item(name, Names::default().list(py, &texts)?)?;
+            out.set_item(name, names_array(py, &texts, &[texts.len()])?)?;
         } else if !col.is_empty()
             && col
                 .iter()
@@ -403,6 +408,14 @@ impl Table {
         self.cols.iter().map(|c| c.name()).collect()
     }
 
+    /// What the core computes per camera for these columns.
+    fn properties(&self) -> Properties {
+        self.cols.iter().fold(Properties::NONE, |p, c| match c {
+            Col::Cam(c) => p | c.property(),
+            _ => p,
+        })
+    }
+
     /// Cells by column for every camera of `model`.
     fn cells(&self, model: &AnyEca) -> Vec<Vec<Cell>> {
         let mut out = vec![Vec::with_capacity(model.len()); self.cols.len()];
@@ -442,10 +455,7 @@ impl Table {
                 }
             }
             m => {
-                let props = self.cols.iter().fold(Properties::NONE, |p, c| match c {
-                    Col::Cam(c) => p | c.property(),
-                    _ => p,
-                });
+                let props = self.properties();
                 let cams = (0..m.len()).filter_map(|i| m.camera_selected(i, props));
                 for (i, cam) in cams.enumerate() {
                     row(i, &mut |c| match c {
@@ -668,12 +678,7 @@ impl Eca {
                     out.set_item(name, PyArray2::from_owned_array(py, arr))?;
                 }
                 SweepColumn::Texts(v) => {
-                    let mut names = Names::default();
-                    let lists = v
-                        .chunks(steps.width.max(1))
-                        .map(|row| names.list(py, row))
-                        .collect::<PyResult<Vec<_>>>()?;
-                    out.set_item(name, lists)?;
+                    out.set_item(name, names_array(py, &v, &[rows, steps.width])?)?;
                 }
             }
         }
@@ -1286,13 +1291,19 @@ impl Eca {
             .map(|col| col.iter().any(|c| matches!(c, Cell::Text(_))))
             .collect();
         let rows = values.len();
+        // The steps pair once: the layout table of the base.
+        let base = self.model.as_micro_lens().map(|e| e.sweep_base());
+        // Moving the lens of a micro-lens ECA writes every cell of every
+        // step (or leaves this path), so its columns start as zeroed pages,
+        // not a pass of NaN over them.
+        let blank = if base.is_some() { 0.0 } else { f64::NAN };
         let mut cols: Vec<SweepColumn> = text
             .iter()
             .map(|&t| {
                 if t {
                     SweepColumn::Texts(vec![None; rows * width])
                 } else {
-                    SweepColumn::Numbers(vec![f64::NAN; rows * width])
+                    SweepColumn::Numbers(vec![blank; rows * width])
                 }
             })
             .collect();
@@ -1319,8 +1330,7 @@ impl Eca {
         // A step with another number of cameras (not expected: the sensor
         // side fixes it) sends the sweep to the general assembly.
         let other_width = std::sync::atomic::AtomicBool::new(false);
-        // The steps pair once: the layout table of the base.
-        let base = self.model.as_micro_lens().map(|e| e.sweep_base());
+        let props = table.properties();
         slots
             .into_par_iter()
             .zip(values.par_iter())
@@ -1335,6 +1345,38 @@ impl Eca {
                 };
                 if m.len() != width {
                     other_width.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Ok(());
+                }
+                // A micro-lens ECA: each column's value function resolved
+                // once per step, then one camera at a time into every column
+                // (the cells the CLI writes, as numbers).
+                if let AnyEca::MicroLens(e) = &m
+                    && let Some(fns) = table
+                        .cols
+                        .iter()
+                        .map(|c| match c {
+                            Col::Cam(c) => Some(eca_io::tables::value_of(*c)),
+                            _ => None,
+                        })
+                        .collect::<Option<Vec<_>>>()
+                {
+                    for i in 0..width {
+                        let Some(cam) = e.camera_selected(i, props) else {
+                            other_width.store(true, std::sync::atomic::Ordering::Relaxed);
+                            return Ok(());
+                        };
+                        for (slot, f) in row.iter_mut().zip(&fns) {
+                            let cell = f(i, &cam, &cam.depth_of_field);
+                            match slot {
+                                Slot::Num(s) => s[i] = cell.as_f64().unwrap_or(f64::NAN),
+                                Slot::Text(s) => {
+                                    if let Cell::Text(t) = cell {
+                                        s[i] = Some(t);
+                                    }
+                                }
+                            }
+                        }
+                    }
                     return Ok(());
                 }
                 table.fill(&m, |c, k, cell| match &mut row[k] {

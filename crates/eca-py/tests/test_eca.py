@@ -48,7 +48,7 @@ def assert_table_equals_csv(table, header, rows, what):
         for i, row in enumerate(rows):
             cell = row[k]
             value = got[i]
-            if isinstance(got, list):
+            if got.dtype.kind == "U":
                 assert value == cell, f"{what}: {name}[{i}]"
             elif cell == "":
                 assert math.isnan(value), f"{what}: {name}[{i}] is {value}, the CSV is empty"
@@ -254,7 +254,7 @@ def test_sweeps_equal_per_position_calls():
         one = d.with_values({"main_lens.position": v}).build().cameras(columns=cols)
         for c in cols[:3]:
             np.testing.assert_array_equal(s[c][i], one[c])
-        assert s["dof_status"][i] == one["dof_status"]
+        np.testing.assert_array_equal(s["dof_status"][i], one["dof_status"])
     # Every column of both Table I cameras, the afocal one included.
     for name in ("bishop-focused", "bishop-afocal"):
         d2 = eca.Description.from_preset(name)
@@ -262,10 +262,7 @@ def test_sweeps_equal_per_position_calls():
         for i, v in enumerate([82.1, 120.0]):
             one = d2.with_values({"main_lens.position": v}).build().cameras()
             for c, col in one.items():
-                if isinstance(col, list):
-                    assert s2[c][i] == col, (name, c)
-                else:
-                    np.testing.assert_array_equal(s2[c][i], col, err_msg=f"{name} {c}")
+                np.testing.assert_array_equal(s2[c][i], col, err_msg=f"{name} {c}")
     # Any other key rebuilds; camera counts may change (NaN padding).
     p = m.sweep("sensor.pixels", np.array([2000.0, 4095.0]), columns=["camera"])
     assert p["camera"].shape[0] == 2

@@ -7,7 +7,7 @@ import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
-Table = Dict[str, Union[npt.NDArray[np.float64], npt.NDArray[np.bool_], List[Optional[str]]]]
+Table = Dict[str, Union[npt.NDArray[np.float64], npt.NDArray[np.bool_], npt.NDArray[np.str_]]]
 
 __version__: str
 
@@ -64,7 +64,7 @@ class Eca:
     def planes(self) -> Optional[Dict[str, Union[float, str]]]: ...
     def sweep(
         self, key: str, values: ArrayLike, columns: Optional[Sequence[str]] = None
-    ) -> Dict[str, Union[npt.NDArray[np.float64], List[List[Optional[str]]]]]:
+    ) -> Dict[str, Union[npt.NDArray[np.float64], npt.NDArray[np.str_]]]:
         """The cameras at each value of ``key``: 2-D arrays ``(values, cameras)``."""
     def query(self, x: ArrayLike, z: ArrayLike, columns: Optional[Sequence[str]] = None) -> Table: ...
     def axis(
