@@ -2,10 +2,11 @@
 """The Python package against vectorised numpy (docs/benchmarks.md, "Python package").
 
     python3 bench/python_sweep.py            # timings and differences
-    python3 bench/python_sweep.py --repeat 9
+    python3 bench/python_sweep.py --repeat 25
 
 It also times the package's sweep with a few column subsets (only what is
-asked is computed).
+asked is computed). Every variant runs in turn in each round (interleaved),
+and each keeps its best time.
 
 In one process: the Table I focused camera (preset bishop-focused), 1000
 main-lens positions H_z from 81 to 200 mm, the 16 per-camera columns of
@@ -41,15 +42,6 @@ import numpy_sweep as ref  # noqa: E402
 COLUMNS = [c for c in ref.FULL if c not in ("main_lens.position",)]
 
 
-def best_of(n, f):
-    times = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        out = f()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
-
-
 def exact_planes(h):
     """Exact z of Q_W and the virtual pixel pitch D_s at position h (floats
     correctly rounded from the rationals)."""
@@ -74,28 +66,44 @@ def main():
     args = ap.parse_args()
     h = np.linspace(81.0, 200.0, 1000)
     model = eca.Description.from_preset("bishop-focused").build()
-    t_eca, ours = best_of(args.repeat, lambda: model.sweep("main_lens.position", h, columns=COLUMNS))
-    t_np, theirs = best_of(args.repeat, lambda: ref.sweep(h))
-    print(f"sweep 1000 positions x 273 cameras x {len(COLUMNS)} columns, best of {args.repeat}:")
-    print(f"  eca package   {t_eca * 1e3:8.1f} ms")
-    print(f"  numpy         {t_np * 1e3:8.1f} ms   (eca is {t_np / t_eca:.2f}x as fast)")
-    # Only what is asked: the package's sweep with fewer columns.
+    # Every variant is timed in turn, round after round, so that a slow
+    # spell of the machine hits all of them alike; each keeps its best.
     subsets = [
         ["camera"],
         ["center_x_mm"],
         ["view_direction_deg"],
         ["center_x_mm", "sensor_center_x_mm", "sensor_min_x_mm", "sensor_max_x_mm"],
+        [c for c in COLUMNS if c != "dof_status"],
+        ["dof_status"],
     ]
+    runs = [("eca", lambda: model.sweep("main_lens.position", h, columns=COLUMNS)),
+            ("numpy", lambda: ref.sweep(h))]
+    runs += [(tuple(cols), (lambda cols=cols: model.sweep("main_lens.position", h, columns=cols)))
+             for cols in subsets]
+    best = {name: math.inf for name, _ in runs}
+    outs = {}
+    for _ in range(args.repeat):
+        for name, f in runs:
+            t0 = time.perf_counter()
+            outs[name] = f()
+            best[name] = min(best[name], time.perf_counter() - t0)
+    ours, theirs = outs["eca"], outs["numpy"]
+    t_eca, t_np = best["eca"], best["numpy"]
+    print(f"sweep 1000 positions x 273 cameras x {len(COLUMNS)} columns, best of {args.repeat} "
+          "(all variants interleaved):")
+    print(f"  eca package   {t_eca * 1e3:8.1f} ms")
+    print(f"  numpy         {t_np * 1e3:8.1f} ms   (eca is {t_np / t_eca:.2f}x as fast)")
+    # Only what is asked: the package's sweep with fewer columns.
     for cols in subsets:
-        t, _ = best_of(args.repeat, lambda: model.sweep("main_lens.position", h, columns=cols))
-        print(f"  eca package, columns={cols}: {t * 1e3:.1f} ms")
+        label = cols if len(cols) < 6 else f"{len(cols)} columns without dof_status"
+        print(f"  eca package, columns={label}: {best[tuple(cols)] * 1e3:.1f} ms")
     worst = {}
     status = {"finite": 0.0, "hyperfocal": 1.0, "infinite": 2.0}
     for c in COLUMNS:
         a = ours[c]
         b = np.asarray(theirs[c], dtype=float)
         if c == "dof_status":
-            a = np.array([[status[s] for s in row] for row in a])
+            a = np.vectorize(status.get, otypes=[float])(a)
             assert np.array_equal(a, b), c
             continue
         a = np.asarray(a, dtype=float)
