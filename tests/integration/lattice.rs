@@ -1523,3 +1523,81 @@ fn each_pixel_maps_to_the_camera_that_owns_it() {
         assert_eq!(eca.camera_of_pixel(s.pixels.0, 0), None);
     }
 }
+
+/// Sections: a row of `bishop-focused-2d` (the Table I camera on a
+/// rectangular lattice, rows along x) seen in its x views is the Table I
+/// section ECA, camera by camera, and so are its phase-space elements; a
+/// column of it seen in its y views is the same again (the square pixels and
+/// lattice). Rows of hexagonal and multi-focus lattices hold their lenses in
+/// order, each with its own type; a row of sub-aperture offsets holds the
+/// offsets of that row.
+#[test]
+fn sections_are_rows_and_columns_in_their_views() {
+    use eca_core::lattice_eca::Section;
+    let load = |name: &str| {
+        let (desc, _) = eca_io::config::load_preset(name).expect("preset");
+        let eca_io::config::Description::MicroLens(spec) = desc else {
+            panic!("{name}: a micro-lens camera");
+        };
+        spec
+    };
+    let two_d = build(load("bishop-focused-2d"));
+    let one_d = Eca::new(&load("bishop-focused").validate().unwrap());
+    for section in [Section::Row(0), Section::Row(136), Section::Column(200)] {
+        let axis = two_d.section_axis(section);
+        assert_eq!(axis, usize::from(matches!(section, Section::Column(_))));
+        let cams = two_d.section(section);
+        assert_eq!(cams.len(), one_d.len(), "{section:?}");
+        for (k, c) in cams.iter().enumerate() {
+            let (view, want) = (c.view(axis), one_d.camera(k).unwrap());
+            let close = |a: f64, b: f64| a == b || ulps(a, b) <= 4;
+            assert!(
+                close(view.centre.on_plane(), want.centre.on_plane()),
+                "{section:?} {k}"
+            );
+            assert_eq!(view.centre.plane(), want.centre.plane(), "{section:?} {k}");
+            assert!(close(view.sensor.min, want.sensor.min), "{section:?} {k}");
+            assert!(close(view.sensor.max, want.sensor.max), "{section:?} {k}");
+            assert_eq!(view.sensor.pixels, want.sensor.pixels, "{section:?} {k}");
+            assert!(
+                close(view.view_direction, want.view_direction),
+                "{section:?} {k}"
+            );
+            let mine: Vec<_> = eca_core::elements::camera_elements(view).collect();
+            let theirs: Vec<_> = one_d
+                .camera_elements(k)
+                .map(|(t, v)| one_d.element_of(t, v))
+                .collect();
+            assert_eq!(mine.len(), theirs.len());
+            for (a, b) in mine.iter().zip(&theirs) {
+                assert!(a.pixel_edges[0].same_point(&b.pixel_edges[0], 1e-12));
+                assert!(a.dmu_edges[1].same_point(&b.dmu_edges[1], 1e-12));
+            }
+        }
+    }
+    // A multi-focus hexagonal row: its lenses in order, types interleaved.
+    let raytrix = build(load("raytrix-multifocus"));
+    let row = raytrix.section(Section::Row(40));
+    assert!(row.len() > 50);
+    assert!(row.iter().all(|c| c.lens.unwrap().j == 40));
+    assert!(
+        row.windows(2)
+            .all(|w| w[0].lens.unwrap().i < w[1].lens.unwrap().i)
+    );
+    let types: std::collections::BTreeSet<u8> = row.iter().map(|c| c.lens_type).collect();
+    assert_eq!(
+        types.len(),
+        3,
+        "a row of the multi-focus array holds all three types"
+    );
+    let (r, c) = raytrix.sections_of(&row[3]);
+    assert_eq!(r, Section::Row(40));
+    assert_eq!(c, Section::Column(row[3].lens.unwrap().i));
+    // Sub-aperture: a row of offsets.
+    let illum = build(load("lytro-illum"));
+    assert_eq!(illum.mode(), LatticeMode::SubAperture);
+    let offsets = illum.section(Section::Row(0));
+    assert!(offsets.len() >= 10);
+    assert!(offsets.iter().all(|c| c.offset.unwrap().1 == 0));
+    assert!(illum.section(Section::Row(10_000)).is_empty());
+}

@@ -62,6 +62,34 @@ pub enum LatticeMode {
     SubAperture,
 }
 
+/// A line of a two-dimensional ECA's cameras, seen in one plane through the
+/// axis: the section the layout and phase-space views draw. Per lens, a
+/// lattice row `Row(j)` (the lenses `(i, j)`, along the rows' axis) or a
+/// column `Column(i)` (the lenses `(i, j)` across the rows); for
+/// sub-aperture cameras, a row `Row(v)` of pixel offsets `(u, v)` (along x)
+/// or a column `Column(u)` (along y). Each camera of the section is seen
+/// in its view along the section's axis ([`LatticeEca::section_axis`]):
+/// the projection of the camera onto that axis, which the separable
+/// paraxial optics make exact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Section {
+    /// A row: lens row `j`, or offset row `v`.
+    Row(i64),
+    /// A column: lens column `i`, or offset column `u`.
+    Column(i64),
+}
+
+impl Section {
+    /// `row J` or `column I`.
+    pub fn label(self) -> alloc::string::String {
+        match self {
+            Section::Row(j) => alloc::format!("row {j}"),
+            Section::Column(i) => alloc::format!("column {i}"),
+        }
+    }
+}
+
 /// The section terms of one lens type.
 #[derive(Clone, Debug)]
 struct TypeTerms {
@@ -137,6 +165,11 @@ pub struct LatticeCamera {
 }
 
 impl LatticeCamera {
+    /// The view along `axis` (0: [`LatticeCamera::x`], else
+    /// [`LatticeCamera::y`]).
+    pub fn view(&self, axis: usize) -> &VirtualCamera {
+        if axis == 0 { &self.x } else { &self.y }
+    }
     /// Unit view direction `(x, y, z)` from the two view angles.
     pub fn direction(&self) -> [f64; 3] {
         let (tx, ty) = (self.x.view_direction.tan_(), self.y.view_direction.tan_());
@@ -661,6 +694,91 @@ impl LatticeEca {
     /// straight-behind pairing; ties to the later pixel).
     fn anchor(&self, id: LensId) -> (i64, i64) {
         self.pairing.pixel_under(id)
+    }
+
+    /// The axis (0: x, 1: y) along which the cameras of `section` are
+    /// seen: a lattice row's axis per lens (`mla.rows`), x for a row of
+    /// pixel offsets; the other axis for a column.
+    pub fn section_axis(&self, section: Section) -> usize {
+        let row_axis = match self.mode {
+            LatticeMode::PerLens => match self.lattice.rows() {
+                crate::options::RowAxis::X => 0,
+                crate::options::RowAxis::Y => 1,
+            },
+            LatticeMode::SubAperture => 0,
+        };
+        match section {
+            Section::Row(_) => row_axis,
+            Section::Column(_) => 1 - row_axis,
+        }
+    }
+
+    /// The sections through camera `cam`: its row and its column.
+    pub fn sections_of(&self, cam: &LatticeCamera) -> (Section, Section) {
+        match (cam.lens, cam.offset) {
+            (Some(id), _) => (Section::Row(id.j), Section::Column(id.i)),
+            (None, Some((u, v))) => (Section::Row(v), Section::Column(u)),
+            (None, None) => (Section::Row(0), Section::Column(0)),
+        }
+    }
+
+    /// The cameras of `section`, in order along it (increasing `i` or `j`,
+    /// `u` or `v`); empty past the array. Per lens only the lenses whose
+    /// cells reach the sensor are visited (O(cameras · rows of a cell)).
+    ///
+    /// ```
+    /// use eca_core::lattice_eca::Section;
+    /// # use eca_core::model::{AnyEca, Description, ElementBudget};
+    /// # use eca_core::options::LatticeKind;
+    /// let mut spec = eca_core::CameraSpec::table_i_focused();
+    /// spec.sensor.pixels_y = Some(1365);
+    /// spec.mla.lenses_y = Some(105);
+    /// spec.mla.lattice = LatticeKind::Hexagonal;
+    /// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+    /// let AnyEca::Lattice(l) = &eca else { unreachable!() };
+    /// let row = l.section(Section::Row(52));
+    /// assert!(row.iter().all(|c| c.lens.unwrap().j == 52));
+    /// assert_eq!(l.section_axis(Section::Row(52)), 0); // rows along x
+    /// // Each camera is seen in its x view; the main lens inverts the row.
+    /// assert!(row.len() > 200);
+    /// assert!(row.windows(2).all(|w| w[0].x.centre.on_plane() > w[1].x.centre.on_plane()));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn section(&self, section: Section) -> Vec<LatticeCamera> {
+        match self.mode {
+            LatticeMode::PerLens => {
+                let ((i0, i1), (j0, j1)) = self.lattice.lens_window();
+                let ids: alloc::boxed::Box<dyn Iterator<Item = LensId>> = match section {
+                    Section::Row(j) if (j0..=j1).contains(&j) => {
+                        alloc::boxed::Box::new((i0..=i1).map(move |i| LensId { i, j }))
+                    }
+                    Section::Column(i) if (i0..=i1).contains(&i) => {
+                        alloc::boxed::Box::new((j0..=j1).map(move |j| LensId { i, j }))
+                    }
+                    _ => alloc::boxed::Box::new(core::iter::empty()),
+                };
+                ids.filter_map(|id| self.lattice.index_of(id))
+                    .filter_map(|k| self.lens_camera(k))
+                    .collect()
+            }
+            LatticeMode::SubAperture => {
+                let w = 2 * self.ru + 1;
+                let slot = |u: i64, v: i64| ((v + self.rv) * w + (u + self.ru)) as u64;
+                let slots: Vec<u64> = match section {
+                    Section::Row(v) if v.abs() <= self.rv => {
+                        (-self.ru..=self.ru).map(|u| slot(u, v)).collect()
+                    }
+                    Section::Column(u) if u.abs() <= self.ru => {
+                        (-self.rv..=self.rv).map(|v| slot(u, v)).collect()
+                    }
+                    _ => Vec::new(),
+                };
+                slots
+                    .into_iter()
+                    .filter_map(|k| self.offset_camera(k))
+                    .collect()
+            }
+        }
     }
 
     /// Camera `index`, or `None` for an empty slot (O(rows of a cell)).
