@@ -49,6 +49,12 @@ pub struct Args {
     /// sensor's centre and the scene's centre; 1 to 10⁶).
     #[arg(long, value_parser = parse_zoom, value_name = "FACTOR")]
     pub zoom: Option<f64>,
+    /// Show this row or column of a two-dimensional camera's ECA in the
+    /// Layout and Phase space views instead of its x section: `row:J` or
+    /// `column:I` (lens indices per lens; pixel offsets, 0 at the centre,
+    /// for sub-aperture cameras), as the Lattice view chooses it.
+    #[arg(long, value_parser = parse_section, value_name = "row:J|column:I")]
+    pub section: Option<eca_core::lattice_eca::Section>,
     /// Start with the main-lens animation playing.
     #[arg(long)]
     pub play: bool,
@@ -95,6 +101,18 @@ fn parse_pose(s: &str) -> Result<(f64, f64, bool), String> {
         return Err(bad());
     }
     Ok((yaw, pitch, ortho))
+}
+
+fn parse_section(s: &str) -> Result<eca_core::lattice_eca::Section, String> {
+    use eca_core::lattice_eca::Section;
+    let bad = || format!("section `{s}` is not row:J or column:I (J, I integers)");
+    let (kind, k) = s.split_once(':').ok_or_else(bad)?;
+    let k: i64 = k.trim().parse().map_err(|_| bad())?;
+    match kind.trim() {
+        "row" => Ok(Section::Row(k)),
+        "column" => Ok(Section::Column(k)),
+        _ => Err(bad()),
+    }
 }
 
 fn parse_zoom(s: &str) -> Result<f64, String> {
@@ -175,6 +193,9 @@ pub fn apply(args: &Args, mut base: State) -> Result<State, String> {
         base.lattice.needs_fit = true;
         base.space.fit_zoom = Some(z);
         base.space.needs_fit = true;
+    }
+    if let Some(section) = args.section {
+        base.lattice.section = Some(section);
     }
     if args.play {
         base.animation.playing = true;
@@ -381,6 +402,17 @@ mod tests {
             (Some(4.0), Some(4.0))
         );
         assert!(Args::try_parse_from(["eca-viz", "--zoom", "0.5"]).is_err());
+        let s = apply(&args(&["--section", "column:12"]), State::default()).unwrap();
+        assert_eq!(
+            s.lattice.section,
+            Some(eca_core::lattice_eca::Section::Column(12))
+        );
+        for bad in ["row", "row:x", "diagonal:3", "row:1.5"] {
+            assert!(
+                Args::try_parse_from(["eca-viz", "--section", bad]).is_err(),
+                "{bad}"
+            );
+        }
     }
 
     #[test]

@@ -41,6 +41,11 @@ pub struct Derived {
     /// Increases when the design changes in more than the main-lens
     /// position (the plots then refit their ranges to the new data).
     pub design: u64,
+    /// The section of the two-dimensional ECA chosen in the lattice view
+    /// (`state.lattice.section`), as a model of its own, keyed by the main
+    /// model's generation and the section; the layout and phase-space
+    /// views draw it instead of the x section.
+    section: Option<((u64, eca_core::lattice_eca::Section), Model)>,
 }
 
 /// The derived model of a valid description: the micro-lens ECA of the
@@ -62,6 +67,38 @@ impl Derived {
             Some(Shown::MicroLens(m)) => Some(m),
             _ => None,
         }
+    }
+
+    /// The model the layout and phase-space views draw: the chosen section
+    /// of the two-dimensional ECA when there is one, else the micro-lens
+    /// model.
+    pub fn section_or_model(&self) -> Option<&Model> {
+        match &self.section {
+            Some((_, m)) => Some(m),
+            None => self.model(),
+        }
+    }
+
+    /// Brings the section model up to date with `state.lattice.section`.
+    fn update_section(&mut self, state: &State) {
+        let key = match (self.model(), state.lattice.section) {
+            (Some(m), Some(s)) if m.lattice.is_some() => Some((m.generation, s)),
+            _ => None,
+        };
+        let Some(key) = key else {
+            self.section = None;
+            return;
+        };
+        if self.section.as_ref().map(|s| s.0) == Some(key) {
+            return;
+        }
+        // Its own generation, from the same sequence, keys its cells.
+        self.generation += 1;
+        let generation = self.generation;
+        self.section = self.model().and_then(|m| m.section(key.1)).map(|mut m| {
+            m.generation = generation;
+            (key, m)
+        });
     }
 
     /// The general-path model, when one is shown.
@@ -120,6 +157,9 @@ impl Derived {
 
     /// Computes what `state.view` shows, and nothing else.
     pub fn update_view(&mut self, state: &State) {
+        if matches!(state.view, View::Layout | View::PhaseSpace) {
+            self.update_section(state);
+        }
         if let Some(Shown::Design(g)) = &self.shown {
             match state.view {
                 View::PhaseSpace => {
@@ -157,8 +197,12 @@ impl Derived {
             }
             return;
         }
-        let Some(Shown::MicroLens(model)) = &self.shown else {
+        let Some(Shown::MicroLens(main)) = &self.shown else {
             return;
+        };
+        let model = match (&self.section, state.view) {
+            (Some((_, m)), View::PhaseSpace) => m,
+            _ => main,
         };
         match state.view {
             View::Layout | View::Fit | View::Lattice | View::Space => {}

@@ -48,6 +48,26 @@ pub struct Model {
     /// Why a camera with a lattice has no two-dimensional ECA (e.g. no main
     /// lens); its section views still work.
     pub lattice_error: Option<String>,
+    /// When this model is a section of the two-dimensional ECA (a row or a
+    /// column chosen in the lattice view): which one. `cameras` then holds
+    /// the section's cameras in their views along its axis, and `spec` the
+    /// sensor and array along that axis.
+    pub section: Option<SectionInfo>,
+}
+
+/// What a section model is a section of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionInfo {
+    /// The row or column.
+    pub section: eca_core::lattice_eca::Section,
+    /// The axis its cameras are seen along (0: x, 1: y).
+    pub axis: usize,
+    /// Each camera's index in the two-dimensional ECA.
+    pub indices: Vec<u64>,
+    /// Each camera's lens type.
+    pub types: Vec<u8>,
+    /// The number of lens types.
+    pub type_count: usize,
 }
 
 /// Whether `a` and `b` differ at most in `main_lens.position`.
@@ -102,6 +122,7 @@ impl Model {
         Ok(Model {
             lattice,
             lattice_error,
+            section: None,
             spec: spec.clone(),
             planes: eca.planes(),
             dof: eca.depth_of_field(),
@@ -112,28 +133,73 @@ impl Model {
         })
     }
 
-    /// Number of virtual cameras.
-    pub fn len(&self) -> usize {
-        self.eca.len()
+    /// The model of `section` of the two-dimensional ECA: its cameras in
+    /// their views along the section's axis, the sensor and the array
+    /// along that axis, lens type 0's planes (the section's other types
+    /// have their own; the cameras show them), and no field (the 3D view
+    /// counts who sees a point). `None` without a two-dimensional ECA.
+    pub fn section(&self, section: eca_core::lattice_eca::Section) -> Option<Model> {
+        let lattice = self.lattice.as_ref()?;
+        let axis = lattice.section_axis(section);
+        let cams = lattice.section(section);
+        let mut spec = self.spec.clone();
+        if axis == 1 {
+            let (_, sy) = lattice.lattice().spacing();
+            spec.sensor.pixel_pitch = spec.sensor.pixel_pitch_y.unwrap_or(spec.sensor.pixel_pitch);
+            spec.sensor.pixels = spec.sensor.pixels_y.unwrap_or(spec.sensor.pixels);
+            spec.mla.pitch = sy;
+            spec.mla.lenses = spec.mla.lenses_y.unwrap_or(spec.mla.lenses);
+        }
+        Some(Model {
+            spec,
+            eca: self.eca.clone(),
+            cameras: cams.iter().map(|c| *c.view(axis)).collect(),
+            field: None,
+            planes: lattice.planes(0).unwrap_or(self.planes),
+            dof: lattice.depth_of_field(0).unwrap_or(self.dof),
+            generation: self.generation,
+            lattice: None,
+            lattice_error: None,
+            section: Some(SectionInfo {
+                section,
+                axis,
+                indices: cams.iter().map(|c| c.index).collect(),
+                types: cams.iter().map(|c| c.lens_type).collect(),
+                type_count: lattice.types().len(),
+            }),
+        })
     }
 
-    /// Whether there are no cameras (never for a valid design).
+    /// Number of virtual cameras.
+    pub fn len(&self) -> usize {
+        match self.section {
+            Some(_) => self.cameras.len(),
+            None => self.eca.len(),
+        }
+    }
+
+    /// Whether there are no cameras (never for a valid design; a section
+    /// past the array has none).
     pub fn is_empty(&self) -> bool {
-        self.eca.is_empty()
+        self.len() == 0
     }
 
     /// Camera `i` (cached, or computed on demand for huge arrays).
     pub fn camera(&self, i: usize) -> Option<VirtualCamera> {
         match self.cameras.get(i) {
             Some(c) => Some(*c),
-            None if self.cameras.is_empty() => self.eca.camera(i),
+            None if self.cameras.is_empty() && self.section.is_none() => self.eca.camera(i),
             None => None,
         }
     }
 
     /// The first and last element `(lens, pixel)` of camera `i`, in O(1)
-    /// (a camera may own up to 2³⁰ elements).
+    /// (a camera may own up to 2³⁰ elements); `None` in a section (its
+    /// cameras' elements are in two dimensions).
     pub fn element_range(&self, i: usize) -> Option<((u32, u32), (u32, u32))> {
+        if self.section.is_some() {
+            return None;
+        }
         let c = self.camera(i)?;
         let k0 = c.sensor.first_element;
         let k1 = k0.checked_add(c.sensor.pixels.checked_sub(1)?)?;
@@ -242,6 +308,9 @@ pub(crate) fn finite_corners(c: &Cell) -> bool {
 impl CellSet {
     /// The cells of `model` at the plane `z_e`.
     pub fn compute(model: &Model, z_e: f64) -> CellSet {
+        if model.section.is_some() {
+            return CellSet::of_views(&model.cameras, z_e);
+        }
         let eca = &model.eca;
         let n = eca.len();
         let pixels = model.spec.sensor.pixels.max(0) as usize;
@@ -296,6 +365,73 @@ impl CellSet {
                 out.outlines.push(rec);
             }
             i += stride;
+        }
+        if per_camera {
+            out.cells = out.outlines.clone();
+        }
+        if !(out.bbox.0.is_finite() && out.bbox.1.is_finite()) || out.bbox.0 > out.bbox.1 {
+            out.bbox = (-1.0, 1.0, -1.0, 1.0);
+        }
+        out
+    }
+}
+
+impl CellSet {
+    /// The cells of the cameras `views` (a section's) at the plane `z_e`:
+    /// each camera's two-aperture elements from its view
+    /// ([`eca_core::elements::camera_elements`]); one outline per camera
+    /// beyond [`MAX_CELLS`] elements.
+    pub fn of_views(views: &[VirtualCamera], z_e: f64) -> CellSet {
+        let total: u64 = views.iter().map(|v| u64::from(v.sensor.pixels)).sum();
+        let per_camera = total > MAX_CELLS as u64;
+        let mut out = CellSet {
+            per_camera,
+            camera_stride: 1,
+            bbox: (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ),
+            ..CellSet::default()
+        };
+        for (i, v) in views.iter().enumerate() {
+            let mut elements = eca_core::elements::camera_elements(v);
+            let Some(first) = elements.next() else {
+                continue;
+            };
+            let mut last = first;
+            let push = |k: u32, e: &TwoApertureElement, cells: &mut Vec<CellRec>| {
+                if let Some(c) = cell(e, z_e).filter(finite_corners) {
+                    cells.push(CellRec {
+                        camera: i as u32,
+                        element: k,
+                        corners: c.corners,
+                    });
+                }
+            };
+            if !per_camera {
+                push(0, &first, &mut out.cells);
+            }
+            for (k, e) in elements.enumerate() {
+                if !per_camera {
+                    push(k as u32 + 1, &e, &mut out.cells);
+                }
+                last = e;
+            }
+            if let Some(c) = cell(&outline_of(&first, &last), z_e).filter(finite_corners) {
+                for &(u, s) in &c.corners {
+                    out.bbox.0 = out.bbox.0.min(u);
+                    out.bbox.1 = out.bbox.1.max(u);
+                    out.bbox.2 = out.bbox.2.min(s);
+                    out.bbox.3 = out.bbox.3.max(s);
+                }
+                out.outlines.push(CellRec {
+                    camera: i as u32,
+                    element: 0,
+                    corners: c.corners,
+                });
+            }
         }
         if per_camera {
             out.cells = out.outlines.clone();

@@ -234,6 +234,10 @@ pub struct LatticeSettings {
     /// The camera of the two-dimensional ECA picked in the lattice and 3D
     /// views (per lens: the lens's index; sub-aperture: the offset's).
     pub selected: Option<u64>,
+    /// The row or column of the two-dimensional ECA that the layout and
+    /// phase-space views show (chosen in the lattice view); `None`: its x
+    /// section.
+    pub section: Option<eca_core::lattice_eca::Section>,
     /// A magnification applied once, by the next fit (`--zoom`).
     #[serde(skip)]
     pub fit_zoom: Option<f64>,
@@ -247,6 +251,7 @@ impl Default for LatticeSettings {
             needs_fit: true,
             show_micro_images: true,
             selected: None,
+            section: None,
             fit_zoom: None,
         }
     }
@@ -520,6 +525,7 @@ impl State {
         self.layout.needs_fit = true;
         self.lattice.needs_fit = true;
         self.lattice.selected = None;
+        self.lattice.section = None;
         self.space.needs_fit = true;
         self.space.point = [0.0, 0.0, 12.0 * f];
         self.phase.zoom = 1.0;

@@ -167,6 +167,23 @@ fn snapshot_illum_lattice() {
     snapshot("lytro-illum", View::Lattice, None);
 }
 
+/// The phase space of one lattice row of the multi-focus camera: three
+/// interleaved lens types, each camera's cells from its x view.
+#[test]
+fn snapshot_multifocus_section_phase_space() {
+    let preset = "raytrix-multifocus";
+    let (desc, _) = eca_io::config::load_preset(preset).expect("preset");
+    let mut state = State::for_description(desc, preset);
+    state.view = View::PhaseSpace;
+    state.lattice.section = Some(eca_core::lattice_eca::Section::Row(40));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 720.0))
+        .wgpu()
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.snapshot("raytrix-multifocus-row-40-phase-space");
+}
+
 #[test]
 fn snapshot_multifocus_3d() {
     snapshot("raytrix-multifocus", View::Space, None);
@@ -1299,4 +1316,75 @@ fn the_3d_view_of_a_section_camera_and_the_lattice_view_without_a_lattice() {
         h.query_by_label_contains("This camera is a section")
             .is_some()
     );
+}
+
+/// A section chosen in the lattice view: pick a camera, then its row or
+/// column; the layout and phase-space views draw that section's cameras
+/// (the core's `LatticeEca::section`, in their views along its axis), with
+/// the picked camera selected; "x section" goes back.
+#[test]
+fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() {
+    use eca_core::lattice_eca::Section;
+    let mut h = logic_harness(preset_state("raytrix-multifocus", View::Lattice));
+    h.run();
+    let fitted = h.state().state.lattice.scale;
+    h.state_mut().state.lattice.scale = 2.0 * fitted;
+    h.run();
+    // Nothing picked: the row and column buttons are disabled.
+    h.get_by_label("row").click();
+    h.run();
+    assert_eq!(h.state().state.lattice.section, None);
+    let p = lens_on_screen(h.state(), 90, 70);
+    click_at(&mut h, p);
+    let k = 70 * 180 + 90;
+    assert_eq!(h.state().state.lattice.selected, Some(k));
+    h.get_by_label("column").click();
+    h.run();
+    assert_eq!(h.state().state.lattice.section, Some(Section::Column(90)));
+    assert!(
+        h.state()
+            .lattice_frame
+            .lines
+            .iter()
+            .any(|s| s == "section: column 90 (seen along y) in the layout and phase-space views"),
+        "{:?}",
+        h.state().lattice_frame.lines
+    );
+    let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
+    let column = l.section(Section::Column(90));
+    let at = column.iter().position(|c| c.index == k).unwrap();
+    assert_eq!(h.state().state.selected_camera, Some(at as u32));
+    // The layout view: the column's cameras, seen along y.
+    h.state_mut().state.view = View::Layout;
+    h.run();
+    let shown = h.state().derived.section_or_model().unwrap();
+    assert_eq!(shown.len(), column.len());
+    assert_eq!(shown.camera(at), Some(column[at].y));
+    h.get_by_label_contains("section: column 90 of the lattice ECA");
+    let lines = h.state().layout_readout.clone();
+    assert!(
+        lines.iter().any(|s| s.starts_with(&format!(
+            "{} cameras (column 90 of the lattice ECA, seen along y)",
+            column.len()
+        ))),
+        "{lines:?}"
+    );
+    // The phase space: each camera's elements from its view.
+    h.state_mut().state.view = View::PhaseSpace;
+    h.run();
+    let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
+    let elements: usize = column.iter().map(|c| c.y.sensor.pixels as usize).sum();
+    assert_eq!(cells.cells.len(), elements);
+    assert_eq!(cells.outlines.len(), column.len());
+    // Back to the x section.
+    h.state_mut().state.view = View::Lattice;
+    h.run();
+    h.get_by_label("x section").click();
+    h.run();
+    assert_eq!(h.state().state.lattice.section, None);
+    h.state_mut().state.view = View::Layout;
+    h.run();
+    let m = h.state().derived.section_or_model().unwrap();
+    assert!(m.section.is_none());
+    assert_eq!(m.len(), m.eca.len());
 }

@@ -69,7 +69,29 @@ impl ExplorerApp {
                 format!("invalid design: {e} — showing the last valid one"),
             );
         }
-        if let Some(m) = self.model()
+        let section = self
+            .derived
+            .section_or_model()
+            .and_then(|m| m.section.as_ref().map(|si| (si.clone(), m.len())));
+        if let Some((si, n)) = section
+            .as_ref()
+            .filter(|_| matches!(self.state.view, View::Layout | View::PhaseSpace))
+        {
+            ui.colored_label(
+                Color32::from_rgb(0, 110, 140),
+                format!(
+                    "section: {} of the lattice ECA · {n} cameras seen along {}{} · chosen in the \
+                     Lattice view",
+                    si.section.label(),
+                    if si.axis == 0 { "x" } else { "y" },
+                    if si.type_count > 1 {
+                        format!(" · planes and DOF of lens type 0 of {}", si.type_count)
+                    } else {
+                        String::new()
+                    }
+                ),
+            );
+        } else if let Some(m) = self.model()
             && let Some((l, t)) = m.eca.camera_spec().lattice()
             && !matches!(self.state.view, View::Lattice | View::Space)
         {
@@ -77,8 +99,9 @@ impl ExplorerApp {
                 Color32::from_rgb(170, 100, 0),
                 format!(
                     "{} lattice ({} × {} lenses, {} lens type(s)): the Layout, Phase space and \
-                     Plots views show its x section (lens type 0); the Lattice and 3D views, and \
-                     `eca cameras`, its two-dimensional cameras",
+                     Plots views show its x section (lens type 0; pick a camera in the Lattice \
+                     view for its row or column); the Lattice and 3D views, and `eca cameras`, \
+                     its two-dimensional cameras",
                     l.kind().as_str(),
                     l.lenses().0,
                     l.lenses().1,
@@ -102,7 +125,7 @@ impl ExplorerApp {
         self.derived.update_view(&self.state);
         self.view_rect = Some(ui.available_rect_before_wrap());
         let scene: &dyn views::layout::Scene = match &self.derived.shown {
-            Some(Shown::MicroLens(m)) => m,
+            Some(Shown::MicroLens(m)) => self.derived.section_or_model().unwrap_or(m),
             Some(Shown::Design(g)) => g,
             None => {
                 ui.label("no valid design yet");
@@ -121,12 +144,16 @@ impl ExplorerApp {
             View::PhaseSpace => self.phase_space(ui),
             View::Lattice => match self.model().and_then(|m| m.lattice.clone()) {
                 Some(l) => {
+                    let before = self.state.lattice.section;
                     self.lattice_frame = views::lattice::ui(
                         ui,
                         &l,
                         &mut self.state.lattice,
                         &mut self.lattice_cache,
                     );
+                    if self.state.lattice.section != before {
+                        self.section_chosen(&l);
+                    }
                 }
                 None => match self.model().and_then(|m| m.lattice_error.clone()) {
                     Some(e) => {
@@ -154,6 +181,22 @@ impl ExplorerApp {
                 }
             },
         }
+    }
+
+    /// A section was chosen (or cleared) in the lattice view: the section
+    /// views select the picked camera in it and fit it.
+    pub(crate) fn section_chosen(&mut self, l: &eca_core::lattice_eca::LatticeEca) {
+        let picked = self.state.lattice.selected;
+        self.state.selected_camera = self.state.lattice.section.and_then(|section| {
+            let k = l
+                .section(section)
+                .iter()
+                .position(|c| Some(c.index) == picked)?;
+            u32::try_from(k).ok()
+        });
+        self.state.layout.needs_fit = true;
+        self.state.phase.zoom = 1.0;
+        self.state.phase.pan = [0.0, 0.0];
     }
 
     /// The 3D view of the micro-lens model.
@@ -190,7 +233,9 @@ impl ExplorerApp {
     /// The phase-space view of either engine's cells.
     fn phase_space(&mut self, ui: &mut egui::Ui) {
         let info = match &self.derived.shown {
-            Some(Shown::MicroLens(m)) => views::phase_space::PhaseInfo::of_model(m),
+            Some(Shown::MicroLens(m)) => views::phase_space::PhaseInfo::of_model(
+                self.derived.section_or_model().unwrap_or(m),
+            ),
             Some(Shown::Design(g)) => views::phase_space::PhaseInfo::of_design(g),
             None => return,
         };

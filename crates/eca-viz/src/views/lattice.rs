@@ -15,7 +15,7 @@
 use std::sync::Arc;
 
 use eca_core::lattice::{Lattice, LensId};
-use eca_core::lattice_eca::{LatticeEca, LatticeMode};
+use eca_core::lattice_eca::{LatticeEca, LatticeMode, Section};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Shape, Stroke, pos2, vec2};
 
 use super::{camera_color, fmt_len, fmt_len_at};
@@ -247,6 +247,35 @@ pub fn ui(
         if ui.button("clear pick").clicked() {
             s.selected = None;
         }
+        ui.separator();
+        // The section the layout and phase-space views show: through the
+        // picked camera.
+        ui.label("section of the pick:");
+        let through = s
+            .selected
+            .and_then(|k| eca.camera(k as usize))
+            .map(|c| eca.sections_of(&c));
+        for (k, name) in [(0, "row"), (1, "column")] {
+            let pick = through.map(|(r, c)| if k == 0 { r } else { c });
+            let on = pick.is_some() && s.section == pick;
+            if ui
+                .add_enabled(pick.is_some(), egui::Button::selectable(on, name))
+                .on_hover_text(
+                    "the layout and phase-space views show this row or column of the ECA",
+                )
+                .on_disabled_hover_text("pick a camera first (click a lens)")
+                .clicked()
+            {
+                s.section = if on { None } else { pick };
+            }
+        }
+        if ui
+            .add_enabled(s.section.is_some(), egui::Button::new("x section"))
+            .on_hover_text("the layout and phase-space views show the x section again")
+            .clicked()
+        {
+            s.section = None;
+        }
     });
     let rect = ui.available_rect_before_wrap();
     let response = ui.allocate_rect(rect, Sense::click_and_drag());
@@ -288,7 +317,7 @@ pub fn ui(
     }
     let painter = ui.painter_at(rect);
     let mut frame = draw(&painter, eca, &w, s, hover.as_ref(), cache);
-    frame.lines = readout_lines(eca, &w, hover.as_ref(), s.selected, &frame);
+    frame.lines = readout_lines(eca, &w, hover.as_ref(), s.selected, s.section, &frame);
     frame.rect = Some(rect);
     super::layout::readout_panel(&painter, rect, &frame.lines);
     frame
@@ -377,6 +406,10 @@ pub fn draw(
         egui::StrokeKind::Middle,
     );
 
+    // The section the layout and phase-space views show.
+    if let Some(section) = s.section {
+        section_line(painter, eca, w, section, ((i0, i1), (j0, j1)));
+    }
     // The selected camera: its lens (per lens) or its pixel under each
     // visible lens (sub-aperture).
     if let Some(k) = s.selected {
@@ -392,6 +425,46 @@ pub fn draw(
     }
     axes(painter, w);
     frame
+}
+
+/// The colour of the chosen section in the lattice view.
+pub const SECTION_COLOR: Color32 = Color32::from_rgb(0, 110, 140);
+
+/// The chosen section: per lens, a line through the centres of its lenses
+/// in the window; sub-aperture (a row or column of pixel offsets), nothing
+/// here (the read-out names it).
+fn section_line(
+    painter: &egui::Painter,
+    eca: &LatticeEca,
+    w: &Window,
+    section: Section,
+    ((i0, i1), (j0, j1)): ((i64, i64), (i64, i64)),
+) {
+    if eca.mode() != LatticeMode::PerLens {
+        return;
+    }
+    let l = eca.lattice();
+    let ids: Vec<_> = match section {
+        Section::Row(j) if (j0..=j1).contains(&j) => (i0..=i1).map(|i| l.lens_id(i, j)).collect(),
+        Section::Column(i) if (i0..=i1).contains(&i) => {
+            (j0..=j1).map(|j| l.lens_id(i, j)).collect()
+        }
+        _ => Vec::new(),
+    };
+    let points: Vec<Pos2> = ids
+        .into_iter()
+        .filter(|&id| l.contains(id))
+        .map(|id| {
+            let c = l.lens_centre(id);
+            w.pos(c.0, c.1)
+        })
+        .collect();
+    if points.len() >= 2 {
+        painter.add(egui::Shape::line(
+            points,
+            Stroke::new(3.0, tint(SECTION_COLOR, 200)),
+        ));
+    }
 }
 
 /// The mesh of the cells of the lenses in the window, filled in their
@@ -693,6 +766,7 @@ pub fn readout_lines(
     w: &Window,
     hover: Option<&LatticeHover>,
     selected: Option<u64>,
+    section: Option<Section>,
     frame: &LatticeFrame,
 ) -> Vec<String> {
     let l = eca.lattice();
@@ -754,6 +828,17 @@ pub fn readout_lines(
         shown.push_str(" · pixel grid");
     }
     lines.push(shown);
+    if let Some(section) = section {
+        lines.push(format!(
+            "section: {} (seen along {}) in the layout and phase-space views",
+            section.label(),
+            if eca.section_axis(section) == 0 {
+                "x"
+            } else {
+                "y"
+            }
+        ));
+    }
     lines.push("drag: pan · wheel: zoom · double-click: fit · click: pick the camera".into());
     lines
 }

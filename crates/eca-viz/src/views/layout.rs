@@ -529,7 +529,9 @@ pub fn draw(
     if let Some(m) = model.eca.camera_spec().main_lens() {
         main_lens(painter, t, m);
     }
+    // Real rays trace the x section's cameras (not a section's views).
     if s.show_real_rays
+        && model.section.is_none()
         && let Some(i) = selected.filter(|&i| (i as usize) < n)
     {
         real_rays(painter, t, model, i);
@@ -1099,10 +1101,17 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
     if let Some(c) = selected.and_then(|i| model.camera(i as usize)) {
         lines.push(format!("selected: {}", camera_summary(&c)));
     }
+    let kind = match &model.section {
+        Some(si) => format!(
+            "{} of the lattice ECA, seen along {}",
+            si.section.label(),
+            if si.axis == 0 { "x" } else { "y" }
+        ),
+        None => model.eca.kind().as_str().to_owned(),
+    };
     lines.push(format!(
-        "{} cameras ({}), fields of view of {} shown",
+        "{} cameras ({kind}), fields of view of {} shown",
         model.len(),
-        model.eca.kind().as_str(),
         sample_indices(model.len(), MAX_FOV, None).len()
     ));
     lines.push("drag: pan · wheel: zoom · shift+wheel: zoom x · double-click: fit".into());

@@ -141,9 +141,15 @@ impl PhaseInfo {
         PhaseInfo {
             p: (model.planes.p_w.z.finite(), "P_W"),
             q: (model.planes.q_w.z.finite(), "Q_W"),
-            kind: model.eca.kind().as_str().to_owned(),
+            kind: match &model.section {
+                Some(si) => format!("{} of the lattice", si.section.label()),
+                None => model.eca.kind().as_str().to_owned(),
+            },
             cameras: model.len(),
-            elements: model.spec.sensor.pixels.max(0) as usize,
+            elements: match model.section {
+                Some(_) => model.cameras.iter().map(|c| c.sensor.pixels as usize).sum(),
+                None => model.spec.sensor.pixels.max(0) as usize,
+            },
         }
     }
 
