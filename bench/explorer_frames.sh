@@ -6,6 +6,7 @@
 #   FRAMES=300 bench/explorer_frames.sh         # frames per run (default 120)
 #   PRESETS="bishop-focused lytro-illum" VIEWS="lattice 3d" bench/explorer_frames.sh
 #   ZOOM=1.8 VIEWS=lattice bench/explorer_frames.sh   # the first fit magnified (--zoom)
+#   SECTION=row:40 VIEWS="layout phase-space" bench/explorer_frames.sh   # a section (--section)
 #
 # Runs `eca-viz --benchmark $FRAMES --preset P --view V` (headless, the
 # window's renderer options, the main lens animating) for each preset and
@@ -36,7 +37,7 @@ first=""
 for p in $PRESETS; do
     [ -z "$first" ] && first=$p
     for v in $VIEWS; do
-        line=$("$BIN" --preset "$p" --view "$v" --benchmark "$FRAMES" ${ZOOM:+--zoom "$ZOOM"} | tail -n 1)
+        line=$("$BIN" --preset "$p" --view "$v" --benchmark "$FRAMES" ${ZOOM:+--zoom "$ZOOM"} ${SECTION:+--section "$SECTION"} | tail -n 1)
         cpu=$(field cpu_mean_ms <<<"$line")
         ratio="—"
         if [ "$p" = "$first" ]; then

@@ -1593,6 +1593,25 @@ fn sections_are_rows_and_columns_in_their_views() {
     let (r, c) = raytrix.sections_of(&row[3]);
     assert_eq!(r, Section::Row(40));
     assert_eq!(c, Section::Column(row[3].lens.unwrap().i));
+    // Moving the main lens keeps the section's sensor side: its cameras
+    // from the layout are those of the section, bit for bit.
+    let mut moved = load("raytrix-multifocus");
+    moved.main_lens.as_mut().unwrap().position += 7.5;
+    let moved = build(moved);
+    let layout = raytrix.section_layout(Section::Row(40));
+    assert_eq!(
+        moved.section_cameras(&layout),
+        moved.section(Section::Row(40))
+    );
+    assert_ne!(moved.section_cameras(&layout), row);
+    // A layout of another sensor side is paired again.
+    let mut other = load("raytrix-multifocus");
+    other.mla.pitch *= 1.01;
+    let other = build(other);
+    assert_eq!(
+        other.section_cameras(&layout),
+        other.section(Section::Row(40))
+    );
     // Sub-aperture: a row of offsets.
     let illum = build(load("lytro-illum"));
     assert_eq!(illum.mode(), LatticeMode::SubAperture);

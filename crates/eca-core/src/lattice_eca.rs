@@ -90,6 +90,26 @@ impl Section {
     }
 }
 
+/// The sensor side of a [`Section`] ([`LatticeEca::section_layout`]): which
+/// lenses and pixels (per lens) or offsets (sub-aperture) it holds, kept
+/// while only the main lens moves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionLayout {
+    section: Section,
+    mode: LatticeMode,
+    /// The pairing lattice it was made with (checked on reuse).
+    pairing: Lattice,
+    /// Per camera: its index, and per lens the lens and its paired rows.
+    slots: Vec<(u64, Option<(LensId, Vec<(i64, i64, i64)>)>)>,
+}
+
+impl SectionLayout {
+    /// The section.
+    pub fn section(&self) -> Section {
+        self.section
+    }
+}
+
 /// The section terms of one lens type.
 #[derive(Clone, Debug)]
 struct TypeTerms {
@@ -722,6 +742,83 @@ impl LatticeEca {
         }
     }
 
+    /// The sensor side of `section`: its lenses and their paired pixels
+    /// (per lens), or its offsets (sub-aperture), which moving the main
+    /// lens keeps. [`LatticeEca::section_cameras`] computes the cameras
+    /// from it without pairing again.
+    pub fn section_layout(&self, section: Section) -> SectionLayout {
+        let slots = match self.mode {
+            LatticeMode::PerLens => self
+                .section_lenses(section)
+                .filter_map(|id| {
+                    let k = self.lattice.index_of(id)?;
+                    let mut rows = Vec::new();
+                    self.pairing
+                        .for_each_row(id, |b, lo, hi| rows.push((b, lo, hi)));
+                    (!rows.is_empty()).then_some((k, Some((id, rows))))
+                })
+                .collect(),
+            LatticeMode::SubAperture => self
+                .section_offsets(section)
+                .into_iter()
+                .map(|k| (k, None))
+                .collect(),
+        };
+        SectionLayout {
+            section,
+            mode: self.mode,
+            pairing: self.pairing.clone(),
+            slots,
+        }
+    }
+
+    /// The cameras of the section `layout` holds, from the current main
+    /// lens: [`LatticeEca::section`] without the pairing, when `layout` was
+    /// made by an ECA with the same sensor side (the same pairing lattice;
+    /// else the section is paired again).
+    pub fn section_cameras(&self, layout: &SectionLayout) -> Vec<LatticeCamera> {
+        if layout.mode != self.mode || layout.pairing != self.pairing {
+            return self.section(layout.section);
+        }
+        layout
+            .slots
+            .iter()
+            .filter_map(|(k, lens)| match lens {
+                Some((id, rows)) => self.lens_camera_of_rows(*k, *id, rows),
+                None => self.offset_camera(*k),
+            })
+            .collect()
+    }
+
+    /// The lenses of `section` whose cells can reach the sensor, in order.
+    fn section_lenses(&self, section: Section) -> alloc::boxed::Box<dyn Iterator<Item = LensId>> {
+        let ((i0, i1), (j0, j1)) = self.lattice.lens_window();
+        match section {
+            Section::Row(j) if (j0..=j1).contains(&j) => {
+                alloc::boxed::Box::new((i0..=i1).map(move |i| LensId { i, j }))
+            }
+            Section::Column(i) if (i0..=i1).contains(&i) => {
+                alloc::boxed::Box::new((j0..=j1).map(move |j| LensId { i, j }))
+            }
+            _ => alloc::boxed::Box::new(core::iter::empty()),
+        }
+    }
+
+    /// The offset slots of `section` (sub-aperture), in order.
+    fn section_offsets(&self, section: Section) -> Vec<u64> {
+        let w = 2 * self.ru + 1;
+        let slot = |u: i64, v: i64| ((v + self.rv) * w + (u + self.ru)) as u64;
+        match section {
+            Section::Row(v) if v.abs() <= self.rv => {
+                (-self.ru..=self.ru).map(|u| slot(u, v)).collect()
+            }
+            Section::Column(u) if u.abs() <= self.ru => {
+                (-self.rv..=self.rv).map(|v| slot(u, v)).collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// The cameras of `section`, in order along it (increasing `i` or `j`,
     /// `u` or `v`); empty past the array. Per lens only the lenses whose
     /// cells reach the sensor are visited (O(cameras · rows of a cell)).
@@ -746,38 +843,16 @@ impl LatticeEca {
     /// ```
     pub fn section(&self, section: Section) -> Vec<LatticeCamera> {
         match self.mode {
-            LatticeMode::PerLens => {
-                let ((i0, i1), (j0, j1)) = self.lattice.lens_window();
-                let ids: alloc::boxed::Box<dyn Iterator<Item = LensId>> = match section {
-                    Section::Row(j) if (j0..=j1).contains(&j) => {
-                        alloc::boxed::Box::new((i0..=i1).map(move |i| LensId { i, j }))
-                    }
-                    Section::Column(i) if (i0..=i1).contains(&i) => {
-                        alloc::boxed::Box::new((j0..=j1).map(move |j| LensId { i, j }))
-                    }
-                    _ => alloc::boxed::Box::new(core::iter::empty()),
-                };
-                ids.filter_map(|id| self.lattice.index_of(id))
-                    .filter_map(|k| self.lens_camera(k))
-                    .collect()
-            }
-            LatticeMode::SubAperture => {
-                let w = 2 * self.ru + 1;
-                let slot = |u: i64, v: i64| ((v + self.rv) * w + (u + self.ru)) as u64;
-                let slots: Vec<u64> = match section {
-                    Section::Row(v) if v.abs() <= self.rv => {
-                        (-self.ru..=self.ru).map(|u| slot(u, v)).collect()
-                    }
-                    Section::Column(u) if u.abs() <= self.ru => {
-                        (-self.rv..=self.rv).map(|v| slot(u, v)).collect()
-                    }
-                    _ => Vec::new(),
-                };
-                slots
-                    .into_iter()
-                    .filter_map(|k| self.offset_camera(k))
-                    .collect()
-            }
+            LatticeMode::PerLens => self
+                .section_lenses(section)
+                .filter_map(|id| self.lattice.index_of(id))
+                .filter_map(|k| self.lens_camera(k))
+                .collect(),
+            LatticeMode::SubAperture => self
+                .section_offsets(section)
+                .into_iter()
+                .filter_map(|k| self.offset_camera(k))
+                .collect(),
         }
     }
 
@@ -806,6 +881,21 @@ impl LatticeEca {
 
     fn lens_camera(&self, k: u64) -> Option<LatticeCamera> {
         let id = self.lattice.lens(k)?;
+        let mut rows = Vec::new();
+        self.pairing
+            .for_each_row(id, |b, lo, hi| rows.push((b, lo, hi)));
+        self.lens_camera_of_rows(k, id, &rows)
+    }
+
+    /// The camera of lens `id` (index `k`) whose paired pixels are `rows`
+    /// (`(row, first column, last column)`, increasing rows): the sensor
+    /// side, which moving the main lens keeps.
+    fn lens_camera_of_rows(
+        &self,
+        k: u64,
+        id: LensId,
+        rows: &[(i64, i64, i64)],
+    ) -> Option<LatticeCamera> {
         let s = *self.lattice.sensor();
         let (csx, csy) = (
             (s.pixels.0 as f64 - 1.0) * 0.5,
@@ -817,7 +907,7 @@ impl LatticeEca {
         let (mut a_lo, mut a_hi, mut b_lo, mut b_hi, mut n) =
             (i64::MAX, i64::MIN, i64::MAX, 0, 0u64);
         let mut omega = 0.0;
-        self.pairing.for_each_row(id, |b, lo, hi| {
+        for &(b, lo, hi) in rows {
             a_lo = a_lo.min(lo);
             a_hi = a_hi.max(hi);
             b_lo = b_lo.min(b);
@@ -828,7 +918,7 @@ impl LatticeEca {
             let sy0 = t.y.lens_slope(y_t, b as f64 - csy - 0.5);
             let sy1 = t.y.lens_slope(y_t, b as f64 - csy + 0.5);
             omega += rect_solid_angle(sx0, sx1, sy0, sy1);
-        });
+        }
         if n == 0 {
             return None;
         }

@@ -95,10 +95,14 @@ impl Derived {
         // Its own generation, from the same sequence, keys its cells.
         self.generation += 1;
         let generation = self.generation;
-        self.section = self.model().and_then(|m| m.section(key.1)).map(|mut m| {
-            m.generation = generation;
-            (key, m)
-        });
+        let previous = self.section.take().map(|(_, m)| m);
+        self.section = self
+            .model()
+            .and_then(|m| m.section(key.1, previous.as_ref()))
+            .map(|mut m| {
+                m.generation = generation;
+                (key, m)
+            });
     }
 
     /// The general-path model, when one is shown.

@@ -68,6 +68,8 @@ pub struct SectionInfo {
     pub types: Vec<u8>,
     /// The number of lens types.
     pub type_count: usize,
+    /// Its sensor side, reused while only the main lens moves.
+    pub layout: eca_core::lattice_eca::SectionLayout,
 }
 
 /// Whether `a` and `b` differ at most in `main_lens.position`.
@@ -138,10 +140,21 @@ impl Model {
     /// along that axis, lens type 0's planes (the section's other types
     /// have their own; the cameras show them), and no field (the 3D view
     /// counts who sees a point). `None` without a two-dimensional ECA.
-    pub fn section(&self, section: eca_core::lattice_eca::Section) -> Option<Model> {
+    /// `previous`: the last section model, whose sensor side (its lenses'
+    /// paired pixels) is reused when it is the same section and the core
+    /// finds the same pairing.
+    pub fn section(
+        &self,
+        section: eca_core::lattice_eca::Section,
+        previous: Option<&Model>,
+    ) -> Option<Model> {
         let lattice = self.lattice.as_ref()?;
         let axis = lattice.section_axis(section);
-        let cams = lattice.section(section);
+        let layout = match previous.and_then(|m| m.section.as_ref()) {
+            Some(si) if si.section == section => si.layout.clone(),
+            _ => lattice.section_layout(section),
+        };
+        let cams = lattice.section_cameras(&layout);
         let mut spec = self.spec.clone();
         if axis == 1 {
             let (_, sy) = lattice.lattice().spacing();
@@ -166,6 +179,7 @@ impl Model {
                 indices: cams.iter().map(|c| c.index).collect(),
                 types: cams.iter().map(|c| c.lens_type).collect(),
                 type_count: lattice.types().len(),
+                layout,
             }),
         })
     }
