@@ -100,8 +100,12 @@ pub struct SectionLayout {
     /// The pairing lattice it was made with (checked on reuse).
     pairing: Lattice,
     /// Per camera: its index, and per lens the lens and its paired rows.
-    slots: Vec<(u64, Option<(LensId, Vec<(i64, i64, i64)>)>)>,
+    slots: Vec<(u64, Option<PairedLens>)>,
 }
+
+/// A lens and its paired pixels: `(row, first column, last column)` per
+/// sensor row, in increasing rows.
+type PairedLens = (LensId, Vec<(i64, i64, i64)>);
 
 impl SectionLayout {
     /// The section.
