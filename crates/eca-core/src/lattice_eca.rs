@@ -813,10 +813,10 @@ impl LatticeEca {
         let w = 2 * self.ru + 1;
         let slot = |u: i64, v: i64| ((v + self.rv) * w + (u + self.ru)) as u64;
         match section {
-            Section::Row(v) if v.abs() <= self.rv => {
+            Section::Row(v) if (-self.rv..=self.rv).contains(&v) => {
                 (-self.ru..=self.ru).map(|u| slot(u, v)).collect()
             }
-            Section::Column(u) if u.abs() <= self.ru => {
+            Section::Column(u) if (-self.ru..=self.ru).contains(&u) => {
                 (-self.rv..=self.rv).map(|v| slot(u, v)).collect()
             }
             _ => Vec::new(),

@@ -11,7 +11,7 @@
 
 use eca_core::eca::{PlaneReport, TwoApertureElement};
 use eca_core::field::{Field, ObjectPoint, Quantities};
-use eca_core::lattice_eca::LatticeEca;
+use eca_core::lattice_eca::{LatticeEca, Section};
 use eca_core::phase_space::{Cell, cell};
 use eca_core::properties::{CameraAperture, Properties};
 use eca_core::{CameraSpec, DepthOfField, DofStatus, Eca, ExtReal, PlaneZ, VirtualCamera};
@@ -59,7 +59,7 @@ pub struct Model {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SectionInfo {
     /// The row or column.
-    pub section: eca_core::lattice_eca::Section,
+    pub section: Section,
     /// The axis its cameras are seen along (0: x, 1: y).
     pub axis: usize,
     /// Each camera's index in the two-dimensional ECA.
@@ -143,11 +143,7 @@ impl Model {
     /// `previous`: the last section model, whose sensor side (its lenses'
     /// paired pixels) is reused when it is the same section and the core
     /// finds the same pairing.
-    pub fn section(
-        &self,
-        section: eca_core::lattice_eca::Section,
-        previous: Option<&Model>,
-    ) -> Option<Model> {
+    pub fn section(&self, section: Section, previous: Option<&Model>) -> Option<Model> {
         let lattice = self.lattice.as_ref()?;
         let axis = lattice.section_axis(section);
         let layout = match previous.and_then(|m| m.section.as_ref()) {
@@ -155,13 +151,44 @@ impl Model {
             _ => lattice.section_layout(section),
         };
         let cams = lattice.section_cameras(&layout);
+        // The sensor and the array along the section's axis, as the layout
+        // draws them (the lattice's rotation, milliradians, is not drawn).
         let mut spec = self.spec.clone();
         if axis == 1 {
-            let (_, sy) = lattice.lattice().spacing();
             spec.sensor.pixel_pitch = spec.sensor.pixel_pitch_y.unwrap_or(spec.sensor.pixel_pitch);
             spec.sensor.pixels = spec.sensor.pixels_y.unwrap_or(spec.sensor.pixels);
-            spec.mla.pitch = sy;
-            spec.mla.lenses = spec.mla.lenses_y.unwrap_or(spec.mla.lenses);
+        }
+        let l = lattice.lattice();
+        let (na, nr) = l.lenses();
+        let line = match (lattice.mode(), section) {
+            // The lenses of a lattice row or column: their number, spacing
+            // and first centre along the axis (a hexagonal row's offset of
+            // half a pitch included).
+            (eca_core::lattice_eca::LatticeMode::PerLens, Section::Row(j)) => {
+                Some((na, l.pitch(), l.lens_centre(l.lens_id(0, j))))
+            }
+            (eca_core::lattice_eca::LatticeMode::PerLens, Section::Column(i)) => {
+                Some((nr, l.row_pitch(), l.lens_centre(l.lens_id(i, 0))))
+            }
+            // Sub-aperture cameras span the whole array along the axis.
+            _ => None,
+        };
+        match line {
+            Some((n, pitch, first)) => {
+                let c = if axis == 0 { first.0 } else { first.1 };
+                spec.mla.lenses = i64::from(n);
+                spec.mla.pitch = pitch;
+                spec.mla.shift = c + 0.5 * (f64::from(n) - 1.0) * pitch;
+            }
+            None if axis == 1 => {
+                spec.mla.pitch = l.spacing().1;
+                spec.mla.lenses = spec.mla.lenses_y.unwrap_or(spec.mla.lenses);
+                spec.mla.shift = l.offset().1;
+            }
+            None => {
+                spec.mla.pitch = l.spacing().0;
+                spec.mla.shift = l.offset().0;
+            }
         }
         Some(Model {
             spec,
@@ -169,7 +196,11 @@ impl Model {
             cameras: cams.iter().map(|c| *c.view(axis)).collect(),
             field: None,
             planes: lattice.planes(0).unwrap_or(self.planes),
-            dof: lattice.depth_of_field(0).unwrap_or(self.dof),
+            // The depth of field along the section's axis (of lens type 0).
+            dof: cams
+                .iter()
+                .find(|c| c.lens_type == 0)
+                .map_or(self.dof, |c| c.view(axis).depth_of_field),
             generation: self.generation,
             lattice: None,
             lattice_error: None,

@@ -1353,13 +1353,17 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
     let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
     let column = l.section(Section::Column(90));
     let at = column.iter().position(|c| c.index == k).unwrap();
-    assert_eq!(h.state().state.selected_camera, Some(at as u32));
-    // The layout view: the column's cameras, seen along y.
+    // The layout view: the column's cameras, seen along y, with the pick.
     h.state_mut().state.view = View::Layout;
     h.run();
     let shown = h.state().derived.section_or_model().unwrap();
     assert_eq!(shown.len(), column.len());
     assert_eq!(shown.camera(at), Some(column[at].y));
+    assert_eq!(
+        shown.section.as_ref().unwrap().indices[at],
+        k,
+        "the section's camera at the pick's position is the picked one"
+    );
     h.get_by_label_contains("section: column 90 of the lattice ECA");
     let lines = h.state().layout_readout.clone();
     assert!(
@@ -1369,6 +1373,22 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
         ))),
         "{lines:?}"
     );
+    let selected_line = |h: &Harness<'_, ExplorerApp>| {
+        h.state()
+            .layout_readout
+            .iter()
+            .find(|s| s.starts_with("selected: "))
+            .cloned()
+    };
+    let first = selected_line(&h).expect("the pick is selected in the section");
+    // The x section's selection is not the section's.
+    assert_eq!(h.state().state.selected_camera, None);
+    // Another lens of the same column, picked in the lattice view, is the
+    // section views' selection too.
+    h.state_mut().state.lattice.selected = Some(60 * 180 + 90);
+    h.run();
+    let second = selected_line(&h).expect("still selected");
+    assert_ne!(first, second);
     // The phase space: each camera's elements from its view.
     h.state_mut().state.view = View::PhaseSpace;
     h.run();

@@ -4,6 +4,24 @@ use egui::{Color32, RichText};
 
 use super::*;
 
+/// The section the layout and phase-space views draw, if any.
+fn scene_section(d: &crate::derived::Derived) -> Option<&crate::model::SectionInfo> {
+    d.section_or_model().and_then(|m| m.section.as_ref())
+}
+
+/// The two-dimensional cameras of a section, in order (cloned: the views
+/// borrow the model while the pick is written back).
+fn section_indices(si: Option<&crate::model::SectionInfo>) -> Option<Vec<u64>> {
+    si.map(|si| si.indices.clone())
+}
+
+/// The position in a section (cameras `indices`) of the lattice view's
+/// camera `selected`.
+fn section_position(indices: &[u64], selected: Option<u64>) -> Option<u32> {
+    let k = selected?;
+    u32::try_from(indices.iter().position(|&i| i == k)?).ok()
+}
+
 /// Why the lattice view has nothing to show.
 const NO_LATTICE: &str = "This camera is a section (one row of lenses over one row of pixels) \
      or a separable rectangular grid (its x section is in the other views). Give it a \
@@ -63,6 +81,8 @@ impl ExplorerApp {
                 );
             }
         });
+        // Before the labels below, which name what the view shows.
+        self.derived.update_view(&self.state);
         if let Some(e) = &self.derived.error {
             ui.colored_label(
                 Color32::from_rgb(200, 30, 30),
@@ -122,7 +142,6 @@ impl ExplorerApp {
                 ui.colored_label(c, t);
             }
         }
-        self.derived.update_view(&self.state);
         self.view_rect = Some(ui.available_rect_before_wrap());
         let scene: &dyn views::layout::Scene = match &self.derived.shown {
             Some(Shown::MicroLens(m)) => self.derived.section_or_model().unwrap_or(m),
@@ -134,12 +153,17 @@ impl ExplorerApp {
         };
         match self.state.view {
             View::Layout => {
-                self.layout_readout = views::layout::ui(
-                    ui,
-                    scene,
-                    &mut self.state.layout,
-                    &mut self.state.selected_camera,
-                );
+                // A section's pick is the lattice view's (a camera of the
+                // two-dimensional ECA), at its position in the section.
+                let indices = section_indices(scene_section(&self.derived));
+                let mut pick = match &indices {
+                    Some(ix) => section_position(ix, self.state.lattice.selected),
+                    None => self.state.selected_camera,
+                };
+                let before = pick;
+                self.layout_readout =
+                    views::layout::ui(ui, scene, &mut self.state.layout, &mut pick);
+                self.take_pick(indices.as_deref(), before, pick);
             }
             View::PhaseSpace => self.phase_space(ui),
             View::Lattice => match self.model().and_then(|m| m.lattice.clone()) {
@@ -152,7 +176,7 @@ impl ExplorerApp {
                         &mut self.lattice_cache,
                     );
                     if self.state.lattice.section != before {
-                        self.section_chosen(&l);
+                        self.section_chosen();
                     }
                 }
                 None => match self.model().and_then(|m| m.lattice_error.clone()) {
@@ -184,19 +208,24 @@ impl ExplorerApp {
     }
 
     /// A section was chosen (or cleared) in the lattice view: the section
-    /// views select the picked camera in it and fit it.
-    pub(crate) fn section_chosen(&mut self, l: &eca_core::lattice_eca::LatticeEca) {
-        let picked = self.state.lattice.selected;
-        self.state.selected_camera = self.state.lattice.section.and_then(|section| {
-            let k = l
-                .section(section)
-                .iter()
-                .position(|c| Some(c.index) == picked)?;
-            u32::try_from(k).ok()
-        });
+    /// views fit it.
+    pub(crate) fn section_chosen(&mut self) {
         self.state.layout.needs_fit = true;
         self.state.phase.zoom = 1.0;
         self.state.phase.pan = [0.0, 0.0];
+    }
+
+    /// After a section view ran with `pick` (a position in the section whose
+    /// cameras are `indices`, or an x-section index without a section):
+    /// a changed pick becomes the lattice view's camera, or the x section's.
+    fn take_pick(&mut self, indices: Option<&[u64]>, before: Option<u32>, pick: Option<u32>) {
+        match indices {
+            Some(ix) if pick != before => {
+                self.state.lattice.selected = pick.and_then(|p| ix.get(p as usize).copied());
+            }
+            Some(_) => {}
+            None => self.state.selected_camera = pick,
+        }
     }
 
     /// The 3D view of the micro-lens model.
@@ -209,8 +238,9 @@ impl ExplorerApp {
             );
             return;
         };
-        // A camera picked in the section views is the x section's camera:
-        // the same index for a section camera.
+        // The 3D view of a two-dimensional camera picks the lattice view's
+        // camera (a section view's pick is one of those too); of a section
+        // camera, the x section's.
         let mut selected = match model.lattice {
             Some(_) => self.state.lattice.selected,
             None => self.state.selected_camera.map(u64::from),
@@ -242,6 +272,12 @@ impl ExplorerApp {
         if let Some(Err(e)) = &self.derived.z_e {
             ui.colored_label(Color32::from_rgb(200, 30, 30), e);
         }
+        let indices = section_indices(scene_section(&self.derived));
+        let mut pick = match &indices {
+            Some(ix) => section_position(ix, self.state.lattice.selected),
+            None => self.state.selected_camera,
+        };
+        let before = pick;
         if let Some(((_, zbits), cells)) = &self.derived.cells {
             self.phase_readout = views::phase_space::ui(
                 ui,
@@ -250,11 +286,12 @@ impl ExplorerApp {
                 self.derived.cells_serial,
                 f64::from_bits(*zbits),
                 &mut self.state.phase,
-                &mut self.state.selected_camera,
+                &mut pick,
                 &mut self.derived.instances,
                 self.gpu_ready,
             );
         }
+        self.take_pick(indices.as_deref(), before, pick);
     }
 
     /// The plots: against the main-lens position and along the axis for the
