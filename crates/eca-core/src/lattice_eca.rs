@@ -794,6 +794,18 @@ impl LatticeEca {
             .collect()
     }
 
+    /// The camera slots of `section`, in order, without computing its
+    /// cameras (a slot may have none: [`LatticeEca::camera`] says).
+    pub fn section_slots(&self, section: Section) -> Vec<u64> {
+        match self.mode {
+            LatticeMode::PerLens => self
+                .section_lenses(section)
+                .filter_map(|id| self.lattice.index_of(id))
+                .collect(),
+            LatticeMode::SubAperture => self.section_offsets(section),
+        }
+    }
+
     /// The lenses of `section` whose cells can reach the sensor, in order.
     fn section_lenses(&self, section: Section) -> alloc::boxed::Box<dyn Iterator<Item = LensId>> {
         let ((i0, i1), (j0, j1)) = self.lattice.lens_window();

@@ -1396,6 +1396,28 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
     let elements: usize = column.iter().map(|c| c.y.sensor.pixels as usize).sum();
     assert_eq!(cells.cells.len(), elements);
     assert_eq!(cells.outlines.len(), column.len());
+    // The 3D view draws the section's cameras (sampled along it) besides
+    // its sample of the lattice.
+    h.state_mut().state.view = View::Space;
+    h.run();
+    let frame = h.state().space_frame.clone();
+    let line = frame
+        .lines
+        .iter()
+        .find(|s| s.starts_with("section: column 90 of the lattice ECA, "))
+        .unwrap_or_else(|| panic!("{:?}", frame.lines));
+    let n: usize = line
+        .trim_start_matches("section: column 90 of the lattice ECA, ")
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        n > 10 && n <= eca_viz::views::space::MAX_SECTION_FRUSTA,
+        "{line}"
+    );
+    assert!(frame.frusta.0 > n, "the lattice's sample is drawn too");
     // Back to the x section.
     h.state_mut().state.view = View::Lattice;
     h.run();

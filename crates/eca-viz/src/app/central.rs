@@ -250,6 +250,7 @@ impl ExplorerApp {
             model,
             &mut self.state.space,
             &mut selected,
+            self.state.lattice.section,
             self.state.animation.playing,
             &mut self.space_cache,
             self.gpu_ready,

@@ -16,7 +16,7 @@
 
 use std::sync::Arc;
 
-use eca_core::lattice_eca::{LatticeEca, LatticeMode};
+use eca_core::lattice_eca::{LatticeEca, LatticeMode, Section};
 use eca_core::{PlaneZ, Position, VirtualCamera};
 use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, pos2, vec2};
 
@@ -30,6 +30,9 @@ use crate::state::SpaceSettings;
 pub const MAX_FRUSTA: usize = 256;
 /// Most frusta drawn while the main lens moves.
 pub const MAX_FRUSTA_PLAYING: usize = 64;
+/// Frusta of the chosen section (the lattice view's row or column) drawn at
+/// most, in its colour, besides the sampled ones.
+pub const MAX_SECTION_FRUSTA: usize = 64;
 /// Most lines from the chosen point to the cameras that see it.
 const MAX_SIGHT_LINES: usize = 64;
 
@@ -240,6 +243,8 @@ pub struct Scene3 {
     pub labels: Vec<(P3, String, Color32)>,
     /// Cameras with a frustum, of how many slots.
     pub frusta: (usize, usize),
+    /// The chosen section and how many of its cameras have a frustum.
+    pub section: Option<(Section, usize)>,
     /// How many cameras see the chosen point (`None`: no point, or not
     /// counted).
     pub seeing: Option<usize>,
@@ -293,6 +298,7 @@ pub fn build(
     selected: Option<u64>,
     playing: bool,
     sight: Option<&Sight>,
+    section: Option<Section>,
 ) -> Scene3 {
     let cams = match &model.lattice {
         Some(l) => Cameras::Lattice(l),
@@ -373,7 +379,23 @@ pub fn build(
     } else {
         MAX_FRUSTA
     };
-    let picked = cams.sample(max, selected);
+    let mut picked = cams.sample(max, selected);
+    // The chosen section's cameras (sampled along it), in its colour.
+    let in_section: Vec<u64> = match (section, &cams) {
+        (Some(sec), Cameras::Lattice(l)) => {
+            let slots = l.section_slots(sec);
+            crate::model::sample_indices(slots.len(), MAX_SECTION_FRUSTA, None)
+                .into_iter()
+                .map(|i| slots[i])
+                .collect()
+        }
+        _ => Vec::new(),
+    };
+    for &k in &in_section {
+        if !picked.contains(&k) {
+            picked.push(k);
+        }
+    }
     let mut centre_bounds: Vec<Bounds> = Vec::new();
     let mut sensor_bounds: Vec<Bounds> = Vec::new();
     let mut near_far: Vec<Bounds> = Vec::new();
@@ -382,18 +404,35 @@ pub fn build(
     sensor_bounds.resize(types, Bounds::empty());
     near_far.resize(types, Bounds::empty());
     let mut drawn = 0;
+    let mut section_drawn = 0;
     for &k in &picked {
         let Some(c) = cams.camera(k) else { continue };
         drawn += 1;
+        section_drawn += usize::from(in_section.contains(&c.index));
         let t = usize::from(c.lens_type).min(types - 1);
         let sel = selected == Some(c.index);
         let col = if sel {
             MARKER_COLOR
+        } else if in_section.contains(&c.index) {
+            super::lattice::SECTION_COLOR
         } else {
             type_color(c.lens_type)
         };
-        let width = if sel { 2.5 } else { 1.0 };
-        let fov_col = if sel { MARKER_COLOR } else { tint(col, 110) };
+        let on_section = !sel && in_section.contains(&c.index);
+        let width = if sel {
+            2.5
+        } else if on_section {
+            2.0
+        } else {
+            1.0
+        };
+        let fov_col = if sel {
+            MARKER_COLOR
+        } else if on_section {
+            tint(col, 200)
+        } else {
+            tint(col, 110)
+        };
         if let Some(p) = c.centre() {
             scene.centres.push((c.index, p));
             centre_bounds[t].add(p);
@@ -479,6 +518,9 @@ pub fn build(
         }
     }
     scene.frusta = (drawn, cams.len());
+    scene.section = section
+        .filter(|_| matches!(cams, Cameras::Lattice(_)))
+        .map(|sec| (sec, section_drawn));
     // Planes P_W and Q_W per lens type, over the band the drawn cameras
     // span, and the depth-of-field slabs.
     for t in 0..types {
@@ -922,7 +964,7 @@ pub fn sight(model: &Model, p: P3) -> Sight {
 /// the selection change.
 #[derive(Default)]
 pub struct SpaceCache {
-    key: Option<(u64, u64, [u64; 6])>,
+    key: Option<(u64, u64, [u64; 6], Option<Section>)>,
     scene: Arc<Scene3>,
     gpu_key: Option<(u64, [u64; 4], u32)>,
     segments: Arc<Vec<Segment>>,
@@ -943,6 +985,7 @@ pub fn ui(
     model: &Model,
     s: &mut SpaceSettings,
     selected_slot: &mut Option<u64>,
+    section: Option<Section>,
     playing: bool,
     cache: &mut SpaceCache,
     gpu: bool,
@@ -963,6 +1006,7 @@ pub fn ui(
             u64::from(s.show_point) | u64::from(s.show_dof) << 1 | u64::from(playing) << 2,
             selected.map_or(u64::MAX, |k| k),
         ],
+        section,
     );
     let dragging = ui.input(|i| i.pointer.any_down());
     if cache.key.as_ref() != Some(&key)
@@ -982,7 +1026,7 @@ pub fn ui(
             old.stale = *k != skey;
         }
         let shown = cache.sight.as_ref().map(|(_, v)| v);
-        cache.scene = Arc::new(build(model, s, selected, playing, shown));
+        cache.scene = Arc::new(build(model, s, selected, playing, shown, section));
         cache.key = Some(key);
         cache.serial += 1;
     }
@@ -1200,6 +1244,12 @@ fn readout_lines(
         fmt_len(scene.z_far),
         fmt_num(s.z_scale)
     ));
+    if let Some((sec, n)) = scene.section {
+        lines.push(format!(
+            "section: {} of the lattice ECA, {n} of its cameras drawn (blue-green)",
+            sec.label()
+        ));
+    }
     lines.push(
         "drag: orbit · shift/right drag: pan · wheel: zoom · double-click: fit · click a centre: pick its camera"
             .into(),
