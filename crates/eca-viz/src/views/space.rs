@@ -31,7 +31,7 @@ pub const MAX_FRUSTA: usize = 256;
 /// Most frusta drawn while the main lens moves.
 pub const MAX_FRUSTA_PLAYING: usize = 64;
 /// Frusta of the chosen section (the lattice view's row or column) drawn at
-/// most, in its colour, besides the sampled ones.
+/// most, in its colour, out of the budget above (at most half of it).
 pub const MAX_SECTION_FRUSTA: usize = 64;
 /// Most lines from the chosen point to the cameras that see it.
 const MAX_SIGHT_LINES: usize = 64;
@@ -379,18 +379,19 @@ pub fn build(
     } else {
         MAX_FRUSTA
     };
-    let mut picked = cams.sample(max, selected);
-    // The chosen section's cameras (sampled along it), in its colour.
+    // The chosen section's cameras (sampled along it), in its colour,
+    // within the same budget: up to half of it, the rest for the lattice.
     let in_section: Vec<u64> = match (section, &cams) {
         (Some(sec), Cameras::Lattice(l)) => {
             let slots = l.section_slots(sec);
-            crate::model::sample_indices(slots.len(), MAX_SECTION_FRUSTA, None)
+            crate::model::sample_indices(slots.len(), MAX_SECTION_FRUSTA.min(max / 2), None)
                 .into_iter()
                 .map(|i| slots[i])
                 .collect()
         }
         _ => Vec::new(),
     };
+    let mut picked = cams.sample(max - in_section.len(), selected);
     for &k in &in_section {
         if !picked.contains(&k) {
             picked.push(k);
