@@ -784,6 +784,11 @@ impl LatticeEca {
         if layout.mode != self.mode || layout.pairing != self.pairing {
             return self.section(layout.section);
         }
+        self.cameras_of_layout(layout)
+    }
+
+    /// The cameras of `layout`, which holds this ECA's sensor side.
+    fn cameras_of_layout(&self, layout: &SectionLayout) -> Vec<LatticeCamera> {
         layout
             .slots
             .iter()
@@ -858,18 +863,7 @@ impl LatticeEca {
     /// # Ok::<(), eca_core::SpecError>(())
     /// ```
     pub fn section(&self, section: Section) -> Vec<LatticeCamera> {
-        match self.mode {
-            LatticeMode::PerLens => self
-                .section_lenses(section)
-                .filter_map(|id| self.lattice.index_of(id))
-                .filter_map(|k| self.lens_camera(k))
-                .collect(),
-            LatticeMode::SubAperture => self
-                .section_offsets(section)
-                .into_iter()
-                .filter_map(|k| self.offset_camera(k))
-                .collect(),
-        }
+        self.cameras_of_layout(&self.section_layout(section))
     }
 
     /// Camera `index`, or `None` for an empty slot (O(rows of a cell)).

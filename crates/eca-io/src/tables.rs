@@ -155,98 +155,54 @@ pub fn camera_value(
     cam: Option<&VirtualCamera>,
     dof: &DepthOfField,
 ) -> Cell {
-    use CameraColumn as C;
-    match (c, cam) {
-        (C::Camera, _) => Cell::Count(index as u64),
-        (C::DofNear, _) => Cell::ext(dof.near),
-        (C::DofFar, _) => Cell::ext(dof.far),
-        (C::Dof, _) => Cell::ext(dof.total),
-        (C::DofStatus, _) => Cell::Text(dof.status.as_str()),
-        (_, None) => Cell::Empty,
-        (c, Some(v)) => value_of(c)(index, v, dof),
-    }
+    value_of(c)(index, cam, dof)
 }
 
 /// How one column's cell follows from a camera (its index, its
-/// properties, the depth of field): the one definition of the camera
-/// table's columns, read per cell by [`camera_value`], per column by
-/// [`camera_numbers`], and by array front ends that resolve a row's
-/// columns once.
-pub type ValueOf = fn(usize, &VirtualCamera, &DepthOfField) -> Cell;
+/// properties when the column needs them: empty without, the depth of
+/// field): the one definition of the camera table's columns, read per cell
+/// by [`camera_value`] and by array front ends that resolve a row's columns
+/// once.
+pub type ValueOf = fn(usize, Option<&VirtualCamera>, &DepthOfField) -> Cell;
 
 /// The function that gives column `c`'s cell (see [`ValueOf`]): resolved
 /// once per column, called per camera.
 pub fn value_of(c: CameraColumn) -> ValueOf {
     use CameraColumn as C;
+    /// A column read from the camera's properties: empty without them.
+    macro_rules! cam {
+        (|$v:ident| $e:expr) => {
+            |_, cam: Option<&VirtualCamera>, _| cam.map_or(Cell::Empty, |$v| $e)
+        };
+    }
     match c {
         C::Camera => |i, _, _| Cell::Count(i as u64),
         C::DofNear => |_, _, d| Cell::ext(d.near),
         C::DofFar => |_, _, d| Cell::ext(d.far),
         C::Dof => |_, _, d| Cell::ext(d.total),
         C::DofStatus => |_, _, d| Cell::Text(d.status.as_str()),
-        C::CenterX => |_, v, _| {
-            Cell::opt(match v.centre {
-                Position::Finite { x, .. } => Some(x),
-                Position::AtInfinity { .. } => None,
-            })
-        },
-        C::CenterZ => |_, v, _| Cell::Number(v.centre.plane().to_f64()),
-        C::CenterSlope => |_, v, _| {
-            Cell::opt(match v.centre {
-                Position::Finite { .. } => None,
-                Position::AtInfinity { slope } => Some(slope),
-            })
-        },
-        C::SensorZ => |_, v, _| {
-            Cell::Number(match v.sensor.plane {
-                PlaneZ::Finite(z) => z,
-                PlaneZ::Infinity => f64::INFINITY,
-            })
-        },
-        C::SensorCenterX => |_, v, _| Cell::Number(v.sensor.centre),
-        C::SensorMinX => |_, v, _| Cell::Number(v.sensor.min),
-        C::SensorMaxX => |_, v, _| Cell::Number(v.sensor.max),
-        C::AperturePitch => |_, v, _| Cell::Number(v.aperture_pitch),
-        C::PixelPitch => |_, v, _| Cell::Number(v.sensor.pixel_pitch),
-        C::Pixels => |_, v, _| Cell::Count(u64::from(v.sensor.pixels)),
-        C::ViewDirection => |_, v, _| Cell::Number(v.view_direction.to_degrees()),
-        C::AngleOfView => |_, v, _| Cell::Number(v.angle_of_view.to_degrees()),
+        C::CenterX => cam!(|v| Cell::opt(match v.centre {
+            Position::Finite { x, .. } => Some(x),
+            Position::AtInfinity { .. } => None,
+        })),
+        C::CenterZ => cam!(|v| Cell::Number(v.centre.plane().to_f64())),
+        C::CenterSlope => cam!(|v| Cell::opt(match v.centre {
+            Position::Finite { .. } => None,
+            Position::AtInfinity { slope } => Some(slope),
+        })),
+        C::SensorZ => cam!(|v| Cell::Number(match v.sensor.plane {
+            PlaneZ::Finite(z) => z,
+            PlaneZ::Infinity => f64::INFINITY,
+        })),
+        C::SensorCenterX => cam!(|v| Cell::Number(v.sensor.centre)),
+        C::SensorMinX => cam!(|v| Cell::Number(v.sensor.min)),
+        C::SensorMaxX => cam!(|v| Cell::Number(v.sensor.max)),
+        C::AperturePitch => cam!(|v| Cell::Number(v.aperture_pitch)),
+        C::PixelPitch => cam!(|v| Cell::Number(v.sensor.pixel_pitch)),
+        C::Pixels => cam!(|v| Cell::Count(u64::from(v.sensor.pixels))),
+        C::ViewDirection => cam!(|v| Cell::Number(v.view_direction.to_degrees())),
+        C::AngleOfView => cam!(|v| Cell::Number(v.angle_of_view.to_degrees())),
     }
-}
-
-/// Column `c` of `cams` as numbers into `out` (camera `k` of `cams` is
-/// camera `first + k`, each with its own depth of field): the values of
-/// [`camera_value`] as [`Cell::as_f64`] gives them (an empty cell is NaN),
-/// one column in one pass, for array front ends. `false` (and `out`
-/// untouched) for the name column `dof_status`.
-///
-/// ```
-/// use eca_core::{CameraSpec, Eca, VirtualCamera};
-/// use eca_io::tables::{CameraColumn, camera_numbers, camera_value};
-/// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
-/// let cams: Vec<VirtualCamera> = eca.cameras().collect();
-/// let mut z = vec![0.0; cams.len()];
-/// assert!(camera_numbers(CameraColumn::CenterZ, 0, &cams, &mut z));
-/// let cell = camera_value(CameraColumn::CenterZ, 5, Some(&cams[5]), &cams[5].depth_of_field);
-/// assert_eq!(Some(z[5]), cell.as_f64());
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-pub fn camera_numbers(
-    c: CameraColumn,
-    first: usize,
-    cams: &[VirtualCamera],
-    out: &mut [f64],
-) -> bool {
-    if c == CameraColumn::DofStatus {
-        return false;
-    }
-    let value = value_of(c);
-    for (k, (x, cam)) in out.iter_mut().zip(cams).enumerate() {
-        *x = value(first + k, cam, &cam.depth_of_field)
-            .as_f64()
-            .unwrap_or(f64::NAN);
-    }
-    true
 }
 
 /// Writes the cell of column `c` for camera `index` (`cam`: its properties,
@@ -917,11 +873,13 @@ mod tests {
     use crate::columns::Column;
     use eca_core::CameraSpec;
 
-    /// `camera_numbers` writes what `camera_value` gives, column by column,
-    /// for focused and afocal cameras and at the singular positions (planes
-    /// at infinity: empty centre cells, infinite sensors and depths).
+    /// A column resolved once (`value_of`, as the array front ends do)
+    /// gives `camera_value`'s cell, for focused and afocal cameras and at
+    /// the singular positions (planes at infinity: empty centre cells,
+    /// infinite sensors and depths); without the camera's properties the
+    /// columns that read them are empty and the others unchanged.
     #[test]
-    fn camera_numbers_equal_the_cells() {
+    fn value_of_gives_the_cells() {
         let focused = CameraSpec::table_i_focused();
         let mut at_pw = focused.clone();
         at_pw.main_lens.as_mut().unwrap().position = 80.0; // H_z = f_H
@@ -931,22 +889,30 @@ mod tests {
             let eca = eca_core::Eca::new(&spec.validate().unwrap());
             let cams: Vec<VirtualCamera> = eca.cameras().collect();
             for &c in CameraColumn::ALL {
-                let mut out = vec![0.0; cams.len()];
-                let numbers = camera_numbers(c, 3, &cams, &mut out);
-                assert_eq!(numbers, c != CameraColumn::DofStatus, "{}", c.name());
-                if !numbers {
-                    continue;
-                }
+                let value = value_of(c);
                 for (k, cam) in cams.iter().enumerate() {
-                    let want = camera_value(c, 3 + k, Some(cam), &cam.depth_of_field)
-                        .as_f64()
-                        .unwrap();
-                    assert!(
-                        out[k] == want || (out[k].is_nan() && want.is_nan()),
-                        "{} camera {k}: {} against {want}",
-                        c.name(),
-                        out[k]
+                    let want = camera_value(c, 3 + k, Some(cam), &cam.depth_of_field);
+                    let got = value(3 + k, Some(cam), &cam.depth_of_field);
+                    let same = |a: Cell, b: Cell| match (a.as_f64(), b.as_f64()) {
+                        (Some(x), Some(y)) => x == y || (x.is_nan() && y.is_nan()),
+                        (None, None) => a == b,
+                        _ => false,
+                    };
+                    assert!(same(got, want), "{} camera {k}", c.name());
+                    let without = camera_value(c, 3 + k, None, &cam.depth_of_field);
+                    let reads_camera = !matches!(
+                        c,
+                        CameraColumn::Camera
+                            | CameraColumn::DofNear
+                            | CameraColumn::DofFar
+                            | CameraColumn::Dof
+                            | CameraColumn::DofStatus
                     );
+                    if reads_camera {
+                        assert_eq!(without, Cell::Empty, "{}", c.name());
+                    } else {
+                        assert!(same(without, want), "{}", c.name());
+                    }
                 }
             }
         }

@@ -1366,7 +1366,7 @@ impl Eca {
                             return Ok(());
                         };
                         for (slot, f) in row.iter_mut().zip(&fns) {
-                            let cell = f(i, &cam, &cam.depth_of_field);
+                            let cell = f(i, Some(&cam), &cam.depth_of_field);
                             match slot {
                                 Slot::Num(s) => s[i] = cell.as_f64().unwrap_or(f64::NAN),
                                 Slot::Text(s) => {

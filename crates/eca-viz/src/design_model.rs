@@ -10,10 +10,9 @@
 
 use eca_core::design::{Design, DesignCamera, DesignEca, DesignSpec, Matching};
 use eca_core::field::Field;
-use eca_core::phase_space::cell;
 use eca_core::{DepthOfField, PlaneZ, Position, VirtualCamera};
 
-use crate::model::{CellRec, CellSet, MAX_CACHED_CAMERAS, MAX_CELLS, finite_corners, outline_of};
+use crate::model::{CellSet, MAX_CACHED_CAMERAS, MAX_CELLS};
 
 /// The ECA of one valid general design, with what the views need.
 #[derive(Clone, Debug)]
@@ -168,25 +167,7 @@ impl DesignModel {
         let elements = self.eca.elements();
         let per_camera = elements.len() > MAX_CELLS;
         let stride = self.len().div_ceil(MAX_CELLS).max(1);
-        let mut out = CellSet {
-            per_camera,
-            camera_stride: stride,
-            ..CellSet::default()
-        };
-        let mut bbox = (
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-        );
-        let mut grow = |c: &[(f64, f64); 4]| {
-            for &(u, s) in c {
-                bbox.0 = bbox.0.min(u);
-                bbox.1 = bbox.1.max(u);
-                bbox.2 = bbox.2.min(s);
-                bbox.3 = bbox.3.max(s);
-            }
-        };
+        let mut out = CellSet::empty(per_camera, stride);
         for (i, dc) in self.eca.cameras().iter().enumerate().step_by(stride) {
             let (a, b) = dc.elements;
             if a >= b || b > elements.len() {
@@ -195,36 +176,18 @@ impl DesignModel {
             if !per_camera {
                 for (k, e) in elements[a..b].iter().enumerate() {
                     let g = self.eca.element_geometry(e);
-                    if let Some(c) = cell(&g, z_e).filter(finite_corners) {
-                        grow(&c.corners);
-                        out.cells.push(CellRec {
-                            camera: i as u32,
-                            element: k as u32,
-                            corners: c.corners,
-                        });
+                    // A design's elements need not run in order: the box
+                    // covers every cell, not only the outline.
+                    if let Some(c) = out.add_cell(i, k, &g, z_e) {
+                        out.grow(&c);
                     }
                 }
             }
             let first = self.eca.element_geometry(&elements[a]);
             let last = self.eca.element_geometry(&elements[b - 1]);
-            if let Some(c) = cell(&outline_of(&first, &last), z_e).filter(finite_corners) {
-                grow(&c.corners);
-                out.outlines.push(CellRec {
-                    camera: i as u32,
-                    element: 0,
-                    corners: c.corners,
-                });
-            }
+            out.add_outline(i, &first, &last, z_e);
         }
-        if per_camera {
-            out.cells = out.outlines.clone();
-        }
-        out.bbox = if bbox.0.is_finite() && bbox.1.is_finite() && bbox.0 <= bbox.1 {
-            bbox
-        } else {
-            (-1.0, 1.0, -1.0, 1.0)
-        };
-        out
+        out.finish()
     }
 
     /// Where the phase space is evaluated: the DMU image plane

@@ -351,6 +351,81 @@ pub(crate) fn finite_corners(c: &Cell) -> bool {
 }
 
 impl CellSet {
+    /// An empty set to fill with [`CellSet::add_cell`] and
+    /// [`CellSet::add_outline`], then [`CellSet::finish`].
+    pub(crate) fn empty(per_camera: bool, camera_stride: usize) -> CellSet {
+        CellSet {
+            per_camera,
+            camera_stride,
+            bbox: (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ),
+            ..CellSet::default()
+        }
+    }
+
+    /// Widens the bounding box to `corners`.
+    pub(crate) fn grow(&mut self, corners: &[(f64, f64); 4]) {
+        for &(u, s) in corners {
+            self.bbox.0 = self.bbox.0.min(u);
+            self.bbox.1 = self.bbox.1.max(u);
+            self.bbox.2 = self.bbox.2.min(s);
+            self.bbox.3 = self.bbox.3.max(s);
+        }
+    }
+
+    /// Adds the cell of element `element` of camera `camera` at `z_e`
+    /// (skipped when a corner is not finite) and returns its corners.
+    pub(crate) fn add_cell(
+        &mut self,
+        camera: usize,
+        element: usize,
+        e: &TwoApertureElement,
+        z_e: f64,
+    ) -> Option<[(f64, f64); 4]> {
+        let c = cell(e, z_e).filter(finite_corners)?;
+        self.cells.push(CellRec {
+            camera: camera as u32,
+            element: element as u32,
+            corners: c.corners,
+        });
+        Some(c.corners)
+    }
+
+    /// Adds camera `camera`'s outline (the union of its elements `first`
+    /// to `last`) at `z_e`, which the bounding box covers.
+    pub(crate) fn add_outline(
+        &mut self,
+        camera: usize,
+        first: &TwoApertureElement,
+        last: &TwoApertureElement,
+        z_e: f64,
+    ) {
+        if let Some(c) = cell(&outline_of(first, last), z_e).filter(finite_corners) {
+            self.grow(&c.corners);
+            self.outlines.push(CellRec {
+                camera: camera as u32,
+                element: 0,
+                corners: c.corners,
+            });
+        }
+    }
+
+    /// The finished set: the outlines as the cells when `per_camera`, and
+    /// a unit box when nothing finite was added.
+    pub(crate) fn finish(mut self) -> CellSet {
+        if self.per_camera {
+            self.cells = self.outlines.clone();
+        }
+        if !(self.bbox.0.is_finite() && self.bbox.1.is_finite()) || self.bbox.0 > self.bbox.1 {
+            self.bbox = (-1.0, 1.0, -1.0, 1.0);
+        }
+        self
+    }
+
     /// The cells of `model` at the plane `z_e`.
     pub fn compute(model: &Model, z_e: f64) -> CellSet {
         if model.section.is_some() {
@@ -360,131 +435,46 @@ impl CellSet {
         let n = eca.len();
         let pixels = model.spec.sensor.pixels.max(0) as usize;
         let stride = n.div_ceil(MAX_CELLS).max(1);
-        let per_camera = pixels > MAX_CELLS || stride > 1;
-        let mut out = CellSet {
-            per_camera,
-            camera_stride: stride,
-            bbox: (
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            ),
-            ..CellSet::default()
-        };
-        let grow = |c: &[(f64, f64); 4], bbox: &mut (f64, f64, f64, f64)| {
-            for &(u, s) in c {
-                bbox.0 = bbox.0.min(u);
-                bbox.1 = bbox.1.max(u);
-                bbox.2 = bbox.2.min(s);
-                bbox.3 = bbox.3.max(s);
-            }
-        };
-        let mut i = 0;
-        while i < n {
+        let mut out = CellSet::empty(pixels > MAX_CELLS || stride > 1, stride);
+        for i in (0..n).step_by(stride) {
             let Some(((t0, v0), (t1, v1))) = model.element_range(i) else {
-                i += stride;
                 continue;
             };
-            let first = eca.element_of(t0, v0);
-            let last = eca.element_of(t1, v1);
-            if !per_camera {
+            if !out.per_camera {
                 for (k, (t, v)) in eca.camera_elements(i).enumerate() {
-                    let e = eca.element_of(t, v);
-                    if let Some(c) = cell(&e, z_e).filter(finite_corners) {
-                        out.cells.push(CellRec {
-                            camera: i as u32,
-                            element: k as u32,
-                            corners: c.corners,
-                        });
-                    }
+                    out.add_cell(i, k, &eca.element_of(t, v), z_e);
                 }
             }
-            if let Some(c) = cell(&outline_of(&first, &last), z_e).filter(finite_corners) {
-                let rec = CellRec {
-                    camera: i as u32,
-                    element: 0,
-                    corners: c.corners,
-                };
-                grow(&rec.corners, &mut out.bbox);
-                out.outlines.push(rec);
-            }
-            i += stride;
+            out.add_outline(i, &eca.element_of(t0, v0), &eca.element_of(t1, v1), z_e);
         }
-        if per_camera {
-            out.cells = out.outlines.clone();
-        }
-        if !(out.bbox.0.is_finite() && out.bbox.1.is_finite()) || out.bbox.0 > out.bbox.1 {
-            out.bbox = (-1.0, 1.0, -1.0, 1.0);
-        }
-        out
+        out.finish()
     }
-}
 
-impl CellSet {
     /// The cells of the cameras `views` (a section's) at the plane `z_e`:
     /// each camera's two-aperture elements from its view
     /// ([`eca_core::elements::camera_elements`]); one outline per camera
     /// beyond [`MAX_CELLS`] elements.
     pub fn of_views(views: &[VirtualCamera], z_e: f64) -> CellSet {
         let total: u64 = views.iter().map(|v| u64::from(v.sensor.pixels)).sum();
-        let per_camera = total > MAX_CELLS as u64;
-        let mut out = CellSet {
-            per_camera,
-            camera_stride: 1,
-            bbox: (
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            ),
-            ..CellSet::default()
-        };
+        let mut out = CellSet::empty(total > MAX_CELLS as u64, 1);
         for (i, v) in views.iter().enumerate() {
             let mut elements = eca_core::elements::camera_elements(v);
             let Some(first) = elements.next() else {
                 continue;
             };
             let mut last = first;
-            let push = |k: u32, e: &TwoApertureElement, cells: &mut Vec<CellRec>| {
-                if let Some(c) = cell(e, z_e).filter(finite_corners) {
-                    cells.push(CellRec {
-                        camera: i as u32,
-                        element: k,
-                        corners: c.corners,
-                    });
-                }
-            };
-            if !per_camera {
-                push(0, &first, &mut out.cells);
+            if !out.per_camera {
+                out.add_cell(i, 0, &first, z_e);
             }
             for (k, e) in elements.enumerate() {
-                if !per_camera {
-                    push(k as u32 + 1, &e, &mut out.cells);
+                if !out.per_camera {
+                    out.add_cell(i, k + 1, &e, z_e);
                 }
                 last = e;
             }
-            if let Some(c) = cell(&outline_of(&first, &last), z_e).filter(finite_corners) {
-                for &(u, s) in &c.corners {
-                    out.bbox.0 = out.bbox.0.min(u);
-                    out.bbox.1 = out.bbox.1.max(u);
-                    out.bbox.2 = out.bbox.2.min(s);
-                    out.bbox.3 = out.bbox.3.max(s);
-                }
-                out.outlines.push(CellRec {
-                    camera: i as u32,
-                    element: 0,
-                    corners: c.corners,
-                });
-            }
+            out.add_outline(i, &first, &last, z_e);
         }
-        if per_camera {
-            out.cells = out.outlines.clone();
-        }
-        if !(out.bbox.0.is_finite() && out.bbox.1.is_finite()) || out.bbox.0 > out.bbox.1 {
-            out.bbox = (-1.0, 1.0, -1.0, 1.0);
-        }
-        out
+        out.finish()
     }
 }
 

@@ -408,7 +408,7 @@ pub fn draw(
 
     // The section the layout and phase-space views show.
     if let Some(section) = s.section {
-        section_line(painter, eca, w, section, ((i0, i1), (j0, j1)));
+        section_line(painter, eca, w, section);
     }
     // The selected camera: its lens (per lens) or its pixel under each
     // visible lens (sub-aperture).
@@ -431,29 +431,18 @@ pub fn draw(
 pub const SECTION_COLOR: Color32 = Color32::from_rgb(0, 110, 140);
 
 /// The chosen section: per lens, a line through the centres of its lenses
-/// in the window; sub-aperture (a row or column of pixel offsets), nothing
-/// here (the read-out names it).
-fn section_line(
-    painter: &egui::Painter,
-    eca: &LatticeEca,
-    w: &Window,
-    section: Section,
-    ((i0, i1), (j0, j1)): ((i64, i64), (i64, i64)),
-) {
+/// (the core's [`LatticeEca::section_slots`]; the painter clips what is off
+/// screen); sub-aperture (a row or column of pixel offsets), nothing here
+/// (the read-out names it).
+fn section_line(painter: &egui::Painter, eca: &LatticeEca, w: &Window, section: Section) {
     if eca.mode() != LatticeMode::PerLens {
         return;
     }
     let l = eca.lattice();
-    let ids: Vec<_> = match section {
-        Section::Row(j) if (j0..=j1).contains(&j) => (i0..=i1).map(|i| l.lens_id(i, j)).collect(),
-        Section::Column(i) if (i0..=i1).contains(&i) => {
-            (j0..=j1).map(|j| l.lens_id(i, j)).collect()
-        }
-        _ => Vec::new(),
-    };
-    let points: Vec<Pos2> = ids
+    let points: Vec<Pos2> = eca
+        .section_slots(section)
         .into_iter()
-        .filter(|&id| l.contains(id))
+        .filter_map(|k| l.lens(k))
         .map(|id| {
             let c = l.lens_centre(id);
             w.pos(c.0, c.1)
