@@ -32,6 +32,7 @@ use std::time::Duration;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
+use eca_core::eca::columns::CameraColumns;
 use eca_core::field::{Field, ObjectPoint, Quantities};
 use eca_core::plain::PlainTerms;
 use eca_core::properties::Properties;
@@ -69,6 +70,33 @@ fn all_cameras(eca: &Eca) {
     }
 }
 
+/// Every property of every camera of `eca` as columns
+/// (`Eca::fill_columns`, all twelve slots), in blocks of 512 cameras.
+fn all_columns(eca: &Eca) {
+    let mut buf = [[0.0f64; 512]; 12];
+    let mut first = 0;
+    while first < eca.len() {
+        let [a, b, c, d, e, f, g, h, i, j, k, l] = &mut buf;
+        let mut cols = CameraColumns {
+            centre_x: Some(a),
+            centre_slope: Some(b),
+            centre_z: Some(c),
+            sensor_z: Some(d),
+            sensor_centre: Some(e),
+            sensor_min: Some(f),
+            sensor_max: Some(g),
+            aperture_pitch: Some(h),
+            pixel_pitch: Some(i),
+            pixels: Some(j),
+            view_direction: Some(k),
+            angle_of_view: Some(l),
+            degrees: false,
+        };
+        first += eca.fill_columns(first, &mut cols);
+        black_box(&buf);
+    }
+}
+
 fn bench_eca(c: &mut Criterion) {
     let mut g = c.benchmark_group("eca");
     for (name, camera) in presets() {
@@ -81,6 +109,23 @@ fn bench_eca(c: &mut Criterion) {
                 b.iter(|| {
                     let eca = Eca::new(black_box(camera));
                     all_cameras(&eca);
+                    eca
+                })
+            },
+        );
+    }
+
+    // The same as columns (`Eca::fill_columns`, every property).
+    for (name, camera) in presets() {
+        let n = Eca::new(&camera).len();
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_with_input(
+            BenchmarkId::new("all_columns", name),
+            &camera,
+            |b, camera| {
+                b.iter(|| {
+                    let eca = Eca::new(black_box(camera));
+                    all_columns(&eca);
                     eca
                 })
             },
@@ -176,10 +221,23 @@ fn bench_eca(c: &mut Criterion) {
                 .expect("81..200 mm is a valid main-lens position")
         })
     });
+    g.bench_function(BenchmarkId::new("sweep_10k_columns", "focused"), |b| {
+        b.iter(|| {
+            eca.sweep(black_box(&positions), all_columns)
+                .expect("81..200 mm is a valid main-lens position")
+        })
+    });
     #[cfg(feature = "rayon")]
     g.bench_function(BenchmarkId::new("sweep_10k_par", "focused"), |b| {
         b.iter(|| {
             eca.par_sweep(black_box(&positions), all_cameras)
+                .expect("81..200 mm is a valid main-lens position")
+        })
+    });
+    #[cfg(feature = "rayon")]
+    g.bench_function(BenchmarkId::new("sweep_10k_columns_par", "focused"), |b| {
+        b.iter(|| {
+            eca.par_sweep(black_box(&positions), all_columns)
                 .expect("81..200 mm is a valid main-lens position")
         })
     });

@@ -57,6 +57,7 @@
 
 extern crate alloc;
 
+mod arctan;
 pub mod design;
 pub mod eca;
 pub mod elements;

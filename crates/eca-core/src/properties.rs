@@ -618,11 +618,8 @@ pub(crate) fn line_slope(c: HPoint, s: HPoint) -> f64 {
 
 /// The angle between two lines of slopes `s0`, `s1` through one point, given
 /// their slope difference `ds = s1 - s0` computed without cancellation:
-/// `atan2(|ds|, 1 + s0 s1)`, in `[0, π)`.
-#[inline]
-pub(crate) fn angle_between(ds: f64, s0: f64, s1: f64) -> f64 {
-    ds.abs_().atan2_(s0.mul_add_(s1, 1.0))
-}
+/// `atan2(|ds|, 1 + s0 s1)`, in `[0, π)` (`crate::arctan`).
+pub(crate) use crate::arctan::angle_between;
 
 /// The depth of field of a camera from its centre's plane, aperture, sensor
 /// plane and pixel (plain `f64` inputs, exact comparisons).
@@ -691,7 +688,7 @@ impl VirtualCamera {
                 pixels: p.pixels,
                 first_element: p.first_element,
             },
-            view_direction: line_slope(p.centre, p.sensor_mid).atan_(),
+            view_direction: crate::arctan::atan(line_slope(p.centre, p.sensor_mid)),
             angle_of_view: angle_between(s_hi - s_lo, s_lo, s_hi),
             depth_of_field: dof_from(centre_plane, aperture_pitch, sensor_plane, pixel_pitch),
         }

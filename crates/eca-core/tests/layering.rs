@@ -12,6 +12,7 @@ const LAYERS: &[(&str, u32)] = &[
     // 0: arithmetic
     ("float", 0),
     ("numeric", 0),
+    ("arctan", 0),
     // 1: geometry
     ("homogeneous", 1),
     ("optics", 1),

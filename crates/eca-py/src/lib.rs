@@ -659,6 +659,9 @@ impl Eca {
         let values: Vec<f64> = broadcast_flat(py, &[values])?.1.pop().unwrap_or_default();
         let table = Table::of(&self.model, columns)?;
         let names = table.names();
+        if let Some(out) = self.sweep_into_arrays(py, &table, key, &values)? {
+            return Ok(out);
+        }
         let steps = py
             .detach(|| self.sweep_columns(&table, key, &values))
             .map_err(|(i, e)| {
@@ -1181,6 +1184,115 @@ enum SweepColumn {
     Texts(Vec<Option<&'static str>>),
 }
 
+/// One step's row of one sweep column.
+enum Slot<'a> {
+    Num(&'a mut [f64]),
+    Text(&'a mut [Option<&'static str>]),
+}
+
+/// One step's row of one column of a sweep written by the core's columns:
+/// a float64 array's row, or a name array's (`<U10`).
+enum FastSlot<'a> {
+    Num(&'a mut [f64]),
+    Text(&'a mut [numpy::PyFixedUnicode<NAME_WIDTH>]),
+}
+
+/// A name as a `<U10` cell, or `None` when it is longer.
+fn fixed_name(name: &str) -> Option<numpy::PyFixedUnicode<NAME_WIDTH>> {
+    let mut c = [0u32; NAME_WIDTH];
+    let mut chars = name.chars();
+    for slot in c.iter_mut() {
+        match chars.next() {
+            Some(ch) => *slot = u32::from(ch),
+            None => break,
+        }
+    }
+    chars.next().is_none().then_some(numpy::PyFixedUnicode(c))
+}
+
+/// Whether a sweep of these columns can be written by the core's columns:
+/// camera-table columns only, each once.
+fn fast_columns(cols: &[Col]) -> bool {
+    let mut seen = 0u64;
+    cols.iter().all(|c| {
+        let Col::Cam(c) = c else { return false };
+        let bit = 1u64 << (*c as u32);
+        let fresh = seen & bit == 0;
+        seen |= bit;
+        fresh
+    })
+}
+
+/// Writes one step of a micro-lens sweep into its row of every column
+/// (`cols`: camera-table columns, [`fast_columns`]): the per-camera
+/// properties by the core (`Eca::fill_columns`, by blocks of cameras), the
+/// columns every camera shares as one cell throughout. Whether every camera
+/// was written (the step has the row's number of cameras).
+fn fill_step(e: &eca_core::Eca, cols: &[Col], row: &mut [FastSlot<'_>]) -> bool {
+    use CameraColumn as C;
+    use eca_core::eca::columns::CameraColumns;
+    let width = row.first().map_or(0, |s| match s {
+        FastSlot::Num(s) => s.len(),
+        FastSlot::Text(s) => s.len(),
+    });
+    if e.len() != width {
+        return false;
+    }
+    let dof = e.depth_of_field();
+    let mut out = CameraColumns {
+        degrees: true,
+        ..CameraColumns::default()
+    };
+    for (c, slot) in cols.iter().zip(row.iter_mut()) {
+        let Col::Cam(c) = *c else { return false };
+        let target = match c {
+            C::CenterX => &mut out.centre_x,
+            C::CenterSlope => &mut out.centre_slope,
+            C::CenterZ => &mut out.centre_z,
+            C::SensorZ => &mut out.sensor_z,
+            C::SensorCenterX => &mut out.sensor_centre,
+            C::SensorMinX => &mut out.sensor_min,
+            C::SensorMaxX => &mut out.sensor_max,
+            C::AperturePitch => &mut out.aperture_pitch,
+            C::PixelPitch => &mut out.pixel_pitch,
+            C::Pixels => &mut out.pixels,
+            C::ViewDirection => &mut out.view_direction,
+            C::AngleOfView => &mut out.angle_of_view,
+            // The columns that do not read a camera's properties: the
+            // index, and the depth of field every camera shares; their cells
+            // are the camera table's (`value_of`).
+            C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => {
+                let value = eca_io::tables::value_of(c);
+                match slot {
+                    FastSlot::Num(s) if c == C::Camera => {
+                        for (i, x) in s.iter_mut().enumerate() {
+                            *x = value(i, None, &dof).as_f64().unwrap_or(f64::NAN);
+                        }
+                    }
+                    FastSlot::Num(s) => {
+                        s.fill(value(0, None, &dof).as_f64().unwrap_or(f64::NAN));
+                    }
+                    FastSlot::Text(s) => match value(0, None, &dof) {
+                        Cell::Text(t) => match fixed_name(t) {
+                            Some(code) => s.fill(code),
+                            None => return false,
+                        },
+                        _ => s.fill(numpy::PyFixedUnicode([0; NAME_WIDTH])),
+                    },
+                }
+                continue;
+            }
+        };
+        match slot {
+            FastSlot::Num(s) => *target = Some(&mut s[..]),
+            FastSlot::Text(_) => return false,
+        }
+    }
+    // Without a slot the core writes nothing (`0`).
+    let n = e.fill_columns(0, &mut out);
+    n == width || n == 0
+}
+
 /// The columns of a sweep and its width (the most cameras of a step).
 struct SweepColumns {
     cols: Vec<SweepColumn>,
@@ -1198,6 +1310,116 @@ impl Eca {
                  axis"
             ))
         })
+    }
+
+    /// A main-lens sweep of a micro-lens camera with camera-table columns,
+    /// written by the core straight into NumPy's arrays (allocated here,
+    /// filled without the GIL, rows in parallel): the dict, or `None` when
+    /// the sweep is not one (the general assembly then makes it).
+    fn sweep_into_arrays<'py>(
+        &self,
+        py: Python<'py>,
+        table: &Table,
+        key: &str,
+        values: &[f64],
+    ) -> PyResult<Option<Bound<'py, PyDict>>> {
+        use numpy::{PyArrayMethods, PyFixedUnicode};
+        use rayon::prelude::*;
+        let Some(base) = self.model.as_micro_lens() else {
+            return Ok(None);
+        };
+        let width = base.len();
+        if key != "main_lens.position" || width == 0 || !fast_columns(&table.cols) {
+            return Ok(None);
+        }
+        let rows = values.len();
+        let text = |c: &Col| matches!(c, Col::Cam(CameraColumn::DofStatus));
+        let nums: Vec<Bound<'py, PyArray2<f64>>> = table
+            .cols
+            .iter()
+            .filter(|c| !text(c))
+            .map(|_| PyArray2::<f64>::zeros(py, [rows, width], false))
+            .collect();
+        let names: Vec<Bound<'py, PyArray2<PyFixedUnicode<NAME_WIDTH>>>> = table
+            .cols
+            .iter()
+            .filter(|c| text(c))
+            .map(|_| PyArray2::zeros(py, [rows, width], false))
+            .collect();
+        let mut num_guards: Vec<_> = nums.iter().map(|a| a.readwrite()).collect();
+        let mut name_guards: Vec<_> = names.iter().map(|a| a.readwrite()).collect();
+        let mut num_slices = Vec::new();
+        for g in num_guards.iter_mut() {
+            num_slices.push(
+                g.as_slice_mut()
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
+            );
+        }
+        let mut name_slices = Vec::new();
+        for g in name_guards.iter_mut() {
+            name_slices.push(
+                g.as_slice_mut()
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
+            );
+        }
+        // Each step's row of every column, in the table's order.
+        let mut slots: Vec<Vec<FastSlot<'_>>> = (0..rows).map(|_| Vec::new()).collect();
+        let (mut num_it, mut name_it) = (num_slices.into_iter(), name_slices.into_iter());
+        for c in &table.cols {
+            if text(c) {
+                let Some(v) = name_it.next() else {
+                    return Ok(None);
+                };
+                for (r, ch) in v.chunks_mut(width).enumerate() {
+                    slots[r].push(FastSlot::Text(ch));
+                }
+            } else {
+                let Some(v) = num_it.next() else {
+                    return Ok(None);
+                };
+                for (r, ch) in v.chunks_mut(width).enumerate() {
+                    slots[r].push(FastSlot::Num(ch));
+                }
+            }
+        }
+        let base = base.sweep_base();
+        let cols = &table.cols;
+        let written = py.detach(|| {
+            slots
+                .into_par_iter()
+                .zip(values.par_iter())
+                .enumerate()
+                .map(|(i, (mut row, &v))| {
+                    let e = base.with_main_lens_position(v).map_err(|e| (i, e))?;
+                    Ok::<bool, StepError>(fill_step(&e, cols, &mut row))
+                })
+                .try_reduce(|| true, |a, b| Ok(a && b))
+        });
+        let written = written.map_err(|(i, e)| {
+            spec_error(
+                py,
+                &format!("{}: sweep step {i} ({key} = {})", self.origin, values[i]),
+                &e,
+            )
+        })?;
+        drop(num_guards);
+        drop(name_guards);
+        if !written {
+            return Ok(None);
+        }
+        let out = PyDict::new(py);
+        let (mut num_it, mut name_it) = (nums.into_iter(), names.into_iter());
+        for c in &table.cols {
+            let arr = if text(c) {
+                name_it.next().map(Bound::into_any)
+            } else {
+                num_it.next().map(Bound::into_any)
+            };
+            if let Some(arr) = arr {
+                out.set_item(c.name(), arr)?;
+            }
+        }
+        Ok(Some(out))
     }
 
     /// The ECA at step `i` of a sweep of `key` (`fast`: a main-lens
@@ -1307,11 +1529,6 @@ impl Eca {
                 }
             })
             .collect();
-        /// One step's row of one column.
-        enum Slot<'a> {
-            Num(&'a mut [f64]),
-            Text(&'a mut [Option<&'static str>]),
-        }
         let mut slots: Vec<Vec<Slot<'_>>> = (0..rows).map(|_| Vec::new()).collect();
         for col in cols.iter_mut() {
             match col {

@@ -31,6 +31,7 @@
 //! ```
 
 pub(crate) mod closed_form;
+pub mod columns;
 pub(crate) mod matrix;
 mod sweep;
 pub use sweep::LAYOUT_TABLE_MAX;
@@ -114,6 +115,9 @@ pub struct SensorSide {
     pub(crate) no_qw: Option<f64>,
     /// Every camera's layout, when kept ([`Eca::with_layout_table`]).
     pub(crate) layouts: Option<Arc<[Layout]>>,
+    /// With the layout table of micro-lens cameras: each camera's inputs
+    /// of the filtered evaluation, as columns (`Eca::fill_columns`).
+    pub(crate) lens_inputs: Option<Arc<closed_form::LensInputs>>,
 }
 
 impl SensorSide {
@@ -147,6 +151,7 @@ impl SensorSide {
             afocal,
             no_qw,
             layouts: None,
+            lens_inputs: None,
         }
     }
 
@@ -389,6 +394,7 @@ impl Eca {
             afocal: self.sensor.afocal.clone(),
             no_qw: self.sensor.no_qw,
             layouts: self.sensor.layouts.clone(),
+            lens_inputs: self.sensor.lens_inputs.clone(),
         };
         Ok(Eca::from_sensor_side(sensor))
     }
@@ -415,6 +421,8 @@ impl Eca {
             // Every index has a layout for a validated camera; keep the
             // table only when that holds, so that indices stay aligned.
             if table.len() == self.len() {
+                eca.sensor.lens_inputs =
+                    closed_form::LensInputs::new(&self.sensor.camera, &table).map(Arc::new);
                 eca.sensor.layouts = Some(table.into());
             }
         }

@@ -138,18 +138,40 @@ impl Base {
     /// The base's own value, when certified with threshold `kappa`.
     #[inline]
     fn value(&self, kappa: f64) -> Option<f64> {
-        let v = self.hi + self.tail;
-        certified(v, self.mag, kappa)
+        let (v, mag) = self.raw();
+        certified(v, mag, kappa)
+    }
+
+    /// The base's own value and the magnitude of its leading terms.
+    #[inline(always)]
+    fn raw(&self) -> (f64, f64) {
+        (self.hi + self.tail, self.mag)
     }
 
     /// `A a + self`, when certified with threshold `kappa`.
     #[inline(always)]
     fn plus(&self, coef: &Split, a: f64, kappa: f64) -> Option<f64> {
+        let (v, mag) = self.plus_raw(coef, a);
+        certified(v, mag, kappa)
+    }
+
+    /// `A a + self` and the magnitude of its leading terms, uncertified:
+    /// the one formula of [`Base::plus`] and the batches.
+    #[inline(always)]
+    fn plus_raw(&self, coef: &Split, a: f64) -> (f64, f64) {
         let u1 = coef.h1 * a;
         let (s, e) = two_sum(u1, self.hi);
         let v = s + ((e + self.tail) + coef.rest * a);
-        certified(v, u1.abs() + self.mag, kappa)
+        (v, u1.abs() + self.mag)
     }
+}
+
+/// Whether `v` fails the filter with leading magnitude `mag` (NaN fails):
+/// the negation of [`certified`], branch-free for the batches.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must fail: `!(x >= y)`
+fn fails(v: f64, mag: f64, kappa: f64) -> bool {
+    !(v.abs() >= kappa * mag)
 }
 
 #[inline(always)]
@@ -283,6 +305,96 @@ impl FocusedCoeffs {
             }
         }
         Some(out)
+    }
+
+    /// The centres (x, or slope at infinity) of cameras of lens offsets
+    /// `tau` into `out` (the shorter length): the values of
+    /// [`FocusedCoeffs::values`], bit for bit, computed lane by lane without
+    /// a branch. Whether every one is certified.
+    #[inline]
+    pub(super) fn batch_centres(&self, tau: &[f64], out: &mut [f64]) -> bool {
+        let k = self.kappa;
+        let mut bad = false;
+        for (o, &t) in out.iter_mut().zip(tau) {
+            let (v, mag) = Base::new(&self.c1, t, self.c0).raw();
+            bad |= fails(v, mag, k);
+            *o = v;
+        }
+        !bad
+    }
+
+    /// The sensor positions `[lo, hi, mid]` of cameras of lens offsets `tau`
+    /// at pixel-plane coordinates `a` (one slice per coordinate, as in
+    /// [`FocusedCoeffs::values`]) into `out`; whether every one is certified.
+    #[inline]
+    pub(super) fn batch_sensor(&self, tau: &[f64], a: [&[f64]; 3], out: [&mut [f64]; 3]) -> bool {
+        let k = self.kappa;
+        let mut bad = false;
+        let n = tau.len().min(a.iter().map(|s| s.len()).min().unwrap_or(0));
+        let [o0, o1, o2] = out;
+        let n = n.min(o0.len()).min(o1.len()).min(o2.len());
+        let [a0, a1, a2] = a;
+        for i in 0..n {
+            let base = Base::new(&self.qt, tau[i], self.q0);
+            let (v0, m0) = base.plus_raw(&self.qa, a0[i]);
+            let (v1, m1) = base.plus_raw(&self.qa, a1[i]);
+            let (v2, m2) = base.plus_raw(&self.qa, a2[i]);
+            bad |= fails(v0, m0, k) | fails(v1, m1, k) | fails(v2, m2, k);
+            o0[i] = v0;
+            o1[i] = v1;
+            o2[i] = v2;
+        }
+        !bad
+    }
+
+    /// The chief-ray slopes of cameras of lens offsets `tau` at the
+    /// coordinates `a`: `[lo, hi, mid]` and the span `hi − lo` into `out`
+    /// (`edges`: the first two and the span; `mid`: the third), as in
+    /// [`FocusedCoeffs::values`]; whether every one is certified.
+    #[inline]
+    pub(super) fn batch_slopes(
+        &self,
+        tau: &[f64],
+        a: [&[f64]; 3],
+        out: [&mut [f64]; 4],
+        edges: bool,
+        mid: bool,
+    ) -> bool {
+        let k = self.kappa;
+        let mut bad = false;
+        let [a0, a1, a2] = a;
+        let [o0, o1, o2, span] = out;
+        let n = [
+            a0.len(),
+            a1.len(),
+            a2.len(),
+            o0.len(),
+            o1.len(),
+            o2.len(),
+            span.len(),
+        ]
+        .into_iter()
+        .fold(tau.len(), usize::min);
+        if edges {
+            for i in 0..n {
+                let base = Base::new(&self.st, tau[i], self.s0);
+                let (v0, m0) = base.plus_raw(&self.sa, a0[i]);
+                let (v1, m1) = base.plus_raw(&self.sa, a1[i]);
+                bad |= fails(v0, m0, k) | fails(v1, m1, k);
+                o0[i] = v0;
+                o1[i] = v1;
+                span[i] = product(&self.sa, a1[i] - a0[i]);
+            }
+        }
+        if mid {
+            for i in 0..n {
+                let base = Base::new(&self.st, tau[i], self.s0);
+                let (v2, m2) = base.plus_raw(&self.sa, a2[i]);
+                bad |= fails(v2, m2, k);
+                o2[i] = v2;
+            }
+        }
+        !bad
     }
 }
 

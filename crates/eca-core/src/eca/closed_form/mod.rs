@@ -26,9 +26,12 @@
 mod filtered;
 pub mod plain;
 
+use alloc::vec::Vec;
 use core::cmp::Ordering;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+use crate::arctan;
+use crate::eca::columns::CameraColumns;
 use crate::eca::{Eca, EcaKind, Layout, LensPosition, PlaneInfo, PlaneReport};
 use crate::family::Family;
 use crate::float::Float;
@@ -144,6 +147,47 @@ impl Coeffs {
     }
 }
 
+/// The per-camera inputs of the filtered evaluation of micro-lens cameras,
+/// as columns: lens offset `τ = t − c_p`, the pixel-plane coordinates
+/// `[a_lo, a_hi, a_mid]` and the pixel count. They depend on the sensor side
+/// only, so a sweep's layout table keeps them (`Eca::with_layout_table`).
+#[derive(Clone, Debug)]
+pub(crate) struct LensInputs {
+    tau: Vec<f64>,
+    a: [Vec<f64>; 3],
+    pixels: Vec<f64>,
+}
+
+impl LensInputs {
+    /// The inputs of `layouts` of camera `c`, or `None` unless every layout
+    /// is a micro-lens camera's.
+    pub(crate) fn new(c: &Camera, layouts: &[Layout]) -> Option<LensInputs> {
+        let (c_s, c_p) = Terms::centres(c);
+        let n = layouts.len();
+        let mut out = LensInputs {
+            tau: Vec::with_capacity(n),
+            a: [
+                Vec::with_capacity(n),
+                Vec::with_capacity(n),
+                Vec::with_capacity(n),
+            ],
+            pixels: Vec::with_capacity(n),
+        };
+        for l in layouts {
+            let Layout::MicroLens { t, v_lo, v_hi } = *l else {
+                return None;
+            };
+            out.tau.push(t as f64 - c_p);
+            let a = Terms::pixel_coordinates(c_s, v_lo, v_hi);
+            for (col, v) in out.a.iter_mut().zip(a) {
+                col.push(v);
+            }
+            out.pixels.push(f64::from(v_hi - v_lo + 1));
+        }
+        Some(out)
+    }
+}
+
 /// A bound `ρ` on the relative error of the filtered evaluation's
 /// double-double coefficients (`filtered`): each double-double operation
 /// is within `8 u²` (relative) of its exact result, at most eight of them
@@ -227,8 +271,8 @@ impl Terms {
             dp: c.mla_pitch(),
             tp: c.shift(),
             ap: c.mla_pitch(),
-            c_s: (c.pixels() as f64 - 1.0) * 0.5,
-            c_p: (c.lenses() as f64 - 1.0) * 0.5,
+            c_s: Terms::centres(c).0,
+            c_p: Terms::centres(c).1,
             g,
             w_q,
             w_q_sign,
@@ -258,6 +302,14 @@ impl Terms {
         terms.d_p = terms.compute_d_p();
         terms.d_s = terms.compute_d_s();
         terms
+    }
+
+    /// `(c_s, c_p)`: the centre pixel and the centre lens, `(n − 1) / 2`.
+    fn centres(c: &Camera) -> (f64, f64) {
+        (
+            (c.pixels() as f64 - 1.0) * 0.5,
+            (c.lenses() as f64 - 1.0) * 0.5,
+        )
     }
 
     /// The focused cameras' aperture in object space: the image of the lens
@@ -545,6 +597,186 @@ impl Terms {
         self.camera_compensated(eca, index, layout, props)
     }
 
+    /// Writes cameras `first..first + n` into `out` by blocks of the
+    /// filtered evaluation (`Eca::fill_columns`), the numbers of
+    /// [`Terms::camera`] bit for bit. Returns how many it wrote from the
+    /// start: all `n`, or fewer where a camera is not a focused micro-lens
+    /// camera or the filter does not apply (the caller does the rest one
+    /// camera at a time).
+    pub(crate) fn fill_focused(
+        &self,
+        eca: &Eca,
+        first: usize,
+        n: usize,
+        props: Properties,
+        out: &mut CameraColumns<'_>,
+    ) -> usize {
+        const LANES: usize = 64;
+        let Some(fast) = &self.fast else {
+            return 0;
+        };
+        let want = filtered::Want {
+            centre: props.contains(Properties::CENTRE),
+            sensor: props.contains(Properties::SENSOR),
+            slope_mid: props.contains(Properties::VIEW_DIRECTION),
+            slope_edges: props.contains(Properties::ANGLE_OF_VIEW),
+        };
+        // What every focused camera shares (`focused_camera`).
+        let centre_z = self.p_plane().to_f64();
+        let sensor_z = self.q_plane().to_f64();
+        let p_inf = self.p_at_infinity();
+        let mut tau = [0.0; LANES];
+        let mut a = [[0.0; LANES]; 3];
+        let mut npix = [0.0; LANES];
+        let mut v = [[0.0; LANES]; 4];
+        let table = eca.sensor.lens_inputs.as_deref();
+        let mut start = 0;
+        while start < n {
+            let m = LANES.min(n - start);
+            let at = first + start;
+            let (tau, a, npix): (&[f64], [&[f64]; 3], &[f64]) = match table {
+                Some(t) => (
+                    &t.tau[at..at + m],
+                    [
+                        &t.a[0][at..at + m],
+                        &t.a[1][at..at + m],
+                        &t.a[2][at..at + m],
+                    ],
+                    &t.pixels[at..at + m],
+                ),
+                None => {
+                    for j in 0..m {
+                        let Some(Layout::MicroLens { t, v_lo, v_hi }) = eca.layout(at + j) else {
+                            return start;
+                        };
+                        tau[j] = t as f64 - self.c_p;
+                        let [a0, a1, a2] = Self::pixel_coordinates(self.c_s, v_lo, v_hi);
+                        a[0][j] = a0;
+                        a[1][j] = a1;
+                        a[2][j] = a2;
+                        npix[j] = f64::from(v_hi - v_lo + 1);
+                    }
+                    let [a0, a1, a2] = &a;
+                    (&tau[..m], [&a0[..m], &a1[..m], &a2[..m]], &npix[..m])
+                }
+            };
+            let span = start..start + m;
+            let mut ok = true;
+            let [v0, v1, v2, v3] = &mut v;
+            if want.centre {
+                ok &= fast.batch_centres(tau, &mut v0[..m]);
+                let (xs, nan_slot) = if p_inf {
+                    (&mut out.centre_slope, &mut out.centre_x)
+                } else {
+                    (&mut out.centre_x, &mut out.centre_slope)
+                };
+                if let Some(s) = xs {
+                    s[span.clone()].copy_from_slice(&v0[..m]);
+                }
+                if let Some(s) = nan_slot {
+                    s[span.clone()].fill(f64::NAN);
+                }
+            } else {
+                for s in [&mut out.centre_x, &mut out.centre_slope]
+                    .into_iter()
+                    .flatten()
+                {
+                    s[span.clone()].fill(f64::NAN);
+                }
+            }
+            for (slot, x) in [
+                (&mut out.centre_z, centre_z),
+                (&mut out.sensor_z, sensor_z),
+                (&mut out.aperture_pitch, self.d_p),
+                (&mut out.pixel_pitch, self.d_s),
+            ] {
+                if let Some(s) = slot {
+                    s[span.clone()].fill(x);
+                }
+            }
+            if let Some(s) = &mut out.pixels {
+                s[span.clone()].copy_from_slice(npix);
+            }
+            if want.sensor {
+                ok &= fast.batch_sensor(tau, a, [&mut v0[..m], &mut v1[..m], &mut v2[..m]]);
+                if let Some(s) = &mut out.sensor_centre {
+                    s[span.clone()].copy_from_slice(&v2[..m]);
+                }
+                if let Some(s) = &mut out.sensor_min {
+                    for (o, (&lo, &hi)) in s[span.clone()].iter_mut().zip(v0.iter().zip(v1.iter()))
+                    {
+                        *o = lo.min(hi);
+                    }
+                }
+                if let Some(s) = &mut out.sensor_max {
+                    for (o, (&lo, &hi)) in s[span.clone()].iter_mut().zip(v0.iter().zip(v1.iter()))
+                    {
+                        *o = lo.max(hi);
+                    }
+                }
+            } else {
+                for s in [
+                    &mut out.sensor_centre,
+                    &mut out.sensor_min,
+                    &mut out.sensor_max,
+                ]
+                .into_iter()
+                .flatten()
+                {
+                    s[span.clone()].fill(f64::NAN);
+                }
+            }
+            if want.slope_mid || want.slope_edges {
+                ok &= fast.batch_slopes(
+                    tau,
+                    a,
+                    [&mut v0[..m], &mut v1[..m], &mut v2[..m], &mut v3[..m]],
+                    want.slope_edges,
+                    want.slope_mid,
+                );
+            }
+            let degrees = out.degrees;
+            let unit = |r: f64| if degrees { r.to_degrees() } else { r };
+            if let Some(s) = &mut out.view_direction {
+                let s = &mut s[span.clone()];
+                if want.slope_mid {
+                    for (o, &x) in s.iter_mut().zip(v2.iter()) {
+                        *o = unit(arctan::atan(x));
+                    }
+                } else {
+                    s.fill(f64::NAN);
+                }
+            }
+            if let Some(s) = &mut out.angle_of_view {
+                let s = &mut s[span.clone()];
+                if want.slope_edges {
+                    for (o, ((&d, &lo), &hi)) in
+                        s.iter_mut().zip(v3.iter().zip(v0.iter()).zip(v1.iter()))
+                    {
+                        *o = unit(angle_between(d, lo, hi));
+                    }
+                } else {
+                    s.fill(f64::NAN);
+                }
+            }
+            if !ok {
+                // The cameras with a value the filter does not certify, by
+                // the compensated evaluation (as `Terms::camera` does).
+                for j in 0..m {
+                    let coords = [a[0][j], a[1][j], a[2][j]];
+                    if fast.values(tau[j], coords, want).is_none()
+                        && let Some(layout) = eca.layout(at + j)
+                    {
+                        let cam = self.camera_compensated(eca, (at + j) as u32, layout, props);
+                        out.put(start + j, &cam);
+                    }
+                }
+            }
+            start += m;
+        }
+        n
+    }
+
     /// One virtual camera from its layout by the compensated evaluation,
     /// with the properties `props` (the others NaN).
     pub(crate) fn camera_compensated(
@@ -645,7 +877,11 @@ impl Terms {
             t,
             pick(want.centre, v.centre),
             v.q.map(|q| pick(want.sensor, q)),
-            if want.slope_mid { v.s[2].atan_() } else { nan },
+            if want.slope_mid {
+                arctan::atan(v.s[2])
+            } else {
+                nan
+            },
             if want.slope_edges {
                 angle_between(v.span, v.s[0], v.s[1])
             } else {
@@ -739,7 +975,7 @@ impl Terms {
             t,
             centre_v,
             [q_lo, q_hi, q_mid],
-            s_mid.atan_(),
+            arctan::atan(s_mid),
             angle_between(span, s_lo, s_hi),
             n,
             first,
@@ -807,7 +1043,7 @@ impl Terms {
                 pixels: n,
                 first_element: first,
             },
-            view_direction: s_mid.atan_(),
+            view_direction: arctan::atan(s_mid),
             angle_of_view: angle_between(span, s_lo, s_hi),
             depth_of_field: dof,
         };
@@ -903,7 +1139,7 @@ impl Terms {
                 pixels: n,
                 first_element: first,
             },
-            view_direction: s_mid.atan_(),
+            view_direction: arctan::atan(s_mid),
             angle_of_view: angle_between(span, s_lo, s_hi),
             depth_of_field: dof,
         };
