@@ -32,7 +32,10 @@ VARY=main_lens.position=81:200:1000
 EIGHT=camera,center_x_mm,center_z_mm,sensor_z_mm,view_direction_deg,angle_of_view_deg,dof_near_z_mm,dof_far_z_mm
 
 echo "== release build (not run in CI)"
-cargo build --release -p eca-cli -p eca-io --example format_floor
+# Two builds: with `--example`, cargo builds only the examples of the
+# packages named, not the `eca` binary.
+cargo build --release -p eca-cli
+cargo build --release -p eca-io --example format_floor
 
 names=(a_eca_full b_eca_8 c_numpy_full d_numpy_8 e1_eca_camera_only e2_eca_geometry_1col)
 cmds=(

@@ -6,6 +6,8 @@
 //! * `eca/all_cameras`: `Eca::new` and every virtual camera with all its
 //!   properties, for the Table I focused (273 cameras) and afocal (15)
 //!   presets.
+//! * `eca/all_columns`: the same as columns (`Eca::fill_columns`, all
+//!   twelve slots).
 //! * `eca/new`, `eca/cameras_only`: the two halves of `eca/all_cameras`.
 //! * `eca/sweep_10k`: 10 000 main-lens positions from 81 to 200 mm, each
 //!   with all cameras (one iteration = one sweep).
@@ -14,6 +16,11 @@
 //!   yardstick of the performance targets — and in `f32`.
 //! * `eca/sweep_10k_par` (feature `rayon`): `sweep_10k` through
 //!   `Eca::par_sweep`; run with `--features rayon`.
+//! * `eca/sweep_10k_columns(_par)`: the same sweeps writing every property
+//!   as columns (`Eca::fill_columns`) instead of `VirtualCamera`s.
+//! * `eca/selected/*`, `eca/selected_blocks/*`: the 273 cameras with a
+//!   subset of the properties, one at a time (`camera_selected`) and a
+//!   block at a time (`cameras_selected`).
 //! * `eca/camera_136`: a single camera.
 //! * `eca/all_cameras_matrix`: every camera through the matrix path, for
 //!   comparison with the closed form.
@@ -187,6 +194,17 @@ fn bench_eca(c: &mut Criterion) {
                     }
                 })
             });
+            g.bench_with_input(
+                BenchmarkId::new("selected_blocks", name),
+                &props,
+                |b, &props| {
+                    b.iter(|| {
+                        for c in eca.cameras_selected(props) {
+                            black_box(c);
+                        }
+                    })
+                },
+            );
         }
     }
 

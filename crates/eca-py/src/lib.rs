@@ -456,7 +456,11 @@ impl Table {
             }
             m => {
                 let props = self.properties();
-                let cams = (0..m.len()).filter_map(|i| m.camera_selected(i, props));
+                // A micro-lens ECA's cameras come a block at a time.
+                let cams: Box<dyn Iterator<Item = eca_core::VirtualCamera>> = match m {
+                    AnyEca::MicroLens(e) => Box::new(e.cameras_selected(props)),
+                    m => Box::new((0..m.len()).filter_map(|i| m.camera_selected(i, props))),
+                };
                 for (i, cam) in cams.enumerate() {
                     row(i, &mut |c| match c {
                         Col::Cam(c) => {
@@ -1228,7 +1232,9 @@ fn fast_columns(cols: &[Col]) -> bool {
 /// properties by the core (`Eca::fill_columns`, by blocks of cameras), the
 /// columns every camera shares as one cell throughout. Whether every camera
 /// was written (the step has the row's number of cameras).
-fn fill_step(e: &eca_core::Eca, cols: &[Col], row: &mut [FastSlot<'_>]) -> bool {
+///
+/// `index_row` is the `camera` column's row (the same at every step).
+fn fill_step(e: &eca_core::Eca, cols: &[Col], index_row: &[f64], row: &mut [FastSlot<'_>]) -> bool {
     use CameraColumn as C;
     use eca_core::eca::columns::CameraColumns;
     let width = row.first().map_or(0, |s| match s {
@@ -1265,9 +1271,10 @@ fn fill_step(e: &eca_core::Eca, cols: &[Col], row: &mut [FastSlot<'_>]) -> bool 
                 let value = eca_io::tables::value_of(c);
                 match slot {
                     FastSlot::Num(s) if c == C::Camera => {
-                        for (i, x) in s.iter_mut().enumerate() {
-                            *x = value(i, None, &dof).as_f64().unwrap_or(f64::NAN);
+                        if s.len() != index_row.len() {
+                            return false;
                         }
+                        s.copy_from_slice(index_row);
                     }
                     FastSlot::Num(s) => {
                         s.fill(value(0, None, &dof).as_f64().unwrap_or(f64::NAN));
@@ -1384,6 +1391,12 @@ impl Eca {
         }
         let base = base.sweep_base();
         let cols = &table.cols;
+        let index_of = eca_io::tables::value_of(CameraColumn::Camera);
+        let dof = base.depth_of_field();
+        let index_row: Vec<f64> = (0..width)
+            .map(|i| index_of(i, None, &dof).as_f64().unwrap_or(f64::NAN))
+            .collect();
+        let index_row = &index_row;
         let written = py.detach(|| {
             slots
                 .into_par_iter()
@@ -1391,7 +1404,7 @@ impl Eca {
                 .enumerate()
                 .map(|(i, (mut row, &v))| {
                     let e = base.with_main_lens_position(v).map_err(|e| (i, e))?;
-                    Ok::<bool, StepError>(fill_step(&e, cols, &mut row))
+                    Ok::<bool, StepError>(fill_step(&e, cols, index_row, &mut row))
                 })
                 .try_reduce(|| true, |a, b| Ok(a && b))
         });

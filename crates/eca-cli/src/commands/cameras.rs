@@ -38,16 +38,17 @@ pub(super) fn write_rows(
     let need_camera = cols.iter().any(|c| c.needs_camera());
     let props = CameraColumn::properties(cols);
     let dof = eca.depth_of_field();
+    // The core computes the cameras a block at a time.
+    let mut cameras = need_camera.then(|| eca.cameras_selected(props));
     for i in 0..eca.len() {
-        let cam = if need_camera {
-            Some(eca.camera_selected(i, props).ok_or_else(|| {
+        let cam = match &mut cameras {
+            Some(it) => Some(it.next().ok_or_else(|| {
                 CliError::failure(format!(
                     "internal error: camera {i} of {} is missing; this is a bug",
                     eca.len()
                 ))
-            })?)
-        } else {
-            None
+            })?),
+            None => None,
         };
         if let Some(l) = lead {
             l.write(out)?;

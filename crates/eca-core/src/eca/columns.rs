@@ -191,7 +191,7 @@ impl Eca {
         let props = out.properties();
         let mut done = 0;
         if let Some(terms) = &self.main.terms {
-            done = terms.fill_focused(self, first, n, props, out);
+            done = terms.fill_focused(self, first, n, props, out, None);
         }
         for i in done..n {
             if let Some(cam) = self.camera_selected(first + i, props) {
@@ -344,6 +344,32 @@ mod tests {
         }
         // The stress set reaches the fall-back.
         assert!(compensated > 1000, "{compensated}");
+    }
+
+    #[test]
+    fn the_cameras_by_blocks_are_the_cameras_one_by_one() {
+        use alloc::format;
+        let subsets = [
+            Properties::ALL,
+            Properties::NONE,
+            Properties::CENTRE,
+            Properties::SENSOR | Properties::ANGLE_OF_VIEW,
+            Properties::VIEW_DIRECTION,
+        ];
+        for eca in stress() {
+            let by_blocks: Vec<_> = eca.cameras().map(|c| format!("{c:?}")).collect();
+            let one_by_one: Vec<_> = (0..eca.len())
+                .map(|i| format!("{:?}", eca.camera(i).unwrap()))
+                .collect();
+            assert_eq!(by_blocks, one_by_one);
+            for p in subsets {
+                let by_blocks: Vec<_> = eca.cameras_selected(p).map(|c| format!("{c:?}")).collect();
+                let one_by_one: Vec<_> = (0..eca.len())
+                    .map(|i| format!("{:?}", eca.camera_selected(i, p).unwrap()))
+                    .collect();
+                assert_eq!(by_blocks, one_by_one);
+            }
+        }
     }
 
     #[test]

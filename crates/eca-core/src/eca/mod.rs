@@ -575,9 +575,55 @@ impl Eca {
         )
     }
 
-    /// All virtual cameras, in index order (computed lazily, one at a time).
+    /// All virtual cameras with every property, in index order: computed
+    /// lazily, a block of cameras at a time (the focused cameras' filtered
+    /// evaluation over the block, as [`Eca::fill_columns`] does); each is
+    /// [`Eca::camera`]'s, bit for bit.
     pub fn cameras(&self) -> impl Iterator<Item = VirtualCamera> + '_ {
-        (0..self.len()).filter_map(move |i| self.camera(i))
+        self.cameras_selected(Properties::ALL)
+    }
+
+    /// All virtual cameras with the properties `props` computed and the
+    /// others NaN, in index order, a block at a time as [`Eca::cameras`]:
+    /// each is [`Eca::camera_selected`]'s, bit for bit.
+    ///
+    /// ```
+    /// use eca_core::{CameraSpec, Eca, properties::Properties};
+    /// let eca = Eca::new(&CameraSpec::table_i_focused().validate()?);
+    /// let centres: Vec<f64> = eca
+    ///     .cameras_selected(Properties::CENTRE)
+    ///     .map(|c| c.centre.on_plane())
+    ///     .collect();
+    /// assert_eq!(centres[7], eca.camera(7).unwrap().centre.on_plane());
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn cameras_selected(&self, props: Properties) -> impl Iterator<Item = VirtualCamera> + '_ {
+        let mut block: Vec<VirtualCamera> = Vec::with_capacity(closed_form::BLOCK);
+        let mut at = 0;
+        let mut next = 0;
+        core::iter::from_fn(move || {
+            while at == block.len() {
+                if next >= self.len() {
+                    return None;
+                }
+                block.clear();
+                at = 0;
+                let want = (self.len() - next).min(closed_form::BLOCK);
+                let done = match &self.main.terms {
+                    Some(t) => t.cameras_block(self, next, want, props, &mut block),
+                    None => 0,
+                };
+                if done == 0 {
+                    // Not a block of focused cameras: this one alone.
+                    block.extend(self.camera_selected(next, props));
+                    next += 1;
+                } else {
+                    next += done;
+                }
+            }
+            at += 1;
+            Some(block[at - 1])
+        })
     }
 
     /// The depth of field, common to all cameras of the ECA (paper Sec. V-D).

@@ -147,6 +147,9 @@ impl Coeffs {
     }
 }
 
+/// The cameras of one block of the filtered evaluation by columns.
+pub(crate) const BLOCK: usize = 64;
+
 /// The per-camera inputs of the filtered evaluation of micro-lens cameras,
 /// as columns: lens offset `τ = t − c_p`, the pixel-plane coordinates
 /// `[a_lo, a_hi, a_mid]` and the pixel count. They depend on the sensor side
@@ -156,6 +159,8 @@ pub(crate) struct LensInputs {
     tau: Vec<f64>,
     a: [Vec<f64>; 3],
     pixels: Vec<f64>,
+    /// Each camera's lens and first pixel.
+    lens_first: Vec<(u32, u32)>,
 }
 
 impl LensInputs {
@@ -172,6 +177,7 @@ impl LensInputs {
                 Vec::with_capacity(n),
             ],
             pixels: Vec::with_capacity(n),
+            lens_first: Vec::with_capacity(n),
         };
         for l in layouts {
             let Layout::MicroLens { t, v_lo, v_hi } = *l else {
@@ -183,6 +189,7 @@ impl LensInputs {
                 col.push(v);
             }
             out.pixels.push(f64::from(v_hi - v_lo + 1));
+            out.lens_first.push((t, v_lo));
         }
         Some(out)
     }
@@ -597,12 +604,68 @@ impl Terms {
         self.camera_compensated(eca, index, layout, props)
     }
 
+    /// Appends cameras `first..first + n` (at most [`BLOCK`] of them) with
+    /// the properties `props` (the others NaN) to `out` by the filtered
+    /// evaluation of a block ([`Terms::fill_focused`]), each assembled as
+    /// [`Terms::camera`] assembles it, bit for bit. Returns how many it
+    /// appended from the start (fewer where a camera is not a focused
+    /// micro-lens camera).
+    pub(crate) fn cameras_block(
+        &self,
+        eca: &Eca,
+        first: usize,
+        n: usize,
+        props: Properties,
+        out: &mut Vec<VirtualCamera>,
+    ) -> usize {
+        let n = n.min(BLOCK);
+        let mut cols = [[0.0; BLOCK]; 7];
+        let [c, q_lo, q_hi, q_mid, vd, aov, npix] = &mut cols;
+        let mut slots = CameraColumns {
+            pixels: Some(&mut npix[..n]),
+            sensor_centre: Some(&mut q_mid[..n]),
+            sensor_min: Some(&mut q_lo[..n]),
+            sensor_max: Some(&mut q_hi[..n]),
+            view_direction: Some(&mut vd[..n]),
+            angle_of_view: Some(&mut aov[..n]),
+            ..CameraColumns::default()
+        };
+        if self.p_at_infinity() {
+            slots.centre_slope = Some(&mut c[..n]);
+        } else {
+            slots.centre_x = Some(&mut c[..n]);
+        }
+        let mut lens_first = [(0u32, 0u32); BLOCK];
+        let done = self.fill_focused(eca, first, n, props, &mut slots, Some(&mut lens_first));
+        let dof = eca.main.dof;
+        out.extend((0..done).map(|j| {
+            let (t, v_lo) = lens_first[j];
+            // `focused_camera` takes the sensor's edges in either order: the
+            // minimum and the maximum give them back.
+            self.focused_camera(
+                dof,
+                (first + j) as u32,
+                t,
+                c[j],
+                [q_lo[j], q_hi[j], q_mid[j]],
+                vd[j],
+                aov[j],
+                npix[j] as u32,
+                v_lo,
+            )
+        }));
+        done
+    }
+
     /// Writes cameras `first..first + n` into `out` by blocks of the
     /// filtered evaluation (`Eca::fill_columns`), the numbers of
     /// [`Terms::camera`] bit for bit. Returns how many it wrote from the
     /// start: all `n`, or fewer where a camera is not a focused micro-lens
     /// camera or the filter does not apply (the caller does the rest one
     /// camera at a time).
+    ///
+    /// `record`, when given, receives each written camera's lens and first
+    /// pixel (element `i` for camera `first + i`).
     pub(crate) fn fill_focused(
         &self,
         eca: &Eca,
@@ -610,8 +673,9 @@ impl Terms {
         n: usize,
         props: Properties,
         out: &mut CameraColumns<'_>,
+        mut record: Option<&mut [(u32, u32)]>,
     ) -> usize {
-        const LANES: usize = 64;
+        const LANES: usize = BLOCK;
         let Some(fast) = &self.fast else {
             return 0;
         };
@@ -635,15 +699,20 @@ impl Terms {
             let m = LANES.min(n - start);
             let at = first + start;
             let (tau, a, npix): (&[f64], [&[f64]; 3], &[f64]) = match table {
-                Some(t) => (
-                    &t.tau[at..at + m],
-                    [
-                        &t.a[0][at..at + m],
-                        &t.a[1][at..at + m],
-                        &t.a[2][at..at + m],
-                    ],
-                    &t.pixels[at..at + m],
-                ),
+                Some(t) => {
+                    if let Some(r) = record.as_deref_mut() {
+                        r[start..start + m].copy_from_slice(&t.lens_first[at..at + m]);
+                    }
+                    (
+                        &t.tau[at..at + m],
+                        [
+                            &t.a[0][at..at + m],
+                            &t.a[1][at..at + m],
+                            &t.a[2][at..at + m],
+                        ],
+                        &t.pixels[at..at + m],
+                    )
+                }
                 None => {
                     for j in 0..m {
                         let Some(Layout::MicroLens { t, v_lo, v_hi }) = eca.layout(at + j) else {
@@ -655,6 +724,9 @@ impl Terms {
                         a[1][j] = a1;
                         a[2][j] = a2;
                         npix[j] = f64::from(v_hi - v_lo + 1);
+                        if let Some(r) = record.as_deref_mut() {
+                            r[start + j] = (t, v_lo);
+                        }
                     }
                     let [a0, a1, a2] = &a;
                     (&tau[..m], [&a0[..m], &a1[..m], &a2[..m]], &npix[..m])
