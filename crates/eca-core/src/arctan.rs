@@ -105,9 +105,11 @@ fn split(x: f64) -> (f64, f64) {
 
 /// The angle `atan2(y, x)` of a point with `y ≥ 0` (radians, in `[0, π]`),
 /// without a branch and without the division's rounding (module docs); what
-/// the angle of view is. `atan2_pos(0, 0) = 0`; NaN gives NaN. Meant for
-/// finite arguments (`y` or `x` infinite gives NaN where the quotient is
-/// `∞ / ∞`).
+/// the angle of view is. `atan2_pos(0, 0) = 0`; NaN gives NaN, and so does
+/// `∞ / ∞`; an infinite `x` or `y` alone gives the limit. Where the exact
+/// remainder is out of reach (`|x| ≥ 2⁹⁹⁵`, where Dekker's split overflows,
+/// `y < 2⁻⁹⁰⁰`, where its products underflow, or a quotient of `2⁶⁰` or
+/// more) the quotient is taken as rounded, within half an ulp.
 #[inline(always)]
 pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
     let ax = f64::from_bits(x.to_bits() & !SIGN);
@@ -123,7 +125,12 @@ pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
     // = 1 / (1 + q²)), in one division. Beyond 2^60 it is noise next to
     // π/2's own rounding (and ∞/∞ is NaN either way).
     let cr = ((y - p) - e) / (ax + ax * (q * q));
-    let cr = if q < (1u64 << 60) as f64 { cr } else { 0.0 };
+    // 2^60, 2^995 and 2^-900 (the remainder's reach, see above); the
+    // selection discards the NaN or infinity the split gives there.
+    let exact = (q < (1u64 << 60) as f64)
+        & (ax < f64::from_bits(0x7E20_0000_0000_0000))
+        & (y >= f64::from_bits(0x07B0_0000_0000_0000));
+    let cr = if exact { cr } else { 0.0 };
     let a = atan_abs(q, cr);
     // x < 0: π − a, with π in two parts; x = ±0: a = π/2.
     let pi_hi = 2.0 * ATAN_HI[3];
@@ -186,6 +193,29 @@ mod tests {
         assert_eq!(atan2_pos(1.0, 0.0), core::f64::consts::FRAC_PI_2);
         assert_eq!(atan2_pos(1.0, 1.0), core::f64::consts::FRAC_PI_4);
         assert!(atan2_pos(f64::NAN, 1.0).is_nan());
+        // Where the remainder is out of reach: the limits, never NaN.
+        assert_eq!(atan2_pos(1.0, 2e300), libm::atan2(1.0, 2e300));
+        assert_eq!(atan2_pos(1.0, 1e308), libm::atan2(1.0, 1e308));
+        assert_eq!(atan2_pos(f64::MAX, f64::MAX), core::f64::consts::FRAC_PI_4);
+        assert_eq!(
+            atan2_pos(f64::MAX, -f64::MAX),
+            3.0 * core::f64::consts::FRAC_PI_4
+        );
+        assert_eq!(atan2_pos(0.0, f64::INFINITY), 0.0);
+        assert_eq!(atan2_pos(1.0, f64::INFINITY), 0.0);
+        assert_eq!(atan2_pos(1.0, f64::NEG_INFINITY), core::f64::consts::PI);
+        assert_eq!(atan2_pos(f64::INFINITY, 1.0), core::f64::consts::FRAC_PI_2);
+        assert_eq!(atan2_pos(f64::MAX, 1.0), core::f64::consts::FRAC_PI_2);
+        assert!(atan2_pos(f64::INFINITY, f64::INFINITY).is_nan());
+        for (y, x) in [
+            (1e-310, 1.0),
+            (1e-300, 3e-300),
+            (5e-324, 1e-320),
+            (3e-290, 7e-291),
+        ] {
+            let (a, b) = (atan2_pos(y, x), libm::atan2(y, x));
+            assert!(ulps(a, b) <= 1, "{y:e} {x:e}: {a:e} {b:e}");
+        }
         assert!(atan2_pos(1.0, f64::NAN).is_nan());
     }
 

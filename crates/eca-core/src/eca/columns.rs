@@ -168,7 +168,8 @@ impl CameraColumns<'_> {
 impl Eca {
     /// Writes the properties of cameras `first, first + 1, …` into the slots
     /// of `out` (element `i` for camera `first + i`), as many as the
-    /// shortest slot holds and the ECA has; returns how many. The numbers are
+    /// shortest slot holds and the ECA has; returns how many (every slot
+    /// holds them all). The numbers are
     /// those of [`Eca::camera_selected`] with the properties the slots need,
     /// bit for bit (module docs); only the per-camera values asked for are
     /// computed.
@@ -194,8 +195,10 @@ impl Eca {
             done = terms.fill_focused(self, first, n, props, out, None);
         }
         for i in done..n {
-            if let Some(cam) = self.camera_selected(first + i, props) {
-                out.put(i, &cam);
+            match self.camera_selected(first + i, props) {
+                Some(cam) => out.put(i, &cam),
+                // Not expected for an index below `len`: what was written.
+                None => return i,
             }
         }
         n

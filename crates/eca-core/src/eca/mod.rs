@@ -601,6 +601,9 @@ impl Eca {
         let mut block: Vec<VirtualCamera> = Vec::with_capacity(closed_form::BLOCK);
         let mut at = 0;
         let mut next = 0;
+        // Blocks are tried while they take cameras: not for the pixel-offset
+        // cameras of a Q_W-centred afocal ECA, nor after a block took none.
+        let mut blocks = self.sensor.afocal.is_none();
         core::iter::from_fn(move || {
             while at == block.len() {
                 if next >= self.len() {
@@ -610,10 +613,11 @@ impl Eca {
                 at = 0;
                 let want = (self.len() - next).min(closed_form::BLOCK);
                 let done = match &self.main.terms {
-                    Some(t) => t.cameras_block(self, next, want, props, &mut block),
-                    None => 0,
+                    Some(t) if blocks => t.cameras_block(self, next, want, props, &mut block),
+                    _ => 0,
                 };
                 if done == 0 {
+                    blocks = false;
                     // Not a block of focused cameras: this one alone.
                     block.extend(self.camera_selected(next, props));
                     next += 1;
