@@ -290,17 +290,13 @@ fn names_array<'py>(
         if let Some((_, c)) = made.iter().find(|(n, _)| *n == name) {
             return Ok(*c);
         }
-        if name.chars().count() > NAME_WIDTH {
-            return Err(PyValueError::new_err(format!(
+        let c = fixed_name(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
                 "the name {name:?} is longer than {NAME_WIDTH} characters"
-            )));
-        }
-        let mut c = [0u32; NAME_WIDTH];
-        for (k, ch) in name.chars().enumerate() {
-            c[k] = u32::from(ch);
-        }
-        made.push((name, PyFixedUnicode(c)));
-        Ok(PyFixedUnicode(c))
+            ))
+        })?;
+        made.push((name, c));
+        Ok(c)
     };
     let cells = names
         .iter()
@@ -1227,6 +1223,19 @@ fn fast_columns(cols: &[Col]) -> bool {
     })
 }
 
+/// The data of freshly made arrays as mutable slices.
+fn contiguous<'a, T: numpy::Element>(
+    guards: &'a mut [numpy::PyReadwriteArray2<'_, T>],
+) -> PyResult<Vec<&'a mut [T]>> {
+    guards
+        .iter_mut()
+        .map(|g| {
+            g.as_slice_mut()
+                .map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+        .collect()
+}
+
 /// Writes one step of a micro-lens sweep into its row of every column
 /// (`cols`: camera-table columns, [`fast_columns`]): the per-camera
 /// properties by the core (`Eca::fill_columns`, by blocks of cameras), the
@@ -1251,6 +1260,29 @@ fn fill_step(e: &eca_core::Eca, cols: &[Col], index_row: &[f64], row: &mut [Fast
     };
     for (c, slot) in cols.iter().zip(row.iter_mut()) {
         let Col::Cam(c) = *c else { return false };
+        if !c.needs_camera() {
+            // The columns that do not read a camera's properties (the
+            // index, the depth of field every camera shares): their cells
+            // are the camera table's (`value_of`).
+            let value = eca_io::tables::value_of(c);
+            match slot {
+                FastSlot::Num(s) if c == C::Camera => {
+                    if s.len() != index_row.len() {
+                        return false;
+                    }
+                    s.copy_from_slice(index_row);
+                }
+                FastSlot::Num(s) => s.fill(value(0, None, &dof).as_f64().unwrap_or(f64::NAN)),
+                FastSlot::Text(s) => match value(0, None, &dof) {
+                    Cell::Text(t) => match fixed_name(t) {
+                        Some(code) => s.fill(code),
+                        None => return false,
+                    },
+                    _ => s.fill(numpy::PyFixedUnicode([0; NAME_WIDTH])),
+                },
+            }
+            continue;
+        }
         let target = match c {
             C::CenterX => &mut out.centre_x,
             C::CenterSlope => &mut out.centre_slope,
@@ -1264,31 +1296,8 @@ fn fill_step(e: &eca_core::Eca, cols: &[Col], index_row: &[f64], row: &mut [Fast
             C::Pixels => &mut out.pixels,
             C::ViewDirection => &mut out.view_direction,
             C::AngleOfView => &mut out.angle_of_view,
-            // The columns that do not read a camera's properties: the
-            // index, and the depth of field every camera shares; their cells
-            // are the camera table's (`value_of`).
-            C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => {
-                let value = eca_io::tables::value_of(c);
-                match slot {
-                    FastSlot::Num(s) if c == C::Camera => {
-                        if s.len() != index_row.len() {
-                            return false;
-                        }
-                        s.copy_from_slice(index_row);
-                    }
-                    FastSlot::Num(s) => {
-                        s.fill(value(0, None, &dof).as_f64().unwrap_or(f64::NAN));
-                    }
-                    FastSlot::Text(s) => match value(0, None, &dof) {
-                        Cell::Text(t) => match fixed_name(t) {
-                            Some(code) => s.fill(code),
-                            None => return false,
-                        },
-                        _ => s.fill(numpy::PyFixedUnicode([0; NAME_WIDTH])),
-                    },
-                }
-                continue;
-            }
+            // Handled above.
+            C::Camera | C::DofNear | C::DofFar | C::Dof | C::DofStatus => return false,
         };
         match slot {
             FastSlot::Num(s) => *target = Some(&mut s[..]),
@@ -1340,7 +1349,12 @@ impl Eca {
             return Ok(None);
         }
         let rows = values.len();
-        let text = |c: &Col| matches!(c, Col::Cam(CameraColumn::DofStatus));
+        // A name column is one whose cell is a name (`dof_status`).
+        let dof = base.depth_of_field();
+        let text = |c: &Col| match c {
+            Col::Cam(c) => matches!(eca_io::tables::value_of(*c)(0, None, &dof), Cell::Text(_)),
+            _ => false,
+        };
         let nums: Vec<Bound<'py, PyArray2<f64>>> = table
             .cols
             .iter()
@@ -1355,20 +1369,8 @@ impl Eca {
             .collect();
         let mut num_guards: Vec<_> = nums.iter().map(|a| a.readwrite()).collect();
         let mut name_guards: Vec<_> = names.iter().map(|a| a.readwrite()).collect();
-        let mut num_slices = Vec::new();
-        for g in num_guards.iter_mut() {
-            num_slices.push(
-                g.as_slice_mut()
-                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
-            );
-        }
-        let mut name_slices = Vec::new();
-        for g in name_guards.iter_mut() {
-            name_slices.push(
-                g.as_slice_mut()
-                    .map_err(|e| PyValueError::new_err(e.to_string()))?,
-            );
-        }
+        let num_slices = contiguous(&mut num_guards)?;
+        let name_slices = contiguous(&mut name_guards)?;
         // Each step's row of every column, in the table's order.
         let mut slots: Vec<Vec<FastSlot<'_>>> = (0..rows).map(|_| Vec::new()).collect();
         let (mut num_it, mut name_it) = (num_slices.into_iter(), name_slices.into_iter());
@@ -1392,7 +1394,6 @@ impl Eca {
         let base = base.sweep_base();
         let cols = &table.cols;
         let index_of = eca_io::tables::value_of(CameraColumn::Camera);
-        let dof = base.depth_of_field();
         let index_row: Vec<f64> = (0..width)
             .map(|i| index_of(i, None, &dof).as_f64().unwrap_or(f64::NAN))
             .collect();

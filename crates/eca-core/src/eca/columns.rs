@@ -78,29 +78,6 @@ pub struct CameraColumns<'a> {
     pub degrees: bool,
 }
 
-/// Applies `$f` to every slot of a [`CameraColumns`].
-macro_rules! each_slot {
-    ($c:expr, |$s:ident| $f:expr) => {{
-        let c = $c;
-        for $s in [
-            &mut c.centre_x,
-            &mut c.centre_slope,
-            &mut c.centre_z,
-            &mut c.sensor_z,
-            &mut c.sensor_centre,
-            &mut c.sensor_min,
-            &mut c.sensor_max,
-            &mut c.aperture_pitch,
-            &mut c.pixel_pitch,
-            &mut c.pixels,
-            &mut c.view_direction,
-            &mut c.angle_of_view,
-        ] {
-            $f
-        }
-    }};
-}
-
 impl CameraColumns<'_> {
     /// The properties the given slots need computed per camera.
     pub fn properties(&self) -> Properties {
@@ -121,18 +98,32 @@ impl CameraColumns<'_> {
     }
 
     /// The length of the shortest slot (`None` without one).
-    fn shortest(&mut self) -> Option<usize> {
-        let mut n: Option<usize> = None;
-        each_slot!(self, |s| if let Some(s) = s {
-            n = Some(n.map_or(s.len(), |n| n.min(s.len())));
-        });
-        n
+    fn shortest(&self) -> Option<usize> {
+        [
+            &self.centre_x,
+            &self.centre_slope,
+            &self.centre_z,
+            &self.sensor_z,
+            &self.sensor_centre,
+            &self.sensor_min,
+            &self.sensor_max,
+            &self.aperture_pitch,
+            &self.pixel_pitch,
+            &self.pixels,
+            &self.view_direction,
+            &self.angle_of_view,
+        ]
+        .into_iter()
+        .flatten()
+        .map(|s| s.len())
+        .min()
     }
 
-    /// An angle in the unit asked for.
+    /// An angle `rad` (radians) in degrees when `degrees`: the one
+    /// conversion of the slots' angles.
     #[inline(always)]
-    pub(crate) fn angle(&self, rad: f64) -> f64 {
-        if self.degrees { rad.to_degrees() } else { rad }
+    pub(crate) fn in_unit(degrees: bool, rad: f64) -> f64 {
+        if degrees { rad.to_degrees() } else { rad }
     }
 
     /// Writes camera `cam`'s properties into element `i` of every slot.
@@ -141,8 +132,8 @@ impl CameraColumns<'_> {
             Position::Finite { x, .. } => (x, f64::NAN),
             Position::AtInfinity { slope } => (f64::NAN, slope),
         };
-        let vd = self.angle(cam.view_direction);
-        let aov = self.angle(cam.angle_of_view);
+        let vd = Self::in_unit(self.degrees, cam.view_direction);
+        let aov = Self::in_unit(self.degrees, cam.angle_of_view);
         let values = [
             (&mut self.centre_x, x),
             (&mut self.centre_slope, slope),

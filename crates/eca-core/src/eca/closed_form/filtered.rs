@@ -222,6 +222,17 @@ pub(super) struct Want {
 }
 
 impl Want {
+    /// The values the properties `props` need.
+    pub(super) fn of(props: crate::properties::Properties) -> Want {
+        use crate::properties::Properties as P;
+        Want {
+            centre: props.contains(P::CENTRE),
+            sensor: props.contains(P::SENSOR),
+            slope_mid: props.contains(P::VIEW_DIRECTION),
+            slope_edges: props.contains(P::ANGLE_OF_VIEW),
+        }
+    }
+
     /// Every value.
     pub(super) const ALL: Want = Want {
         centre: true,

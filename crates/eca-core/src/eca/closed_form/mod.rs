@@ -268,6 +268,7 @@ impl Terms {
             q_inf_den,
             c.pixel_pitch(),
         );
+        let (c_s, c_p) = Terms::centres(c);
         let mut terms = Terms {
             f,
             h,
@@ -278,8 +279,8 @@ impl Terms {
             dp: c.mla_pitch(),
             tp: c.shift(),
             ap: c.mla_pitch(),
-            c_s: Terms::centres(c).0,
-            c_p: Terms::centres(c).1,
+            c_s,
+            c_p,
             g,
             w_q,
             w_q_sign,
@@ -679,12 +680,7 @@ impl Terms {
         let Some(fast) = &self.fast else {
             return 0;
         };
-        let want = filtered::Want {
-            centre: props.contains(Properties::CENTRE),
-            sensor: props.contains(Properties::SENSOR),
-            slope_mid: props.contains(Properties::VIEW_DIRECTION),
-            slope_edges: props.contains(Properties::ANGLE_OF_VIEW),
-        };
+        let want = filtered::Want::of(props);
         // What every focused camera shares (`focused_camera`).
         let centre_z = self.p_plane().to_f64();
         let sensor_z = self.q_plane().to_f64();
@@ -808,7 +804,7 @@ impl Terms {
                 );
             }
             let degrees = out.degrees;
-            let unit = |r: f64| if degrees { r.to_degrees() } else { r };
+            let unit = |r: f64| CameraColumns::in_unit(degrees, r);
             if let Some(s) = &mut out.view_direction {
                 let s = &mut s[span.clone()];
                 if want.slope_mid {
@@ -934,12 +930,7 @@ impl Terms {
         first: u32,
         props: Properties,
     ) -> Option<VirtualCamera> {
-        let want = filtered::Want {
-            centre: props.contains(Properties::CENTRE),
-            sensor: props.contains(Properties::SENSOR),
-            slope_mid: props.contains(Properties::VIEW_DIRECTION),
-            slope_edges: props.contains(Properties::ANGLE_OF_VIEW),
-        };
+        let want = filtered::Want::of(props);
         let v = self.fast.as_ref()?.values(t as f64 - self.c_p, a, want)?;
         let nan = f64::NAN;
         let pick = |wanted: bool, x: f64| if wanted { x } else { nan };
