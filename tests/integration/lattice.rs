@@ -1549,7 +1549,8 @@ fn sections_are_rows_and_columns_in_their_views() {
         let cams = two_d.section(section);
         assert_eq!(cams.len(), one_d.len(), "{section:?}");
         for (k, c) in cams.iter().enumerate() {
-            let (view, want) = (c.view(axis), one_d.camera(k).unwrap());
+            assert_eq!(c.view, *c.camera.view(axis), "{section:?} {k}");
+            let (view, want) = (&c.view, one_d.camera(k).unwrap());
             let close = |a: f64, b: f64| a == b || ulps(a, b) <= 4;
             assert!(
                 close(view.centre.on_plane(), want.centre.on_plane()),
@@ -1579,20 +1580,20 @@ fn sections_are_rows_and_columns_in_their_views() {
     let raytrix = build(load("raytrix-multifocus"));
     let row = raytrix.section(Section::Row(40));
     assert!(row.len() > 50);
-    assert!(row.iter().all(|c| c.lens.unwrap().j == 40));
+    assert!(row.iter().all(|c| c.camera.lens.unwrap().j == 40));
     assert!(
         row.windows(2)
-            .all(|w| w[0].lens.unwrap().i < w[1].lens.unwrap().i)
+            .all(|w| w[0].camera.lens.unwrap().i < w[1].camera.lens.unwrap().i)
     );
-    let types: std::collections::BTreeSet<u8> = row.iter().map(|c| c.lens_type).collect();
+    let types: std::collections::BTreeSet<u8> = row.iter().map(|c| c.camera.lens_type).collect();
     assert_eq!(
         types.len(),
         3,
         "a row of the multi-focus array holds all three types"
     );
-    let (r, c) = raytrix.sections_of(&row[3]);
+    let (r, c) = raytrix.sections_of(&row[3].camera);
     assert_eq!(r, Section::Row(40));
-    assert_eq!(c, Section::Column(row[3].lens.unwrap().i));
+    assert_eq!(c, Section::Column(row[3].camera.lens.unwrap().i));
     // Moving the main lens keeps the section's sensor side: its cameras
     // from the layout are those of the section, bit for bit.
     let mut moved = load("raytrix-multifocus");
@@ -1617,6 +1618,252 @@ fn sections_are_rows_and_columns_in_their_views() {
     assert_eq!(illum.mode(), LatticeMode::SubAperture);
     let offsets = illum.section(Section::Row(0));
     assert!(offsets.len() >= 10);
-    assert!(offsets.iter().all(|c| c.offset.unwrap().1 == 0));
+    assert!(offsets.iter().all(|c| c.camera.offset.unwrap().1 == 0));
     assert!(illum.section(Section::Row(10_000)).is_empty());
+}
+
+/// A cut's cameras are the projections of the two-dimensional cameras onto
+/// its direction: against the exact projection by the binary direction
+/// `(u_x, u_y)` the core reports (the lens centre `u·c` and the extent of
+/// the paired pixels' projected squares, imaged in rational arithmetic),
+/// each view's centre, virtual sensor, view direction and angle of view on
+/// hexagonal multi-focus and rotated rectangular lattices, along a
+/// diagonal, the 60° line and a steep step.
+#[test]
+fn cuts_are_exact_projections_of_the_cameras() {
+    use eca_core::lattice_eca::{Cut, Section};
+    use eca_tests::exact::rational::abs;
+    let mut hex = table_i_2d(600, 520, 40, 40);
+    hex.mla.lattice = LatticeKind::Hexagonal;
+    hex.mla.shift = 0.004;
+    hex.mla.shift_y = -0.0025;
+    hex.mla.types = vec![
+        LensTypeSpec {
+            focal_length: 0.33,
+            aperture_diameter: None,
+        },
+        LensTypeSpec {
+            focal_length: 0.31,
+            aperture_diameter: None,
+        },
+    ];
+    let mut rotated = table_i_2d(600, 520, 40, 36);
+    rotated.mla.rotation = 0.01;
+    rotated.sensor.pixel_pitch_y = Some(0.0081);
+    let mut worst = 0u64;
+    let mut checked = 0;
+    for spec in [hex, rotated] {
+        let eca = build(spec.clone());
+        let l = eca.lattice();
+        let exact = ExactLattice::of(l);
+        let m = spec.main_lens.as_ref().unwrap();
+        let main = (
+            q(m.focal_length),
+            q(m.position),
+            q(m.principal_plane_separation),
+        );
+        let b = q(spec.mla.sensor_distance);
+        let (dx, dy) = (
+            q(spec.sensor.pixel_pitch),
+            q(spec.sensor.pixel_pitch_y.unwrap_or(spec.sensor.pixel_pitch)),
+        );
+        let (nx, ny) = (spec.sensor.pixels, spec.sensor.pixels_y.unwrap());
+        for step in [(1, 1), (0, 1), (1, -3)] {
+            let section = Section::Cut(Cut::new((20, 19), step).unwrap());
+            let (ux, uy) = eca.section_direction(section);
+            assert!(((ux * ux + uy * uy) - 1.0).abs() < 1e-15);
+            let (qx, qy) = (q(ux), q(uy));
+            let half = (abs(&qx) * &dx + abs(&qy) * &dy) / qi(2);
+            let cams = eca.section(section);
+            assert!(cams.len() >= 8, "{step:?}: {} cameras", cams.len());
+            for c in &cams {
+                let id = c.camera.lens.unwrap();
+                let fp = q(eca.type_focal_length(c.camera.lens_type).unwrap());
+                // A rotated lattice's centres are the rotation rounded to
+                // f64 (`Lattice::rotation_cos_sin`).
+                let (cx, cy) = if l.is_exact() {
+                    exact.lens_centre(id.i, id.j)
+                } else {
+                    let c = l.lens_centre(id);
+                    (q(c.0), q(c.1))
+                };
+                let x_t = &qx * &cx + &qy * &cy;
+                // The paired pixels' squares projected onto the direction.
+                let (mut lo, mut hi): (Option<Q>, Option<Q>) = (None, None);
+                eca.for_each_paired_row(id, |pb, a0, a1| {
+                    for pa in [a0, a1] {
+                        let px = &dx * qr(2 * pa - nx + 1, 2);
+                        let py = &dy * qr(2 * pb - ny + 1, 2);
+                        let p = &qx * px + &qy * py;
+                        let (l0, h0) = (&p - &half, &p + &half);
+                        lo = Some(lo.take().map_or(l0.clone(), |v| v.min(l0)));
+                        hi = Some(hi.take().map_or(h0.clone(), |v| v.max(h0)));
+                    }
+                });
+                let e = lens_view(&main, &fp, &b, &x_t, &lo.unwrap(), &hi.unwrap());
+                let what = format!("{step:?} {id:?}");
+                let v = &c.view;
+                let (smin, smax) = if e.sensor.0 < e.sensor.1 {
+                    (&e.sensor.0, &e.sensor.1)
+                } else {
+                    (&e.sensor.1, &e.sensor.0)
+                };
+                let (s0, s1) = &e.edge_slopes;
+                let aov =
+                    to_f64(&abs(&(s1 - s0))).atan2(to_f64(&(Q::from_integer(1.into()) + s0 * s1)));
+                for (name, got, want) in [
+                    ("centre", v.centre.on_plane(), to_f64(&e.centre.on_plane())),
+                    ("sensor min", v.sensor.min, to_f64(smin)),
+                    ("sensor max", v.sensor.max, to_f64(smax)),
+                    (
+                        "view direction",
+                        v.view_direction,
+                        to_f64(e.view_slope.as_ref().unwrap()).atan(),
+                    ),
+                    ("angle of view", v.angle_of_view, aov),
+                ] {
+                    let u = ulps(got, want);
+                    worst = worst.max(u);
+                    assert!(u <= CF_MAX_ULPS, "{what} {name}: {got} vs {want}: {u} ulps");
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 60, "{checked} cameras checked");
+    eprintln!("cut views: at most {worst} ulps from the exact projection");
+}
+
+/// A cut along a row is that row, and along a column of a rectangular
+/// lattice that column, bit for bit (cameras, views and elements), per lens
+/// and for sub-aperture offsets; a cut's lenses are the lattice line's, in
+/// order, one lattice vector apart; its elements are its paired pixels'
+/// distinct projections, inside its virtual sensor.
+#[test]
+fn cuts_along_the_axes_are_the_rows_and_columns() {
+    use eca_core::lattice_eca::{Cut, Section};
+    let load = |name: &str| {
+        let (desc, _) = eca_io::config::load_preset(name).expect("preset");
+        let eca_io::config::Description::MicroLens(spec) = desc else {
+            panic!("{name}: a micro-lens camera");
+        };
+        build(spec)
+    };
+    let cut = |through, step| Section::Cut(Cut::new(through, step).unwrap());
+    // A point's value on its plane (x, or the slope at infinity).
+    let on_plane = |p: &eca_core::HPoint| {
+        p.to_cartesian()
+            .map_or_else(|| p.slope().expect("a point or a direction"), |c| c.0)
+    };
+    let rect = load("bishop-focused-2d");
+    let raytrix = load("raytrix-multifocus");
+    let illum = load("lytro-illum");
+    for (eca, along, across) in [
+        (&rect, cut((17, 136), (1, 0)), Section::Row(136)),
+        (&rect, cut((200, 5), (0, 1)), Section::Column(200)),
+        (&raytrix, cut((3, 40), (1, 0)), Section::Row(40)),
+        (&illum, cut((2, -1), (1, 0)), Section::Row(-1)),
+        (&illum, cut((3, 4), (0, 1)), Section::Column(3)),
+    ] {
+        let (a, b) = (eca.section(along), eca.section(across));
+        assert!(a.len() > 5, "{along:?}");
+        assert_eq!(a.len(), b.len(), "{along:?}");
+        assert_eq!(eca.section_direction(along), eca.section_direction(across));
+        assert_eq!(eca.section_grids(along), eca.section_grids(across));
+        let (la, lb) = (eca.section_layout(along), eca.section_layout(across));
+        for (p, q) in a.iter().zip(&b) {
+            assert_eq!(p.camera, q.camera, "{along:?}");
+            assert_eq!(p.view, q.view, "{along:?} camera {}", p.camera.index);
+            let (ea, eb) = (eca.section_elements(&la, p), eca.section_elements(&lb, q));
+            if eca.mode() == LatticeMode::PerLens {
+                assert_eq!(ea.len(), eb.len(), "{along:?}");
+                for (x, y) in ea.iter().zip(&eb) {
+                    for (u, v) in x
+                        .pixel_edges
+                        .iter()
+                        .chain(&x.dmu_edges)
+                        .zip(y.pixel_edges.iter().chain(&y.dmu_edges))
+                    {
+                        assert!(u.same_point(v, 1e-12), "{along:?}: {u:?} vs {v:?}");
+                    }
+                }
+            } else {
+                // One element spanning the sub-aperture camera's view.
+                assert_eq!(ea.len(), 1);
+            }
+        }
+    }
+    // A diagonal of the rectangular lattice and the 60° line of the
+    // hexagonal one: the lattice line's lenses, one lattice vector apart.
+    for (eca, through, step) in [
+        (&rect, (100, 90), (1, 1)),
+        (&raytrix, (30, 40), (0, 1)),
+        (&raytrix, (30, 40), (1, -2)),
+    ] {
+        let section = cut(through, step);
+        let l = eca.lattice();
+        let cams = eca.section(section);
+        assert!(cams.len() > 20, "{step:?}: {}", cams.len());
+        let (a0, b0) = l.lattice_coordinates(l.lens_id(through.0, through.1));
+        let v = l.lattice_vector(step.0, step.1);
+        let u = eca.section_direction(section);
+        for w in cams.windows(2) {
+            let (p, q) = (w[0].camera.lens.unwrap(), w[1].camera.lens.unwrap());
+            let (pa, pb) = l.lattice_coordinates(p);
+            assert_eq!(
+                ((pa - a0) * step.1 - (pb - b0) * step.0),
+                0,
+                "{p:?} is on the line"
+            );
+            let (cp, cq) = (l.lens_centre(p), l.lens_centre(q));
+            let d = (cq.0 - cp.0, cq.1 - cp.1);
+            assert!(
+                (d.0 - v.0).abs() < 1e-12 && (d.1 - v.1).abs() < 1e-12,
+                "{p:?} → {q:?}"
+            );
+            assert!(d.0 * u.0 + d.1 * u.1 > 0.0, "in order along the direction");
+        }
+        let layout = eca.section_layout(section);
+        for c in cams.iter().step_by(7) {
+            let id = c.camera.lens.unwrap();
+            let mut pixels = Vec::new();
+            eca.for_each_paired_row(id, |b, lo, hi| {
+                for a in lo..=hi {
+                    pixels.push((a, b));
+                }
+            });
+            let elements = eca.section_elements(&layout, c);
+            assert!(!elements.is_empty() && elements.len() <= pixels.len());
+            let s = &c.view.sensor;
+            let slack = 1e-9 * (s.max - s.min).abs();
+            for e in &elements {
+                for p in &e.pixel_edges {
+                    let x = on_plane(p);
+                    assert!(
+                        x >= s.min - slack && x <= s.max + slack,
+                        "{x} in [{}, {}]",
+                        s.min,
+                        s.max
+                    );
+                }
+            }
+            // The extreme elements reach the sensor's ends.
+            let ends: Vec<f64> = elements
+                .iter()
+                .flat_map(|e| e.pixel_edges.iter().map(on_plane))
+                .collect();
+            let lo = ends.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = ends.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert!((lo - s.min).abs() <= slack && (hi - s.max).abs() <= slack);
+        }
+    }
+    // Past the array, and a sub-aperture diagonal.
+    assert!(rect.section(cut((10_000, 0), (1, 1))).is_empty());
+    assert_eq!(rect.section(cut((10_000, 10_000), (1, 1))).len(), 273);
+    let diag = illum.section(cut((0, 0), (1, 1)));
+    assert!(diag.len() >= 5);
+    assert!(diag.iter().all(|c| {
+        let (u, v) = c.camera.offset.unwrap();
+        u == v
+    }));
 }

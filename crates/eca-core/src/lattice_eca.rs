@@ -46,7 +46,8 @@ use crate::float::Float;
 use crate::homogeneous::{ExtReal, PlaneZ, Position};
 use crate::lattice::{Lattice, LensId, LensTypes};
 use crate::numeric::Dd;
-use core::ops::{Div, Mul, Sub};
+use alloc::vec;
+use core::ops::{Add, Div, Mul, Sub};
 
 use crate::PlaneReport;
 use crate::options::{AfocalCentre, Pairing};
@@ -62,15 +63,17 @@ pub enum LatticeMode {
     SubAperture,
 }
 
-/// A line of a two-dimensional ECA's cameras, seen in one plane through the
-/// axis: the section the layout and phase-space views draw. Per lens, a
-/// lattice row `Row(j)` (the lenses `(i, j)`, along the rows' axis) or a
-/// column `Column(i)` (the lenses `(i, j)` across the rows); for
+/// A line of a two-dimensional ECA's cameras, seen along one direction of
+/// the sensor plane: the section the layout and phase-space views draw. Per
+/// lens, a lattice row `Row(j)` (the lenses `(i, j)`, along the rows' axis)
+/// or a column `Column(i)` (the lenses `(i, j)` across the rows); for
 /// sub-aperture cameras, a row `Row(v)` of pixel offsets `(u, v)` (along x)
-/// or a column `Column(u)` (along y). Each camera of the section is seen
-/// in its view along the section's axis ([`LatticeEca::section_axis`]):
-/// the projection of the camera onto that axis, which the separable
-/// paraxial optics make exact.
+/// or a column `Column(u)` (along y). A [`Cut`] is a straight line of the
+/// lattice in any lattice direction. Each camera of the section is seen in
+/// its view along the section's direction
+/// ([`LatticeEca::section_direction`]): the projection of the camera onto
+/// that direction, which the rotationally symmetric paraxial optics make
+/// exact.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Section {
@@ -78,16 +81,170 @@ pub enum Section {
     Row(i64),
     /// A column: lens column `i`, or offset column `u`.
     Column(i64),
+    /// A straight line of lenses (or offsets) in a lattice direction.
+    Cut(Cut),
 }
 
 impl Section {
-    /// `row J` or `column I`.
+    /// `row J`, `column I` or `cut [M, N] through (I, J)`.
     pub fn label(self) -> alloc::string::String {
         match self {
             Section::Row(j) => alloc::format!("row {j}"),
             Section::Column(i) => alloc::format!("column {i}"),
+            Section::Cut(c) => alloc::format!(
+                "cut [{}, {}] through ({}, {})",
+                c.step.0,
+                c.step.1,
+                c.through.0,
+                c.through.1
+            ),
         }
     }
+}
+
+/// A straight line through the lattice: per lens, the lenses whose lattice
+/// coordinates ([`Lattice::lattice_coordinates`]) are those of lens
+/// `through = (i, j)` plus `k (m, n)` for every integer `k`, the step
+/// `(m, n)` being the lattice vector `m a₁ + n a₂`
+/// ([`Lattice::lattice_vector`]); for sub-aperture cameras, the pixel
+/// offsets `through + k (m, n)`. `[1, 0]` is a row; `[0, 1]` a column of a
+/// rectangular lattice, and the 60° line of a hexagonal one; `[1, 1]` a
+/// diagonal. The step is kept reduced (its two integers coprime, the first
+/// non-zero one positive), so one line has one `Cut` for each lens on it.
+///
+/// ```
+/// use eca_core::lattice_eca::Cut;
+/// let c = Cut::new((10, 20), (-2, -2))?;
+/// assert_eq!(c.step(), (1, 1));
+/// assert!(Cut::new((0, 0), (0, 0)).is_err());
+/// # Ok::<(), eca_core::SpecError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Cut {
+    through: (i64, i64),
+    step: (i64, i64),
+}
+
+/// The largest step component and the largest `|through|` component a
+/// [`Cut`] takes (larger lines hold at most one lens of any array).
+const MAX_CUT_STEP: i64 = 1 << 20;
+const MAX_CUT_THROUGH: i64 = 1 << 32;
+
+impl Cut {
+    /// The line through `through` with step `step`, reduced. Errors name
+    /// the parameter: a step of `(0, 0)` or with a component beyond
+    /// ±2²⁰, or a point beyond ±2³².
+    pub fn new(through: (i64, i64), step: (i64, i64)) -> Result<Cut, SpecError> {
+        let (m, n) = step;
+        if (m, n) == (0, 0) || m.abs() > MAX_CUT_STEP || n.abs() > MAX_CUT_STEP {
+            return Err(SpecError::OutOfRange {
+                parameter: "section.step",
+                value: if (m, n) == (0, 0) {
+                    0.0
+                } else {
+                    m.abs().max(n.abs()) as f64
+                },
+                allowed: "two integers, not both 0, each within ±1048576",
+            });
+        }
+        if through.0.abs() > MAX_CUT_THROUGH || through.1.abs() > MAX_CUT_THROUGH {
+            return Err(SpecError::OutOfRange {
+                parameter: "section.through",
+                value: through.0.abs().max(through.1.abs()) as f64,
+                allowed: "two integers within ±4294967296",
+            });
+        }
+        let g = gcd(m.unsigned_abs(), n.unsigned_abs()) as i64;
+        let sign = if m < 0 || (m == 0 && n < 0) { -1 } else { 1 };
+        Ok(Cut {
+            through,
+            step: (sign * m / g, sign * n / g),
+        })
+    }
+    /// The lens `(i, j)` (or offset `(u, v)`) the line goes through.
+    pub fn through(&self) -> (i64, i64) {
+        self.through
+    }
+    /// The reduced step `(m, n)`.
+    pub fn step(&self) -> (i64, i64) {
+        self.step
+    }
+}
+
+fn gcd(mut a: u64, mut b: u64) -> u64 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
+}
+
+/// The integers `k` with `x0 + k m` in `[lo, hi]`, as an inclusive range;
+/// `None` when there is none (every `k` when `m = 0` and `x0` is in it).
+fn k_range(x0: i64, m: i64, lo: i64, hi: i64) -> Option<(i64, i64)> {
+    if m == 0 {
+        return (lo..=hi).contains(&x0).then_some((i64::MIN, i64::MAX));
+    }
+    if m < 0 {
+        return k_range(-x0, -m, -hi, -lo);
+    }
+    let k0 = -((x0 - lo).div_euclid(m));
+    let k1 = (hi - x0).div_euclid(m);
+    (k0 <= k1).then_some((k0, k1))
+}
+
+/// The intersection of two ranges of [`k_range`].
+fn both(a: Option<(i64, i64)>, b: Option<(i64, i64)>) -> Option<(i64, i64)> {
+    let ((a0, a1), (b0, b1)) = (a?, b?);
+    let (k0, k1) = (a0.max(b0), a1.min(b1));
+    (k0 <= k1).then_some((k0, k1))
+}
+
+/// `d` scaled to unit length; exactly an axis's unit vector when `d` lies
+/// on that axis.
+fn unit(d: (f64, f64)) -> (f64, f64) {
+    if d.1 == 0.0 {
+        return (if d.0 < 0.0 { -1.0 } else { 1.0 }, 0.0);
+    }
+    if d.0 == 0.0 {
+        return (0.0, if d.1 < 0.0 { -1.0 } else { 1.0 });
+    }
+    let n = (d.0 * d.0 + d.1 * d.1).sqrt_();
+    (d.0 / n, d.1 / n)
+}
+
+/// A camera of a section ([`LatticeEca::section_cameras`]): the
+/// two-dimensional camera and its view along the section's direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionCamera {
+    /// The camera of the two-dimensional ECA.
+    pub camera: LatticeCamera,
+    /// Its view along the section's direction: its x or y view for a row or
+    /// column, the projection onto the cut's direction for a [`Cut`].
+    pub view: VirtualCamera,
+    /// Its slot in the section's layout.
+    slot: u32,
+}
+
+/// The grids a section's layout shows along its direction
+/// ([`LatticeEca::section_grids`]): the sensor's pixels and the lenses, as
+/// a one-dimensional camera's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SectionGrids {
+    /// The unit direction the section is seen along (sensor axes).
+    pub direction: (f64, f64),
+    /// The width of a pixel's projection onto the direction (mm).
+    pub pixel_pitch: f64,
+    /// How many such widths the sensor's projection spans.
+    pub pixels: u32,
+    /// The lenses along the direction: per lens, those of the section's
+    /// line (their number and centre spacing); sub-aperture, the lens
+    /// spacing across the whole array.
+    pub lenses: u32,
+    /// Their spacing (mm).
+    pub lens_pitch: f64,
+    /// Where the middle of those lenses projects onto the direction (mm).
+    pub centre: f64,
 }
 
 /// The sensor side of a [`Section`] ([`LatticeEca::section_layout`]): which
@@ -99,8 +256,20 @@ pub struct SectionLayout {
     mode: LatticeMode,
     /// The pairing lattice it was made with (checked on reuse).
     pairing: Lattice,
-    /// Per camera: its index, and per lens the lens and its paired rows.
-    slots: Vec<(u64, Option<PairedLens>)>,
+    /// Per camera slot, in order along the section.
+    slots: Vec<Slot>,
+}
+
+/// A camera slot of a [`SectionLayout`].
+#[derive(Clone, Debug, PartialEq)]
+struct Slot {
+    /// The camera's index.
+    index: u64,
+    /// Per lens, its place along the section's line (from the line's first
+    /// lens in the array); sub-aperture, the offset's coordinate along it.
+    along: i64,
+    /// Per lens, the lens and its paired rows.
+    lens: Option<PairedLens>,
 }
 
 /// A lens and its paired pixels: `(row, first column, last column)` per
@@ -128,6 +297,51 @@ struct TypeTerms {
     aperture: f64,
     pixel: f64,
     focal_length: f64,
+}
+
+/// The terms along a cut's direction ([`LatticeEca::cut_terms`]).
+struct CutTerms {
+    /// The unit direction.
+    u: (f64, f64),
+    /// The projected pixel width (mm) as the section camera's pixel pitch.
+    w: f64,
+    /// Half the exact projected pixel width in units of `w` (the cut's
+    /// pixels are projected squares, not pixels of the rounded width).
+    half: Dd,
+    /// Half the sensor's projection, in projected pixels.
+    half_sensor: f64,
+    /// The lens spacing projected (mm).
+    spacing: f64,
+    /// Per lens type: the terms and the depth of field along the direction.
+    types: Vec<(Terms, DepthOfField)>,
+}
+
+/// A camera view's aperture as an element's edges and centre.
+struct ViewAperture {
+    lens: u32,
+    centre: crate::homogeneous::HPoint,
+    edges: [crate::homogeneous::HPoint; 2],
+}
+
+fn on_plane(plane: PlaneZ, u: f64) -> crate::homogeneous::HPoint {
+    use crate::homogeneous::HPoint;
+    match plane {
+        PlaneZ::Finite(z) => HPoint::from_cartesian(u, z),
+        PlaneZ::Infinity => HPoint::direction(u, 1.0),
+    }
+}
+
+fn view_aperture(v: &VirtualCamera) -> ViewAperture {
+    let half = 0.5 * v.aperture_pitch;
+    let (c, plane) = (v.centre.on_plane(), v.centre.plane());
+    ViewAperture {
+        lens: match v.aperture {
+            crate::properties::CameraAperture::MicroLens(t) => t,
+            crate::properties::CameraAperture::PixelOffset(_) => u32::MAX,
+        },
+        centre: on_plane(plane, c),
+        edges: [on_plane(plane, c - half), on_plane(plane, c + half)],
+    }
 }
 
 /// The ECA of a two-dimensional lattice camera.
@@ -722,7 +936,8 @@ impl LatticeEca {
 
     /// The axis (0: x, 1: y) along which the cameras of `section` are
     /// seen: a lattice row's axis per lens (`mla.rows`), x for a row of
-    /// pixel offsets; the other axis for a column.
+    /// pixel offsets; the other axis for a column; for a [`Cut`], the axis
+    /// nearer its direction ([`LatticeEca::section_direction`]).
     pub fn section_axis(&self, section: Section) -> usize {
         let row_axis = match self.mode {
             LatticeMode::PerLens => match self.lattice.rows() {
@@ -734,6 +949,49 @@ impl LatticeEca {
         match section {
             Section::Row(_) => row_axis,
             Section::Column(_) => 1 - row_axis,
+            Section::Cut(_) => {
+                let u = self.section_direction(section);
+                usize::from(u.1.abs_() > u.0.abs_())
+            }
+        }
+    }
+
+    /// The unit direction `(x, y)` the cameras of `section` are seen along:
+    /// its axis for a row or a column; for a [`Cut`], its step as a lattice
+    /// vector per lens ([`Lattice::lattice_vector`]), or as pixel offsets
+    /// (`(m d_x, n d_y)`, the pixel pitches) for sub-aperture cameras.
+    /// Exactly `(1, 0)` or `(0, 1)` along an axis.
+    ///
+    /// ```
+    /// use eca_core::lattice_eca::{Cut, Section};
+    /// # use eca_core::model::{AnyEca, Description, ElementBudget};
+    /// # use eca_core::options::LatticeKind;
+    /// let mut spec = eca_core::CameraSpec::table_i_focused();
+    /// spec.sensor.pixels_y = Some(1365);
+    /// spec.mla.lenses_y = Some(105);
+    /// spec.mla.lattice = LatticeKind::Hexagonal;
+    /// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+    /// let AnyEca::Lattice(l) = &eca else { unreachable!() };
+    /// let sixty = Section::Cut(Cut::new((100, 52), (0, 1))?);
+    /// let (x, y) = l.section_direction(sixty);
+    /// assert!((y.atan2(x).to_degrees() - 60.0).abs() < 1e-9);
+    /// assert_eq!(l.section_direction(Section::Row(52)), (1.0, 0.0));
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn section_direction(&self, section: Section) -> (f64, f64) {
+        match section {
+            Section::Cut(c) => {
+                let (m, n) = c.step;
+                unit(match self.mode {
+                    LatticeMode::PerLens => self.lattice.lattice_vector(m, n),
+                    LatticeMode::SubAperture => {
+                        let s = self.lattice.sensor();
+                        (m as f64 * s.pitch.0, n as f64 * s.pitch.1)
+                    }
+                })
+            }
+            _ if self.section_axis(section) == 0 => (1.0, 0.0),
+            _ => (0.0, 1.0),
         }
     }
 
@@ -746,6 +1004,17 @@ impl LatticeEca {
         }
     }
 
+    /// The cut through camera `cam` (its lens, or its offset) with step
+    /// `step` ([`Cut::new`]'s errors).
+    pub fn cut_through(&self, cam: &LatticeCamera, step: (i64, i64)) -> Result<Section, SpecError> {
+        let through = match (cam.lens, cam.offset) {
+            (Some(id), _) => (id.i, id.j),
+            (None, Some(o)) => o,
+            (None, None) => (0, 0),
+        };
+        Ok(Section::Cut(Cut::new(through, step)?))
+    }
+
     /// The sensor side of `section`: its lenses and their paired pixels
     /// (per lens), or its offsets (sub-aperture), which moving the main
     /// lens keeps. [`LatticeEca::section_cameras`] computes the cameras
@@ -754,18 +1023,27 @@ impl LatticeEca {
         let slots = match self.mode {
             LatticeMode::PerLens => self
                 .section_lenses(section)
-                .filter_map(|id| {
-                    let k = self.lattice.index_of(id)?;
+                .into_iter()
+                .filter_map(|(id, along)| {
+                    let index = self.lattice.index_of(id)?;
                     let mut rows = Vec::new();
                     self.pairing
                         .for_each_row(id, |b, lo, hi| rows.push((b, lo, hi)));
-                    (!rows.is_empty()).then_some((k, Some((id, rows))))
+                    (!rows.is_empty()).then_some(Slot {
+                        index,
+                        along,
+                        lens: Some((id, rows)),
+                    })
                 })
                 .collect(),
             LatticeMode::SubAperture => self
                 .section_offsets(section)
                 .into_iter()
-                .map(|k| (k, None))
+                .map(|(index, along)| Slot {
+                    index,
+                    along,
+                    lens: None,
+                })
                 .collect(),
         };
         SectionLayout {
@@ -780,7 +1058,7 @@ impl LatticeEca {
     /// lens: [`LatticeEca::section`] without the pairing, when `layout` was
     /// made by an ECA with the same sensor side (the same pairing lattice;
     /// else the section is paired again).
-    pub fn section_cameras(&self, layout: &SectionLayout) -> Vec<LatticeCamera> {
+    pub fn section_cameras(&self, layout: &SectionLayout) -> Vec<SectionCamera> {
         if layout.mode != self.mode || layout.pairing != self.pairing {
             return self.section(layout.section);
         }
@@ -788,13 +1066,30 @@ impl LatticeEca {
     }
 
     /// The cameras of `layout`, which holds this ECA's sensor side.
-    fn cameras_of_layout(&self, layout: &SectionLayout) -> Vec<LatticeCamera> {
+    fn cameras_of_layout(&self, layout: &SectionLayout) -> Vec<SectionCamera> {
+        let cut = self.cut_terms(layout.section);
+        let axis = self.section_axis(layout.section);
         layout
             .slots
             .iter()
-            .filter_map(|(k, lens)| match lens {
-                Some((id, rows)) => self.lens_camera_of_rows(*k, *id, rows),
-                None => self.offset_camera(*k),
+            .enumerate()
+            .filter_map(|(n, slot)| {
+                let camera = match &slot.lens {
+                    Some((id, rows)) => self.lens_camera_of_rows(slot.index, *id, rows)?,
+                    None => self.offset_camera(slot.index)?,
+                };
+                let view = match (&cut, &slot.lens) {
+                    (None, _) => *camera.view(axis),
+                    (Some(ct), Some((id, rows))) => {
+                        self.cut_lens_view(ct, &camera, slot.along, *id, rows)?
+                    }
+                    (Some(ct), None) => self.cut_offset_view(ct, &camera, slot.along)?,
+                };
+                Some(SectionCamera {
+                    camera,
+                    view,
+                    slot: n as u32,
+                })
             })
             .collect()
     }
@@ -805,47 +1100,103 @@ impl LatticeEca {
         match self.mode {
             LatticeMode::PerLens => self
                 .section_lenses(section)
-                .filter_map(|id| self.lattice.index_of(id))
+                .into_iter()
+                .filter_map(|(id, _)| self.lattice.index_of(id))
                 .collect(),
-            LatticeMode::SubAperture => self.section_offsets(section),
+            LatticeMode::SubAperture => self
+                .section_offsets(section)
+                .into_iter()
+                .map(|(k, _)| k)
+                .collect(),
         }
     }
 
-    /// The lenses of `section` whose cells can reach the sensor, in order.
-    fn section_lenses(&self, section: Section) -> alloc::boxed::Box<dyn Iterator<Item = LensId>> {
+    /// The lenses of `section` whose cells can reach the sensor, in order,
+    /// each with its place along the section's line.
+    fn section_lenses(&self, section: Section) -> Vec<(LensId, i64)> {
         let ((i0, i1), (j0, j1)) = self.lattice.lens_window();
         match section {
             Section::Row(j) if (j0..=j1).contains(&j) => {
-                alloc::boxed::Box::new((i0..=i1).map(move |i| LensId { i, j }))
+                (i0..=i1).map(|i| (LensId { i, j }, i)).collect()
             }
             Section::Column(i) if (i0..=i1).contains(&i) => {
-                alloc::boxed::Box::new((j0..=j1).map(move |j| LensId { i, j }))
+                (j0..=j1).map(|j| (LensId { i, j }, j)).collect()
             }
-            _ => alloc::boxed::Box::new(core::iter::empty()),
+            Section::Cut(c) => self
+                .cut_line(c)
+                .filter(|(id, _)| (i0..=i1).contains(&id.i) && (j0..=j1).contains(&id.j))
+                .collect(),
+            _ => Vec::new(),
         }
     }
 
-    /// The offset slots of `section` (sub-aperture), in order.
-    fn section_offsets(&self, section: Section) -> Vec<u64> {
+    /// The lenses of cut `c` in the array, in order along it, each with its
+    /// place from the first (O(lenses of a row or a column)).
+    fn cut_line(&self, c: Cut) -> impl Iterator<Item = (LensId, i64)> + '_ {
+        let l = &self.lattice;
+        let (na, nr) = l.lenses();
+        let (na, nr) = (i64::from(na), i64::from(nr));
+        let (a0, b0) = l.lattice_coordinates(l.lens_id(c.through.0, c.through.1));
+        let (m, n) = c.step;
+        // The rows bound k when the line crosses them; a line along a row
+        // is bounded by its lens indices.
+        let range = if n != 0 {
+            k_range(b0, n, 0, nr - 1)
+        } else {
+            let i_first = l.lens_at(a0, b0).i;
+            both(k_range(i_first, m, 0, na - 1), k_range(b0, 0, 0, nr - 1))
+        };
+        let (k0, k1) = range.unwrap_or((1, 0));
+        let mut first = None;
+        (k0..=k1).filter_map(move |k| {
+            let id = l.lens_at(a0 + k * m, b0 + k * n);
+            if !l.contains(id) {
+                return None;
+            }
+            let f = *first.get_or_insert(k);
+            Some((id, k - f))
+        })
+    }
+
+    /// The offset slots of `section` (sub-aperture), in order, each with
+    /// its coordinate along the section (`u` along a row, `v` along a
+    /// column, `m u + n v` along a cut `[m, n]`).
+    fn section_offsets(&self, section: Section) -> Vec<(u64, i64)> {
         let w = 2 * self.ru + 1;
         let slot = |u: i64, v: i64| ((v + self.rv) * w + (u + self.ru)) as u64;
         match section {
             Section::Row(v) if (-self.rv..=self.rv).contains(&v) => {
-                (-self.ru..=self.ru).map(|u| slot(u, v)).collect()
+                (-self.ru..=self.ru).map(|u| (slot(u, v), u)).collect()
             }
             Section::Column(u) if (-self.ru..=self.ru).contains(&u) => {
-                (-self.rv..=self.rv).map(|v| slot(u, v)).collect()
+                (-self.rv..=self.rv).map(|v| (slot(u, v), v)).collect()
+            }
+            Section::Cut(c) => {
+                let ((u0, v0), (m, n)) = (c.through, c.step);
+                match both(
+                    k_range(u0, m, -self.ru, self.ru),
+                    k_range(v0, n, -self.rv, self.rv),
+                ) {
+                    Some((k0, k1)) => (k0..=k1)
+                        .map(|k| {
+                            let (u, v) = (u0 + k * m, v0 + k * n);
+                            (slot(u, v), m * u + n * v)
+                        })
+                        .collect(),
+                    None => Vec::new(),
+                }
             }
             _ => Vec::new(),
         }
     }
 
     /// The cameras of `section`, in order along it (increasing `i` or `j`,
-    /// `u` or `v`); empty past the array. Per lens only the lenses whose
-    /// cells reach the sensor are visited (O(cameras · rows of a cell)).
+    /// `u` or `v`, or along a cut's step); empty past the array. Per lens
+    /// only the lenses whose cells reach the sensor are visited
+    /// (O(cameras · rows of a cell)).
     ///
     /// ```
-    /// use eca_core::lattice_eca::Section;
+    /// use eca_core::lattice_eca::{Cut, Section};
     /// # use eca_core::model::{AnyEca, Description, ElementBudget};
     /// # use eca_core::options::LatticeKind;
     /// let mut spec = eca_core::CameraSpec::table_i_focused();
@@ -855,15 +1206,350 @@ impl LatticeEca {
     /// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
     /// let AnyEca::Lattice(l) = &eca else { unreachable!() };
     /// let row = l.section(Section::Row(52));
-    /// assert!(row.iter().all(|c| c.lens.unwrap().j == 52));
+    /// assert!(row.iter().all(|c| c.camera.lens.unwrap().j == 52));
     /// assert_eq!(l.section_axis(Section::Row(52)), 0); // rows along x
     /// // Each camera is seen in its x view; the main lens inverts the row.
     /// assert!(row.len() > 200);
-    /// assert!(row.windows(2).all(|w| w[0].x.centre.on_plane() > w[1].x.centre.on_plane()));
+    /// assert!(row.windows(2).all(|w| w[0].view.centre.on_plane() > w[1].view.centre.on_plane()));
+    /// // The 60° line through the same lens: its cameras seen along it.
+    /// let cut = l.section(Section::Cut(Cut::new((136, 52), (0, 1))?));
+    /// assert!(cut.len() > 50 && cut.len() < 106);
     /// # Ok::<(), eca_core::SpecError>(())
     /// ```
-    pub fn section(&self, section: Section) -> Vec<LatticeCamera> {
+    pub fn section(&self, section: Section) -> Vec<SectionCamera> {
         self.cameras_of_layout(&self.section_layout(section))
+    }
+
+    /// The grids the layout of `section` shows along its direction: the
+    /// sensor's projected pixels, and the lenses (per lens, those on the
+    /// section's line; sub-aperture, the whole array's spacing).
+    pub fn section_grids(&self, section: Section) -> SectionGrids {
+        let u = self.section_direction(section);
+        let s = self.lattice.sensor();
+        let l = &self.lattice;
+        let pixel_pitch = u.0.abs_() * s.pitch.0 + u.1.abs_() * s.pitch.1;
+        let span = u.0.abs_() * (s.pitch.0 / pixel_pitch) * s.pixels.0 as f64
+            + u.1.abs_() * (s.pitch.1 / pixel_pitch) * s.pixels.1 as f64;
+        let (na, nr) = l.lenses();
+        let along = |c: (f64, f64)| u.0 * c.0 + u.1 * c.1;
+        let line = match (self.mode, section) {
+            (LatticeMode::PerLens, Section::Row(j)) => {
+                Some((na, l.pitch(), along(l.lens_centre(l.lens_id(0, j)))))
+            }
+            (LatticeMode::PerLens, Section::Column(i)) => {
+                Some((nr, l.row_pitch(), along(l.lens_centre(l.lens_id(i, 0)))))
+            }
+            (LatticeMode::PerLens, Section::Cut(c)) => {
+                let v = l.lattice_vector(c.step.0, c.step.1);
+                let mut line = self.cut_line(c);
+                line.next().map(|(first, _)| {
+                    let n = 1 + line.count() as u32;
+                    (
+                        n,
+                        (v.0 * v.0 + v.1 * v.1).sqrt_(),
+                        along(l.lens_centre(first)),
+                    )
+                })
+            }
+            _ => None,
+        };
+        let (lenses, lens_pitch, centre) = match line {
+            Some((n, p, first)) => (n, p, first + 0.5 * (f64::from(n) - 1.0) * p),
+            None => {
+                let (sx, sy) = l.spacing();
+                let p = u.0.abs_() * sx + u.1.abs_() * sy;
+                let [(x0, x1), (y0, y1)] = self.extent;
+                let width = u.0.abs_() * (x1 - x0) + u.1.abs_() * (y1 - y0);
+                let n = if u.1 == 0.0 {
+                    na
+                } else if u.0 == 0.0 {
+                    nr
+                } else {
+                    ((width / p).floor_() as u32).max(1)
+                };
+                (n, p, along(l.offset()))
+            }
+        };
+        SectionGrids {
+            direction: u,
+            pixel_pitch,
+            pixels: ((span + 0.5).floor_() as u32).max(1),
+            lenses,
+            lens_pitch,
+            centre,
+        }
+    }
+
+    /// The two-aperture elements of section camera `cam` (one of
+    /// `layout`'s, [`LatticeEca::section_cameras`]) in its view:
+    ///
+    /// * a row or a column: [`crate::elements::camera_elements`] of the view;
+    /// * a cut, per lens: one element per distinct projection of its paired
+    ///   pixels onto the cut's direction, each a projected pixel wide, with
+    ///   the lens's projected aperture. Projected, the pixels' squares
+    ///   overlap, so the elements do (the phase space of a cut is the
+    ///   projection of the four-dimensional one); `pixel` is the linear
+    ///   index `b · pixels_x + a` of the first pixel projecting there;
+    /// * a cut, sub-aperture: one element spanning the camera's aperture and
+    ///   its whole virtual sensor (every lens of the array projects onto the
+    ///   cut, at as many distinct places as lenses).
+    pub fn section_elements(
+        &self,
+        layout: &SectionLayout,
+        cam: &SectionCamera,
+    ) -> Vec<crate::elements::TwoApertureElement> {
+        use crate::elements::{TwoApertureElement, camera_elements};
+        let Some(ct) = self.cut_terms(layout.section) else {
+            return camera_elements(&cam.view).collect();
+        };
+        let view = &cam.view;
+        let aperture = view_aperture(view);
+        let on = |u: f64| on_plane(view.sensor.plane, u);
+        let index = view.sensor.first_element;
+        match layout
+            .slots
+            .get(cam.slot as usize)
+            .and_then(|s| s.lens.as_ref())
+        {
+            Some((id, rows)) => {
+                let (terms, _) = &ct.types[usize::from(cam.camera.lens_type)];
+                let c_u = self.projected_centre(&ct, *id);
+                let mut p = self.projected_pixels(&ct, rows);
+                p.sort_by(|a, b| a.0.sub(b.0).signum_ordering());
+                p.dedup_by(|a, b| a.0.sub(b.0).signum_ordering() == core::cmp::Ordering::Equal);
+                let nx = i64::from(self.lattice.sensor().pixels.0);
+                p.into_iter()
+                    .map(|(x, (a, b))| TwoApertureElement {
+                        lens: aperture.lens,
+                        pixel: u32::try_from(b * nx + a).unwrap_or(u32::MAX),
+                        dmu_centre: aperture.centre,
+                        dmu_edges: aperture.edges,
+                        pixel_centre: on(terms.lens_image(c_u, x)),
+                        pixel_edges: [
+                            on(terms.lens_image(c_u, x.sub(ct.half))),
+                            on(terms.lens_image(c_u, x.add(ct.half))),
+                        ],
+                    })
+                    .collect()
+            }
+            None => {
+                let s = &view.sensor;
+                let (lo, hi) = if s.pixel_pitch >= 0.0 {
+                    (s.min, s.max)
+                } else {
+                    (s.max, s.min)
+                };
+                vec![TwoApertureElement {
+                    lens: index,
+                    pixel: u32::MAX,
+                    dmu_centre: on(s.centre),
+                    dmu_edges: [on(lo), on(hi)],
+                    pixel_centre: aperture.centre,
+                    pixel_edges: aperture.edges,
+                }]
+            }
+        }
+    }
+
+    /// The terms of each lens type along the direction of cut `section`
+    /// (`None` for a row or a column): the section camera whose pixel is
+    /// a pixel's projection onto the direction, whose lens spacing and
+    /// aperture are projected the same way, with the array's offset
+    /// projected. Along an axis these are the axis's own terms, bit for
+    /// bit.
+    fn cut_terms(&self, section: Section) -> Option<CutTerms> {
+        if !matches!(section, Section::Cut(_)) {
+            return None;
+        }
+        let u = self.section_direction(section);
+        let g = self.section_grids(section);
+        let s = *self.lattice.sensor();
+        let (sx, sy) = self.lattice.spacing();
+        let spacing = u.0.abs_() * sx + u.1.abs_() * sy;
+        let off = self.lattice.offset();
+        let shift = u.0 * off.0 + u.1 * off.1;
+        let b = self.camera.sensor_distance();
+        let types = self
+            .types
+            .types()
+            .iter()
+            .map(|t| {
+                let ap = t
+                    .aperture_diameter
+                    .unwrap_or_else(|| self.lattice.aperture_width_along(u));
+                let c =
+                    self.camera
+                        .section(g.pixel_pitch, g.pixels, spacing, 1, shift, t.focal_length);
+                let terms = Terms::new(&c, &self.main).with_aperture(ap);
+                let kind = match self.mode {
+                    LatticeMode::SubAperture => EcaKind::AfocalQw,
+                    LatticeMode::PerLens if b == t.focal_length => EcaKind::AfocalPw,
+                    LatticeMode::PerLens => EcaKind::Focused,
+                };
+                let dof = terms.depth_of_field(kind);
+                (terms, dof)
+            })
+            .collect();
+        // |u_x| d_x + |u_y| d_y, exact before it is rounded to `w`.
+        let half = if u.0 == 0.0 || u.1 == 0.0 {
+            Dd::from_f64(0.5)
+        } else {
+            Dd::prod(u.0.abs_(), s.pitch.0)
+                .add(Dd::prod(u.1.abs_(), s.pitch.1))
+                .mul_f64(0.5)
+                .div(Dd::from_f64(g.pixel_pitch))
+        };
+        Some(CutTerms {
+            u,
+            w: g.pixel_pitch,
+            half,
+            half_sensor: 0.5
+                * (u.0.abs_() * (s.pitch.0 / g.pixel_pitch) * s.pixels.0 as f64
+                    + u.1.abs_() * (s.pitch.1 / g.pixel_pitch) * s.pixels.1 as f64),
+            spacing,
+            types,
+        })
+    }
+
+    /// Lens `id`'s centre projected onto the cut's direction (mm, in
+    /// double-double: exact along an axis).
+    fn projected_centre(&self, ct: &CutTerms, id: LensId) -> Dd {
+        let (x, y) = self.centre_dd(id);
+        x.mul_f64(ct.u.0) + y.mul_f64(ct.u.1)
+    }
+
+    /// The paired pixels' centres projected onto the cut's direction, in
+    /// projected pixels from the sensor's centre, each with its pixel.
+    fn projected_pixels(&self, ct: &CutTerms, rows: &[(i64, i64, i64)]) -> Vec<(Dd, (i64, i64))> {
+        let mut out = Vec::new();
+        for &(b, lo, hi) in rows {
+            for a in lo..=hi {
+                out.push((self.projected_pixel(ct, a, b), (a, b)));
+            }
+        }
+        out
+    }
+
+    /// Pixel `(a, b)`'s centre projected onto the cut's direction, in
+    /// projected pixels from the sensor's centre, in double-double (the
+    /// lens's chief rays cancel against it): exactly `±(a − c_x)` along x
+    /// and `±(b − c_y)` along y.
+    #[inline]
+    fn projected_pixel(&self, ct: &CutTerms, a: i64, b: i64) -> Dd {
+        let s = self.lattice.sensor();
+        let (x, y) = (
+            a as f64 - (s.pixels.0 as f64 - 1.0) * 0.5,
+            b as f64 - (s.pixels.1 as f64 - 1.0) * 0.5,
+        );
+        let (ux, uy) = ct.u;
+        if uy == 0.0 {
+            return Dd::from_f64(ux * x);
+        }
+        if ux == 0.0 {
+            return Dd::from_f64(uy * y);
+        }
+        // (u_x d_x x + u_y d_y y) / w, each product exact before the sum.
+        let mm = Dd::prod(ux, s.pitch.0)
+            .mul_f64(x)
+            .add(Dd::prod(uy, s.pitch.1).mul_f64(y));
+        mm.div(Dd::from_f64(ct.w))
+    }
+
+    /// The view along a cut of the camera of lens `id`, whose paired pixels
+    /// are `rows`: the section camera of the cut's terms with the lens's
+    /// projected centre and the extent of its pixels' projections.
+    fn cut_lens_view(
+        &self,
+        ct: &CutTerms,
+        cam: &LatticeCamera,
+        along: i64,
+        id: LensId,
+        rows: &[(i64, i64, i64)],
+    ) -> Option<VirtualCamera> {
+        let less = |a: Dd, b: Dd| a.sub(b).signum_ordering() == core::cmp::Ordering::Less;
+        let mut ends: Option<(Dd, Dd)> = None;
+        for &(b, a0, a1) in rows {
+            for p in [
+                self.projected_pixel(ct, a0, b),
+                self.projected_pixel(ct, a1, b),
+            ] {
+                ends = Some(match ends {
+                    None => (p, p),
+                    Some((lo, hi)) => (
+                        if less(p, lo) { p } else { lo },
+                        if less(hi, p) { p } else { hi },
+                    ),
+                });
+            }
+        }
+        // Outer edges: half a projected pixel beyond the extreme centres.
+        let (lo, hi) = ends?;
+        let (lo, hi) = (lo.sub(ct.half), hi.add(ct.half));
+        let mid = lo.add(hi).mul_f64(0.5);
+        let n = ((hi.sub(lo).to_f64() + 0.5).floor_() as u32).max(1);
+        let first = (lo.to_f64() + ct.half_sensor + 0.5).floor_().max(0.0) as u32;
+        let (terms, dof) = &ct.types[usize::from(cam.lens_type)];
+        let (view, _, _) = terms.lens_camera_dd(
+            *dof,
+            cam.index as u32,
+            u32::try_from(along).ok()?,
+            self.projected_centre(ct, id),
+            [lo, hi, mid],
+            n,
+            first,
+        );
+        Some(view)
+    }
+
+    /// The view along a cut of sub-aperture camera `cam`: the offset's
+    /// projection, and the array's extent projected.
+    fn cut_offset_view(
+        &self,
+        ct: &CutTerms,
+        cam: &LatticeCamera,
+        along: i64,
+    ) -> Option<VirtualCamera> {
+        let (u, v) = cam.offset?;
+        let s = *self.lattice.sensor();
+        let o = (
+            self.residual.0.sub(Dd::prod(s.pitch.0, u as f64)),
+            self.residual.1.sub(Dd::prod(s.pitch.1, v as f64)),
+        );
+        let (ux, uy) = ct.u;
+        let o_u = o.0.mul_f64(ux) + o.1.mul_f64(uy);
+        let [(x0, x1), (y0, y1)] = self.extent;
+        let pick = |w: f64, a: f64, b: f64| if w >= 0.0 { (a, b) } else { (b, a) };
+        let ((xl, xh), (yl, yh)) = (pick(ux, x0, x1), pick(uy, y0, y1));
+        let (lo, hi) = (ux * xl + uy * yl, ux * xh + uy * yh);
+        let n = ((hi - lo) / ct.spacing).floor_().max(1.0) as u32;
+        let (terms, dof) = &ct.types[0];
+        let (view, _, _) = self.offset_view(terms, *dof, cam.index, along, o_u, lo, hi, n);
+        Some(view)
+    }
+
+    /// The view of sub-aperture camera `k` along one direction: element
+    /// offset `o` (mm), the lenses spanning `[lo, hi]` (mm), `n` of them.
+    #[allow(clippy::too_many_arguments)]
+    fn offset_view(
+        &self,
+        terms: &Terms,
+        dof: DepthOfField,
+        k: u64,
+        j: i64,
+        o: Dd,
+        lo: f64,
+        hi: f64,
+        n: u32,
+    ) -> (VirtualCamera, f64, f64) {
+        let span = [
+            Dd::from_f64(lo),
+            Dd::from_f64(hi),
+            Dd::from_f64(0.5 * (lo + hi)),
+        ];
+        match self.exit_pupil {
+            None => terms.offset_camera(dof, k as u32, j, o, span, Dd::diff(hi, lo), n, 0),
+            Some(e) => terms.pupil_camera(dof, k as u32, j, o, e, span, Dd::diff(hi, lo), n, 0),
+        }
     }
 
     /// Camera `index`, or `None` for an empty slot (O(rows of a cell)).
@@ -991,21 +1677,8 @@ impl LatticeEca {
         let (sx, sy) = self.lattice.spacing();
         let nx = ((x1 - x0) / sx).floor_().max(1.0) as u32;
         let ny = ((y1 - y0) / sy).floor_().max(1.0) as u32;
-        let span = |lo: f64, hi: f64| {
-            [
-                Dd::from_f64(lo),
-                Dd::from_f64(hi),
-                Dd::from_f64(0.5 * (lo + hi)),
-            ]
-        };
-        let view = |terms: &Terms, dof, j, o, lo: f64, hi: f64, n| match self.exit_pupil {
-            None => terms.offset_camera(dof, k as u32, j, o, span(lo, hi), Dd::diff(hi, lo), n, 0),
-            Some(e) => {
-                terms.pupil_camera(dof, k as u32, j, o, e, span(lo, hi), Dd::diff(hi, lo), n, 0)
-            }
-        };
-        let (cx, sx0, sx1) = view(&t.x, dof, u, o.0, x0, x1, nx);
-        let (cy, sy0, sy1) = view(&t.y, dof_y, v, o.1, y0, y1, ny);
+        let (cx, sx0, sx1) = self.offset_view(&t.x, dof, k, u, o.0, x0, x1, nx);
+        let (cy, sy0, sy1) = self.offset_view(&t.y, dof_y, k, v, o.1, y0, y1, ny);
         let y_stricter = t.y_stricter;
         Some(LatticeCamera {
             index: k,

@@ -49,11 +49,12 @@ pub struct Args {
     /// sensor's centre and the scene's centre; 1 to 10⁶).
     #[arg(long, value_parser = parse_zoom, value_name = "FACTOR")]
     pub zoom: Option<f64>,
-    /// Show this row or column of a two-dimensional camera's ECA in the
-    /// Layout and Phase space views instead of its x section: `row:J` or
-    /// `column:I` (lens indices per lens; pixel offsets, 0 at the centre,
-    /// for sub-aperture cameras), as the Lattice view chooses it.
-    #[arg(long, value_parser = parse_section, value_name = "row:J|column:I")]
+    /// Show this row, column or cut of a two-dimensional camera's ECA in
+    /// the Layout and Phase space views instead of its x section: `row:J`,
+    /// `column:I`, or `cut:I,J:M,N`, the lattice line through (I, J) along
+    /// the step [M, N] (lens indices per lens; pixel offsets, 0 at the
+    /// centre, for sub-aperture cameras), as the Lattice view chooses it.
+    #[arg(long, value_parser = parse_section, value_name = "row:J|column:I|cut:I,J:M,N")]
     pub section: Option<eca_core::lattice_eca::Section>,
     /// Start with the main-lens animation playing.
     #[arg(long)]
@@ -104,13 +105,28 @@ fn parse_pose(s: &str) -> Result<(f64, f64, bool), String> {
 }
 
 fn parse_section(s: &str) -> Result<eca_core::lattice_eca::Section, String> {
-    use eca_core::lattice_eca::Section;
-    let bad = || format!("section `{s}` is not row:J or column:I (J, I integers)");
-    let (kind, k) = s.split_once(':').ok_or_else(bad)?;
-    let k: i64 = k.trim().parse().map_err(|_| bad())?;
+    use eca_core::lattice_eca::{Cut, Section};
+    let bad = || {
+        format!(
+            "section `{s}` is not row:J, column:I or cut:I,J:M,N (integers: a cut through \
+             lens or offset (I, J) along the lattice step [M, N])"
+        )
+    };
+    let (kind, rest) = s.split_once(':').ok_or_else(bad)?;
+    let int = |t: &str| t.trim().parse::<i64>().map_err(|_| bad());
+    let pair = |t: &str| {
+        let (a, b) = t.split_once(',').ok_or_else(bad)?;
+        Ok::<_, String>((int(a)?, int(b)?))
+    };
     match kind.trim() {
-        "row" => Ok(Section::Row(k)),
-        "column" => Ok(Section::Column(k)),
+        "row" => Ok(Section::Row(int(rest)?)),
+        "column" => Ok(Section::Column(int(rest)?)),
+        "cut" => {
+            let (through, step) = rest.split_once(':').ok_or_else(bad)?;
+            Cut::new(pair(through)?, pair(step)?)
+                .map(Section::Cut)
+                .map_err(|e| format!("section `{s}`: {e}"))
+        }
         _ => Err(bad()),
     }
 }
@@ -407,7 +423,22 @@ mod tests {
             s.lattice.section,
             Some(eca_core::lattice_eca::Section::Column(12))
         );
-        for bad in ["row", "row:x", "diagonal:3", "row:1.5"] {
+        let s = apply(&args(&["--section", "cut:136,40:-2,-2"]), State::default()).unwrap();
+        let cut = eca_core::lattice_eca::Cut::new((136, 40), (1, 1)).unwrap();
+        assert_eq!(
+            s.lattice.section,
+            Some(eca_core::lattice_eca::Section::Cut(cut))
+        );
+        for bad in [
+            "row",
+            "row:x",
+            "diagonal:3",
+            "row:1.5",
+            "cut:1,2",
+            "cut:1,2:0,0",
+            "cut:1:1,1",
+            "cut:1,2:1,x",
+        ] {
             assert!(
                 Args::try_parse_from(["eca-viz", "--section", bad]).is_err(),
                 "{bad}"

@@ -56,12 +56,15 @@ pub struct Model {
 }
 
 /// What a section model is a section of.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct SectionInfo {
-    /// The row or column.
+    /// The row, column or cut.
     pub section: Section,
-    /// The axis its cameras are seen along (0: x, 1: y).
+    /// The axis nearest the direction its cameras are seen along (0: x,
+    /// 1: y).
     pub axis: usize,
+    /// The unit direction its cameras are seen along.
+    pub direction: (f64, f64),
     /// Each camera's index in the two-dimensional ECA.
     pub indices: Vec<u64>,
     /// Each camera's lens type.
@@ -70,6 +73,22 @@ pub struct SectionInfo {
     pub type_count: usize,
     /// Its sensor side, reused while only the main lens moves.
     pub layout: eca_core::lattice_eca::SectionLayout,
+    /// The two-dimensional ECA it is a section of.
+    pub source: std::sync::Arc<LatticeEca>,
+    /// Its cameras (the model's `cameras` are their views).
+    pub cameras: Vec<eca_core::lattice_eca::SectionCamera>,
+}
+
+impl SectionInfo {
+    /// The direction its cameras are seen along, in words: `x`, `y`, or
+    /// the cut's angle from x.
+    pub fn seen_along(&self) -> String {
+        match self.direction {
+            (x, y) if y == 0.0 && x > 0.0 => "x".to_owned(),
+            (x, y) if x == 0.0 && y > 0.0 => "y".to_owned(),
+            (x, y) => format!("{:.2}° from x", y.atan2(x).to_degrees()),
+        }
+    }
 }
 
 /// Whether `a` and `b` differ at most in `main_lens.position`.
@@ -151,66 +170,41 @@ impl Model {
             _ => lattice.section_layout(section),
         };
         let cams = lattice.section_cameras(&layout);
-        // The sensor and the array along the section's axis, as the layout
-        // draws them (the lattice's rotation, milliradians, is not drawn).
+        // The sensor and the lenses along the section's direction, as the
+        // core projects them; the layout draws them as a section camera's
+        // (a cut's direction is named in the read-out, not drawn).
+        let g = lattice.section_grids(section);
         let mut spec = self.spec.clone();
-        if axis == 1 {
-            spec.sensor.pixel_pitch = spec.sensor.pixel_pitch_y.unwrap_or(spec.sensor.pixel_pitch);
-            spec.sensor.pixels = spec.sensor.pixels_y.unwrap_or(spec.sensor.pixels);
-        }
-        let l = lattice.lattice();
-        let (na, nr) = l.lenses();
-        let line = match (lattice.mode(), section) {
-            // The lenses of a lattice row or column: their number, spacing
-            // and first centre along the axis (a hexagonal row's offset of
-            // half a pitch included).
-            (eca_core::lattice_eca::LatticeMode::PerLens, Section::Row(j)) => {
-                Some((na, l.pitch(), l.lens_centre(l.lens_id(0, j))))
-            }
-            (eca_core::lattice_eca::LatticeMode::PerLens, Section::Column(i)) => {
-                Some((nr, l.row_pitch(), l.lens_centre(l.lens_id(i, 0))))
-            }
-            // Sub-aperture cameras span the whole array along the axis.
-            _ => None,
-        };
-        match line {
-            Some((n, pitch, first)) => {
-                let c = if axis == 0 { first.0 } else { first.1 };
-                spec.mla.lenses = i64::from(n);
-                spec.mla.pitch = pitch;
-                spec.mla.shift = c + 0.5 * (f64::from(n) - 1.0) * pitch;
-            }
-            None if axis == 1 => {
-                spec.mla.pitch = l.spacing().1;
-                spec.mla.lenses = spec.mla.lenses_y.unwrap_or(spec.mla.lenses);
-                spec.mla.shift = l.offset().1;
-            }
-            None => {
-                spec.mla.pitch = l.spacing().0;
-                spec.mla.shift = l.offset().0;
-            }
-        }
+        spec.sensor.pixel_pitch = g.pixel_pitch;
+        spec.sensor.pixels = i64::from(g.pixels);
+        spec.mla.lenses = i64::from(g.lenses);
+        spec.mla.pitch = g.lens_pitch;
+        spec.mla.shift = g.centre;
         Some(Model {
             spec,
             eca: self.eca.clone(),
-            cameras: cams.iter().map(|c| *c.view(axis)).collect(),
+            cameras: cams.iter().map(|c| c.view).collect(),
             field: None,
             planes: lattice.planes(0).unwrap_or(self.planes),
-            // The depth of field along the section's axis (of lens type 0).
+            // The depth of field along the section's direction (of lens
+            // type 0).
             dof: cams
                 .iter()
-                .find(|c| c.lens_type == 0)
-                .map_or(self.dof, |c| c.view(axis).depth_of_field),
+                .find(|c| c.camera.lens_type == 0)
+                .map_or(self.dof, |c| c.view.depth_of_field),
             generation: self.generation,
             lattice: None,
             lattice_error: None,
             section: Some(SectionInfo {
                 section,
                 axis,
-                indices: cams.iter().map(|c| c.index).collect(),
-                types: cams.iter().map(|c| c.lens_type).collect(),
+                direction: g.direction,
+                indices: cams.iter().map(|c| c.camera.index).collect(),
+                types: cams.iter().map(|c| c.camera.lens_type).collect(),
                 type_count: lattice.types().len(),
                 layout,
+                source: lattice.clone(),
+                cameras: cams,
             }),
         })
     }
@@ -428,8 +422,12 @@ impl CellSet {
 
     /// The cells of `model` at the plane `z_e`.
     pub fn compute(model: &Model, z_e: f64) -> CellSet {
-        if model.section.is_some() {
-            return CellSet::of_views(&model.cameras, z_e);
+        match &model.section {
+            Some(si) if matches!(si.section, Section::Cut(_)) => {
+                return CellSet::of_cut(si, z_e);
+            }
+            Some(_) => return CellSet::of_views(&model.cameras, z_e),
+            None => {}
         }
         let eca = &model.eca;
         let n = eca.len();
@@ -446,6 +444,32 @@ impl CellSet {
                 }
             }
             out.add_outline(i, &eca.element_of(t0, v0), &eca.element_of(t1, v1), z_e);
+        }
+        out.finish()
+    }
+
+    /// The cells of a cut's cameras at the plane `z_e`: each camera's
+    /// elements as the core projects them
+    /// ([`LatticeEca::section_elements`]); one outline per camera (its
+    /// first and last elements' union) beyond [`MAX_CELLS`] elements.
+    fn of_cut(si: &SectionInfo, z_e: f64) -> CellSet {
+        let elements: Vec<_> = si
+            .cameras
+            .iter()
+            .map(|c| si.source.section_elements(&si.layout, c))
+            .collect();
+        let total: usize = elements.iter().map(Vec::len).sum();
+        let mut out = CellSet::empty(total > MAX_CELLS, 1);
+        for (i, es) in elements.iter().enumerate() {
+            let (Some(first), Some(last)) = (es.first(), es.last()) else {
+                continue;
+            };
+            if !out.per_camera {
+                for (k, e) in es.iter().enumerate() {
+                    out.add_cell(i, k, e, z_e);
+                }
+            }
+            out.add_outline(i, first, last, z_e);
         }
         out.finish()
     }

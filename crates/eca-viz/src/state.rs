@@ -238,9 +238,17 @@ pub struct LatticeSettings {
     /// phase-space views show (chosen in the lattice view); `None`: its x
     /// section.
     pub section: Option<eca_core::lattice_eca::Section>,
+    /// The step `[m, n]` of the cut the lattice view offers (lattice
+    /// vectors `m a₁ + n a₂`).
+    #[serde(default = "default_cut_step")]
+    pub cut_step: [i64; 2],
     /// A magnification applied once, by the next fit (`--zoom`).
     #[serde(skip)]
     pub fit_zoom: Option<f64>,
+}
+
+fn default_cut_step() -> [i64; 2] {
+    [1, 1]
 }
 
 impl Default for LatticeSettings {
@@ -252,6 +260,7 @@ impl Default for LatticeSettings {
             show_micro_images: true,
             selected: None,
             section: None,
+            cut_step: default_cut_step(),
             fit_zoom: None,
         }
     }

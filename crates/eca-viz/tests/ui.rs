@@ -184,6 +184,34 @@ fn snapshot_multifocus_section_phase_space() {
     h.snapshot("raytrix-multifocus-row-40-phase-space");
 }
 
+/// A diagonal cut through the multi-focus camera in `view`: its cameras
+/// seen along [1, 1], and their projected, overlapping elements.
+fn snapshot_cut(view: View, name: &str) {
+    let preset = "raytrix-multifocus";
+    let (desc, _) = eca_io::config::load_preset(preset).expect("preset");
+    let mut state = State::for_description(desc, preset);
+    state.view = view;
+    state.lattice.section = Some(eca_core::lattice_eca::Section::Cut(
+        eca_core::lattice_eca::Cut::new((90, 70), (1, 1)).unwrap(),
+    ));
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 720.0))
+        .wgpu()
+        .build_eframe(move |cc| ExplorerApp::from_creation_context(cc, Some(state.clone())));
+    h.run();
+    h.snapshot(name);
+}
+
+#[test]
+fn snapshot_multifocus_cut_phase_space() {
+    snapshot_cut(View::PhaseSpace, "raytrix-multifocus-cut-1-1-phase-space");
+}
+
+#[test]
+fn snapshot_multifocus_cut_layout() {
+    snapshot_cut(View::Layout, "raytrix-multifocus-cut-1-1-layout");
+}
+
 #[test]
 fn snapshot_multifocus_3d() {
     snapshot("raytrix-multifocus", View::Space, None);
@@ -1352,13 +1380,13 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
     );
     let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
     let column = l.section(Section::Column(90));
-    let at = column.iter().position(|c| c.index == k).unwrap();
+    let at = column.iter().position(|c| c.camera.index == k).unwrap();
     // The layout view: the column's cameras, seen along y, with the pick.
     h.state_mut().state.view = View::Layout;
     h.run();
     let shown = h.state().derived.section_or_model().unwrap();
     assert_eq!(shown.len(), column.len());
-    assert_eq!(shown.camera(at), Some(column[at].y));
+    assert_eq!(shown.camera(at), Some(column[at].camera.y));
     assert_eq!(
         shown.section.as_ref().unwrap().indices[at],
         k,
@@ -1393,7 +1421,7 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
     h.state_mut().state.view = View::PhaseSpace;
     h.run();
     let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
-    let elements: usize = column.iter().map(|c| c.y.sensor.pixels as usize).sum();
+    let elements: usize = column.iter().map(|c| c.view.sensor.pixels as usize).sum();
     assert_eq!(cells.cells.len(), elements);
     assert_eq!(cells.outlines.len(), column.len());
     // The 3D view draws the section's cameras (sampled along it) besides
@@ -1429,4 +1457,95 @@ fn the_lattice_view_chooses_the_section_the_layout_and_phase_space_views_show() 
     let m = h.state().derived.section_or_model().unwrap();
     assert!(m.section.is_none());
     assert_eq!(m.len(), m.eca.len());
+}
+
+/// A cut chosen in the lattice view: pick a camera, set the step, press
+/// "cut"; the layout and phase-space views draw the lattice line's cameras
+/// in their views along it (the core's `LatticeEca::section`), the phase
+/// space its projected elements (`LatticeEca::section_elements`), and the
+/// read-outs name the direction; a new step moves the shown cut.
+#[test]
+fn the_lattice_view_chooses_a_cut() {
+    use eca_core::lattice_eca::{Cut, Section};
+    let mut h = logic_harness(preset_state("raytrix-multifocus", View::Lattice));
+    h.run();
+    let fitted = h.state().state.lattice.scale;
+    h.state_mut().state.lattice.scale = 2.0 * fitted;
+    h.run();
+    // Nothing picked: the cut is disabled.
+    h.get_by_label("cut").click();
+    h.run();
+    assert_eq!(h.state().state.lattice.section, None);
+    let p = lens_on_screen(h.state(), 90, 70);
+    click_at(&mut h, p);
+    assert_eq!(h.state().state.lattice.selected, Some(70 * 180 + 90));
+    assert_eq!(h.state().state.lattice.cut_step, [1, 1]);
+    h.get_by_label("cut").click();
+    h.run();
+    let want = Section::Cut(Cut::new((90, 70), (1, 1)).unwrap());
+    assert_eq!(h.state().state.lattice.section, Some(want));
+    let l = h.state().model().and_then(|m| m.lattice.clone()).unwrap();
+    let (ux, uy) = l.section_direction(want);
+    let angle = format!("{:.2}° from x", uy.atan2(ux).to_degrees());
+    assert!(
+        h.state()
+            .lattice_frame
+            .lines
+            .iter()
+            .any(|s| s.contains("cut [1, 1] through (90, 70)") && s.contains(&angle)),
+        "{:?}",
+        h.state().lattice_frame.lines
+    );
+    let cut = l.section(want);
+    assert!(cut.len() > 20);
+    h.state_mut().state.view = View::Layout;
+    h.run();
+    let shown = h.state().derived.section_or_model().unwrap();
+    assert_eq!(shown.len(), cut.len());
+    let at = cut
+        .iter()
+        .position(|c| c.camera.index == 70 * 180 + 90)
+        .unwrap();
+    assert_eq!(shown.camera(at), Some(cut[at].view));
+    assert!(
+        h.state().layout_readout.iter().any(|s| s
+            .contains("cut [1, 1] through (90, 70) of the lattice ECA, seen along")
+            && s.contains(&angle)),
+        "{:?}",
+        h.state().layout_readout
+    );
+    // The phase space: the core's projected elements of each camera.
+    h.state_mut().state.view = View::PhaseSpace;
+    h.run();
+    let layout = l.section_layout(want);
+    let elements: usize = cut
+        .iter()
+        .map(|c| l.section_elements(&layout, c).len())
+        .sum();
+    let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
+    assert_eq!(cells.cells.len(), elements);
+    assert!(
+        elements
+            > cut
+                .iter()
+                .map(|c| c.view.sensor.pixels as usize)
+                .sum::<usize>()
+                / 2
+    );
+    assert_eq!(cells.outlines.len(), cut.len());
+    // Another step: "cut" shows the 60° line through the pick; pressed
+    // again, the x section.
+    h.state_mut().state.view = View::Lattice;
+    h.run();
+    h.state_mut().state.lattice.cut_step = [0, 1];
+    h.run();
+    h.get_by_label("cut").click();
+    h.run();
+    let sixty = Section::Cut(Cut::new((90, 70), (0, 1)).unwrap());
+    assert_eq!(h.state().state.lattice.section, Some(sixty));
+    let (ux, uy) = l.section_direction(sixty);
+    assert!((uy.atan2(ux).to_degrees() - 60.0).abs() < 1e-9);
+    h.get_by_label("cut").click();
+    h.run();
+    assert_eq!(h.state().state.lattice.section, None);
 }

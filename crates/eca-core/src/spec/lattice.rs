@@ -487,6 +487,74 @@ impl Lattice {
         }
     }
 
+    /// Lattice coordinates `(A, B)` of lens `id`: its centre is the array's
+    /// first centre plus `A a₁ + B a₂` ([`Lattice::lattice_vector`]). On a
+    /// rectangular lattice they are `(i, j)`; on a hexagonal one, whose odd
+    /// rows are shifted by half a pitch, `(i − ⌊j/2⌋, j)`.
+    ///
+    /// ```
+    /// # use eca_core::model::{AnyEca, Description, ElementBudget};
+    /// # use eca_core::options::LatticeKind;
+    /// let mut spec = eca_core::CameraSpec::table_i_focused();
+    /// spec.sensor.pixels_y = Some(1365);
+    /// spec.mla.lenses_y = Some(105);
+    /// spec.mla.lattice = LatticeKind::Hexagonal;
+    /// let eca = Description::MicroLens(spec).validate()?.build(ElementBudget::DEFAULT)?;
+    /// let AnyEca::Lattice(l) = &eca else { unreachable!() };
+    /// let l = l.lattice();
+    /// let id = l.lens_id(10, 3);
+    /// let (a, b) = l.lattice_coordinates(id);
+    /// assert_eq!((a, b), (9, 3));
+    /// assert_eq!(l.lens_at(a, b), id);
+    /// # Ok::<(), eca_core::SpecError>(())
+    /// ```
+    pub fn lattice_coordinates(&self, id: LensId) -> (i64, i64) {
+        match self.kind {
+            LatticeKind::Rectangular => (id.i, id.j),
+            LatticeKind::Hexagonal => (id.i - id.j.div_euclid(2), id.j),
+        }
+    }
+
+    /// The lens of lattice coordinates `(a, b)`
+    /// ([`Lattice::lattice_coordinates`]; not checked against the array).
+    pub fn lens_at(&self, a: i64, b: i64) -> LensId {
+        match self.kind {
+            LatticeKind::Rectangular => LensId { i: a, j: b },
+            LatticeKind::Hexagonal => LensId {
+                i: a + b.div_euclid(2),
+                j: b,
+            },
+        }
+    }
+
+    /// The lattice vector `m a₁ + n a₂` in sensor axes (mm): `a₁` is one
+    /// pitch along a row, `a₂` one row pitch across (and half a pitch along,
+    /// on a hexagonal lattice), rotated as the lattice is.
+    pub fn lattice_vector(&self, m: i64, n: i64) -> (f64, f64) {
+        let along = match self.kind {
+            LatticeKind::Rectangular => m as f64 * self.pitch,
+            LatticeKind::Hexagonal => (m as f64 + 0.5 * n as f64) * self.pitch,
+        };
+        self.local_to_sensor(along, n as f64 * self.row_pitch)
+    }
+
+    /// Width of the lens aperture along the unit direction `u` (mm): the
+    /// circle's diameter, or the extent of the cell's projection onto `u`;
+    /// along x or y exactly [`Lattice::aperture_widths`].
+    pub fn aperture_width_along(&self, u: (f64, f64)) -> f64 {
+        let (wx, wy) = self.aperture_widths();
+        // A circle's widths are both its diameter.
+        if self.aperture == ApertureShape::Circle || u.1 == 0.0 {
+            return wx;
+        }
+        if u.0 == 0.0 {
+            return wy;
+        }
+        self.cell_outline()
+            .iter()
+            .fold(0.0f64, |w, v| w.max(2.0 * (u.0 * v.0 + u.1 * v.1).abs_()))
+    }
+
     /// Centre of lens `id` on the array plane (mm).
     pub fn lens_centre(&self, id: LensId) -> (f64, f64) {
         let (ku, kw) = self.k_of(id);

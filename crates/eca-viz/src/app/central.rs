@@ -103,7 +103,7 @@ impl ExplorerApp {
                     "section: {} of the lattice ECA · {n} cameras seen along {}{} · chosen in the \
                      Lattice view",
                     si.section.label(),
-                    if si.axis == 0 { "x" } else { "y" },
+                    si.seen_along(),
                     if si.type_count > 1 {
                         format!(" · planes and DOF of lens type 0 of {}", si.type_count)
                     } else {

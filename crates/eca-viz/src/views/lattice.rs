@@ -269,6 +269,39 @@ pub fn ui(
                 s.section = if on { None } else { pick };
             }
         }
+        // A cut: the lattice line through the pick along the step [m, n].
+        let cut = s
+            .selected
+            .and_then(|k| eca.camera(k as usize))
+            .and_then(|c| eca.cut_through(&c, (s.cut_step[0], s.cut_step[1])).ok());
+        let on = cut.is_some() && s.section == cut;
+        if ui
+            .add_enabled(cut.is_some(), egui::Button::selectable(on, "cut"))
+            .on_hover_text(
+                "the layout and phase-space views show the lattice line through the pick \
+                 along the step [m, n] (m a₁ + n a₂; [1, 0] is a row, [1, 1] a diagonal), \
+                 its cameras seen along it",
+            )
+            .on_disabled_hover_text("pick a camera first (click a lens); the step is not [0, 0]")
+            .clicked()
+        {
+            s.section = if on { None } else { cut };
+        }
+        let mut changed = false;
+        for v in &mut s.cut_step {
+            changed |= ui
+                .add(egui::DragValue::new(v).range(-64..=64).speed(0.05))
+                .on_hover_text("the cut's step [m, n] in lattice vectors")
+                .changed();
+        }
+        // A new step moves a shown cut with it.
+        if changed && matches!(s.section, Some(Section::Cut(_))) {
+            s.section = s
+                .selected
+                .and_then(|k| eca.camera(k as usize))
+                .and_then(|c| eca.cut_through(&c, (s.cut_step[0], s.cut_step[1])).ok())
+                .or(s.section);
+        }
         if ui
             .add_enabled(s.section.is_some(), egui::Button::new("x section"))
             .on_hover_text("the layout and phase-space views show the x section again")
@@ -821,10 +854,10 @@ pub fn readout_lines(
         lines.push(format!(
             "section: {} (seen along {}) in the layout and phase-space views",
             section.label(),
-            if eca.section_axis(section) == 0 {
-                "x"
-            } else {
-                "y"
+            match eca.section_direction(section) {
+                (x, y) if y == 0.0 && x > 0.0 => "x".to_owned(),
+                (x, y) if x == 0.0 && y > 0.0 => "y".to_owned(),
+                (x, y) => format!("{:.2}° from x", y.atan2(x).to_degrees()),
             }
         ));
     }

@@ -1105,7 +1105,7 @@ pub fn readout_lines(model: &Model, hover: Option<&Hover>, selected: Option<u32>
         Some(si) => format!(
             "{} of the lattice ECA, seen along {}",
             si.section.label(),
-            if si.axis == 0 { "x" } else { "y" }
+            si.seen_along()
         ),
         None => model.eca.kind().as_str().to_owned(),
     };

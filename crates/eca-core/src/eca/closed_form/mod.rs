@@ -1016,22 +1016,44 @@ impl Terms {
         n: u32,
         first: u32,
     ) -> (VirtualCamera, f64, f64) {
+        self.lens_camera_dd(
+            dof,
+            index,
+            t,
+            x_t,
+            [Dd::from_f64(a_lo), Dd::from_f64(a_hi), Dd::from_f64(a_mid)],
+            n,
+            first,
+        )
+    }
+
+    /// [`Terms::lens_camera`] with the pixel-plane coordinates in
+    /// double-double (a cut's projected pixels); bit for bit
+    /// [`Terms::lens_camera`] where they are `f64`s.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn lens_camera_dd(
+        &self,
+        dof: DepthOfField,
+        index: u32,
+        t: u32,
+        x_t: Dd,
+        [a_lo, a_hi, a_mid]: [Dd; 3],
+        n: u32,
+        first: u32,
+    ) -> (VirtualCamera, f64, f64) {
         let k = &self.k;
         let centre_v = k.kp.mul(x_t).to_f64();
         let b_x = x_t.mul_f64(self.b);
         let s_x = k.s_b.mul(x_t);
-        // Q_W value and chief-ray slope of pixel-plane coordinate d_s a.
-        // The Q_W numerator `f_p d_s a - b x_t` first, then the singular
-        // factor: a near-zero value keeps its digits.
-        let at = |a: f64| {
-            let q = k.fp_ds.mul_f64(a).sub(b_x).mul(k.kq).to_f64();
-            let s = k.s_a.mul_f64(a).sub(s_x).to_f64();
+        let at = |a: Dd| {
+            let q = self.lens_image_of(b_x, a);
+            let s = k.s_a.mul(a).sub(s_x).to_f64();
             (q, s)
         };
         let (q_lo, s_lo) = at(a_lo);
         let (q_hi, s_hi) = at(a_hi);
         let (q_mid, s_mid) = at(a_mid);
-        let span = k.s_a.mul_f64(a_hi - a_lo).to_f64();
+        let span = k.s_a.mul(a_hi.sub(a_lo)).to_f64();
         let cam = self.focused_camera(
             dof,
             index,
@@ -1044,6 +1066,23 @@ impl Terms {
             first,
         );
         (cam, s_lo, s_hi)
+    }
+
+    /// The image on Q_W (its value there: mm, or a slope at infinity) of
+    /// the pixel-plane coordinate `d_s a` (pixel units `a`) behind the lens
+    /// centred at `x_t`: the point [`Terms::lens_camera`] images for its
+    /// virtual sensor's ends.
+    pub(crate) fn lens_image(&self, x_t: Dd, a: Dd) -> f64 {
+        self.lens_image_of(x_t.mul_f64(self.b), a)
+    }
+
+    /// [`Terms::lens_image`] with `b x_t` given. The Q_W numerator
+    /// `f_p d_s a - b x_t` first, then the singular factor: a near-zero
+    /// value keeps its digits.
+    #[inline]
+    fn lens_image_of(&self, b_x: Dd, a: Dd) -> f64 {
+        let k = &self.k;
+        k.fp_ds.mul(a).sub(b_x).mul(k.kq).to_f64()
     }
 
     /// The chief-ray slope through lens `x_t` and pixel-plane coordinate
