@@ -121,9 +121,37 @@ impl Section {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "CutParts", into = "CutParts"))]
 pub struct Cut {
     through: (i64, i64),
     step: (i64, i64),
+}
+
+/// A [`Cut`] as stored: read back through [`Cut::new`], so that a stored
+/// cut is checked and reduced as a new one is.
+#[cfg(feature = "serde")]
+#[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
+struct CutParts {
+    through: (i64, i64),
+    step: (i64, i64),
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<CutParts> for Cut {
+    type Error = SpecError;
+    fn try_from(p: CutParts) -> Result<Cut, SpecError> {
+        Cut::new(p.through, p.step)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl From<Cut> for CutParts {
+    fn from(c: Cut) -> CutParts {
+        CutParts {
+            through: c.through,
+            step: c.step,
+        }
+    }
 }
 
 /// The largest step component and the largest `|through|` component a
@@ -137,21 +165,20 @@ impl Cut {
     /// ±2²⁰, or a point beyond ±2³².
     pub fn new(through: (i64, i64), step: (i64, i64)) -> Result<Cut, SpecError> {
         let (m, n) = step;
-        if (m, n) == (0, 0) || m.abs() > MAX_CUT_STEP || n.abs() > MAX_CUT_STEP {
+        let (am, an) = (m.unsigned_abs(), n.unsigned_abs());
+        let big = MAX_CUT_STEP as u64;
+        if (am, an) == (0, 0) || am > big || an > big {
             return Err(SpecError::OutOfRange {
                 parameter: "section.step",
-                value: if (m, n) == (0, 0) {
-                    0.0
-                } else {
-                    m.abs().max(n.abs()) as f64
-                },
+                value: am.max(an) as f64,
                 allowed: "two integers, not both 0, each within ±1048576",
             });
         }
-        if through.0.abs() > MAX_CUT_THROUGH || through.1.abs() > MAX_CUT_THROUGH {
+        let (at, bt) = (through.0.unsigned_abs(), through.1.unsigned_abs());
+        if at.max(bt) > MAX_CUT_THROUGH as u64 {
             return Err(SpecError::OutOfRange {
                 parameter: "section.through",
-                value: through.0.abs().max(through.1.abs()) as f64,
+                value: at.max(bt) as f64,
                 allowed: "two integers within ±4294967296",
             });
         }
@@ -1302,6 +1329,15 @@ impl LatticeEca {
         let Some(ct) = self.cut_terms(layout.section) else {
             return camera_elements(&cam.view).collect();
         };
+        // A layout of another sensor side: `section_cameras` paired the
+        // section again, and `cam`'s slot is in that pairing's layout.
+        let fresh;
+        let layout = if layout.mode != self.mode || layout.pairing != self.pairing {
+            fresh = self.section_layout(layout.section);
+            &fresh
+        } else {
+            layout
+        };
         let view = &cam.view;
         let aperture = view_aperture(view);
         let on = |u: f64| on_plane(view.sensor.plane, u);
@@ -2331,5 +2367,59 @@ impl LatticeEca {
             z: ExtReal::Finite(z),
             sigma: ((zs - zc) / (m * m)).abs_() * dm,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cuts_are_reduced_and_bounded() {
+        let c = Cut::new((3, -4), (-6, 9)).unwrap();
+        assert_eq!(c.step(), (2, -3));
+        assert_eq!(Cut::new((0, 0), (0, -5)).unwrap().step(), (0, 1));
+        assert_eq!(Cut::new((0, 0), (7, 0)).unwrap().step(), (1, 0));
+        for (through, step) in [
+            ((0, 0), (0, 0)),
+            ((0, 0), (MAX_CUT_STEP + 1, 1)),
+            ((MAX_CUT_THROUGH + 1, 0), (1, 0)),
+            ((0, i64::MIN), (1, 1)),
+            ((0, 0), (i64::MIN, 1)),
+        ] {
+            let e = Cut::new(through, step).unwrap_err().to_string();
+            assert!(e.contains("section."), "{e}");
+        }
+    }
+
+    #[test]
+    fn k_ranges_are_exact() {
+        // x0 + k m in [lo, hi], brute force against the closed form.
+        for x0 in -7..=7 {
+            for m in -3..=3 {
+                for (lo, hi) in [(-2, 2), (0, 0), (3, 9), (5, 4)] {
+                    let want: Vec<i64> = (-40..=40)
+                        .filter(|k| (lo..=hi).contains(&(x0 + k * m)))
+                        .collect();
+                    match k_range(x0, m, lo, hi) {
+                        None => assert!(want.is_empty(), "{x0} {m} {lo} {hi}"),
+                        Some((a, b)) if m == 0 => {
+                            assert_eq!((a, b), (i64::MIN, i64::MAX));
+                            assert_eq!(want.len(), 81);
+                        }
+                        Some((a, b)) => assert_eq!(want, (a..=b).collect::<Vec<_>>()),
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn units_are_exact_on_the_axes() {
+        assert_eq!(unit((0.3, 0.0)), (1.0, 0.0));
+        assert_eq!(unit((-0.3, 0.0)), (-1.0, 0.0));
+        assert_eq!(unit((0.0, 2.5)), (0.0, 1.0));
+        let (x, y) = unit((3.0, 4.0));
+        assert_eq!((x, y), (0.6, 0.8));
     }
 }

@@ -70,6 +70,9 @@ pub struct CsvOut<'w> {
     /// is one empty cell, as the csv crate does).
     record_start: usize,
     row: u64,
+    /// The buffer is written out once it holds this much ([`BUFFER`];
+    /// never, for a fragment kept in memory).
+    limit: usize,
     /// Per column, the last float written and its text: many columns hold
     /// one value for many rows (a plane's z, the depth of field), and
     /// formatting is most of the cost of a table.
@@ -109,8 +112,42 @@ impl<'w> CsvOut<'w> {
             field: 0,
             record_start: 0,
             row: 0,
+            limit: BUFFER,
             cache: Vec::new(),
         }
+    }
+
+    /// A fragment of a table formatted in memory ([`CsvOut::fragment`]
+    /// without a writer): the rows stay in its buffer, which starts with
+    /// `capacity` bytes, until [`CsvOut::into_rows`] hands them over, so
+    /// they are not copied from one buffer to another.
+    ///
+    /// ```
+    /// use eca_io::csv::CsvOut;
+    /// let names = ["z".to_string(), "n".to_string()];
+    /// let mut frag = CsvOut::memory_fragment(&names, 0, 64);
+    /// frag.f64(0.5)?;
+    /// frag.u64(3)?;
+    /// frag.end_row()?;
+    /// let mut text = Vec::new();
+    /// let mut table = CsvOut::new(Box::new(&mut text));
+    /// table.header(&names)?;
+    /// table.append_rows(&frag.into_rows(), 1)?;
+    /// table.finish()?;
+    /// assert_eq!(text, b"z,n\n0.5,3\n");
+    /// # Ok::<(), eca_io::error::Error>(())
+    /// ```
+    pub fn memory_fragment(names: &[String], first_row: u64, capacity: usize) -> CsvOut<'static> {
+        let mut o = CsvOut::fragment(Box::new(std::io::sink()), names, first_row);
+        o.buf = Vec::with_capacity(capacity);
+        o.limit = usize::MAX;
+        o
+    }
+
+    /// The rows of a [`CsvOut::memory_fragment`] (of any writer: what its
+    /// buffer holds and has not written out).
+    pub fn into_rows(self) -> Vec<u8> {
+        self.buf
     }
 
     /// A writer of a fragment of a table: rows only, no header, the column
@@ -218,7 +255,11 @@ impl<'w> CsvOut<'w> {
                 self.buf.push(b',');
             }
             self.field += 1;
-            self.buf.extend_from_slice(&c.text[..c.len as usize]);
+            // The whole 24-byte text, then the length: a copy of a fixed
+            // size is a few vector moves, one of a variable size a call.
+            let at = self.buf.len();
+            self.buf.extend_from_slice(&c.text);
+            self.buf.truncate(at + c.len as usize);
             Ok(())
         } else if v.is_nan() {
             Err(self.nan())
@@ -301,7 +342,7 @@ impl<'w> CsvOut<'w> {
         }
         self.buf.push(b'\n');
         self.field = 0;
-        if self.buf.len() >= BUFFER {
+        if self.buf.len() >= self.limit {
             self.flush_buffer()?;
         }
         self.record_start = self.buf.len();

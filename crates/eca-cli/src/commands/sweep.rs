@@ -504,14 +504,11 @@ fn position_rows(
             .map(|k| {
                 let v = vary.value(k);
                 let eca = position_step(base, vary, k)?;
-                // The estimate of the rows' length: no reallocation.
-                let mut buf = Vec::with_capacity(step_bytes as usize);
-                {
-                    let mut frag = CsvOut::fragment(Box::new(&mut buf), &names, k * per_step);
-                    cameras::write_rows(&mut frag, &eca, cols, Some(vary.lead(v)), None)?;
-                    frag.finish()?;
-                }
-                Ok(buf)
+                // Formatted in its own buffer, sized by the estimate of the
+                // rows' length (no reallocation), and handed over whole.
+                let mut frag = CsvOut::memory_fragment(&names, k * per_step, step_bytes as usize);
+                cameras::write_rows(&mut frag, &eca, cols, Some(vary.lead(v)), None)?;
+                Ok(frag.into_rows())
             })
             .collect()
     };

@@ -288,9 +288,14 @@ pub fn ui(
             s.section = if on { None } else { cut };
         }
         let mut changed = false;
-        for v in &mut s.cut_step {
+        for (v, name) in s.cut_step.iter_mut().zip(["m ", "n "]) {
             changed |= ui
-                .add(egui::DragValue::new(v).range(-64..=64).speed(0.05))
+                .add(
+                    egui::DragValue::new(v)
+                        .range(-64..=64)
+                        .speed(0.05)
+                        .prefix(name),
+                )
                 .on_hover_text("the cut's step [m, n] in lattice vectors")
                 .changed();
         }
