@@ -192,7 +192,7 @@ fn snapshot_cut(view: View, name: &str) {
     let mut state = State::for_description(desc, preset);
     state.view = view;
     state.lattice.section = Some(eca_core::lattice_eca::Section::Cut(
-        eca_core::lattice_eca::Cut::new((90, 70), (1, 1)).unwrap(),
+        eca_core::lattice_eca::Cut::new((90, 70), (1, 1)).expect("a cut"),
     ));
     let mut h = Harness::builder()
         .with_size(egui::vec2(1100.0, 720.0))
