@@ -1774,7 +1774,10 @@ fn cuts_along_the_axes_are_the_rows_and_columns() {
         for (p, q) in a.iter().zip(&b) {
             assert_eq!(p.camera, q.camera, "{along:?}");
             assert_eq!(p.view, q.view, "{along:?} camera {}", p.camera.index);
-            let (ea, eb) = (eca.section_elements(&la, p), eca.section_elements(&lb, q));
+            let (ea, eb) = (
+                eca.section_elements(&la, p, 1),
+                eca.section_elements(&lb, q, 1),
+            );
             if eca.mode() == LatticeMode::PerLens {
                 assert_eq!(ea.len(), eb.len(), "{along:?}");
                 for (x, y) in ea.iter().zip(&eb) {
@@ -1832,7 +1835,17 @@ fn cuts_along_the_axes_are_the_rows_and_columns() {
                     pixels.push((a, b));
                 }
             });
-            let elements = eca.section_elements(&layout, c);
+            let elements = eca.section_elements(&layout, c, 1);
+            assert_eq!(eca.section_element_count(&layout, c), elements.len());
+            // A stride keeps every k-th element and the last.
+            let n = elements.len();
+            let some: Vec<_> = elements
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k % 5 == 0 || k + 1 == n)
+                .map(|(_, e)| *e)
+                .collect();
+            assert_eq!(eca.section_elements(&layout, c, 5), some);
             assert!(!elements.is_empty() && elements.len() <= pixels.len());
             let s = &c.view.sensor;
             let slack = 1e-9 * (s.max - s.min).abs();

@@ -297,6 +297,10 @@ struct Slot {
     along: i64,
     /// Per lens, the lens and its paired rows.
     lens: Option<PairedLens>,
+    /// A cut per lens: its paired pixels' distinct projections onto the
+    /// cut's direction (projected pixels, increasing), each with the linear
+    /// index of the first pixel there.
+    projected: Vec<(Dd, u32)>,
 }
 
 /// A lens and its paired pixels: `(row, first column, last column)` per
@@ -330,8 +334,8 @@ struct TypeTerms {
 struct CutTerms {
     /// The unit direction.
     u: (f64, f64),
-    /// The projected pixel width (mm) as the section camera's pixel pitch.
-    w: f64,
+    /// A pixel's steps in projected pixels.
+    steps: CutSteps,
     /// Half the exact projected pixel width in units of `w` (the cut's
     /// pixels are projected squares, not pixels of the rounded width).
     half: Dd,
@@ -341,6 +345,14 @@ struct CutTerms {
     spacing: f64,
     /// Per lens type: the terms and the depth of field along the direction.
     types: Vec<(Terms, DepthOfField)>,
+}
+
+/// A pixel's steps along a unit direction `u`: `(u_x d_x / w, u_y d_y / w)`
+/// in projected pixels of width `w = |u_x| d_x + |u_y| d_y`, in
+/// double-double.
+struct CutSteps {
+    u: (f64, f64),
+    k: (Dd, Dd),
 }
 
 /// A camera view's aperture as an element's edges and centre.
@@ -1047,6 +1059,8 @@ impl LatticeEca {
     /// lens keeps. [`LatticeEca::section_cameras`] computes the cameras
     /// from it without pairing again.
     pub fn section_layout(&self, section: Section) -> SectionLayout {
+        let steps = matches!(section, Section::Cut(_))
+            .then(|| self.cut_steps(self.section_direction(section)));
         let slots = match self.mode {
             LatticeMode::PerLens => self
                 .section_lenses(section)
@@ -1056,10 +1070,14 @@ impl LatticeEca {
                     let mut rows = Vec::new();
                     self.pairing
                         .for_each_row(id, |b, lo, hi| rows.push((b, lo, hi)));
+                    let projected = steps
+                        .as_ref()
+                        .map_or_else(Vec::new, |k| self.projected_pixels(k, &rows));
                     (!rows.is_empty()).then_some(Slot {
                         index,
                         along,
                         lens: Some((id, rows)),
+                        projected,
                     })
                 })
                 .collect(),
@@ -1070,6 +1088,7 @@ impl LatticeEca {
                     index,
                     along,
                     lens: None,
+                    projected: Vec::new(),
                 })
                 .collect(),
         };
@@ -1308,56 +1327,60 @@ impl LatticeEca {
     }
 
     /// The two-aperture elements of section camera `cam` (one of
-    /// `layout`'s, [`LatticeEca::section_cameras`]) in its view:
+    /// `layout`'s, [`LatticeEca::section_cameras`]) in its view, every
+    /// `stride`-th of them and the last (`stride` 1: all; a level of detail
+    /// for a view that cannot show them all):
     ///
     /// * a row or a column: [`crate::elements::camera_elements`] of the view;
     /// * a cut, per lens: one element per distinct projection of its paired
-    ///   pixels onto the cut's direction, each a projected pixel wide, with
-    ///   the lens's projected aperture. Projected, the pixels' squares
-    ///   overlap, so the elements do (the phase space of a cut is the
-    ///   projection of the four-dimensional one); `pixel` is the linear
-    ///   index `b · pixels_x + a` of the first pixel projecting there;
+    ///   pixels onto the cut's direction, in increasing order, each a
+    ///   projected pixel wide, with the lens's projected aperture. Projected,
+    ///   the pixels' squares overlap, so the elements do (the phase space of
+    ///   a cut is the projection of the four-dimensional one); `pixel` is the
+    ///   linear index `b · pixels_x + a` of the first pixel projecting there;
     /// * a cut, sub-aperture: one element spanning the camera's aperture and
     ///   its whole virtual sensor (every lens of the array projects onto the
     ///   cut, at as many distinct places as lenses).
+    ///
+    /// [`LatticeEca::section_element_count`] says how many there are. The
+    /// projections are the layout's (the sensor side); only the imaging
+    /// follows the main lens.
     pub fn section_elements(
         &self,
         layout: &SectionLayout,
         cam: &SectionCamera,
+        stride: usize,
     ) -> Vec<crate::elements::TwoApertureElement> {
         use crate::elements::{TwoApertureElement, camera_elements};
+        let stride = stride.max(1);
+        // Every stride-th index and the last of `n`.
+        let keep = move |k: usize, n: usize| k.is_multiple_of(stride) || k + 1 == n;
         let Some(ct) = self.cut_terms(layout.section) else {
-            return camera_elements(&cam.view).collect();
+            let n = cam.view.sensor.pixels as usize;
+            return camera_elements(&cam.view)
+                .enumerate()
+                .filter(|&(k, _)| keep(k, n))
+                .map(|(_, e)| e)
+                .collect();
         };
-        // A layout of another sensor side: `section_cameras` paired the
-        // section again, and `cam`'s slot is in that pairing's layout.
-        let fresh;
-        let layout = if layout.mode != self.mode || layout.pairing != self.pairing {
-            fresh = self.section_layout(layout.section);
-            &fresh
-        } else {
-            layout
-        };
+        let mut fresh = None;
+        let layout = self.layout_of(layout, &mut fresh);
         let view = &cam.view;
         let aperture = view_aperture(view);
         let on = |u: f64| on_plane(view.sensor.plane, u);
-        let index = view.sensor.first_element;
-        match layout
-            .slots
-            .get(cam.slot as usize)
-            .and_then(|s| s.lens.as_ref())
-        {
-            Some((id, rows)) => {
+        let slot = layout.slots.get(cam.slot as usize);
+        match slot.and_then(|s| s.lens.as_ref().map(|(id, _)| (id, &s.projected))) {
+            Some((id, projected)) => {
                 let (terms, _) = &ct.types[usize::from(cam.camera.lens_type)];
                 let c_u = self.projected_centre(&ct, *id);
-                let mut p = self.projected_pixels(&ct, rows);
-                p.sort_by(|a, b| a.0.sub(b.0).signum_ordering());
-                p.dedup_by(|a, b| a.0.sub(b.0).signum_ordering() == core::cmp::Ordering::Equal);
-                let nx = i64::from(self.lattice.sensor().pixels.0);
-                p.into_iter()
-                    .map(|(x, (a, b))| TwoApertureElement {
+                let n = projected.len();
+                projected
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, _)| keep(k, n))
+                    .map(|(_, &(x, pixel))| TwoApertureElement {
                         lens: aperture.lens,
-                        pixel: u32::try_from(b * nx + a).unwrap_or(u32::MAX),
+                        pixel,
                         dmu_centre: aperture.centre,
                         dmu_edges: aperture.edges,
                         pixel_centre: on(terms.lens_image(c_u, x)),
@@ -1376,7 +1399,7 @@ impl LatticeEca {
                     (s.max, s.min)
                 };
                 vec![TwoApertureElement {
-                    lens: index,
+                    lens: s.first_element,
                     pixel: u32::MAX,
                     dmu_centre: on(s.centre),
                     dmu_edges: [on(lo), on(hi)],
@@ -1384,6 +1407,35 @@ impl LatticeEca {
                     pixel_edges: aperture.edges,
                 }]
             }
+        }
+    }
+
+    /// How many two-aperture elements [`LatticeEca::section_elements`]
+    /// gives section camera `cam` with a stride of 1 (O(1)).
+    pub fn section_element_count(&self, layout: &SectionLayout, cam: &SectionCamera) -> usize {
+        if !matches!(layout.section, Section::Cut(_)) {
+            return cam.view.sensor.pixels as usize;
+        }
+        let mut fresh = None;
+        let layout = self.layout_of(layout, &mut fresh);
+        match layout.slots.get(cam.slot as usize) {
+            Some(s) if s.lens.is_some() => s.projected.len(),
+            _ => 1,
+        }
+    }
+
+    /// `layout`, or (made into `fresh`) the section's layout of this ECA's
+    /// sensor side when `layout` holds another: `section_cameras` paired the
+    /// section again, and a camera's slot is in that layout.
+    fn layout_of<'a>(
+        &self,
+        layout: &'a SectionLayout,
+        fresh: &'a mut Option<SectionLayout>,
+    ) -> &'a SectionLayout {
+        if layout.mode != self.mode || layout.pairing != self.pairing {
+            fresh.insert(self.section_layout(layout.section))
+        } else {
+            layout
         }
     }
 
@@ -1437,7 +1489,7 @@ impl LatticeEca {
         };
         Some(CutTerms {
             u,
-            w: g.pixel_pitch,
+            steps: self.cut_steps(u),
             half,
             half_sensor: 0.5
                 * (u.0.abs_() * (s.pitch.0 / g.pixel_pitch) * s.pixels.0 as f64
@@ -1454,15 +1506,34 @@ impl LatticeEca {
         x.mul_f64(ct.u.0) + y.mul_f64(ct.u.1)
     }
 
-    /// The paired pixels' centres projected onto the cut's direction, in
-    /// projected pixels from the sensor's centre, each with its pixel.
-    fn projected_pixels(&self, ct: &CutTerms, rows: &[(i64, i64, i64)]) -> Vec<(Dd, (i64, i64))> {
+    /// A pixel's steps along x and y in projected pixels along the unit
+    /// direction `u` ([`CutSteps`]).
+    fn cut_steps(&self, u: (f64, f64)) -> CutSteps {
+        let s = self.lattice.sensor();
+        let w = Dd::from_f64(u.0.abs_() * s.pitch.0 + u.1.abs_() * s.pitch.1);
+        CutSteps {
+            u,
+            k: (
+                Dd::prod(u.0, s.pitch.0).div(w),
+                Dd::prod(u.1, s.pitch.1).div(w),
+            ),
+        }
+    }
+
+    /// The paired pixels' distinct projections onto the cut's direction,
+    /// increasing, each with the linear index of the first pixel there.
+    fn projected_pixels(&self, k: &CutSteps, rows: &[(i64, i64, i64)]) -> Vec<(Dd, u32)> {
+        let nx = i64::from(self.lattice.sensor().pixels.0);
         let mut out = Vec::new();
         for &(b, lo, hi) in rows {
             for a in lo..=hi {
-                out.push((self.projected_pixel(ct, a, b), (a, b)));
+                let index = u32::try_from(b * nx + a).unwrap_or(u32::MAX);
+                out.push((self.projected_pixel(k, a, b), index));
             }
         }
+        // Normalised double-doubles order as their (hi, lo) pairs.
+        out.sort_by(|a, b| a.0.hi.total_cmp(&b.0.hi).then(a.0.lo.total_cmp(&b.0.lo)));
+        out.dedup_by(|a, b| a.0.sub(b.0).signum_ordering() == core::cmp::Ordering::Equal);
         out
     }
 
@@ -1471,24 +1542,21 @@ impl LatticeEca {
     /// lens's chief rays cancel against it): exactly `±(a − c_x)` along x
     /// and `±(b − c_y)` along y.
     #[inline]
-    fn projected_pixel(&self, ct: &CutTerms, a: i64, b: i64) -> Dd {
+    fn projected_pixel(&self, k: &CutSteps, a: i64, b: i64) -> Dd {
         let s = self.lattice.sensor();
         let (x, y) = (
             a as f64 - (s.pixels.0 as f64 - 1.0) * 0.5,
             b as f64 - (s.pixels.1 as f64 - 1.0) * 0.5,
         );
-        let (ux, uy) = ct.u;
+        let (ux, uy) = k.u;
         if uy == 0.0 {
             return Dd::from_f64(ux * x);
         }
         if ux == 0.0 {
             return Dd::from_f64(uy * y);
         }
-        // (u_x d_x x + u_y d_y y) / w, each product exact before the sum.
-        let mm = Dd::prod(ux, s.pitch.0)
-            .mul_f64(x)
-            .add(Dd::prod(uy, s.pitch.1).mul_f64(y));
-        mm.div(Dd::from_f64(ct.w))
+        // (u_x d_x x + u_y d_y y) / w, to about 2⁻¹⁰⁴ of each term.
+        k.k.0.mul_f64(x).add(k.k.1.mul_f64(y))
     }
 
     /// The view along a cut of the camera of lens `id`, whose paired pixels
@@ -1506,8 +1574,8 @@ impl LatticeEca {
         let mut ends: Option<(Dd, Dd)> = None;
         for &(b, a0, a1) in rows {
             for p in [
-                self.projected_pixel(ct, a0, b),
-                self.projected_pixel(ct, a1, b),
+                self.projected_pixel(&ct.steps, a0, b),
+                self.projected_pixel(&ct.steps, a1, b),
             ] {
                 ends = Some(match ends {
                     None => (p, p),

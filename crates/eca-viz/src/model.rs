@@ -322,7 +322,14 @@ pub struct CellSet {
     pub bbox: (f64, f64, f64, f64),
     /// Cameras skipped by sampling (0 unless huge).
     pub camera_stride: usize,
+    /// One element in this many is drawn (a cut beyond [`MAX_CUT_CELLS`]
+    /// elements; 1 otherwise).
+    pub element_stride: usize,
 }
+
+/// Most cells a cut's phase space draws one by one (beyond, every k-th
+/// element of each camera, with its outline).
+pub const MAX_CUT_CELLS: usize = 12_000;
 
 pub(crate) fn outline_of(
     first: &TwoApertureElement,
@@ -351,6 +358,7 @@ impl CellSet {
         CellSet {
             per_camera,
             camera_stride,
+            element_stride: 1,
             bbox: (
                 f64::INFINITY,
                 f64::NEG_INFINITY,
@@ -453,14 +461,26 @@ impl CellSet {
     /// ([`LatticeEca::section_elements`]); one outline per camera (its
     /// first and last elements' union) beyond [`MAX_CELLS`] elements.
     fn of_cut(si: &SectionInfo, z_e: f64) -> CellSet {
-        let elements: Vec<_> = si
+        let (l, layout) = (&si.source, &si.layout);
+        let total: usize = si
             .cameras
             .iter()
-            .map(|c| si.source.section_elements(&si.layout, c))
-            .collect();
-        let total: usize = elements.iter().map(Vec::len).sum();
+            .map(|c| l.section_element_count(layout, c))
+            .sum();
         let mut out = CellSet::empty(total > MAX_CELLS, 1);
-        for (i, es) in elements.iter().enumerate() {
+        // Level of detail: a cut's elements overlap (a diagonal's pixels
+        // project a fraction of a pixel apart), so beyond the budget every
+        // k-th is drawn (and imaged), with each camera's outline.
+        out.element_stride = total.div_ceil(MAX_CUT_CELLS).max(1);
+        for (i, c) in si.cameras.iter().enumerate() {
+            // The first and the last element give the outline.
+            let n = l.section_element_count(layout, c);
+            let stride = if out.per_camera {
+                n.max(1)
+            } else {
+                out.element_stride
+            };
+            let es = l.section_elements(layout, c, stride);
             let (Some(first), Some(last)) = (es.first(), es.last()) else {
                 continue;
             };

@@ -1518,12 +1518,11 @@ fn the_lattice_view_chooses_a_cut() {
     h.state_mut().state.view = View::PhaseSpace;
     h.run();
     let layout = l.section_layout(want);
-    let elements: usize = cut
+    let counts: Vec<usize> = cut
         .iter()
-        .map(|c| l.section_elements(&layout, c).len())
-        .sum();
-    let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
-    assert_eq!(cells.cells.len(), elements);
+        .map(|c| l.section_elements(&layout, c, 1).len())
+        .collect();
+    let elements: usize = counts.iter().sum();
     assert!(
         elements
             > cut
@@ -1532,6 +1531,20 @@ fn the_lattice_view_chooses_a_cut() {
                 .sum::<usize>()
                 / 2
     );
+    // Beyond the budget, every k-th element of each camera, and every
+    // camera's outline.
+    let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
+    let k = elements.div_ceil(eca_viz::model::MAX_CUT_CELLS);
+    assert!(k > 1, "{elements} elements");
+    assert_eq!(cells.element_stride, k);
+    assert_eq!(
+        cells.cells.len(),
+        counts
+            .iter()
+            .map(|&n| n.div_ceil(k) + usize::from(n > 0 && (n - 1) % k != 0))
+            .sum::<usize>()
+    );
+    assert!(cells.cells.len() <= eca_viz::model::MAX_CUT_CELLS + cut.len());
     assert_eq!(cells.outlines.len(), cut.len());
     // Another step: "cut" shows the 60° line through the pick; pressed
     // again, the x section.

@@ -331,9 +331,14 @@ pub fn ui(
             cells.cells.len()
         },
         if cache.lod {
-            " (drawn per camera: level of detail)"
+            " (drawn per camera: level of detail)".to_owned()
+        } else if cells.element_stride > 1 {
+            format!(
+                " (1 element in {} drawn: level of detail)",
+                cells.element_stride
+            )
         } else {
-            ""
+            String::new()
         },
     );
     let color = if on_p {
