@@ -1758,7 +1758,13 @@ fn cuts_along_the_axes_are_the_rows_and_columns() {
     let rect = load("bishop-focused-2d");
     let raytrix = load("raytrix-multifocus");
     let illum = load("lytro-illum");
+    // Rows along y: a row is seen along y, a column along x.
+    let mut s = table_i_2d(480, 400, 40, 40);
+    s.mla.rows = Some(RowAxis::Y);
+    s.mla.lattice = LatticeKind::Hexagonal;
+    let rows_y = build(s);
     for (eca, along, across) in [
+        (&rows_y, cut((5, 20), (1, 0)), Section::Row(20)),
         (&rect, cut((17, 136), (1, 0)), Section::Row(136)),
         (&rect, cut((200, 5), (0, 1)), Section::Column(200)),
         (&raytrix, cut((3, 40), (1, 0)), Section::Row(40)),
@@ -1774,10 +1780,12 @@ fn cuts_along_the_axes_are_the_rows_and_columns() {
         for (p, q) in a.iter().zip(&b) {
             assert_eq!(p.camera, q.camera, "{along:?}");
             assert_eq!(p.view, q.view, "{along:?} camera {}", p.camera.index);
-            let (ea, eb) = (
-                eca.section_elements(&la, p, 1),
-                eca.section_elements(&lb, q, 1),
-            );
+            let one = |layout, c: &eca_core::lattice_eca::SectionCamera| {
+                eca.section_elements(layout, std::slice::from_ref(c), usize::MAX)
+                    .cameras
+                    .remove(0)
+            };
+            let (ea, eb) = (one(&la, p), one(&lb, q));
             if eca.mode() == LatticeMode::PerLens {
                 assert_eq!(ea.len(), eb.len(), "{along:?}");
                 for (x, y) in ea.iter().zip(&eb) {
@@ -1835,17 +1843,31 @@ fn cuts_along_the_axes_are_the_rows_and_columns() {
                     pixels.push((a, b));
                 }
             });
-            let elements = eca.section_elements(&layout, c, 1);
-            assert_eq!(eca.section_element_count(&layout, c), elements.len());
-            // A stride keeps every k-th element and the last.
+            let all = eca.section_elements(&layout, std::slice::from_ref(c), usize::MAX);
+            let elements = all.cameras[0].clone();
+            assert_eq!(all.counts, vec![elements.len()]);
+            // On the square lattice's diagonal, pixels with the same a + b
+            // project to one place: one element each.
+            if step == (1, 1) && eca.lattice().kind() == LatticeKind::Rectangular {
+                let sums: std::collections::BTreeSet<i64> =
+                    pixels.iter().map(|(a, b)| a + b).collect();
+                assert_eq!(elements.len(), sums.len(), "{id:?}");
+            }
+            // Within a budget: every k-th element and the last.
             let n = elements.len();
-            let some: Vec<_> = elements
+            let budget = n.div_ceil(5);
+            let some = eca.section_elements(&layout, std::slice::from_ref(c), budget);
+            let stride = some.stride;
+            assert_eq!(stride, n.div_ceil(budget));
+            assert!(stride > 1, "{n} elements");
+            let want: Vec<_> = elements
                 .iter()
                 .enumerate()
-                .filter(|&(k, _)| k % 5 == 0 || k + 1 == n)
+                .filter(|&(k, _)| k % stride == 0 || k + 1 == n)
                 .map(|(_, e)| *e)
                 .collect();
-            assert_eq!(eca.section_elements(&layout, c, 5), some);
+            assert_eq!(some.cameras[0], want);
+            assert_eq!(some.index_of(0, want.len() - 1), n - 1);
             assert!(!elements.is_empty() && elements.len() <= pixels.len());
             let s = &c.view.sensor;
             let slack = 1e-9 * (s.max - s.min).abs();

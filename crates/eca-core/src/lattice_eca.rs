@@ -253,6 +253,31 @@ pub struct SectionCamera {
     slot: u32,
 }
 
+/// The two-aperture elements of section cameras
+/// ([`LatticeEca::section_elements`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionElements {
+    /// Per camera, the kept elements: every `stride`-th and the last.
+    pub cameras: Vec<Vec<crate::elements::TwoApertureElement>>,
+    /// Per camera, how many elements it has in all.
+    pub counts: Vec<usize>,
+    /// The stride the budget asked for (1: every element).
+    pub stride: usize,
+}
+
+impl SectionElements {
+    /// The index, among all of its camera's elements, of the `k`-th kept
+    /// element of camera `camera`.
+    pub fn index_of(&self, camera: usize, k: usize) -> usize {
+        let n = self.counts[camera];
+        if k + 1 == self.cameras[camera].len() {
+            n.saturating_sub(1)
+        } else {
+            k * self.stride
+        }
+    }
+}
+
 /// The grids a section's layout shows along its direction
 /// ([`LatticeEca::section_grids`]): the sensor's pixels and the lenses, as
 /// a one-dimensional camera's.
@@ -1105,7 +1130,7 @@ impl LatticeEca {
     /// made by an ECA with the same sensor side (the same pairing lattice;
     /// else the section is paired again).
     pub fn section_cameras(&self, layout: &SectionLayout) -> Vec<SectionCamera> {
-        if layout.mode != self.mode || layout.pairing != self.pairing {
+        if !self.layout_fits(layout) {
             return self.section(layout.section);
         }
         self.cameras_of_layout(layout)
@@ -1326,10 +1351,11 @@ impl LatticeEca {
         }
     }
 
-    /// The two-aperture elements of section camera `cam` (one of
-    /// `layout`'s, [`LatticeEca::section_cameras`]) in its view, every
-    /// `stride`-th of them and the last (`stride` 1: all; a level of detail
-    /// for a view that cannot show them all):
+    /// The two-aperture elements of the section cameras `cams` (of
+    /// `layout`, [`LatticeEca::section_cameras`]) in their views, within
+    /// `budget` elements in all: every `stride`-th element of each camera
+    /// and its last, `stride` the least that fits (1 when all do; a level of
+    /// detail for a view that cannot show them all; `usize::MAX`: all).
     ///
     /// * a row or a column: [`crate::elements::camera_elements`] of the view;
     /// * a cut, per lens: one element per distinct projection of its paired
@@ -1342,86 +1368,100 @@ impl LatticeEca {
     ///   its whole virtual sensor (every lens of the array projects onto the
     ///   cut, at as many distinct places as lenses).
     ///
-    /// [`LatticeEca::section_element_count`] says how many there are. The
-    /// projections are the layout's (the sensor side); only the imaging
-    /// follows the main lens.
+    /// The projections are the layout's (the sensor side); only their
+    /// images follow the main lens, and only the kept ones are imaged.
     pub fn section_elements(
         &self,
         layout: &SectionLayout,
-        cam: &SectionCamera,
-        stride: usize,
-    ) -> Vec<crate::elements::TwoApertureElement> {
+        cams: &[SectionCamera],
+        budget: usize,
+    ) -> SectionElements {
         use crate::elements::{TwoApertureElement, camera_elements};
-        let stride = stride.max(1);
-        // Every stride-th index and the last of `n`.
-        let keep = move |k: usize, n: usize| k.is_multiple_of(stride) || k + 1 == n;
-        let Some(ct) = self.cut_terms(layout.section) else {
-            let n = cam.view.sensor.pixels as usize;
-            return camera_elements(&cam.view)
-                .enumerate()
-                .filter(|&(k, _)| keep(k, n))
-                .map(|(_, e)| e)
-                .collect();
-        };
         let mut fresh = None;
         let layout = self.layout_of(layout, &mut fresh);
-        let view = &cam.view;
-        let aperture = view_aperture(view);
-        let on = |u: f64| on_plane(view.sensor.plane, u);
-        let slot = layout.slots.get(cam.slot as usize);
-        match slot.and_then(|s| s.lens.as_ref().map(|(id, _)| (id, &s.projected))) {
-            Some((id, projected)) => {
-                let (terms, _) = &ct.types[usize::from(cam.camera.lens_type)];
-                let c_u = self.projected_centre(&ct, *id);
-                let n = projected.len();
-                projected
-                    .iter()
-                    .enumerate()
-                    .filter(|&(k, _)| keep(k, n))
-                    .map(|(_, &(x, pixel))| TwoApertureElement {
-                        lens: aperture.lens,
-                        pixel,
-                        dmu_centre: aperture.centre,
-                        dmu_edges: aperture.edges,
-                        pixel_centre: on(terms.lens_image(c_u, x)),
-                        pixel_edges: [
-                            on(terms.lens_image(c_u, x.sub(ct.half))),
-                            on(terms.lens_image(c_u, x.add(ct.half))),
-                        ],
-                    })
-                    .collect()
-            }
-            None => {
-                let s = &view.sensor;
-                let (lo, hi) = if s.pixel_pitch >= 0.0 {
-                    (s.min, s.max)
-                } else {
-                    (s.max, s.min)
+        let ct = self.cut_terms(layout.section);
+        let projected = |cam: &SectionCamera| {
+            layout
+                .slots
+                .get(cam.slot as usize)
+                .and_then(|s| s.lens.as_ref().map(|(id, _)| (*id, &s.projected)))
+        };
+        let count = |cam: &SectionCamera| match (&ct, projected(cam)) {
+            (None, _) => cam.view.sensor.pixels as usize,
+            (Some(_), Some((_, p))) => p.len(),
+            (Some(_), None) => 1,
+        };
+        let counts: Vec<usize> = cams.iter().map(count).collect();
+        let total: usize = counts.iter().sum();
+        let stride = total.div_ceil(budget.max(1)).max(1);
+        // Every stride-th index and the last of `n`.
+        let keep = |k: usize, n: usize| k.is_multiple_of(stride) || k + 1 == n;
+        let cameras = cams
+            .iter()
+            .zip(&counts)
+            .map(|(cam, &n)| {
+                let view = &cam.view;
+                let Some(ct) = &ct else {
+                    return camera_elements(view)
+                        .enumerate()
+                        .filter(|&(k, _)| keep(k, n))
+                        .map(|(_, e)| e)
+                        .collect();
                 };
-                vec![TwoApertureElement {
-                    lens: s.first_element,
-                    pixel: u32::MAX,
-                    dmu_centre: on(s.centre),
-                    dmu_edges: [on(lo), on(hi)],
-                    pixel_centre: aperture.centre,
-                    pixel_edges: aperture.edges,
-                }]
-            }
+                let aperture = view_aperture(view);
+                let on = |u: f64| on_plane(view.sensor.plane, u);
+                match projected(cam) {
+                    Some((id, projected)) => {
+                        let (terms, _) = &ct.types[usize::from(cam.camera.lens_type)];
+                        let c_u = self.projected_centre(ct, id);
+                        projected
+                            .iter()
+                            .enumerate()
+                            .filter(|&(k, _)| keep(k, n))
+                            .map(|(_, &(x, pixel))| TwoApertureElement {
+                                lens: aperture.lens,
+                                pixel,
+                                dmu_centre: aperture.centre,
+                                dmu_edges: aperture.edges,
+                                pixel_centre: on(terms.lens_image(c_u, x)),
+                                pixel_edges: [
+                                    on(terms.lens_image(c_u, x.sub(ct.half))),
+                                    on(terms.lens_image(c_u, x.add(ct.half))),
+                                ],
+                            })
+                            .collect()
+                    }
+                    None => {
+                        let s = &view.sensor;
+                        let (lo, hi) = if s.pixel_pitch >= 0.0 {
+                            (s.min, s.max)
+                        } else {
+                            (s.max, s.min)
+                        };
+                        vec![TwoApertureElement {
+                            lens: s.first_element,
+                            pixel: u32::MAX,
+                            dmu_centre: on(s.centre),
+                            dmu_edges: [on(lo), on(hi)],
+                            pixel_centre: aperture.centre,
+                            pixel_edges: aperture.edges,
+                        }]
+                    }
+                }
+            })
+            .collect();
+        SectionElements {
+            cameras,
+            counts,
+            stride,
         }
     }
 
-    /// How many two-aperture elements [`LatticeEca::section_elements`]
-    /// gives section camera `cam` with a stride of 1 (O(1)).
-    pub fn section_element_count(&self, layout: &SectionLayout, cam: &SectionCamera) -> usize {
-        if !matches!(layout.section, Section::Cut(_)) {
-            return cam.view.sensor.pixels as usize;
-        }
-        let mut fresh = None;
-        let layout = self.layout_of(layout, &mut fresh);
-        match layout.slots.get(cam.slot as usize) {
-            Some(s) if s.lens.is_some() => s.projected.len(),
-            _ => 1,
-        }
+    /// Whether `layout` holds this ECA's sensor side (its pairing lattice):
+    /// [`LatticeEca::section_cameras`] then reuses it; else it pairs the
+    /// section again, and a front end keeping layouts should make a new one.
+    pub fn layout_fits(&self, layout: &SectionLayout) -> bool {
+        layout.mode == self.mode && layout.pairing == self.pairing
     }
 
     /// `layout`, or (made into `fresh`) the section's layout of this ECA's
@@ -1432,10 +1472,10 @@ impl LatticeEca {
         layout: &'a SectionLayout,
         fresh: &'a mut Option<SectionLayout>,
     ) -> &'a SectionLayout {
-        if layout.mode != self.mode || layout.pairing != self.pairing {
-            fresh.insert(self.section_layout(layout.section))
-        } else {
+        if self.layout_fits(layout) {
             layout
+        } else {
+            fresh.insert(self.section_layout(layout.section))
         }
     }
 
@@ -1533,7 +1573,18 @@ impl LatticeEca {
         }
         // Normalised double-doubles order as their (hi, lo) pairs.
         out.sort_by(|a, b| a.0.hi.total_cmp(&b.0.hi).then(a.0.lo.total_cmp(&b.0.lo)));
-        out.dedup_by(|a, b| a.0.sub(b.0).signum_ordering() == core::cmp::Ordering::Equal);
+        // Equal projections (the same `u_x d_x a + u_y d_y b`) come out
+        // equal to about 2⁻¹⁰⁴ of their terms; distinct ones of a lens's
+        // pixels differ by far more than 2⁻⁸⁰ of them.
+        let scale = (k.k.0.hi.abs_() + k.k.1.hi.abs_())
+            * (self
+                .lattice
+                .sensor()
+                .pixels
+                .0
+                .max(self.lattice.sensor().pixels.1) as f64);
+        let tol = scale * f64::from_bits(0x3af0_0000_0000_0000); // 2⁻⁸⁰
+        out.dedup_by(|a, b| a.0.sub(b.0).to_f64().abs_() <= tol);
         out
     }
 
@@ -1732,10 +1783,15 @@ impl LatticeEca {
             b_hi as f64 - csy + 0.5,
             (b_lo as f64 + b_hi as f64) * 0.5 - csy,
         ];
+        // Each view's lens index counts the lenses along its own axis.
+        let (tx, ty) = match self.lattice.rows() {
+            crate::options::RowAxis::X => (id.i, id.j),
+            crate::options::RowAxis::Y => (id.j, id.i),
+        };
         let (cx, _, _) = t.x.lens_camera(
             t.dof_x,
             k as u32,
-            id.i as u32,
+            tx as u32,
             x_t,
             ax,
             (a_hi - a_lo + 1) as u32,
@@ -1744,7 +1800,7 @@ impl LatticeEca {
         let (cy, _, _) = t.y.lens_camera(
             t.dof_y,
             k as u32,
-            id.j as u32,
+            ty as u32,
             y_t,
             ay,
             (b_hi - b_lo + 1) as u32,

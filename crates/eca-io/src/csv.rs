@@ -100,9 +100,14 @@ const BUFFER: usize = 1 << 16;
 impl<'w> CsvOut<'w> {
     /// A table writer on `out`.
     pub fn new(out: Box<dyn Write + 'w>) -> CsvOut<'w> {
+        CsvOut::with_buffer(out, Vec::with_capacity(BUFFER + 1024))
+    }
+
+    /// A table writer on `out` formatting into `buf`.
+    fn with_buffer(out: Box<dyn Write + 'w>, buf: Vec<u8>) -> CsvOut<'w> {
         CsvOut {
             out,
-            buf: Vec::with_capacity(BUFFER + 1024),
+            buf,
             quoting: csv_core::WriterBuilder::new()
                 .quote_style(csv_core::QuoteStyle::Necessary)
                 .build(),
@@ -138,8 +143,9 @@ impl<'w> CsvOut<'w> {
     /// # Ok::<(), eca_io::error::Error>(())
     /// ```
     pub fn memory_fragment(names: &[String], first_row: u64, capacity: usize) -> CsvOut<'static> {
-        let mut o = CsvOut::fragment(Box::new(std::io::sink()), names, first_row);
-        o.buf = Vec::with_capacity(capacity);
+        let mut o = CsvOut::with_buffer(Box::new(std::io::sink()), Vec::with_capacity(capacity));
+        o.names = names.to_vec();
+        o.row = first_row;
         o.limit = usize::MAX;
         o
     }

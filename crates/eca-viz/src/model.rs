@@ -165,8 +165,13 @@ impl Model {
     pub fn section(&self, section: Section, previous: Option<&Model>) -> Option<Model> {
         let lattice = self.lattice.as_ref()?;
         let axis = lattice.section_axis(section);
+        // The previous layout while it holds this ECA's sensor side (the
+        // pairing can follow the main lens, as the micro-image centres'
+        // does).
         let layout = match previous.and_then(|m| m.section.as_ref()) {
-            Some(si) if si.section == section => si.layout.clone(),
+            Some(si) if si.section == section && lattice.layout_fits(&si.layout) => {
+                si.layout.clone()
+            }
             _ => lattice.section_layout(section),
         };
         let cams = lattice.section_cameras(&layout);
@@ -461,33 +466,21 @@ impl CellSet {
     /// ([`LatticeEca::section_elements`]); one outline per camera (its
     /// first and last elements' union) beyond [`MAX_CELLS`] elements.
     fn of_cut(si: &SectionInfo, z_e: f64) -> CellSet {
-        let (l, layout) = (&si.source, &si.layout);
-        let total: usize = si
-            .cameras
-            .iter()
-            .map(|c| l.section_element_count(layout, c))
-            .sum();
-        let mut out = CellSet::empty(total > MAX_CELLS, 1);
         // Level of detail: a cut's elements overlap (a diagonal's pixels
-        // project a fraction of a pixel apart), so beyond the budget every
-        // k-th is drawn (and imaged), with each camera's outline.
-        out.element_stride = total.div_ceil(MAX_CUT_CELLS).max(1);
-        for (i, c) in si.cameras.iter().enumerate() {
-            // The first and the last element give the outline.
-            let n = l.section_element_count(layout, c);
-            let stride = if out.per_camera {
-                n.max(1)
-            } else {
-                out.element_stride
-            };
-            let es = l.section_elements(layout, c, stride);
-            let (Some(first), Some(last)) = (es.first(), es.last()) else {
+        // project a fraction of a pixel apart), so beyond the budget the
+        // core gives every k-th (and images only those), with each camera's
+        // last; the outline spans the first to the last.
+        let es = si
+            .source
+            .section_elements(&si.layout, &si.cameras, MAX_CUT_CELLS);
+        let mut out = CellSet::empty(false, 1);
+        out.element_stride = es.stride;
+        for (i, kept) in es.cameras.iter().enumerate() {
+            let (Some(first), Some(last)) = (kept.first(), kept.last()) else {
                 continue;
             };
-            if !out.per_camera {
-                for (k, e) in es.iter().enumerate() {
-                    out.add_cell(i, k, e, z_e);
-                }
+            for (k, e) in kept.iter().enumerate() {
+                out.add_cell(i, es.index_of(i, k), e, z_e);
             }
             out.add_outline(i, first, last, z_e);
         }

@@ -1518,11 +1518,9 @@ fn the_lattice_view_chooses_a_cut() {
     h.state_mut().state.view = View::PhaseSpace;
     h.run();
     let layout = l.section_layout(want);
-    let counts: Vec<usize> = cut
-        .iter()
-        .map(|c| l.section_elements(&layout, c, 1).len())
-        .collect();
-    let elements: usize = counts.iter().sum();
+    let all = l.section_elements(&layout, &cut, usize::MAX);
+    assert_eq!(all.stride, 1);
+    let elements: usize = all.counts.iter().sum();
     assert!(
         elements
             > cut
@@ -1531,20 +1529,23 @@ fn the_lattice_view_chooses_a_cut() {
                 .sum::<usize>()
                 / 2
     );
-    // Beyond the budget, every k-th element of each camera, and every
-    // camera's outline.
+    // Beyond the budget, every k-th element of each camera and its last,
+    // and every camera's outline.
     let ((_, _), cells) = h.state().derived.cells.as_ref().expect("cells");
     let k = elements.div_ceil(eca_viz::model::MAX_CUT_CELLS);
     assert!(k > 1, "{elements} elements");
     assert_eq!(cells.element_stride, k);
     assert_eq!(
         cells.cells.len(),
-        counts
+        all.counts
             .iter()
             .map(|&n| n.div_ceil(k) + usize::from(n > 0 && (n - 1) % k != 0))
             .sum::<usize>()
     );
     assert!(cells.cells.len() <= eca_viz::model::MAX_CUT_CELLS + cut.len());
+    // Each cell names its element's index among all of its camera's.
+    let last = cells.cells.iter().rfind(|c| c.camera == 0).unwrap();
+    assert_eq!(last.element as usize, all.counts[0] - 1);
     assert_eq!(cells.outlines.len(), cut.len());
     // Another step: "cut" shows the 60° line through the pick; pressed
     // again, the x section.
