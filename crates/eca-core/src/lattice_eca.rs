@@ -227,6 +227,12 @@ fn both(a: Option<(i64, i64)>, b: Option<(i64, i64)>) -> Option<(i64, i64)> {
     (k0 <= k1).then_some((k0, k1))
 }
 
+/// How many projected pixels a sensor projection of `span` of them is
+/// drawn with: the nearest count, at least one.
+fn projected_pixels_of(span: f64) -> u32 {
+    ((span + 0.5).floor_() as u32).max(1)
+}
+
 /// `d` scaled to unit length; exactly an axis's unit vector when `d` lies
 /// on that axis.
 fn unit(d: (f64, f64)) -> (f64, f64) {
@@ -1296,11 +1302,8 @@ impl LatticeEca {
     /// section's line; sub-aperture, the whole array's spacing).
     pub fn section_grids(&self, section: Section) -> SectionGrids {
         let u = self.section_direction(section);
-        let s = self.lattice.sensor();
         let l = &self.lattice;
-        let pixel_pitch = u.0.abs_() * s.pitch.0 + u.1.abs_() * s.pitch.1;
-        let span = u.0.abs_() * (s.pitch.0 / pixel_pitch) * s.pixels.0 as f64
-            + u.1.abs_() * (s.pitch.1 / pixel_pitch) * s.pixels.1 as f64;
+        let (pixel_pitch, span) = self.projected_sensor(u);
         let (na, nr) = l.lenses();
         let along = |c: (f64, f64)| u.0 * c.0 + u.1 * c.1;
         let line = match (self.mode, section) {
@@ -1344,11 +1347,21 @@ impl LatticeEca {
         SectionGrids {
             direction: u,
             pixel_pitch,
-            pixels: ((span + 0.5).floor_() as u32).max(1),
+            pixels: projected_pixels_of(span),
             lenses,
             lens_pitch,
             centre,
         }
+    }
+
+    /// A pixel's projection onto the unit direction `u` (its width `w`,
+    /// mm) and the sensor's projection in such widths.
+    fn projected_sensor(&self, u: (f64, f64)) -> (f64, f64) {
+        let s = self.lattice.sensor();
+        let w = u.0.abs_() * s.pitch.0 + u.1.abs_() * s.pitch.1;
+        let span = u.0.abs_() * (s.pitch.0 / w) * s.pixels.0 as f64
+            + u.1.abs_() * (s.pitch.1 / w) * s.pixels.1 as f64;
+        (w, span)
     }
 
     /// The two-aperture elements of the section cameras `cams` (of
@@ -1490,7 +1503,7 @@ impl LatticeEca {
             return None;
         }
         let u = self.section_direction(section);
-        let g = self.section_grids(section);
+        let (w, span) = self.projected_sensor(u);
         let s = *self.lattice.sensor();
         let (sx, sy) = self.lattice.spacing();
         let spacing = u.0.abs_() * sx + u.1.abs_() * sy;
@@ -1505,9 +1518,14 @@ impl LatticeEca {
                 let ap = t
                     .aperture_diameter
                     .unwrap_or_else(|| self.lattice.aperture_width_along(u));
-                let c =
-                    self.camera
-                        .section(g.pixel_pitch, g.pixels, spacing, 1, shift, t.focal_length);
+                let c = self.camera.section(
+                    w,
+                    projected_pixels_of(span),
+                    spacing,
+                    1,
+                    shift,
+                    t.focal_length,
+                );
                 let terms = Terms::new(&c, &self.main).with_aperture(ap);
                 let kind = match self.mode {
                     LatticeMode::SubAperture => EcaKind::AfocalQw,
@@ -1525,15 +1543,13 @@ impl LatticeEca {
             Dd::prod(u.0.abs_(), s.pitch.0)
                 .add(Dd::prod(u.1.abs_(), s.pitch.1))
                 .mul_f64(0.5)
-                .div(Dd::from_f64(g.pixel_pitch))
+                .div(Dd::from_f64(w))
         };
         Some(CutTerms {
             u,
             steps: self.cut_steps(u),
             half,
-            half_sensor: 0.5
-                * (u.0.abs_() * (s.pitch.0 / g.pixel_pitch) * s.pixels.0 as f64
-                    + u.1.abs_() * (s.pitch.1 / g.pixel_pitch) * s.pixels.1 as f64),
+            half_sensor: 0.5 * span,
             spacing,
             types,
         })

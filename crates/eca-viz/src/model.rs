@@ -83,11 +83,17 @@ impl SectionInfo {
     /// The direction its cameras are seen along, in words: `x`, `y`, or
     /// the cut's angle from x.
     pub fn seen_along(&self) -> String {
-        match self.direction {
-            (x, y) if y == 0.0 && x > 0.0 => "x".to_owned(),
-            (x, y) if x == 0.0 && y > 0.0 => "y".to_owned(),
-            (x, y) => format!("{:.2}° from x", y.atan2(x).to_degrees()),
-        }
+        direction_name(self.direction)
+    }
+}
+
+/// A unit direction of the sensor plane in words: `x`, `y`, or its angle
+/// from x.
+pub fn direction_name(d: (f64, f64)) -> String {
+    match d {
+        (x, y) if y == 0.0 && x > 0.0 => "x".to_owned(),
+        (x, y) if x == 0.0 && y > 0.0 => "y".to_owned(),
+        (x, y) => format!("{:.2}° from x", y.atan2(x).to_degrees()),
     }
 }
 

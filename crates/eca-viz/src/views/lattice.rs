@@ -859,11 +859,7 @@ pub fn readout_lines(
         lines.push(format!(
             "section: {} (seen along {}) in the layout and phase-space views",
             section.label(),
-            match eca.section_direction(section) {
-                (x, y) if y == 0.0 && x > 0.0 => "x".to_owned(),
-                (x, y) if x == 0.0 && y > 0.0 => "y".to_owned(),
-                (x, y) => format!("{:.2}° from x", y.atan2(x).to_degrees()),
-            }
+            crate::model::direction_name(eca.section_direction(section))
         ));
     }
     lines.push("drag: pan · wheel: zoom · double-click: fit · click: pick the camera".into());
