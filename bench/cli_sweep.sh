@@ -7,6 +7,11 @@
 #   ROUNDS=5 bench/cli_sweep.sh   # also ROUNDS interleaved rounds a, c, b, d (each once,
 #                                 # /usr/bin/time), with the ratios c/a and d/b of each round:
 #                                 # on a loaded machine the load drifts less within a round
+#   FRESH=1 bench/cli_sweep.sh    # remove each command's output file before each timed run
+#                                 # (untimed): every command writes a new file instead of
+#                                 # replacing the 76 MB one of its previous run, which costs
+#                                 # the file system 0.02-0.18 s on this VM (freeing the old
+#                                 # file's pages and blocks) in either program
 #
 # Times, end to end (process start to exit, output written to a file in
 # $TMPDIR or /tmp):
@@ -38,6 +43,12 @@ cargo build --release -p eca-cli
 cargo build --release -p eca-io --example format_floor
 
 names=(a_eca_full b_eca_8 c_numpy_full d_numpy_8 e1_eca_camera_only e2_eca_geometry_1col)
+outs=("$TMP/eca_sweep.csv" "$TMP/eca_sweep8.csv" "$TMP/np_sweep.csv" "$TMP/np_sweep8.csv"
+  "$TMP/eca_sweep_cam.csv" "$TMP/eca_sweep_vd.csv")
+# What runs before each timed run (untimed): with FRESH=1, removing the output.
+prepare() {
+  if [[ -n "${FRESH:-}" ]]; then echo "rm -f ${outs[$1]}"; else echo true; fi
+}
 cmds=(
   "$ECA sweep --preset bishop-focused --vary $VARY -o $TMP/eca_sweep.csv"
   "$ECA sweep --preset bishop-focused --vary $VARY --columns $EIGHT -o $TMP/eca_sweep8.csv"
@@ -51,12 +62,18 @@ echo "== machine"
 lscpu | grep -E '^Model name' || true
 echo "nproc: $(nproc)"
 echo "load before: $(uptime)"
+if [[ -n "${FRESH:-}" ]]; then
+  echo "outputs: removed before each timed run (FRESH=1): every run writes a new file"
+else
+  echo "outputs: each run replaces the file of the run before"
+fi
 
 declare -A median minimum cpu
 if [[ -z "${NO_HYPERFINE:-}" ]] && command -v hyperfine >/dev/null; then
   for i in "${!names[@]}"; do
     json=$TMP/cli_sweep_${names[$i]}.json
-    hyperfine --warmup 1 --runs "$RUNS" --export-json "$json" -n "${names[$i]}" "${cmds[$i]}" >&2
+    hyperfine --warmup 1 --runs "$RUNS" --prepare "$(prepare "$i")" --export-json "$json" \
+      -n "${names[$i]}" "${cmds[$i]}" >&2
     median[${names[$i]}]=$(jq '.results[0].median' "$json")
     minimum[${names[$i]}]=$(jq '.results[0].min' "$json")
     cpu[${names[$i]}]=$(jq '.results[0].user + .results[0].system' "$json")
@@ -67,6 +84,7 @@ else
     bash -c "${cmds[$i]}" >/dev/null # warm-up
     ts=()
     for _ in $(seq "$RUNS"); do
+      bash -c "$(prepare "$i")"
       t0=$(date +%s.%N)
       bash -c "${cmds[$i]}" >/dev/null
       t1=$(date +%s.%N)
@@ -105,6 +123,7 @@ if [[ "${ROUNDS:-0}" -gt 0 ]]; then
   for r in $(seq "$ROUNDS"); do
     row=()
     for i in 0 2 1 3; do
+      bash -c "$(prepare "$i")"
       /usr/bin/time -f '%e %U %S' -o "$TMP/cli_sweep_time.txt" bash -c "${cmds[$i]}" >/dev/null
       row+=("$(awk '{printf "%.3f %.3f", $1, $2 + $3}' "$TMP/cli_sweep_time.txt")")
     done
@@ -121,7 +140,7 @@ fi
 if [[ "${PERF:-0}" == 1 ]]; then
   for i in 0 1; do
     echo "== perf record of ${names[$i]} (software clock; the VM has no hardware counters)"
-    perf record -e cpu-clock -F 4000 -o "$TMP/eca_sweep.perf.data" -- ${cmds[$i]} 2>/dev/null
+    perf record -e cpu-clock -F 20000 -o "$TMP/eca_sweep.perf.data" -- ${cmds[$i]} 2>/dev/null
     perf report -i "$TMP/eca_sweep.perf.data" --sort dso,symbol --stdio 2>/dev/null \
       >"$TMP/eca_sweep.perf.txt" || true
     grep -E '^ +[0-9]' "$TMP/eca_sweep.perf.txt" | head -n 25 || true

@@ -42,6 +42,52 @@ pub fn format_f64(v: f64) -> Option<String> {
     }
 }
 
+/// Copies `s` (a number's text: at most 24 bytes, so longer ones are cut,
+/// which never happens) to the front of `a` and of `b` (each at least 24
+/// bytes) and returns its length.
+///
+/// Two loads of a fixed size that overlap in the middle, each stored to
+/// both places, instead of a copy of `s.len()` bytes: that is a call to
+/// `memcpy` per number (11 % of a large sweep's profile), and reading `a`
+/// back to copy it to `b` waits for the stores just made to it
+/// (docs/benchmarks.md, "`eca sweep`: copies of a fixed size").
+#[inline]
+fn copy_short(a: &mut [u8], b: &mut [u8], s: &[u8]) -> usize {
+    let n = s.len().min(24);
+    let s = &s[..n];
+    /// Loads `s[..K]` and `s[n - K..]`, and stores them at the same places
+    /// of `a` and `b`.
+    macro_rules! halves {
+        ($k:literal) => {{
+            let head: [u8; $k] = s[..$k].try_into().unwrap_or([0; $k]);
+            let tail: [u8; $k] = s[n - $k..].try_into().unwrap_or([0; $k]);
+            a[..$k].copy_from_slice(&head);
+            b[..$k].copy_from_slice(&head);
+            a[n - $k..n].copy_from_slice(&tail);
+            b[n - $k..n].copy_from_slice(&tail);
+        }};
+    }
+    match n {
+        16.. => {
+            let head: [u8; 16] = s[..16].try_into().unwrap_or([0; 16]);
+            let tail: [u8; 8] = s[n - 8..].try_into().unwrap_or([0; 8]);
+            a[..16].copy_from_slice(&head);
+            b[..16].copy_from_slice(&head);
+            a[n - 8..n].copy_from_slice(&tail);
+            b[n - 8..n].copy_from_slice(&tail);
+        }
+        8..16 => halves!(8),
+        4..8 => halves!(4),
+        _ => {
+            for (k, &c) in s.iter().enumerate() {
+                a[k] = c;
+                b[k] = c;
+            }
+        }
+    }
+    n
+}
+
 use eca_core::ExtReal;
 
 use crate::error::{Error, Result};
@@ -60,10 +106,13 @@ use crate::error::{Error, Result};
 /// of a large sweep (docs/benchmarks.md, "CLI sweep").
 pub struct CsvOut<'w> {
     out: Box<dyn Write + 'w>,
+    /// The output buffer: `buf[..pos]` is written, `buf[pos..]` is room
+    /// (already initialised, so that a cell is stored with copies of a
+    /// fixed size; see [`CsvOut::room`]).
     buf: Vec<u8>,
+    pos: usize,
     quoting: csv_core::Writer,
     floats: zmij::Buffer,
-    ints: itoa::Buffer,
     names: Vec<String>,
     field: usize,
     /// Bytes of the current record so far (to write `""` for a record that
@@ -108,11 +157,11 @@ impl<'w> CsvOut<'w> {
         CsvOut {
             out,
             buf,
+            pos: 0,
             quoting: csv_core::WriterBuilder::new()
                 .quote_style(csv_core::QuoteStyle::Necessary)
                 .build(),
             floats: zmij::Buffer::new(),
-            ints: itoa::Buffer::new(),
             names: Vec::new(),
             field: 0,
             record_start: 0,
@@ -123,14 +172,18 @@ impl<'w> CsvOut<'w> {
     }
 
     /// A fragment of a table formatted in memory ([`CsvOut::fragment`]
-    /// without a writer): the rows stay in its buffer, which starts with
-    /// `capacity` bytes, until [`CsvOut::into_rows`] hands them over, so
-    /// they are not copied from one buffer to another.
+    /// without a writer): the rows are formatted into `buf` (its contents
+    /// are overwritten; its memory is reused, so give it the capacity the
+    /// rows need) and stay there until [`CsvOut::into_rows`] hands them
+    /// over, so they are not copied from one buffer to another. A caller
+    /// formatting many fragments hands the buffers of those it has written
+    /// back in: memory already touched is faster to write than fresh
+    /// pages.
     ///
     /// ```
     /// use eca_io::csv::CsvOut;
     /// let names = ["z".to_string(), "n".to_string()];
-    /// let mut frag = CsvOut::memory_fragment(&names, 0, 64);
+    /// let mut frag = CsvOut::memory_fragment(&names, 0, Vec::with_capacity(64));
     /// frag.f64(0.5)?;
     /// frag.u64(3)?;
     /// frag.end_row()?;
@@ -142,8 +195,8 @@ impl<'w> CsvOut<'w> {
     /// assert_eq!(text, b"z,n\n0.5,3\n");
     /// # Ok::<(), eca_io::error::Error>(())
     /// ```
-    pub fn memory_fragment(names: &[String], first_row: u64, capacity: usize) -> CsvOut<'static> {
-        let mut o = CsvOut::with_buffer(Box::new(std::io::sink()), Vec::with_capacity(capacity));
+    pub fn memory_fragment(names: &[String], first_row: u64, buf: Vec<u8>) -> CsvOut<'static> {
+        let mut o = CsvOut::with_buffer(Box::new(std::io::sink()), buf);
         o.names = names.to_vec();
         o.row = first_row;
         o.limit = usize::MAX;
@@ -152,7 +205,8 @@ impl<'w> CsvOut<'w> {
 
     /// The rows of a [`CsvOut::memory_fragment`] (of any writer: what its
     /// buffer holds and has not written out).
-    pub fn into_rows(self) -> Vec<u8> {
+    pub fn into_rows(mut self) -> Vec<u8> {
+        self.buf.truncate(self.pos);
         self.buf
     }
 
@@ -185,12 +239,12 @@ impl<'w> CsvOut<'w> {
                 .write_all(bytes)
                 .map_err(|e| Error::io("writing the output", &e))?;
         } else {
-            self.buf.extend_from_slice(bytes);
-            if self.buf.len() >= BUFFER {
+            self.put(bytes);
+            if self.pos >= BUFFER {
                 self.flush_buffer()?;
             }
         }
-        self.record_start = self.buf.len();
+        self.record_start = self.pos;
         Ok(())
     }
 
@@ -203,11 +257,42 @@ impl<'w> CsvOut<'w> {
         self.end_line()
     }
 
+    /// Makes room for `n` more bytes: `buf[pos..pos + n]` exists.
+    #[inline]
+    fn room(&mut self, n: usize) {
+        if self.buf.len() - self.pos < n {
+            self.grow(n);
+        }
+    }
+
+    /// The buffer's room, grown to its capacity (initialised once, then
+    /// reused), or beyond.
+    #[cold]
+    fn grow(&mut self, n: usize) {
+        let need = self.pos + n;
+        let len = if need <= self.buf.capacity() {
+            self.buf.capacity()
+        } else {
+            need.max(2 * self.buf.capacity()).max(1024)
+        };
+        self.buf.resize(len, 0);
+    }
+
+    /// Appends `bytes`.
+    #[inline]
+    fn put(&mut self, bytes: &[u8]) {
+        self.room(bytes.len());
+        self.buf[self.pos..self.pos + bytes.len()].copy_from_slice(bytes);
+        self.pos += bytes.len();
+    }
+
     /// Starts a cell: the delimiter before every cell but the first.
     #[inline]
     fn sep(&mut self) {
         if self.field > 0 {
-            self.buf.push(b',');
+            self.room(1);
+            self.buf[self.pos] = b',';
+            self.pos += 1;
         }
         self.field += 1;
     }
@@ -216,7 +301,22 @@ impl<'w> CsvOut<'w> {
     #[inline]
     fn raw(&mut self, bytes: &[u8]) {
         self.sep();
-        self.buf.extend_from_slice(bytes);
+        self.put(bytes);
+    }
+
+    /// A cell of at most 24 bytes that never needs quoting (an integer),
+    /// stored with copies of a fixed size.
+    #[inline]
+    fn short(&mut self, text: &[u8]) {
+        let mut at = self.pos;
+        self.room(25);
+        if self.field > 0 {
+            self.buf[at] = b',';
+            at += 1;
+        }
+        self.field += 1;
+        let mut scratch = [0u8; 24];
+        self.pos = at + copy_short(&mut self.buf[at..at + 24], &mut scratch, text);
     }
 
     /// A text cell, quoted when needed.
@@ -224,14 +324,14 @@ impl<'w> CsvOut<'w> {
         self.sep();
         if self.quoting.should_quote(bytes) {
             // At most 2 + 2·len bytes: every byte a doubled quote.
-            let at = self.buf.len();
-            self.buf.resize(at + 2 + 2 * bytes.len(), 0);
+            self.room(2 + 2 * bytes.len());
+            let at = self.pos;
             self.buf[at] = b'"';
             let (_, _, n) = csv_core::quote(bytes, &mut self.buf[at + 1..], b'"', b'\\', true);
             self.buf[at + 1 + n] = b'"';
-            self.buf.truncate(at + 2 + n);
+            self.pos = at + 2 + n;
         } else {
-            self.buf.extend_from_slice(bytes);
+            self.put(bytes);
         }
     }
 
@@ -248,24 +348,26 @@ impl<'w> CsvOut<'w> {
             if self.cache.len() <= slot {
                 self.cache.resize(slot + 1, Formatted::EMPTY);
             }
-            let c = &mut self.cache[slot];
-            if c.len == 0 || c.bits != bits {
-                let s = self.floats.format_finite(v).as_bytes();
-                // A shortest f64 is at most 24 bytes.
-                let n = s.len().min(c.text.len());
-                c.text[..n].copy_from_slice(&s[..n]);
-                c.len = n as u8;
-                c.bits = bits;
-            }
+            self.room(25);
+            let mut at = self.pos;
             if self.field > 0 {
-                self.buf.push(b',');
+                self.buf[at] = b',';
+                at += 1;
             }
             self.field += 1;
-            // The whole 24-byte text, then the length: a copy of a fixed
-            // size is a few vector moves, one of a variable size a call.
-            let at = self.buf.len();
-            self.buf.extend_from_slice(&c.text);
-            self.buf.truncate(at + c.len as usize);
+            let out = &mut self.buf[at..at + 24];
+            let c = &mut self.cache[slot];
+            if c.len != 0 && c.bits == bits {
+                // The whole 24-byte text, then the length: a copy of a
+                // fixed size is a few vector moves, one of a variable size
+                // a call.
+                out.copy_from_slice(&c.text);
+            } else {
+                let s = self.floats.format_finite(v).as_bytes();
+                c.len = copy_short(&mut c.text, out, s) as u8;
+                c.bits = bits;
+            }
+            self.pos = at + c.len as usize;
             Ok(())
         } else if v.is_nan() {
             Err(self.nan())
@@ -306,16 +408,16 @@ impl<'w> CsvOut<'w> {
     /// An unsigned integer cell.
     #[inline]
     pub fn u64(&mut self, v: u64) -> Result<()> {
-        self.sep();
-        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
+        let mut ints = itoa::Buffer::new();
+        self.short(ints.format(v).as_bytes());
         Ok(())
     }
 
     /// A signed integer cell.
     #[inline]
     pub fn i64(&mut self, v: i64) -> Result<()> {
-        self.sep();
-        self.buf.extend_from_slice(self.ints.format(v).as_bytes());
+        let mut ints = itoa::Buffer::new();
+        self.short(ints.format(v).as_bytes());
         Ok(())
     }
 
@@ -342,24 +444,24 @@ impl<'w> CsvOut<'w> {
 
     #[inline]
     fn end_line(&mut self) -> Result<()> {
-        if self.field == 1 && self.buf.len() == self.record_start {
+        if self.field == 1 && self.pos == self.record_start {
             // One empty cell: `""`, so that the line is not read as blank.
-            self.buf.extend_from_slice(b"\"\"");
+            self.put(b"\"\"");
         }
-        self.buf.push(b'\n');
+        self.put(b"\n");
         self.field = 0;
-        if self.buf.len() >= self.limit {
+        if self.pos >= self.limit {
             self.flush_buffer()?;
         }
-        self.record_start = self.buf.len();
+        self.record_start = self.pos;
         Ok(())
     }
 
     fn flush_buffer(&mut self) -> Result<()> {
         self.out
-            .write_all(&self.buf)
+            .write_all(&self.buf[..self.pos])
             .map_err(|e| Error::io("writing the output", &e))?;
-        self.buf.clear();
+        self.pos = 0;
         Ok(())
     }
 
@@ -523,6 +625,53 @@ mod tests {
         w.write_record([""]).unwrap();
         w.write_record(["1.0"]).unwrap();
         assert_eq!(s, String::from_utf8(w.into_inner().unwrap()).unwrap());
+    }
+
+    #[test]
+    fn numbers_of_every_length_are_written_whole() {
+        // Texts of 1 to 24 bytes (the copies of a fixed size overlap
+        // differently for each length), each after a different one in its
+        // column (formatted) and after itself (copied from the column's
+        // last text), in a fragment whose buffer holds stale bytes and is
+        // too small, so that it also grows.
+        let mut floats = vec![1.0, -2.5, 0.125, -0.0625, 1e-7, 123456.75];
+        for k in 1..=17 {
+            floats.push(-(10f64.powi(k) + 0.5) / 3.0);
+            floats.push(f64::from_bits(0x3ff0_0000_0000_0001 + k as u64) * 1e-300);
+        }
+        let ints: Vec<i64> = (0..19)
+            .map(|k| -(10i64.pow(k as u32)) - 7)
+            .chain([i64::MIN, i64::MAX, 0, 5])
+            .collect();
+        let names = ["x".to_string(), "n".to_string(), "i".to_string()];
+        let mut frag = CsvOut::memory_fragment(&names, 0, vec![b'#'; 40]);
+        let mut expected = String::new();
+        let lengths: std::collections::BTreeSet<usize> = floats
+            .iter()
+            .map(|&v| format_f64(v).map_or(0, |t| t.len()))
+            .collect();
+        assert!(lengths.len() >= 15, "lengths covered: {lengths:?}");
+        for (k, &v) in floats.iter().enumerate() {
+            let i = ints[k % ints.len()];
+            let n = u64::MAX >> (k % 64);
+            for _ in 0..2 {
+                frag.f64(v).unwrap();
+                frag.u64(n).unwrap();
+                frag.i64(i).unwrap();
+                frag.end_row().unwrap();
+                let t = format_f64(v).unwrap();
+                expected.push_str(&format!("{t},{n},{i}\n"));
+            }
+        }
+        let rows = frag.into_rows();
+        assert_eq!(String::from_utf8(rows.clone()).unwrap(), expected);
+        // The buffer handed back in: its stale rows are overwritten.
+        let mut again = CsvOut::memory_fragment(&names, 0, rows);
+        again.f64(0.5).unwrap();
+        again.str("a,b").unwrap();
+        again.empty().unwrap();
+        again.end_row().unwrap();
+        assert_eq!(again.into_rows(), b"0.5,\"a,b\",\n");
     }
 
     #[test]

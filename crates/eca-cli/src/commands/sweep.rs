@@ -496,6 +496,15 @@ fn position_rows(
     }
     let batch_len = (BATCH_BYTES / step_bytes).clamp(1, BATCH);
     let names = out.names().to_vec();
+    // The buffers of the fragments written, formatted into again: fresh
+    // pages cost a fault and a cache miss per 4 KiB. At most three
+    // batches' worth are alive: the one written, the one formatted and the
+    // spare buffers, never more than a batch.
+    let spare: std::sync::Mutex<Vec<Vec<u8>>> = std::sync::Mutex::new(Vec::new());
+    let buffer = || {
+        let reused = spare.lock().map_or(None, |mut s| s.pop());
+        reused.unwrap_or_else(|| Vec::with_capacity(step_bytes as usize))
+    };
     // One batch of steps, formatted in parallel, one fragment per step.
     let batch = |i: u64| -> Vec<Result<Vec<u8>>> {
         let end = (i + batch_len).min(vary.steps);
@@ -504,9 +513,10 @@ fn position_rows(
             .map(|k| {
                 let v = vary.value(k);
                 let eca = position_step(base, vary, k)?;
-                // Formatted in its own buffer, sized by the estimate of the
-                // rows' length (no reallocation), and handed over whole.
-                let mut frag = CsvOut::memory_fragment(&names, k * per_step, step_bytes as usize);
+                // Formatted in its own buffer (a written fragment's, or one
+                // sized by the estimate of the rows' length: no
+                // reallocation), and handed over whole.
+                let mut frag = CsvOut::memory_fragment(&names, k * per_step, buffer());
                 cameras::write_rows(&mut frag, &eca, cols, Some(vary.lead(v)), None)?;
                 Ok(frag.into_rows())
             })
@@ -525,7 +535,11 @@ fn position_rows(
             }
             let n = ready.len() as u64;
             for part in ready.drain(..) {
-                out.append_rows(&part?, per_step)?;
+                let part = part?;
+                out.append_rows(&part, per_step)?;
+                if let Ok(mut s) = spare.lock() {
+                    s.push(part);
+                }
             }
             Ok(n)
         });
