@@ -107,7 +107,7 @@ for n in "${names[@]}"; do
 done
 
 ratio() { awk -v x="$1" -v y="$2" 'BEGIN {printf "%.1f", x / y}'; }
-echo "== ratios numpy / eca (target >= 10x): median wall, min wall, cpu"
+echo "== ratios numpy / eca (target >= 20x): median wall, min wall, cpu"
 echo "full:     $(ratio "${median[c_numpy_full]}" "${median[a_eca_full]}")x, $(ratio "${minimum[c_numpy_full]}" "${minimum[a_eca_full]}")x, $(ratio "${cpu[c_numpy_full]}" "${cpu[a_eca_full]}")x"
 echo "8 column: $(ratio "${median[d_numpy_8]}" "${median[b_eca_8]}")x, $(ratio "${minimum[d_numpy_8]}" "${minimum[b_eca_8]}")x, $(ratio "${cpu[d_numpy_8]}" "${cpu[b_eca_8]}")x"
 echo "== geometry vs formatting (median wall)"
