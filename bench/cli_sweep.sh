@@ -47,7 +47,7 @@ outs=("$TMP/eca_sweep.csv" "$TMP/eca_sweep8.csv" "$TMP/np_sweep.csv" "$TMP/np_sw
   "$TMP/eca_sweep_cam.csv" "$TMP/eca_sweep_vd.csv")
 # What runs before each timed run (untimed): with FRESH=1, removing the output.
 prepare() {
-  if [[ -n "${FRESH:-}" ]]; then echo "rm -f ${outs[$1]}"; else echo true; fi
+  if [[ "${FRESH:-0}" == 1 ]]; then echo "rm -f ${outs[$1]}"; else echo true; fi
 }
 cmds=(
   "$ECA sweep --preset bishop-focused --vary $VARY -o $TMP/eca_sweep.csv"
@@ -62,7 +62,7 @@ echo "== machine"
 lscpu | grep -E '^Model name' || true
 echo "nproc: $(nproc)"
 echo "load before: $(uptime)"
-if [[ -n "${FRESH:-}" ]]; then
+if [[ "${FRESH:-0}" == 1 ]]; then
   echo "outputs: removed before each timed run (FRESH=1): every run writes a new file"
 else
   echo "outputs: each run replaces the file of the run before"
@@ -140,6 +140,7 @@ fi
 if [[ "${PERF:-0}" == 1 ]]; then
   for i in 0 1; do
     echo "== perf record of ${names[$i]} (software clock; the VM has no hardware counters)"
+    bash -c "$(prepare "$i")"
     perf record -e cpu-clock -F 20000 -o "$TMP/eca_sweep.perf.data" -- ${cmds[$i]} 2>/dev/null
     perf report -i "$TMP/eca_sweep.perf.data" --sort dso,symbol --stdio 2>/dev/null \
       >"$TMP/eca_sweep.perf.txt" || true

@@ -46,7 +46,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .collect()
         })
         .collect();
-    let columns = text.lines().next().map_or(0, |h| h.split(',').count());
+    // Fields as split at commas (a quoted comma makes more than the
+    // header's): the most of any row.
+    let columns = rows
+        .iter()
+        .filter_map(|r| r.last().map(|&(k, _)| k + 1))
+        .max()
+        .unwrap_or(0);
     let values: Vec<f64> = rows.iter().flatten().map(|&(_, v)| v).collect();
     let mut above: Vec<Option<u64>> = vec![None; columns];
     let mut distinct = 0usize;

@@ -146,6 +146,9 @@ impl Formatted {
 /// Size of the output buffer: it is written out once it holds this much.
 const BUFFER: usize = 1 << 16;
 
+/// Least growth of the buffer's initialised room ([`CsvOut::room`]).
+const GROW: usize = 1 << 12;
+
 impl<'w> CsvOut<'w> {
     /// A table writer on `out`.
     pub fn new(out: Box<dyn Write + 'w>) -> CsvOut<'w> {
@@ -265,15 +268,19 @@ impl<'w> CsvOut<'w> {
         }
     }
 
-    /// The buffer's room, grown to its capacity (initialised once, then
-    /// reused), or beyond.
+    /// The buffer's room, grown by [`GROW`] bytes or more: within the
+    /// capacity, only as far as the rows reach (a reused buffer's bytes up
+    /// to its last rows are initialised already, and the rest of a
+    /// generous capacity is neither zeroed nor touched); beyond it, by
+    /// doubling.
     #[cold]
     fn grow(&mut self, n: usize) {
         let need = self.pos + n;
-        let len = if need <= self.buf.capacity() {
-            self.buf.capacity()
+        let cap = self.buf.capacity();
+        let len = if need <= cap {
+            (self.buf.len() + GROW).max(need).min(cap)
         } else {
-            need.max(2 * self.buf.capacity()).max(1024)
+            need.max(2 * cap).max(GROW)
         };
         self.buf.resize(len, 0);
     }
@@ -629,12 +636,23 @@ mod tests {
 
     #[test]
     fn numbers_of_every_length_are_written_whole() {
-        // Texts of 1 to 24 bytes (the copies of a fixed size overlap
-        // differently for each length), each after a different one in its
-        // column (formatted) and after itself (copied from the column's
-        // last text), in a fragment whose buffer holds stale bytes and is
-        // too small, so that it also grows.
-        let mut floats = vec![1.0, -2.5, 0.125, -0.0625, 1e-7, 123456.75];
+        // Texts of every length from 1 to 24 bytes (the copies of a fixed
+        // size overlap differently for each length): floats of 3 to 24
+        // bytes, integers of 1 to 20. Each is written after a different
+        // one in its column (formatted) and after itself (copied from the
+        // column's last text), in a fragment whose buffer holds stale
+        // bytes and is too small, so that it also grows.
+        let mut floats = vec![
+            1.0,
+            -2.5,
+            0.125,
+            -0.0625,
+            1e-7,
+            123456.75,
+            -1.2345678901234567e-300,
+            -1.234567890123456e-30,
+            1.234567890123456e-30,
+        ];
         for k in 1..=17 {
             floats.push(-(10f64.powi(k) + 0.5) / 3.0);
             floats.push(f64::from_bits(0x3ff0_0000_0000_0001 + k as u64) * 1e-300);
@@ -649,8 +667,14 @@ mod tests {
         let lengths: std::collections::BTreeSet<usize> = floats
             .iter()
             .map(|&v| format_f64(v).map_or(0, |t| t.len()))
+            .chain(ints.iter().map(|i| i.to_string().len()))
+            .chain((0..64).map(|k| (u64::MAX >> k).to_string().len()))
             .collect();
-        assert!(lengths.len() >= 15, "lengths covered: {lengths:?}");
+        assert!(
+            (1..=24).all(|n| lengths.contains(&n)),
+            "lengths covered: {lengths:?}"
+        );
+        assert!(floats.iter().any(|&v| format_f64(v).unwrap().len() == 24));
         for (k, &v) in floats.iter().enumerate() {
             let i = ints[k % ints.len()];
             let n = u64::MAX >> (k % 64);

@@ -497,9 +497,9 @@ fn position_rows(
     let batch_len = (BATCH_BYTES / step_bytes).clamp(1, BATCH);
     let names = out.names().to_vec();
     // The buffers of the fragments written, formatted into again: fresh
-    // pages cost a fault and a cache miss per 4 KiB. At most three
-    // batches' worth are alive: the one written, the one formatted and the
-    // spare buffers, never more than a batch.
+    // pages cost a fault and a cache miss per 4 KiB. At most two batches'
+    // buffers exist in all: after the first two batches, the spare ones
+    // always suffice.
     let spare: std::sync::Mutex<Vec<Vec<u8>>> = std::sync::Mutex::new(Vec::new());
     let buffer = || {
         let reused = spare.lock().map_or(None, |mut s| s.pop());
