@@ -199,9 +199,7 @@ impl<'w> CsvOut<'w> {
     /// # Ok::<(), eca_io::error::Error>(())
     /// ```
     pub fn memory_fragment(names: &[String], first_row: u64, buf: Vec<u8>) -> CsvOut<'static> {
-        let mut o = CsvOut::with_buffer(Box::new(std::io::sink()), buf);
-        o.names = names.to_vec();
-        o.row = first_row;
+        let mut o = CsvOut::fragment_in(Box::new(std::io::sink()), names, first_row, buf);
         o.limit = usize::MAX;
         o
     }
@@ -218,7 +216,17 @@ impl<'w> CsvOut<'w> {
     /// given so that a bad cell is named as in the whole table. Append the
     /// finished fragment to the table with [`CsvOut::append_rows`].
     pub fn fragment(out: Box<dyn Write + 'w>, names: &[String], first_row: u64) -> CsvOut<'w> {
-        let mut o = CsvOut::new(out);
+        CsvOut::fragment_in(out, names, first_row, Vec::with_capacity(BUFFER + 1024))
+    }
+
+    /// [`CsvOut::fragment`] formatting into `buf`.
+    fn fragment_in(
+        out: Box<dyn Write + 'w>,
+        names: &[String],
+        first_row: u64,
+        buf: Vec<u8>,
+    ) -> CsvOut<'w> {
+        let mut o = CsvOut::with_buffer(out, buf);
         o.names = names.to_vec();
         o.row = first_row;
         o
@@ -311,17 +319,23 @@ impl<'w> CsvOut<'w> {
         self.put(bytes);
     }
 
+    /// Starts a cell of at most 24 bytes: room for it and its delimiter,
+    /// the delimiter; returns where the cell's text goes (24 bytes of room
+    /// follow).
+    #[inline]
+    fn start_short(&mut self) -> usize {
+        self.room(25);
+        self.sep();
+        self.pos
+    }
+
     /// A cell of at most 24 bytes that never needs quoting (an integer),
     /// stored with copies of a fixed size.
     #[inline]
     fn short(&mut self, text: &[u8]) {
-        let mut at = self.pos;
-        self.room(25);
-        if self.field > 0 {
-            self.buf[at] = b',';
-            at += 1;
-        }
-        self.field += 1;
+        let at = self.start_short();
+        // No column cache for integers: the second copy goes to a scratch
+        // array that is then dropped.
         let mut scratch = [0u8; 24];
         self.pos = at + copy_short(&mut self.buf[at..at + 24], &mut scratch, text);
     }
@@ -355,13 +369,7 @@ impl<'w> CsvOut<'w> {
             if self.cache.len() <= slot {
                 self.cache.resize(slot + 1, Formatted::EMPTY);
             }
-            self.room(25);
-            let mut at = self.pos;
-            if self.field > 0 {
-                self.buf[at] = b',';
-                at += 1;
-            }
-            self.field += 1;
+            let at = self.start_short();
             let out = &mut self.buf[at..at + 24];
             let c = &mut self.cache[slot];
             if c.len != 0 && c.bits == bits {
