@@ -7,6 +7,10 @@
 #   ROUNDS=5 bench/cli_sweep.sh   # also ROUNDS interleaved rounds a, c, b, d (each once,
 #                                 # /usr/bin/time), with the ratios c/a and d/b of each round:
 #                                 # on a loaded machine the load drifts less within a round
+#   TRACE=1 bench/cli_sweep.sh    # also where replacing the previous output goes: strace -T of
+#                                 # eca's rename and numpy's open(O_TRUNC), eca to /dev/null, to
+#                                 # a new file and over its old one, and a rename over a flushed
+#                                 # file against one over a dirty file (needs strace)
 #   FRESH=1 bench/cli_sweep.sh    # remove each command's output file before each timed run
 #                                 # (untimed): every command writes a new file instead of
 #                                 # replacing the 76 MB one of its previous run, which costs
@@ -159,6 +163,45 @@ if [[ "${PERF:-0}" == 1 ]]; then
          END { printf "geometry %.1f %%, formatting %.1f %%, kernel %.1f %%, other %.1f %%\n", g, f, k, o }' \
       "$TMP/eca_sweep.perf.txt"
   done
+fi
+
+if [[ "${TRACE:-0}" == 1 ]]; then
+  echo "== replacing the previous output (strace -T, s): eca's renameat, numpy's open with O_TRUNC"
+  for _ in 1 2 3; do
+    e=$(strace -f -T -e trace=rename,renameat,renameat2 ${cmds[0]} 2>&1 >/dev/null | grep -o '<[0-9.]*>' | tail -n 1)
+    n=$(strace -f -T -e trace=openat ${cmds[2]} 2>&1 >/dev/null | grep 'np_sweep.csv.*O_TRUNC' | grep -o '<[0-9.]*>' | head -n 1)
+    echo "eca renameat $e   numpy open $n"
+  done
+  echo "== eca, full table: to /dev/null, to a new file, replacing its previous output"
+  vary=(sweep --preset bishop-focused --vary "$VARY")
+  for _ in 1 2 3; do
+    /usr/bin/time -f "/dev/null: %e s wall" "$ECA" "${vary[@]}" >/dev/null
+    rm -f "$TMP/eca_sweep.csv"
+    /usr/bin/time -f "new file:  %e s wall" "$ECA" "${vary[@]}" -o "$TMP/eca_sweep.csv"
+    /usr/bin/time -f "replacing: %e s wall" "$ECA" "${vary[@]}" -o "$TMP/eca_sweep.csv"
+  done
+  echo "== a rename over the previous 76 MB file: the new file dirty, then flushed first (s)"
+  python3 - "$TMP/eca_sweep.csv" "$TMP/cli_sweep_rename" <<'PY'
+import os, sys, time
+data = open(sys.argv[1], "rb").read()
+dest, tmp = sys.argv[2] + ".csv", sys.argv[2] + ".tmp"
+def write(path, flush):
+    with open(path, "wb") as f:
+        f.write(data)
+        if flush:
+            f.flush()
+            os.fdatasync(f.fileno())
+write(dest, False)
+for _ in range(3):
+    times = []
+    for flush in (False, True):
+        write(tmp, flush)
+        t = time.perf_counter()
+        os.rename(tmp, dest)
+        times.append(time.perf_counter() - t)
+    print("dirty %.3f   flushed %.3f" % tuple(times))
+os.unlink(dest)
+PY
 fi
 
 # The formatting and writing floor of the full table's bytes: formatting its
